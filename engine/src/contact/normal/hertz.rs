@@ -1,0 +1,99 @@
+//! Hertz normal force, elastic or with restitution-calibrated damping.
+//!
+//! f_n = (4/3)·E*·√(R*·δ)·δ + γ·δ̇
+//!
+//! - E* from the two partners' Young's moduli and Poisson ratios,
+//!   1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2 (a rigid wall adds nothing); R* = R1·R2/(R1 + R2).
+//! - Elastic: γ = 0. Damped to a target restitution e (LIGGGHTS `model hertz`):
+//!   γ = −2·√(5/6)·β·√(S_n·m*), with β = ln e / √(ln² e + π²) and S_n = 2·E*·√(R*·δ).
+//!
+//! The damping grows as δ^{1/4}, so the restitution does not depend on the impact speed; it is
+//! close to, but not exactly, the target e. Sources: Johnson, Contact Mechanics (1985) §4 for the
+//! elastic law; LIGGGHTS `normal_model_hertz.h` and Tsuji et al. (1992) for the damping;
+//! physics.md §1 and §4.3–4.4, liggghts-lammps.md §4.2.
+
+use super::NormalForce;
+use crate::contact::PairProperties;
+use crate::material::ModulusTable;
+
+/// The Hertz law.
+#[derive(Clone, Debug)]
+pub struct Hertz {
+    /// E* for each pair of partners (materials, then walls).
+    pub moduli: ModulusTable,
+    /// c in γ = c·√(S_n·m*): −2·√(5/6)·β(e), or 0 for the elastic law.
+    pub damping_factor: f64,
+}
+
+impl Hertz {
+    /// The elastic Hertz law.
+    pub fn elastic(moduli: ModulusTable) -> Self {
+        Hertz {
+            moduli,
+            damping_factor: 0.0,
+        }
+    }
+
+    /// The Hertz law damped to the restitution e ∈ (0, 1].
+    pub fn with_restitution(moduli: ModulusTable, restitution: f64) -> Self {
+        let l = restitution.ln();
+        let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
+        Hertz {
+            moduli,
+            damping_factor: -2.0 * (5.0f64 / 6.0).sqrt() * beta,
+        }
+    }
+}
+
+impl NormalForce for Hertz {
+    type History = ();
+
+    #[inline(always)]
+    fn force(&self, pair: &PairProperties, overlap: f64, approach_speed: f64, _: &mut ()) -> f64 {
+        let e_star = self.moduli.get(pair.partner_a, pair.partner_b);
+        let root = (pair.reduced_radius * overlap).sqrt();
+        let elastic = 4.0 / 3.0 * e_star * root * overlap;
+        let tangent_stiffness = 2.0 * e_star * root;
+        let damping = self.damping_factor * (tangent_stiffness * pair.reduced_mass).sqrt();
+        elastic + damping * approach_speed
+    }
+
+    fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64 {
+        2.0 * self.moduli.get(pair.partner_a, pair.partner_b)
+            * (pair.reduced_radius * overlap).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn elastic_force_and_tangent_stiffness() {
+        let moduli = ModulusTable::from_compliances(&[0.91 / 5.0e7, 0.91 / 5.0e7]);
+        let law = Hertz::elastic(moduli);
+        let pair = PairProperties {
+            reduced_mass: 5.2e-7,
+            reduced_radius: 2.5e-4,
+            partner_a: 0,
+            partner_b: 1,
+        };
+        let d: f64 = 1.0e-5;
+        let e_star = 5.0e7 / 1.82;
+        let expect = 4.0 / 3.0 * e_star * (2.5e-4f64).sqrt() * d.powf(1.5);
+        assert!((law.force(&pair, d, 3.0, &mut ()) / expect - 1.0).abs() < 1e-12);
+        // dF/dδ = (3/2)·F/δ for F ∝ δ^{3/2}.
+        assert!((law.stiffness(&pair, d) / (1.5 * expect / d) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn damping_factor_matches_the_liggghts_form() {
+        let law = Hertz::with_restitution(ModulusTable::from_compliances(&[1.0]), 0.5);
+        let l = 0.5f64.ln();
+        let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
+        assert!((law.damping_factor + 2.0 * (5.0f64 / 6.0).sqrt() * beta).abs() < 1e-15);
+        assert!(law.damping_factor > 0.0);
+        let el = Hertz::with_restitution(ModulusTable::from_compliances(&[1.0]), 1.0);
+        assert_eq!(el.damping_factor, 0.0);
+    }
+}

@@ -1,0 +1,105 @@
+//! Linear spring-dashpot normal force.
+//!
+//! f_n = k·δ + γ·δ̇
+//!
+//! - k [N/m]: the normal stiffness.
+//! - γ [kg/s]: the normal viscous damping, either given directly or calibrated per pair to a
+//!   target restitution e ∈ (0, 1] from the pair's reduced mass m*:
+//!   γ = −2·ln e·√(m*·k) / √(π² + ln² e).
+//!
+//! With η = γ/(2m*), ω0² = k/m* and ω = √(ω0² − η²) the contact lasts t_c = π/ω and the
+//! restitution is e = exp(−η·t_c), as long as the contact is taken to end at δ = 0 (attractive
+//! forces allowed). Source: Luding, EJECE 12 (2008) 785, §2; MercuryDPM
+//! `LinearViscoelasticNormalSpecies`; physics.md §2.2 and §4.1.
+
+use super::NormalForce;
+use crate::contact::PairProperties;
+
+/// The linear spring-dashpot law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearSpringDashpot {
+    /// k [N/m].
+    pub stiffness: f64,
+    /// A damping γ [kg/s] applied to every pair as given.
+    pub absolute_damping: f64,
+    /// c in γ = c·√(m*·k), from a target restitution (0 when none is given).
+    pub restitution_factor: f64,
+}
+
+impl LinearSpringDashpot {
+    /// A law with a fixed damping γ [kg/s] for every pair.
+    pub fn with_damping(stiffness: f64, damping: f64) -> Self {
+        LinearSpringDashpot {
+            stiffness,
+            absolute_damping: damping,
+            restitution_factor: 0.0,
+        }
+    }
+
+    /// A law whose damping is calibrated per pair to the restitution e ∈ (0, 1].
+    pub fn with_restitution(stiffness: f64, restitution: f64) -> Self {
+        LinearSpringDashpot {
+            stiffness,
+            absolute_damping: 0.0,
+            restitution_factor: restitution_damping_factor(restitution),
+        }
+    }
+
+    /// The damping γ [kg/s] this law applies to a pair of reduced mass m*.
+    #[inline(always)]
+    pub fn damping(&self, reduced_mass: f64) -> f64 {
+        self.absolute_damping + self.restitution_factor * (reduced_mass * self.stiffness).sqrt()
+    }
+}
+
+/// c(e) = −2·ln e / √(π² + ln² e), so that γ = c·√(m*·k) gives the restitution e.
+pub fn restitution_damping_factor(restitution: f64) -> f64 {
+    let l = restitution.ln();
+    -2.0 * l / (std::f64::consts::PI.powi(2) + l * l).sqrt()
+}
+
+impl NormalForce for LinearSpringDashpot {
+    type History = ();
+
+    #[inline(always)]
+    fn force(&self, pair: &PairProperties, overlap: f64, approach_speed: f64, _: &mut ()) -> f64 {
+        self.stiffness * overlap + self.damping(pair.reduced_mass) * approach_speed
+    }
+
+    fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
+        self.stiffness
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pair(m: f64) -> PairProperties {
+        PairProperties {
+            reduced_mass: m,
+            reduced_radius: 2.5e-4,
+            partner_a: 0,
+            partner_b: 0,
+        }
+    }
+
+    #[test]
+    fn restitution_maps_to_the_damping_of_the_reference_decks() {
+        // liggghts-lammps.md §4.1: k = 1000 N/m, m* = m/2 of a 1 mm glass bead:
+        // e = 0.5 → γ = 9.86015e-3 kg/s, e = 0.9 → γ = 1.53396e-3 kg/s.
+        let m = 1.0471975511965976e-6 / 2.0;
+        let g05 = LinearSpringDashpot::with_restitution(1000.0, 0.5).damping(m);
+        let g09 = LinearSpringDashpot::with_restitution(1000.0, 0.9).damping(m);
+        assert!((g05 / 9.86015e-3 - 1.0).abs() < 1e-6, "{g05}");
+        assert!((g09 / 1.53396e-3 - 1.0).abs() < 1e-5, "{g09}");
+        assert_eq!(LinearSpringDashpot::with_restitution(1000.0, 1.0).damping(m), 0.0);
+    }
+
+    #[test]
+    fn force_is_spring_plus_dashpot() {
+        let law = LinearSpringDashpot::with_damping(1000.0, 0.01);
+        assert_eq!(law.force(&pair(1.0), 1.0e-5, 0.0, &mut ()), 1.0e-2);
+        assert!((law.force(&pair(1.0), 1.0e-5, -2.0, &mut ()) - (1.0e-2 - 0.02)).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,31 @@
+//! Normal contact forces, one law per file.
+//!
+//! A normal law returns the scalar normal force f_n [N], positive when repulsive, from the
+//! overlap δ, the approach speed δ̇ and the pair's properties. The force on body a is −f_n·n.
+
+pub mod hertz;
+pub mod linear;
+
+pub use hertz::Hertz;
+pub use linear::LinearSpringDashpot;
+
+use super::PairProperties;
+
+/// A normal force law.
+pub trait NormalForce: Send + Sync {
+    /// Per-contact state the law keeps while a contact lasts (`()` for a memoryless law).
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
+
+    /// The normal force f_n [N] for overlap δ > 0 and approach speed δ̇.
+    fn force(
+        &self,
+        pair: &PairProperties,
+        overlap: f64,
+        approach_speed: f64,
+        history: &mut Self::History,
+    ) -> f64;
+
+    /// The largest contact stiffness dF/dδ [N/m] this law reaches for the given pair at overlap δ,
+    /// used for the stability limit and the time-step advice.
+    fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64;
+}

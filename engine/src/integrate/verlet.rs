@@ -1,0 +1,92 @@
+//! Velocity Verlet for translation and rotation, in the form LIGGGHTS and LAMMPS use
+//! (`fix nve/sphere`).
+//!
+//! One step from t_n to t_{n+1} = t_n + Δt:
+//! 1. half kick and drift: v_{n+½} = v_n + (Δt/2)·F_n/m, ω_{n+½} = ω_n + (Δt/2)·T_n/I,
+//!    x_{n+1} = x_n + Δt·v_{n+½};
+//! 2. forces F_{n+1}, T_{n+1} at the new positions x_{n+1};
+//! 3. half kick: v_{n+1} = v_{n+½} + (Δt/2)·F_{n+1}/m, and the same for ω.
+//!
+//! **Which velocity the dashpot sees.** Step 2 runs between the two half kicks, so every
+//! velocity-dependent force (the dashpots) sees the half-step velocity v_{n+½} together with the
+//! positions x_{n+1}. LIGGGHTS and LAMMPS do the same (liggghts-lammps.md §5: "the force printed
+//! at step n is the force evaluated at x(n), with v(n−½) in the damping term"), so the engine
+//! matches them to round-off. The price is that a damped contact is integrated to first order
+//! in Δt: the measured restitution converges as O(η·Δt), while an undamped contact converges as
+//! O(Δt²).
+
+use crate::state::ParticleState;
+use rayon::prelude::*;
+
+/// Arrays shorter than this are not split across threads.
+const MIN_CHUNK: usize = 1024;
+
+/// Step 1: the first half kick and the drift.
+pub fn kick_drift(s: &mut ParticleState, dt: f64) {
+    let h = 0.5 * dt;
+    s.position
+        .par_iter_mut()
+        .zip(s.velocity.par_iter_mut())
+        .zip(s.angular_velocity.par_iter_mut())
+        .zip(s.force.par_iter())
+        .zip(s.torque.par_iter())
+        .zip(s.mass.par_iter())
+        .zip(s.inertia.par_iter())
+        .with_min_len(MIN_CHUNK)
+        .for_each(|((((((x, v), w), f), t), m), i)| {
+            *v += (h / m) * f;
+            *w += (h / i) * t;
+            *x += dt * *v;
+        });
+}
+
+/// Step 3: the second half kick.
+pub fn kick(s: &mut ParticleState, dt: f64) {
+    let h = 0.5 * dt;
+    s.velocity
+        .par_iter_mut()
+        .zip(s.angular_velocity.par_iter_mut())
+        .zip(s.force.par_iter())
+        .zip(s.torque.par_iter())
+        .zip(s.mass.par_iter())
+        .zip(s.inertia.par_iter())
+        .with_min_len(MIN_CHUNK)
+        .for_each(|(((((v, w), f), t), m), i)| {
+            *v += (h / m) * f;
+            *w += (h / i) * t;
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::ParticleInit;
+    use crate::Vec3;
+
+    /// Under a constant force velocity Verlet is exact: x = x0 + v0 t + ½ a t².
+    #[test]
+    fn constant_force_is_integrated_exactly() {
+        let mut s = ParticleState::default();
+        s.push_sphere(ParticleInit {
+            position: Vec3::zeros(),
+            velocity: Vec3::new(1.0, 0.0, 0.0),
+            angular_velocity: Vec3::zeros(),
+            radius: 0.1,
+            density: 1000.0,
+            material: 0,
+        });
+        let m = s.mass[0];
+        let a = Vec3::new(0.0, 0.0, -9.81);
+        s.force[0] = m * a;
+        s.torque[0] = Vec3::new(0.0, 0.0, s.inertia[0] * 2.0);
+        let dt = 1.0e-3;
+        for _ in 0..1000 {
+            kick_drift(&mut s, dt);
+            kick(&mut s, dt);
+        }
+        let t = 1.0;
+        let x = Vec3::new(1.0, 0.0, 0.0) * t + 0.5 * a * t * t;
+        assert!((s.position[0] - x).norm() < 1e-12);
+        assert!((s.angular_velocity[0].z - 2.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,33 @@
+//! # dembench engine
+//!
+//! A discrete element method (DEM) engine for granular materials after Stefan Luding's discrete
+//! particle model. Spheres move under Newton's and Euler's equations, gravity, planar walls and
+//! pairwise contact laws.
+//!
+//! The module tree follows the physics:
+//! - [`state`]: particle state as structure-of-arrays.
+//! - [`material`]: materials and the mixing rules for E*, R* and m*.
+//! - [`wall`]: infinite planar walls.
+//! - [`neighbor`]: the cell list and the Verlet neighbour list.
+//! - [`contact`]: contact geometry and the contact laws (one file per law).
+//! - [`integrate`]: the time integrator (velocity Verlet).
+//! - [`timestep`]: the critical and recommended time step of a scene.
+//! - [`stability`]: detection of runs that go unstable.
+//! - [`observe`]: energies and the per-step view handed to observers.
+//! - [`simulation`]: the scene description and one time step, composed once per run.
+//!
+//! The engine does no I/O; the harness turns case files into a [`simulation::Scene`].
+
+pub mod contact;
+pub mod integrate;
+pub mod material;
+pub mod neighbor;
+pub mod observe;
+pub mod simulation;
+pub mod stability;
+pub mod state;
+pub mod timestep;
+pub mod wall;
+
+/// The vector type used throughout the engine.
+pub type Vec3 = nalgebra::Vector3<f64>;

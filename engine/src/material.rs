@@ -1,0 +1,109 @@
+//! Materials and the mixing rules for a pair of bodies in contact.
+//!
+//! For two bodies 1 and 2 in contact (physics.md, notation):
+//! - effective modulus: 1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2; a rigid wall adds nothing;
+//! - reduced radius: R* = R1·R2/(R1 + R2); against a wall R* = R;
+//! - reduced mass: m* = m1·m2/(m1 + m2); against a wall m* = m.
+
+/// A material: its density and, for laws that need them, its elastic constants.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    /// Density ρ [kg/m³].
+    pub density: f64,
+    /// Young's modulus E [Pa], when an elastic law needs it.
+    pub youngs_modulus: Option<f64>,
+    /// Poisson ratio ν [-], when an elastic law needs it.
+    pub poisson_ratio: Option<f64>,
+}
+
+impl Material {
+    /// The elastic compliance (1 − ν²)/E [1/Pa], or `None` when E or ν is missing.
+    pub fn compliance(&self) -> Option<f64> {
+        Some((1.0 - self.poisson_ratio?.powi(2)) / self.youngs_modulus?)
+    }
+}
+
+/// Reduced mass m* = m1·m2/(m1 + m2) [kg].
+#[inline(always)]
+pub fn reduced_mass(m1: f64, m2: f64) -> f64 {
+    m1 * m2 / (m1 + m2)
+}
+
+/// Reduced radius R* = R1·R2/(R1 + R2) [m].
+#[inline(always)]
+pub fn reduced_radius(r1: f64, r2: f64) -> f64 {
+    r1 * r2 / (r1 + r2)
+}
+
+/// Effective modulus E* from two compliances (1 − ν²)/E; a rigid body has compliance 0.
+pub fn effective_modulus(compliance1: f64, compliance2: f64) -> f64 {
+    1.0 / (compliance1 + compliance2)
+}
+
+/// The table of E* for every pair of contact partners.
+///
+/// Partners are the scene's materials followed by one entry per wall, so that a wall made of a
+/// material and a rigid wall are looked up the same way in the hot loop.
+#[derive(Clone, Debug)]
+pub struct ModulusTable {
+    partners: usize,
+    modulus: Vec<f64>,
+}
+
+impl ModulusTable {
+    /// Builds the table from one compliance per partner (0 for a rigid wall).
+    pub fn from_compliances(compliances: &[f64]) -> Self {
+        let n = compliances.len();
+        let mut modulus = vec![0.0; n * n];
+        for (a, ca) in compliances.iter().enumerate() {
+            for (b, cb) in compliances.iter().enumerate() {
+                modulus[a * n + b] = effective_modulus(*ca, *cb);
+            }
+        }
+        ModulusTable {
+            partners: n,
+            modulus,
+        }
+    }
+
+    /// E* [Pa] between partners `a` and `b`.
+    #[inline(always)]
+    pub fn get(&self, a: usize, b: usize) -> f64 {
+        self.modulus[a * self.partners + b]
+    }
+
+    /// The largest E* in the table.
+    pub fn max(&self) -> f64 {
+        self.modulus.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identical_spheres_have_half_the_plane_strain_modulus() {
+        let glass = Material {
+            name: "glass".into(),
+            density: 2000.0,
+            youngs_modulus: Some(5.0e7),
+            poisson_ratio: Some(0.3),
+        };
+        let c = glass.compliance().unwrap();
+        // E* = E / (2 (1 − ν²)) = 2.74725e7 Pa for E = 5e7, ν = 0.3 (liggghts-lammps.md §6.2).
+        let e = effective_modulus(c, c);
+        assert!((e - 5.0e7 / (2.0 * 0.91)).abs() < 1e-6);
+        // Against a rigid wall E* = E / (1 − ν²).
+        let t = ModulusTable::from_compliances(&[c, 0.0]);
+        assert!((t.get(0, 1) - 5.0e7 / 0.91).abs() < 1e-6);
+        assert_eq!(t.get(1, 0), t.get(0, 1));
+    }
+
+    #[test]
+    fn reduced_quantities_of_equal_bodies_are_halves() {
+        assert_eq!(reduced_mass(2.0, 2.0), 1.0);
+        assert_eq!(reduced_radius(1e-3, 1e-3), 5e-4);
+    }
+}

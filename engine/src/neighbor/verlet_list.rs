@@ -1,0 +1,154 @@
+//! The Verlet list: candidate pairs within r_i + r_j + skin, found through the cell list.
+//!
+//! Besides the pairs (i < j, sorted by i then j) it keeps, for each particle, the list of the
+//! pair slots it takes part in (`incidence`), so that per-particle force sums can run in parallel
+//! and in a fixed order: results do not depend on the number of threads.
+
+use super::CellList;
+use crate::Vec3;
+use rayon::prelude::*;
+
+/// A Verlet neighbour list with its rebuild criterion.
+#[derive(Clone, Debug, Default)]
+pub struct NeighborList {
+    /// The skin distance [m] added to the contact reach.
+    pub skin: f64,
+    /// Candidate pairs (i, j), i < j, sorted.
+    pub pairs: Vec<[u32; 2]>,
+    /// `incidence[incidence_start[i]..incidence_start[i+1]]` are entries 2·pair + side, where side
+    /// is 0 when particle i is the pair's first body and 1 when it is the second.
+    pub incidence_start: Vec<u32>,
+    pub incidence: Vec<u32>,
+    /// Number of rebuilds so far.
+    pub rebuilds: u64,
+    reference: Vec<Vec3>,
+    cells: CellList,
+}
+
+impl NeighborList {
+    /// An empty list with the given skin [m].
+    pub fn new(skin: f64) -> Self {
+        NeighborList {
+            skin,
+            ..Default::default()
+        }
+    }
+
+    /// Whether any particle moved more than skin/2 since the last build.
+    pub fn needs_rebuild(&self, positions: &[Vec3]) -> bool {
+        if self.reference.len() != positions.len() {
+            return true;
+        }
+        let limit = 0.25 * self.skin * self.skin;
+        positions
+            .par_iter()
+            .zip(self.reference.par_iter())
+            .any(|(x, x0)| (x - x0).norm_squared() > limit)
+    }
+
+    /// Rebuilds the pair list for the given positions and radii.
+    pub fn build(&mut self, positions: &[Vec3], radii: &[f64]) {
+        let r_max = radii.iter().copied().fold(0.0, f64::max);
+        self.cells.build(positions, 2.0 * r_max + self.skin);
+        let cells = &self.cells;
+        let skin = self.skin;
+        let per_particle: Vec<Vec<u32>> = positions
+            .par_iter()
+            .enumerate()
+            .map(|(i, xi)| {
+                let mut near = Vec::new();
+                cells.for_each_near(xi, |items| {
+                    for &j in items {
+                        let j_us = j as usize;
+                        if j_us > i {
+                            let reach = radii[i] + radii[j_us] + skin;
+                            if (positions[j_us] - xi).norm_squared() < reach * reach {
+                                near.push(j);
+                            }
+                        }
+                    }
+                });
+                near.sort_unstable();
+                near
+            })
+            .collect();
+        self.pairs.clear();
+        for (i, near) in per_particle.iter().enumerate() {
+            self.pairs.extend(near.iter().map(|&j| [i as u32, j]));
+        }
+        self.build_incidence(positions.len());
+        self.reference.clear();
+        self.reference.extend_from_slice(positions);
+        self.rebuilds += 1;
+    }
+
+    fn build_incidence(&mut self, n: usize) {
+        self.incidence_start.clear();
+        self.incidence_start.resize(n + 1, 0);
+        for [i, j] in &self.pairs {
+            self.incidence_start[*i as usize + 1] += 1;
+            self.incidence_start[*j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            self.incidence_start[k + 1] += self.incidence_start[k];
+        }
+        self.incidence.clear();
+        self.incidence.resize(2 * self.pairs.len(), 0);
+        let mut fill = self.incidence_start.clone();
+        for (p, [i, j]) in self.pairs.iter().enumerate() {
+            for (side, body) in [(0, *i), (1, *j)] {
+                let slot = &mut fill[body as usize];
+                self.incidence[*slot as usize] = 2 * p as u32 + side;
+                *slot += 1;
+            }
+        }
+    }
+
+    /// The pair slots particle `i` takes part in, as 2·pair + side.
+    #[inline(always)]
+    pub fn incident(&self, i: usize) -> &[u32] {
+        &self.incidence[self.incidence_start[i] as usize..self.incidence_start[i + 1] as usize]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The list must hold exactly the pairs a brute-force search finds.
+    #[test]
+    fn matches_brute_force_search() {
+        let mut state = 12345u64;
+        let mut rnd = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 400;
+        let positions: Vec<Vec3> = (0..n)
+            .map(|_| Vec3::new(rnd(), rnd(), 0.3 * rnd()) * 0.02)
+            .collect();
+        let radii: Vec<f64> = (0..n).map(|_| 4.0e-4 + 6.0e-4 * rnd()).collect();
+        let mut list = NeighborList::new(2.0e-4);
+        list.build(&positions, &radii);
+        let mut brute = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                let reach = radii[i] + radii[j] + 2.0e-4;
+                if (positions[j] - positions[i]).norm_squared() < reach * reach {
+                    brute.push([i as u32, j as u32]);
+                }
+            }
+        }
+        assert!(!brute.is_empty());
+        assert_eq!(list.pairs, brute);
+        for i in 0..n {
+            for &e in list.incident(i) {
+                assert_eq!(list.pairs[(e / 2) as usize][(e % 2) as usize], i as u32);
+            }
+        }
+        assert!(!list.needs_rebuild(&positions));
+        let mut moved = positions.clone();
+        moved[7].x += 1.01e-4;
+        assert!(list.needs_rebuild(&moved));
+    }
+}

@@ -1,0 +1,107 @@
+//! What an observer sees after each step, and the quantities it can measure.
+//!
+//! The engine calls [`Observer::observe`] once after the initial force evaluation (step 0) and
+//! once after every step. The view borrows the engine's arrays; nothing is copied.
+
+pub mod energy;
+
+use crate::state::ParticleState;
+use crate::wall::PlaneWall;
+use crate::Vec3;
+
+/// The outcome of a sphere–sphere candidate pair at the last force evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairResult {
+    /// Force on the pair's first body [N]; the second body gets its negative.
+    pub force_on_a: Vec3,
+    /// f_n [N], positive when repulsive.
+    pub normal_force: f64,
+    /// δ [m]; zero when the pair does not touch.
+    pub overlap: f64,
+}
+
+/// The second body of a contact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Body {
+    Particle(usize),
+    Wall(usize),
+}
+
+/// One active contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactRecord {
+    /// The first body, always a particle.
+    pub a: usize,
+    pub b: Body,
+    pub overlap: f64,
+    pub normal_force: f64,
+    /// The force on `a` [N].
+    pub force_on_a: Vec3,
+}
+
+/// A read-only view of the simulation after a step.
+pub struct StepView<'a> {
+    pub step: u64,
+    pub total_steps: u64,
+    pub time: f64,
+    pub dt: f64,
+    pub gravity: Vec3,
+    pub state: &'a ParticleState,
+    pub walls: &'a [PlaneWall],
+    pub pairs: &'a [[u32; 2]],
+    pub pair_results: &'a [PairResult],
+    /// Particle-major: the result for particle i and wall w is at `i * wall_stride + w`.
+    pub wall_results: &'a [PairResult],
+    pub wall_stride: usize,
+}
+
+impl StepView<'_> {
+    /// Every contact that touches now: sphere–sphere first, then sphere–wall.
+    pub fn contacts(&self) -> impl Iterator<Item = ContactRecord> + '_ {
+        let pairs = self
+            .pairs
+            .iter()
+            .zip(self.pair_results)
+            .filter(|(_, r)| r.overlap > 0.0)
+            .map(|([a, b], r)| ContactRecord {
+                a: *a as usize,
+                b: Body::Particle(*b as usize),
+                overlap: r.overlap,
+                normal_force: r.normal_force,
+                force_on_a: r.force_on_a,
+            });
+        let walls = (0..self.state.len()).flat_map(move |i| {
+            (0..self.walls.len()).filter_map(move |w| {
+                let r = &self.wall_results[i * self.wall_stride + w];
+                (r.overlap > 0.0).then_some(ContactRecord {
+                    a: i,
+                    b: Body::Wall(w),
+                    overlap: r.overlap,
+                    normal_force: r.normal_force,
+                    force_on_a: r.force_on_a,
+                })
+            })
+        });
+        pairs.chain(walls)
+    }
+
+    /// The total force the walls exert on the particles [N].
+    pub fn wall_force(&self) -> Vec3 {
+        self.wall_results
+            .iter()
+            .filter(|r| r.overlap > 0.0)
+            .fold(Vec3::zeros(), |acc, r| acc + r.force_on_a)
+    }
+}
+
+/// Receives a view after every step.
+pub trait Observer {
+    fn observe(&mut self, view: &StepView<'_>);
+}
+
+/// An observer that does nothing.
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn observe(&mut self, _: &StepView<'_>) {}
+}

@@ -1,0 +1,500 @@
+//! The scene description and the time loop.
+//!
+//! A [`Scene`] is law-agnostic data. [`run`] picks the concrete contact law once, from the
+//! scene's [`LawSpec`], and runs a loop that is monomorphised for that law: no per-contact branch
+//! on the choice of model or option.
+//!
+//! One step (see [`crate::integrate::verlet`]): half kick and drift → neighbour-list rebuild when
+//! needed (carrying contact history) → pair forces in parallel over pairs → per-particle sums of
+//! pair, wall and gravity forces in parallel over particles → half kick → stability checks →
+//! observer.
+
+use crate::contact::geometry::{sphere_sphere, sphere_wall};
+use crate::contact::normal::{Hertz, LinearSpringDashpot, NormalForce};
+use crate::contact::{ContactLaw, Law, PairProperties};
+use crate::integrate::verlet;
+use crate::material::{reduced_mass, reduced_radius, ModulusTable};
+use crate::neighbor::NeighborList;
+use crate::observe::{energy, Observer, PairResult, StepView};
+use crate::stability::{Instability, Partner};
+use crate::state::ParticleState;
+use crate::wall::PlaneWall;
+use crate::Vec3;
+use rayon::prelude::*;
+use std::fmt;
+use std::time::Instant;
+
+/// Damping of the linear spring-dashpot law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinearDamping {
+    /// No dashpot.
+    None,
+    /// γ [kg/s] for every pair.
+    Absolute(f64),
+    /// γ calibrated per pair to this restitution.
+    Restitution(f64),
+}
+
+/// The normal part of the contact law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NormalSpec {
+    Linear {
+        stiffness: f64,
+        damping: LinearDamping,
+    },
+    Hertz {
+        /// A target restitution; `None` for the elastic law.
+        restitution: Option<f64>,
+    },
+}
+
+/// The contact law of a scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LawSpec {
+    pub normal: NormalSpec,
+    /// Clamp the normal force at zero (no attractive forces).
+    pub non_negative: bool,
+}
+
+/// Everything the engine needs to run a scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub particles: ParticleState,
+    pub walls: Vec<PlaneWall>,
+    /// Elastic compliance (1 − ν²)/E per contact partner: the materials, then the walls (0 for a
+    /// rigid wall). `None` where a material has no elastic constants.
+    pub compliances: Vec<Option<f64>>,
+    pub gravity: Vec3,
+    /// Δt [s].
+    pub dt: f64,
+    pub steps: u64,
+    pub law: LawSpec,
+    /// Verlet-list skin [m]; `None` picks 0.4 × the largest radius.
+    pub skin: Option<f64>,
+    /// A run stops when an overlap exceeds this fraction of the smaller radius.
+    pub max_overlap_fraction: f64,
+}
+
+/// Counters of a finished run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunStats {
+    pub steps: u64,
+    pub wall_seconds: f64,
+    pub neighbor_rebuilds: u64,
+    /// The most sphere–sphere contacts at any step.
+    pub max_contacts: usize,
+    /// Σ over steps of the number of active contacts (sphere–sphere and sphere–wall).
+    pub contact_steps: u64,
+}
+
+/// Why a run could not finish.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    /// The scene cannot be run as given.
+    InvalidScene(String),
+    /// The run went unstable.
+    Unstable(Instability),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::InvalidScene(m) => write!(f, "{m}"),
+            RunError::Unstable(i) => write!(f, "{i}"),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// Calls `f` with the concrete law of a scene. This is the one place where the model choice is
+/// matched; everything `f` does is monomorphised for the law.
+pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, RunError> {
+    match scene.law.normal {
+        NormalSpec::Linear { stiffness, damping } => {
+            let normal = match damping {
+                LinearDamping::None => LinearSpringDashpot::with_damping(stiffness, 0.0),
+                LinearDamping::Absolute(g) => LinearSpringDashpot::with_damping(stiffness, g),
+                LinearDamping::Restitution(e) => {
+                    LinearSpringDashpot::with_restitution(stiffness, e)
+                }
+            };
+            Ok(with_clamp(scene.law.non_negative, normal, f))
+        }
+        NormalSpec::Hertz { restitution } => {
+            let compliances = scene
+                .compliances
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    c.ok_or_else(|| {
+                        RunError::InvalidScene(format!(
+                            "the Hertz law needs Young's modulus and Poisson ratio for contact \
+                             partner {k}"
+                        ))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let moduli = ModulusTable::from_compliances(&compliances);
+            let normal = match restitution {
+                Some(e) => Hertz::with_restitution(moduli, e),
+                None => Hertz::elastic(moduli),
+            };
+            Ok(with_clamp(scene.law.non_negative, normal, f))
+        }
+    }
+}
+
+fn with_clamp<N: NormalForce + 'static, R>(
+    non_negative: bool,
+    normal: N,
+    f: impl LawVisitor<Output = R>,
+) -> R {
+    if non_negative {
+        f.visit(ContactLaw::<N, true> { normal })
+    } else {
+        f.visit(ContactLaw::<N, false> { normal })
+    }
+}
+
+/// Something to do with a concrete law (a generic closure).
+pub trait LawVisitor {
+    type Output;
+    fn visit<L: Law + 'static>(self, law: L) -> Self::Output;
+}
+
+/// Runs a scene to the end, calling the observer after step 0 and after every step.
+pub fn run(scene: &Scene, observer: &mut dyn Observer) -> Result<RunStats, RunError> {
+    struct Runner<'a, 'o> {
+        scene: &'a Scene,
+        observer: &'o mut dyn Observer,
+    }
+    impl LawVisitor for Runner<'_, '_> {
+        type Output = Result<RunStats, RunError>;
+        fn visit<L: Law + 'static>(self, law: L) -> Self::Output {
+            let mut sim = Simulation::new(self.scene, law);
+            sim.run(self.observer).map_err(RunError::Unstable)
+        }
+    }
+    with_law(scene, Runner { scene, observer })?
+}
+
+/// Energy checks run every this many steps.
+const ENERGY_CHECK_EVERY: u64 = 64;
+
+/// A running simulation, monomorphised for its law.
+pub struct Simulation<'a, L: Law> {
+    scene: &'a Scene,
+    law: L,
+    state: ParticleState,
+    neighbors: NeighborList,
+    pair_history: Vec<L::History>,
+    pair_results: Vec<PairResult>,
+    wall_history: Vec<L::History>,
+    wall_results: Vec<PairResult>,
+    wall_stride: usize,
+    step: u64,
+    energy0: f64,
+    energy_budget: f64,
+    stats: RunStats,
+}
+
+impl<'a, L: Law> Simulation<'a, L> {
+    /// Prepares a simulation at t = 0; forces are evaluated by [`Simulation::run`].
+    pub fn new(scene: &'a Scene, law: L) -> Self {
+        let state = scene.particles.clone();
+        let r_max = state.radius.iter().copied().fold(0.0, f64::max);
+        let skin = scene.skin.unwrap_or(0.4 * r_max);
+        let wall_stride = scene.walls.len().max(1);
+        let n = state.len();
+        Simulation {
+            scene,
+            law,
+            state,
+            neighbors: NeighborList::new(skin),
+            pair_history: Vec::new(),
+            pair_results: Vec::new(),
+            wall_history: vec![L::History::default(); n * wall_stride],
+            wall_results: vec![PairResult::default(); n * wall_stride],
+            wall_stride,
+            step: 0,
+            energy0: 0.0,
+            energy_budget: 0.0,
+            stats: RunStats::default(),
+        }
+    }
+
+    /// Runs every step of the scene.
+    pub fn run(&mut self, observer: &mut dyn Observer) -> Result<RunStats, Instability> {
+        let start = Instant::now();
+        self.rebuild_neighbors();
+        self.compute_forces();
+        self.check_overlaps()?;
+        self.init_energy_budget();
+        observer.observe(&self.view());
+        let dt = self.scene.dt;
+        for _ in 0..self.scene.steps {
+            self.step += 1;
+            verlet::kick_drift(&mut self.state, dt);
+            if self.neighbors.needs_rebuild(&self.state.position) {
+                self.rebuild_neighbors();
+            }
+            self.compute_forces();
+            verlet::kick(&mut self.state, dt);
+            self.check_finite()?;
+            self.check_overlaps()?;
+            if self.step % ENERGY_CHECK_EVERY == 0 {
+                self.check_energy()?;
+            }
+            observer.observe(&self.view());
+        }
+        self.stats.steps = self.step;
+        self.stats.wall_seconds = start.elapsed().as_secs_f64();
+        self.stats.neighbor_rebuilds = self.neighbors.rebuilds;
+        Ok(self.stats.clone())
+    }
+
+    fn view(&self) -> StepView<'_> {
+        StepView {
+            step: self.step,
+            total_steps: self.scene.steps,
+            time: self.step as f64 * self.scene.dt,
+            dt: self.scene.dt,
+            gravity: self.scene.gravity,
+            state: &self.state,
+            walls: &self.scene.walls,
+            pairs: &self.neighbors.pairs,
+            pair_results: &self.pair_results,
+            wall_results: &self.wall_results,
+            wall_stride: self.wall_stride,
+        }
+    }
+
+    /// Rebuilds the Verlet list. The history of every pair that touches is carried to the new
+    /// list; both lists are sorted by (i, j), so one merge pass finds the survivors.
+    fn rebuild_neighbors(&mut self) {
+        let old_pairs = std::mem::take(&mut self.neighbors.pairs);
+        self.neighbors
+            .build(&self.state.position, &self.state.radius);
+        let n_pairs = self.neighbors.pairs.len();
+        let mut history = vec![L::History::default(); n_pairs];
+        if std::mem::size_of::<L::History>() > 0 {
+            let mut k = 0;
+            for (p, pair) in self.neighbors.pairs.iter().enumerate() {
+                while k < old_pairs.len() && old_pairs[k] < *pair {
+                    k += 1;
+                }
+                if k < old_pairs.len() && old_pairs[k] == *pair && self.pair_results[k].overlap > 0.0
+                {
+                    history[p] = self.pair_history[k];
+                }
+            }
+        }
+        self.pair_history = history;
+        self.pair_results.clear();
+        self.pair_results.resize(n_pairs, PairResult::default());
+    }
+
+    /// Evaluates all contact forces and the total force and torque on every particle.
+    fn compute_forces(&mut self) {
+        let law = &self.law;
+        let s = &self.state;
+        let (x, v, r, m, mat) = (&s.position, &s.velocity, &s.radius, &s.mass, &s.material);
+        self.pair_results
+            .par_iter_mut()
+            .zip(self.pair_history.par_iter_mut())
+            .zip(self.neighbors.pairs.par_iter())
+            .with_min_len(256)
+            .for_each(|((res, hist), [a, b])| {
+                let (a, b) = (*a as usize, *b as usize);
+                match sphere_sphere(&x[a], &x[b], r[a], r[b], &v[a], &v[b]) {
+                    Some(kin) => {
+                        let pair = PairProperties {
+                            reduced_mass: reduced_mass(m[a], m[b]),
+                            reduced_radius: reduced_radius(r[a], r[b]),
+                            partner_a: mat[a],
+                            partner_b: mat[b],
+                        };
+                        let f = law.evaluate(&kin, &pair, hist);
+                        *res = PairResult {
+                            force_on_a: f.force_on_a,
+                            normal_force: f.normal_force,
+                            overlap: kin.overlap,
+                        };
+                    }
+                    None => {
+                        *hist = L::History::default();
+                        *res = PairResult::default();
+                    }
+                }
+            });
+
+        let walls = &self.scene.walls;
+        let gravity = self.scene.gravity;
+        let pair_results = &self.pair_results;
+        let neighbors = &self.neighbors;
+        let stride = self.wall_stride;
+        let s = &mut self.state;
+        let (x, v, r, m, mat) = (&s.position, &s.velocity, &s.radius, &s.mass, &s.material);
+        s.force
+            .par_iter_mut()
+            .zip(s.torque.par_iter_mut())
+            .zip(self.wall_results.par_chunks_mut(stride))
+            .zip(self.wall_history.par_chunks_mut(stride))
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, (((f, t), wres), whist))| {
+                let mut fi = m[i] * gravity;
+                for &e in neighbors.incident(i) {
+                    let res = &pair_results[(e / 2) as usize];
+                    if e % 2 == 0 {
+                        fi += res.force_on_a;
+                    } else {
+                        fi -= res.force_on_a;
+                    }
+                }
+                for (w, wall) in walls.iter().enumerate() {
+                    match sphere_wall(&x[i], r[i], &v[i], wall) {
+                        Some(kin) => {
+                            let pair = PairProperties {
+                                reduced_mass: m[i],
+                                reduced_radius: r[i],
+                                partner_a: mat[i],
+                                partner_b: wall.partner,
+                            };
+                            let c = law.evaluate(&kin, &pair, &mut whist[w]);
+                            fi += c.force_on_a;
+                            wres[w] = PairResult {
+                                force_on_a: c.force_on_a,
+                                normal_force: c.normal_force,
+                                overlap: kin.overlap,
+                            };
+                        }
+                        None => {
+                            whist[w] = L::History::default();
+                            wres[w] = PairResult::default();
+                        }
+                    }
+                }
+                *f = fi;
+                *t = Vec3::zeros();
+            });
+        let active = self.pair_results.iter().filter(|r| r.overlap > 0.0).count();
+        let wall_active = self.wall_results.iter().filter(|r| r.overlap > 0.0).count();
+        self.stats.max_contacts = self.stats.max_contacts.max(active);
+        self.stats.contact_steps += (active + wall_active) as u64;
+    }
+
+    fn check_finite(&self) -> Result<(), Instability> {
+        let s = &self.state;
+        let bad = s
+            .position
+            .par_iter()
+            .zip(s.velocity.par_iter())
+            .zip(s.angular_velocity.par_iter())
+            .position_any(|((x, v), w)| {
+                !(x.iter().chain(v.iter()).chain(w.iter())).all(|c| c.is_finite())
+            });
+        match bad {
+            Some(particle) => Err(Instability::NonFinite {
+                step: self.step,
+                particle,
+            }),
+            None => Ok(()),
+        }
+    }
+
+    fn check_overlaps(&self) -> Result<(), Instability> {
+        let limit = self.scene.max_overlap_fraction;
+        let r = &self.state.radius;
+        let pairs = &self.neighbors.pairs;
+        let bad_pair = self
+            .pair_results
+            .par_iter()
+            .zip(pairs.par_iter())
+            .find_first(|(res, [a, b])| {
+                res.overlap > limit * r[*a as usize].min(r[*b as usize]) || res.overlap.is_nan()
+            });
+        if let Some((res, [a, b])) = bad_pair {
+            return Err(Instability::ExcessiveOverlap {
+                step: self.step,
+                particle: *a as usize,
+                partner: Partner::Particle(*b as usize),
+                fraction: res.overlap / r[*a as usize].min(r[*b as usize]),
+                limit,
+            });
+        }
+        let stride = self.wall_stride;
+        let bad_wall = self
+            .wall_results
+            .par_iter()
+            .enumerate()
+            .find_first(|(k, res)| res.overlap > limit * r[k / stride]);
+        if let Some((k, res)) = bad_wall {
+            return Err(Instability::ExcessiveOverlap {
+                step: self.step,
+                particle: k / stride,
+                partner: Partner::Wall(self.scene.walls[k % stride].name.clone()),
+                fraction: res.overlap / r[k / stride],
+                limit,
+            });
+        }
+        Ok(())
+    }
+
+    fn mechanical_energy(&self) -> f64 {
+        energy::kinetic(&self.state) + energy::gravitational(&self.state, &self.scene.gravity)
+    }
+
+    /// The energy a run may release at most: the initial kinetic energy, the elastic energy of
+    /// initial overlaps (bounded by Σ f_n·δ), and the work gravity can do across the scene's
+    /// extent (particles and wall points).
+    fn init_energy_budget(&mut self) {
+        self.energy0 = self.mechanical_energy();
+        let elastic: f64 = self
+            .pair_results
+            .iter()
+            .chain(&self.wall_results)
+            .map(|r| (r.normal_force * r.overlap).abs())
+            .sum();
+        let points = self
+            .state
+            .position
+            .iter()
+            .chain(self.scene.walls.iter().map(|w| &w.point));
+        let (lo, hi) = points.fold(
+            (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), x| (lo.inf(x), hi.sup(x)),
+        );
+        let extent = if self.state.is_empty() {
+            0.0
+        } else {
+            (hi - lo).norm()
+        };
+        let total_mass: f64 = self.state.mass.iter().sum();
+        self.energy_budget = energy::kinetic(&self.state)
+            + elastic
+            + total_mass * self.scene.gravity.norm() * extent;
+    }
+
+    fn check_energy(&self) -> Result<(), Instability> {
+        let e = self.mechanical_energy();
+        let bound = self.energy0 + 2.0 * self.energy_budget + 1e-12 * self.energy0.abs();
+        if e > bound {
+            let particle = (0..self.state.len())
+                .max_by(|&i, &j| {
+                    let ki = self.state.mass[i] * self.state.velocity[i].norm_squared();
+                    let kj = self.state.mass[j] * self.state.velocity[j].norm_squared();
+                    ki.total_cmp(&kj)
+                })
+                .unwrap_or(0);
+            return Err(Instability::EnergyGrowth {
+                step: self.step,
+                energy: e,
+                bound,
+                particle,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,56 @@
+//! Infinite planar walls.
+//!
+//! A wall is a point on the plane and a unit normal pointing into the half-space where the
+//! particles live. A sphere of radius r at x touches the wall when its signed distance
+//! d = (x − p)·n is below r; the overlap is δ = r − d. For the contact law the wall has infinite
+//! mass and radius, so the reduced mass is m and the reduced radius is r.
+
+use crate::Vec3;
+
+/// An infinite plane wall.
+#[derive(Clone, Debug)]
+pub struct PlaneWall {
+    pub name: String,
+    /// A point on the plane [m].
+    pub point: Vec3,
+    /// Unit normal pointing towards the particles.
+    pub normal: Vec3,
+    /// The wall's partner index in the E* table (see [`crate::material::ModulusTable`]).
+    pub partner: usize,
+}
+
+impl PlaneWall {
+    /// Creates a wall; the normal is normalised. Returns `None` for a zero normal.
+    pub fn new(name: impl Into<String>, point: Vec3, normal: Vec3, partner: usize) -> Option<Self> {
+        let len = normal.norm();
+        if !(len > 0.0) || !len.is_finite() {
+            return None;
+        }
+        Some(PlaneWall {
+            name: name.into(),
+            point,
+            normal: normal / len,
+            partner,
+        })
+    }
+
+    /// Signed distance of a point from the plane, positive on the particle side [m].
+    #[inline(always)]
+    pub fn distance(&self, x: &Vec3) -> f64 {
+        (x - self.point).dot(&self.normal)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distance_is_signed_along_the_normal() {
+        let w = PlaneWall::new("floor", Vec3::zeros(), Vec3::new(0.0, 0.0, 2.0), 0).unwrap();
+        assert_eq!(w.normal, Vec3::new(0.0, 0.0, 1.0));
+        assert_eq!(w.distance(&Vec3::new(3.0, 1.0, 0.25)), 0.25);
+        assert_eq!(w.distance(&Vec3::new(0.0, 0.0, -1.0)), -1.0);
+        assert!(PlaneWall::new("bad", Vec3::zeros(), Vec3::zeros(), 0).is_none());
+    }
+}
