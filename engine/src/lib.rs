@@ -18,6 +18,9 @@
 //!
 //! The engine does no I/O; the harness turns case files into a [`simulation::Scene`].
 
+// `!(x > 0.0)` is used on purpose: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod contact;
 pub mod integrate;
 pub mod material;

@@ -179,6 +179,34 @@ pub fn run(scene: &Scene, observer: &mut dyn Observer) -> Result<RunStats, RunEr
     with_law(scene, Runner { scene, observer })?
 }
 
+/// max that lets a NaN win, so that a NaN overlap is reported.
+#[inline(always)]
+fn max_nan(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
+
+/// Sums over the particle–wall contacts of one force evaluation.
+#[derive(Clone, Copy, Debug, Default)]
+struct WallTotals {
+    force: Vec3,
+    contacts: usize,
+    max_fraction: f64,
+}
+
+impl WallTotals {
+    fn merge(a: Self, b: Self) -> Self {
+        WallTotals {
+            force: a.force + b.force,
+            contacts: a.contacts + b.contacts,
+            max_fraction: max_nan(a.max_fraction, b.max_fraction),
+        }
+    }
+}
+
 /// Energy checks run every this many steps.
 const ENERGY_CHECK_EVERY: u64 = 64;
 
@@ -197,6 +225,12 @@ pub struct Simulation<'a, L: Law> {
     energy0: f64,
     energy_budget: f64,
     stats: RunStats,
+    /// Per-step reductions, computed inside the force and kick passes.
+    momentum: Vec3,
+    wall_force: Vec3,
+    contacts: usize,
+    /// The largest δ / min(r) of any contact at the last force evaluation.
+    max_overlap_fraction: f64,
 }
 
 impl<'a, L: Law> Simulation<'a, L> {
@@ -221,6 +255,10 @@ impl<'a, L: Law> Simulation<'a, L> {
             energy0: 0.0,
             energy_budget: 0.0,
             stats: RunStats::default(),
+            momentum: Vec3::zeros(),
+            wall_force: Vec3::zeros(),
+            contacts: 0,
+            max_overlap_fraction: 0.0,
         }
     }
 
@@ -229,21 +267,31 @@ impl<'a, L: Law> Simulation<'a, L> {
         let start = Instant::now();
         self.rebuild_neighbors();
         self.compute_forces();
-        self.check_overlaps()?;
+        self.momentum = self.state.momentum();
+        if self.max_overlap_fraction > self.scene.max_overlap_fraction {
+            return Err(self.excessive_overlap());
+        }
         self.init_energy_budget();
         observer.observe(&self.view());
         let dt = self.scene.dt;
         for _ in 0..self.scene.steps {
             self.step += 1;
-            verlet::kick_drift(&mut self.state, dt);
-            if self.neighbors.needs_rebuild(&self.state.position) {
+            let moved = verlet::kick_drift(&mut self.state, dt, self.neighbors.reference());
+            if self.neighbors.moved_too_far(moved) {
                 self.rebuild_neighbors();
             }
             self.compute_forces();
-            verlet::kick(&mut self.state, dt);
-            self.check_finite()?;
-            self.check_overlaps()?;
-            if self.step % ENERGY_CHECK_EVERY == 0 {
+            let kick = verlet::kick(&mut self.state, dt);
+            self.momentum = kick.momentum;
+            if !kick.finite {
+                return Err(self.non_finite());
+            }
+            if self.max_overlap_fraction > self.scene.max_overlap_fraction
+                || self.max_overlap_fraction.is_nan()
+            {
+                return Err(self.excessive_overlap());
+            }
+            if self.step.is_multiple_of(ENERGY_CHECK_EVERY) {
                 self.check_energy()?;
             }
             observer.observe(&self.view());
@@ -267,6 +315,9 @@ impl<'a, L: Law> Simulation<'a, L> {
             pair_results: &self.pair_results,
             wall_results: &self.wall_results,
             wall_stride: self.wall_stride,
+            momentum: self.momentum,
+            wall_force: self.wall_force,
+            contacts: self.contacts,
         }
     }
 
@@ -284,7 +335,9 @@ impl<'a, L: Law> Simulation<'a, L> {
                 while k < old_pairs.len() && old_pairs[k] < *pair {
                     k += 1;
                 }
-                if k < old_pairs.len() && old_pairs[k] == *pair && self.pair_results[k].overlap > 0.0
+                if k < old_pairs.len()
+                    && old_pairs[k] == *pair
+                    && self.pair_results[k].overlap > 0.0
                 {
                     history[p] = self.pair_history[k];
                 }
@@ -300,12 +353,13 @@ impl<'a, L: Law> Simulation<'a, L> {
         let law = &self.law;
         let s = &self.state;
         let (x, v, r, m, mat) = (&s.position, &s.velocity, &s.radius, &s.mass, &s.material);
-        self.pair_results
+        let (pair_fraction, pair_contacts) = self
+            .pair_results
             .par_iter_mut()
             .zip(self.pair_history.par_iter_mut())
             .zip(self.neighbors.pairs.par_iter())
             .with_min_len(256)
-            .for_each(|((res, hist), [a, b])| {
+            .map(|((res, hist), [a, b])| {
                 let (a, b) = (*a as usize, *b as usize);
                 match sphere_sphere(&x[a], &x[b], r[a], r[b], &v[a], &v[b]) {
                     Some(kin) => {
@@ -321,13 +375,16 @@ impl<'a, L: Law> Simulation<'a, L> {
                             normal_force: f.normal_force,
                             overlap: kin.overlap,
                         };
+                        (kin.overlap / r[a].min(r[b]), 1)
                     }
                     None => {
                         *hist = L::History::default();
                         *res = PairResult::default();
+                        (0.0, 0)
                     }
                 }
-            });
+            })
+            .reduce(|| (0.0, 0), |p, q| (max_nan(p.0, q.0), p.1 + q.1));
 
         let walls = &self.scene.walls;
         let gravity = self.scene.gravity;
@@ -336,14 +393,16 @@ impl<'a, L: Law> Simulation<'a, L> {
         let stride = self.wall_stride;
         let s = &mut self.state;
         let (x, v, r, m, mat) = (&s.position, &s.velocity, &s.radius, &s.mass, &s.material);
-        s.force
+        let walls_total = s
+            .force
             .par_iter_mut()
             .zip(s.torque.par_iter_mut())
             .zip(self.wall_results.par_chunks_mut(stride))
             .zip(self.wall_history.par_chunks_mut(stride))
             .enumerate()
             .with_min_len(256)
-            .for_each(|(i, (((f, t), wres), whist))| {
+            .map(|(i, (((f, t), wres), whist))| {
+                let mut total = WallTotals::default();
                 let mut fi = m[i] * gravity;
                 for &e in neighbors.incident(i) {
                     let res = &pair_results[(e / 2) as usize];
@@ -364,6 +423,9 @@ impl<'a, L: Law> Simulation<'a, L> {
                             };
                             let c = law.evaluate(&kin, &pair, &mut whist[w]);
                             fi += c.force_on_a;
+                            total.force += c.force_on_a;
+                            total.contacts += 1;
+                            total.max_fraction = max_nan(total.max_fraction, kin.overlap / r[i]);
                             wres[w] = PairResult {
                                 force_on_a: c.force_on_a,
                                 normal_force: c.normal_force,
@@ -378,68 +440,61 @@ impl<'a, L: Law> Simulation<'a, L> {
                 }
                 *f = fi;
                 *t = Vec3::zeros();
-            });
-        let active = self.pair_results.iter().filter(|r| r.overlap > 0.0).count();
-        let wall_active = self.wall_results.iter().filter(|r| r.overlap > 0.0).count();
-        self.stats.max_contacts = self.stats.max_contacts.max(active);
-        self.stats.contact_steps += (active + wall_active) as u64;
+                total
+            })
+            .reduce(WallTotals::default, WallTotals::merge);
+        self.wall_force = walls_total.force;
+        self.contacts = pair_contacts + walls_total.contacts;
+        self.max_overlap_fraction = max_nan(pair_fraction, walls_total.max_fraction);
+        self.stats.max_contacts = self.stats.max_contacts.max(pair_contacts);
+        self.stats.contact_steps += self.contacts as u64;
     }
 
-    fn check_finite(&self) -> Result<(), Instability> {
+    /// The diagnostic for a non-finite state: the first such particle.
+    fn non_finite(&self) -> Instability {
         let s = &self.state;
-        let bad = s
-            .position
-            .par_iter()
-            .zip(s.velocity.par_iter())
-            .zip(s.angular_velocity.par_iter())
-            .position_any(|((x, v), w)| {
-                !(x.iter().chain(v.iter()).chain(w.iter())).all(|c| c.is_finite())
-            });
-        match bad {
-            Some(particle) => Err(Instability::NonFinite {
-                step: self.step,
-                particle,
-            }),
-            None => Ok(()),
+        let particle = (0..s.len())
+            .find(|&i| {
+                let all = s.position[i]
+                    .iter()
+                    .chain(s.velocity[i].iter())
+                    .chain(s.angular_velocity[i].iter());
+                !all.into_iter().all(|c| c.is_finite())
+            })
+            .unwrap_or(0);
+        Instability::NonFinite {
+            step: self.step,
+            particle,
         }
     }
 
-    fn check_overlaps(&self) -> Result<(), Instability> {
+    /// The diagnostic for an excessive overlap: the worst contact.
+    fn excessive_overlap(&self) -> Instability {
         let limit = self.scene.max_overlap_fraction;
         let r = &self.state.radius;
-        let pairs = &self.neighbors.pairs;
-        let bad_pair = self
-            .pair_results
-            .par_iter()
-            .zip(pairs.par_iter())
-            .find_first(|(res, [a, b])| {
-                res.overlap > limit * r[*a as usize].min(r[*b as usize]) || res.overlap.is_nan()
-            });
-        if let Some((res, [a, b])) = bad_pair {
-            return Err(Instability::ExcessiveOverlap {
-                step: self.step,
-                particle: *a as usize,
-                partner: Partner::Particle(*b as usize),
-                fraction: res.overlap / r[*a as usize].min(r[*b as usize]),
-                limit,
-            });
+        let mut worst = (f64::NEG_INFINITY, 0, Partner::Particle(0));
+        for (res, [a, b]) in self.pair_results.iter().zip(&self.neighbors.pairs) {
+            let (a, b) = (*a as usize, *b as usize);
+            let fraction = res.overlap / r[a].min(r[b]);
+            if fraction > worst.0 || fraction.is_nan() {
+                worst = (fraction, a, Partner::Particle(b));
+            }
         }
         let stride = self.wall_stride;
-        let bad_wall = self
-            .wall_results
-            .par_iter()
-            .enumerate()
-            .find_first(|(k, res)| res.overlap > limit * r[k / stride]);
-        if let Some((k, res)) = bad_wall {
-            return Err(Instability::ExcessiveOverlap {
-                step: self.step,
-                particle: k / stride,
-                partner: Partner::Wall(self.scene.walls[k % stride].name.clone()),
-                fraction: res.overlap / r[k / stride],
-                limit,
-            });
+        for (k, res) in self.wall_results.iter().enumerate() {
+            let fraction = res.overlap / r[k / stride];
+            if fraction > worst.0 && k % stride < self.scene.walls.len() {
+                let wall = self.scene.walls[k % stride].name.clone();
+                worst = (fraction, k / stride, Partner::Wall(wall));
+            }
         }
-        Ok(())
+        Instability::ExcessiveOverlap {
+            step: self.step,
+            particle: worst.1,
+            partner: worst.2,
+            fraction: worst.0,
+            limit,
+        }
     }
 
     fn mechanical_energy(&self) -> f64 {

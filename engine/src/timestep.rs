@@ -52,7 +52,9 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
     let mut radii = s.radius.clone();
     radii.sort_by(f64::total_cmp);
     let r_max = *radii.last()?;
-    let materials = &s.material;
+    let mut materials = s.material.clone();
+    materials.sort_unstable();
+    materials.dedup();
     let mut candidates: Vec<PairProperties> = Vec::new();
     // Every partner combination, with the least mass and the largest radius of the scene: the
     // stiffest and lightest contact any pair of these partners can form.
@@ -60,8 +62,8 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
         let m = reduced_mass(masses[0], masses[1]);
         let r = radii[radii.len() - 1] * radii[radii.len() - 2]
             / (radii[radii.len() - 1] + radii[radii.len() - 2]);
-        for &a in materials {
-            for &b in materials {
+        for &a in &materials {
+            for &b in &materials {
                 candidates.push(PairProperties {
                     reduced_mass: m,
                     reduced_radius: r,
@@ -72,7 +74,7 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
         }
     }
     for wall in &scene.walls {
-        for &a in materials {
+        for &a in &materials {
             candidates.push(PairProperties {
                 reduced_mass: masses[0],
                 reduced_radius: r_max,
@@ -82,8 +84,11 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
         }
     }
     candidates.sort_by(|p, q| {
-        (p.partner_a, p.partner_b, p.reduced_mass.to_bits())
-            .cmp(&(q.partner_a, q.partner_b, q.reduced_mass.to_bits()))
+        (p.partner_a, p.partner_b, p.reduced_mass.to_bits()).cmp(&(
+            q.partner_a,
+            q.partner_b,
+            q.reduced_mass.to_bits(),
+        ))
     });
     candidates.dedup();
     candidates

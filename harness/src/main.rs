@@ -1,1 +1,284 @@
-fn main() {}
+//! `dembench`: run, check, verify and list DEM cases.
+//!
+//! Exit codes: 0 success; 1 a verification failed; 2 bad input (the message names the file,
+//! the field and what was expected); 3 a run went unstable or could not be measured.
+
+use clap::{Parser, Subcommand};
+use harness::backend::{engine as engine_backend, RunStatus};
+use harness::case::{self, build};
+use harness::verify::{self, VerifyReport};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "dembench",
+    version,
+    about = "A DEM engine and its verification against closed forms and established codes"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one case in the engine; writes DIR/engine/series.csv and summary.json.
+    Run {
+        case: PathBuf,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Validate cases without running them, and print the time-step advice.
+    Check {
+        #[arg(required = true)]
+        cases: Vec<PathBuf>,
+    },
+    /// Run every case and compare each quantity with its reference and tolerance.
+    Verify {
+        /// A directory of cases (searched recursively) or a single case file.
+        #[arg(long)]
+        cases: Option<PathBuf>,
+        /// Output directory; reports/<run-id> by default.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// List the cases with their kind and description.
+    List {
+        #[arg(long)]
+        cases: Option<PathBuf>,
+    },
+}
+
+/// `cases/` in the working directory, or the workspace's own.
+fn default_cases() -> PathBuf {
+    let local = PathBuf::from("cases");
+    if local.is_dir() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../cases")
+    }
+}
+
+/// A run id from the UTC clock: YYYYMMDD-HHMMSS.
+fn run_id() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs() as i64)
+        .unwrap_or(0);
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+fn case_paths(cases: Option<PathBuf>) -> Result<Vec<PathBuf>, String> {
+    let dir = cases.unwrap_or_else(default_cases);
+    if dir.is_file() {
+        return Ok(vec![dir]);
+    }
+    case::load::discover(&dir).map_err(|e| e.to_string())
+}
+
+fn bad_input(message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(2)
+}
+
+fn cmd_run(path: &Path, out: &Path) -> ExitCode {
+    let case = match case::load(path) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
+    let built = match build::build(&case) {
+        Ok(b) => b,
+        Err(e) => return bad_input(e),
+    };
+    if let Some(a) = built.advice {
+        if built.scene.dt > a.recommended {
+            eprintln!(
+                "warning: {}: dt = {:e} s exceeds the recommended {:.4e} s (t_c/50 of the \
+                 stiffest contact)",
+                path.display(),
+                built.scene.dt,
+                a.recommended
+            );
+        }
+    }
+    let summary = match engine_backend::run(&case, &built, out) {
+        Err(e) => {
+            eprintln!("error: {}: {e}", path.display());
+            return ExitCode::from(3);
+        }
+        Ok(RunStatus::Failed { message, log }) => {
+            eprintln!(
+                "error: {}: {message} (log: {})",
+                path.display(),
+                log.display()
+            );
+            return ExitCode::from(3);
+        }
+        Ok(RunStatus::Finished(s)) => s,
+    };
+    println!(
+        "{}: {} particles, {} steps in {:.3} s wall, {:.3} s CPU on {} threads: {:.4e} \
+         particle-steps/s ({:.4e} per CPU-second)",
+        summary.case,
+        summary.particles,
+        summary.steps,
+        summary.wall_seconds,
+        summary.cpu_seconds,
+        summary.threads,
+        summary.particle_steps_per_second,
+        summary.particle_steps_per_cpu_second
+    );
+    match verify::references(&case) {
+        Ok(refs) => {
+            let checks = verify::compare(&case, &refs, |q| verify::measured(&summary, q));
+            let verdict = verify::CaseVerdict {
+                name: case.name().into(),
+                path: path.into(),
+                kind: Some(case.file.case.kind),
+                status: String::new(),
+                message: None,
+                checks,
+                out_dir: out.into(),
+                summary: None,
+            };
+            print!("{}", verify::table(&[verdict]));
+        }
+        Err(e) => println!("no reference: {e}"),
+    }
+    println!("wrote {}", out.join("engine").display());
+    ExitCode::SUCCESS
+}
+
+fn cmd_check(paths: &[PathBuf]) -> ExitCode {
+    let mut code = ExitCode::SUCCESS;
+    for path in paths {
+        let result = case::load(path).and_then(|c| build::build(&c).map(|b| (c, b)));
+        match result {
+            Err(e) => {
+                eprintln!("error: {e}");
+                code = ExitCode::from(2);
+            }
+            Ok((case, built)) => {
+                let s = &built.scene;
+                println!(
+                    "{}: ok: {} `{}`, {} particles, {} walls, dt = {:e} s, {} steps",
+                    path.display(),
+                    case.file.case.kind.as_str(),
+                    case.name(),
+                    s.particles.len(),
+                    s.walls.len(),
+                    s.dt,
+                    s.steps
+                );
+                if let Some(a) = built.advice {
+                    println!(
+                        "  time step: stability limit 2/ω = {:.4e} s, recommended ≤ {:.4e} s \
+                         (t_c/50; k = {:.4e} N/m, m* = {:.4e} kg, impact speed ≤ {:.3} m/s)",
+                        a.critical, a.recommended, a.stiffness, a.reduced_mass, a.impact_speed
+                    );
+                    if s.dt > a.recommended {
+                        println!(
+                            "  warning: dt = {:e} s is above the recommended {:.4e} s",
+                            s.dt, a.recommended
+                        );
+                    }
+                }
+            }
+        }
+    }
+    code
+}
+
+fn cmd_verify(cases: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
+    let paths = match case_paths(cases) {
+        Ok(p) => p,
+        Err(e) => return bad_input(e),
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("reports").join(run_id()));
+    if let Err(e) = std::fs::create_dir_all(&out) {
+        return bad_input(format!("{}: {e}", out.display()));
+    }
+    let mut verdicts = Vec::new();
+    for path in &paths {
+        let v = verify::verify_path(path, &out);
+        eprintln!("{:<5} {}", v.status, v.name);
+        verdicts.push(v);
+    }
+    print!("{}", verify::table(&verdicts));
+    let report = VerifyReport::from_verdicts(verdicts);
+    let json = out.join("verify.json");
+    match serde_json::to_string_pretty(&report) {
+        Ok(text) => {
+            if let Err(e) = std::fs::write(&json, text + "\n") {
+                eprintln!("error: {}: {e}", json.display());
+                return ExitCode::from(3);
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(3);
+        }
+    }
+    println!(
+        "{} passed, {} failed, {} errors; wrote {}",
+        report.passed,
+        report.failed,
+        report.errors,
+        json.display()
+    );
+    if report.ok() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn cmd_list(cases: Option<PathBuf>) -> ExitCode {
+    let paths = match case_paths(cases) {
+        Ok(p) => p,
+        Err(e) => return bad_input(e),
+    };
+    let mut code = ExitCode::SUCCESS;
+    for path in paths {
+        match case::load(&path) {
+            Ok(c) => println!(
+                "{:<34} {:<10} {}",
+                c.name(),
+                c.file.case.kind.as_str(),
+                c.file.case.description
+            ),
+            Err(e) => {
+                eprintln!("error: {e}");
+                code = ExitCode::from(2);
+            }
+        }
+    }
+    code
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run { case, out } => cmd_run(&case, &out),
+        Command::Check { cases } => cmd_check(&cases),
+        Command::Verify { cases, out } => cmd_verify(cases, out),
+        Command::List { cases } => cmd_list(cases),
+    }
+}

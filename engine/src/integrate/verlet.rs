@@ -16,14 +16,34 @@
 //! O(Δt²).
 
 use crate::state::ParticleState;
+use crate::Vec3;
 use rayon::prelude::*;
 
 /// Arrays shorter than this are not split across threads.
 const MIN_CHUNK: usize = 1024;
 
-/// Step 1: the first half kick and the drift.
-pub fn kick_drift(s: &mut ParticleState, dt: f64) {
+/// What the second half kick saw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KickReport {
+    /// Whether every position, velocity and angular velocity is finite.
+    pub finite: bool,
+    /// Total linear momentum Σ m·v after the kick [kg·m/s].
+    pub momentum: Vec3,
+}
+
+/// Step 1: the first half kick and the drift. Returns the largest squared displacement since
+/// `reference` (the positions of the last neighbour-list build), or infinity when `reference`
+/// does not match, so that the rebuild test costs no extra pass over the particles.
+pub fn kick_drift(s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {
     let h = 0.5 * dt;
+    if reference.len() != s.len() {
+        for k in 0..s.len() {
+            s.velocity[k] += (h / s.mass[k]) * s.force[k];
+            s.angular_velocity[k] += (h / s.inertia[k]) * s.torque[k];
+            s.position[k] += dt * s.velocity[k];
+        }
+        return f64::INFINITY;
+    }
     s.position
         .par_iter_mut()
         .zip(s.velocity.par_iter_mut())
@@ -32,16 +52,20 @@ pub fn kick_drift(s: &mut ParticleState, dt: f64) {
         .zip(s.torque.par_iter())
         .zip(s.mass.par_iter())
         .zip(s.inertia.par_iter())
+        .zip(reference.par_iter())
         .with_min_len(MIN_CHUNK)
-        .for_each(|((((((x, v), w), f), t), m), i)| {
+        .map(|(((((((x, v), w), f), t), m), i), x0)| {
             *v += (h / m) * f;
             *w += (h / i) * t;
             *x += dt * *v;
-        });
+            (*x - x0).norm_squared()
+        })
+        .reduce(|| 0.0, f64::max)
 }
 
-/// Step 3: the second half kick.
-pub fn kick(s: &mut ParticleState, dt: f64) {
+/// Step 3: the second half kick. Reports non-finite state and the total momentum in the same
+/// pass.
+pub fn kick(s: &mut ParticleState, dt: f64) -> KickReport {
     let h = 0.5 * dt;
     s.velocity
         .par_iter_mut()
@@ -50,18 +74,37 @@ pub fn kick(s: &mut ParticleState, dt: f64) {
         .zip(s.torque.par_iter())
         .zip(s.mass.par_iter())
         .zip(s.inertia.par_iter())
+        .zip(s.position.par_iter())
         .with_min_len(MIN_CHUNK)
-        .for_each(|(((((v, w), f), t), m), i)| {
+        .map(|((((((v, w), f), t), m), i), x)| {
             *v += (h / m) * f;
             *w += (h / i) * t;
-        });
+            let finite = x
+                .iter()
+                .chain(v.iter())
+                .chain(w.iter())
+                .all(|c| c.is_finite());
+            KickReport {
+                finite,
+                momentum: *m * *v,
+            }
+        })
+        .reduce(
+            || KickReport {
+                finite: true,
+                momentum: Vec3::zeros(),
+            },
+            |a, b| KickReport {
+                finite: a.finite && b.finite,
+                momentum: a.momentum + b.momentum,
+            },
+        )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::state::ParticleInit;
-    use crate::Vec3;
 
     /// Under a constant force velocity Verlet is exact: x = x0 + v0 t + ½ a t².
     #[test]
@@ -80,13 +123,18 @@ mod tests {
         s.force[0] = m * a;
         s.torque[0] = Vec3::new(0.0, 0.0, s.inertia[0] * 2.0);
         let dt = 1.0e-3;
+        let x0 = s.position.clone();
+        let mut moved = 0.0;
         for _ in 0..1000 {
-            kick_drift(&mut s, dt);
-            kick(&mut s, dt);
+            moved = kick_drift(&mut s, dt, &x0);
+            assert!(kick(&mut s, dt).finite);
         }
         let t = 1.0;
         let x = Vec3::new(1.0, 0.0, 0.0) * t + 0.5 * a * t * t;
         assert!((s.position[0] - x).norm() < 1e-12);
         assert!((s.angular_velocity[0].z - 2.0).abs() < 1e-12);
+        assert!((moved - x.norm_squared()).abs() < 1e-12);
+        s.velocity[0].x = f64::NAN;
+        assert!(!kick(&mut s, dt).finite);
     }
 }

@@ -121,7 +121,11 @@ mod tests {
             let mut found = false;
             cells.for_each_near(x, |items| found |= items.contains(&(i as u32)));
             assert!(found);
-            seen[i] += cells.cell(cells.coords(x)).iter().filter(|&&j| j == i as u32).count();
+            seen[i] += cells
+                .cell(cells.coords(x))
+                .iter()
+                .filter(|&&j| j == i as u32)
+                .count();
         }
         assert!(seen.iter().all(|&s| s == 1));
     }

@@ -39,11 +39,22 @@ impl NeighborList {
         if self.reference.len() != positions.len() {
             return true;
         }
-        let limit = 0.25 * self.skin * self.skin;
-        positions
+        let moved = positions
             .par_iter()
             .zip(self.reference.par_iter())
-            .any(|(x, x0)| (x - x0).norm_squared() > limit)
+            .map(|(x, x0)| (x - x0).norm_squared())
+            .reduce(|| 0.0, f64::max);
+        self.moved_too_far(moved)
+    }
+
+    /// Whether a largest squared displacement `moved` since the last build calls for a rebuild.
+    pub fn moved_too_far(&self, moved: f64) -> bool {
+        moved > 0.25 * self.skin * self.skin
+    }
+
+    /// The positions at the last build.
+    pub fn reference(&self) -> &[Vec3] {
+        &self.reference
     }
 
     /// Rebuilds the pair list for the given positions and radii.
@@ -120,7 +131,9 @@ mod tests {
     fn matches_brute_force_search() {
         let mut state = 12345u64;
         let mut rnd = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         let n = 400;

@@ -53,6 +53,12 @@ pub struct StepView<'a> {
     /// Particle-major: the result for particle i and wall w is at `i * wall_stride + w`.
     pub wall_results: &'a [PairResult],
     pub wall_stride: usize,
+    /// Σ m·v after the step [kg·m/s].
+    pub momentum: Vec3,
+    /// The total force of the walls on the particles at the last evaluation [N].
+    pub wall_force: Vec3,
+    /// Active contacts, sphere–sphere and sphere–wall.
+    pub contacts: usize,
 }
 
 impl StepView<'_> {
@@ -83,14 +89,6 @@ impl StepView<'_> {
             })
         });
         pairs.chain(walls)
-    }
-
-    /// The total force the walls exert on the particles [N].
-    pub fn wall_force(&self) -> Vec3 {
-        self.wall_results
-            .iter()
-            .filter(|r| r.overlap > 0.0)
-            .fold(Vec3::zeros(), |acc, r| acc + r.force_on_a)
     }
 }
 

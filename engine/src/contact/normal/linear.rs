@@ -93,7 +93,10 @@ mod tests {
         let g09 = LinearSpringDashpot::with_restitution(1000.0, 0.9).damping(m);
         assert!((g05 / 9.86015e-3 - 1.0).abs() < 1e-6, "{g05}");
         assert!((g09 / 1.53396e-3 - 1.0).abs() < 1e-5, "{g09}");
-        assert_eq!(LinearSpringDashpot::with_restitution(1000.0, 1.0).damping(m), 0.0);
+        assert_eq!(
+            LinearSpringDashpot::with_restitution(1000.0, 1.0).damping(m),
+            0.0
+        );
     }
 
     #[test]

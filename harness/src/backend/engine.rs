@@ -1,0 +1,292 @@
+//! The built-in engine as a backend: runs a case in-process and writes its series and summary.
+
+use super::RunStatus;
+use crate::case::build::BuiltCase;
+use crate::case::{Case, CaseKind};
+use crate::measure::collision::{self, TwoBodies};
+use crate::series::{Series, SeriesWriter};
+use crate::summary::{BulkSummary, Summary};
+use engine::observe::{Body, Observer, StepView};
+use engine::simulation::{self, RunError};
+use engine::Vec3;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Column names of a two-body series with `bodies` particles.
+pub fn two_body_columns(bodies: usize) -> Vec<String> {
+    let mut c = vec!["t".to_string(), "overlap".into(), "normal_force".into()];
+    for b in 1..=bodies {
+        c.extend(["x", "y", "z"].map(|a| format!("{a}{b}")));
+    }
+    for p in ['v', 'w'] {
+        for b in 1..=bodies {
+            c.extend(["x", "y", "z"].map(|a| format!("{p}{b}{a}")));
+        }
+    }
+    c
+}
+
+/// Column names of a bulk series.
+pub const BULK_COLUMNS: [&str; 7] = [
+    "t",
+    "kinetic_energy",
+    "rotational_energy",
+    "contacts",
+    "max_overlap",
+    "wall_force_z",
+    "center_of_mass_z",
+];
+
+/// Records series rows; writes them as they come.
+struct Recorder {
+    kind: CaseKind,
+    every: u64,
+    series: Series,
+    writer: SeriesWriter,
+    io_error: Option<std::io::Error>,
+    progress: Option<ProgressBar>,
+    /// Trapezoidal impulse of gravity and walls, and the initial momentum.
+    impulse: Vec3,
+    momentum0: Vec3,
+    total_mass: f64,
+    /// The momentum at the last step seen.
+    momentum: Vec3,
+    last_external: Vec3,
+}
+
+impl Recorder {
+    fn push(&mut self, row: Vec<f64>) {
+        if self.io_error.is_none() {
+            if let Err(e) = self.writer.write(&row) {
+                self.io_error = Some(e);
+            }
+        }
+        self.series.rows.push(row);
+    }
+
+    fn two_body_row(view: &StepView<'_>) -> Vec<f64> {
+        let s = view.state;
+        let (overlap, force) = match view.walls.first() {
+            Some(w) => (s.radius[0] - w.distance(&s.position[0]), 0.0),
+            None => (
+                s.radius[0] + s.radius[1] - (s.position[1] - s.position[0]).norm(),
+                0.0,
+            ),
+        };
+        let force = view
+            .contacts()
+            .find(|c| c.a == 0 && matches!(c.b, Body::Particle(1) | Body::Wall(0)))
+            .map_or(force, |c| c.normal_force);
+        let mut row = vec![view.time, overlap, force];
+        for field in [&s.position, &s.velocity, &s.angular_velocity] {
+            for v in field.iter() {
+                row.extend(v.iter());
+            }
+        }
+        row
+    }
+
+    fn bulk_row(view: &StepView<'_>) -> Vec<f64> {
+        let s = view.state;
+        let max_overlap = view.contacts().map(|c| c.overlap).fold(0.0f64, f64::max);
+        let mass: f64 = s.mass.iter().sum();
+        let com_z = s
+            .mass
+            .iter()
+            .zip(&s.position)
+            .map(|(m, x)| m * x.z)
+            .sum::<f64>()
+            / mass;
+        vec![
+            view.time,
+            s.translational_energy(),
+            s.rotational_energy(),
+            view.contacts as f64,
+            max_overlap,
+            view.wall_force.z,
+            com_z,
+        ]
+    }
+}
+
+impl Observer for Recorder {
+    fn observe(&mut self, view: &StepView<'_>) {
+        if self.kind == CaseKind::Bulk {
+            if view.step == 0 {
+                self.total_mass = view.state.mass.iter().sum();
+            }
+            let external = self.total_mass * view.gravity + view.wall_force;
+            if view.step == 0 {
+                self.momentum0 = view.momentum;
+            } else {
+                self.impulse += 0.5 * view.dt * (self.last_external + external);
+            }
+            self.last_external = external;
+            self.momentum = view.momentum;
+        }
+        if view.step.is_multiple_of(self.every) || view.step == view.total_steps {
+            let row = match self.kind {
+                CaseKind::Collision => Self::two_body_row(view),
+                CaseKind::Bulk => Self::bulk_row(view),
+            };
+            self.push(row);
+        }
+        if let Some(p) = &self.progress {
+            if view.step.is_multiple_of(1000) {
+                p.set_position(view.step);
+            }
+        }
+    }
+}
+
+/// Runs a built case in the engine, writing `out/engine/series.csv` and `summary.json`.
+pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, String> {
+    let dir = out.join("engine");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let scene = &built.scene;
+    let kind = case.file.case.kind;
+    let columns = match kind {
+        CaseKind::Collision => two_body_columns(scene.particles.len()),
+        CaseKind::Bulk => BULK_COLUMNS.iter().map(|s| s.to_string()).collect(),
+    };
+    let series_path = dir.join("series.csv");
+    let writer = SeriesWriter::create(&series_path, &columns)
+        .map_err(|e| format!("{}: {e}", series_path.display()))?;
+    let every = case.file.output.every.unwrap_or(match kind {
+        CaseKind::Collision => 1,
+        CaseKind::Bulk => (scene.steps / 200).max(1),
+    });
+    let progress = (std::io::stderr().is_terminal() && scene.steps >= 20_000).then(|| {
+        let p = ProgressBar::new(scene.steps);
+        p.set_style(
+            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} steps, eta {eta}")
+                .expect("static template")
+                .progress_chars("=> "),
+        );
+        p.set_message(case.name().to_string());
+        p
+    });
+    let mut recorder = Recorder {
+        kind,
+        every: every.max(1),
+        series: Series {
+            columns,
+            rows: Vec::new(),
+        },
+        writer,
+        io_error: None,
+        progress,
+        impulse: Vec3::zeros(),
+        momentum0: Vec3::zeros(),
+        total_mass: 0.0,
+        momentum: Vec3::zeros(),
+        last_external: Vec3::zeros(),
+    };
+    let cpu0 = crate::cpu::process_seconds();
+    let result = simulation::run(scene, &mut recorder);
+    let cpu_seconds = crate::cpu::process_seconds() - cpu0;
+    if let Some(p) = &recorder.progress {
+        p.finish_and_clear();
+    }
+    let flushed = recorder.writer.flush();
+    if let Some(e) = recorder.io_error.take().or(flushed.err()) {
+        return Err(format!("{}: {e}", series_path.display()));
+    }
+    let stats = match result {
+        Ok(stats) => stats,
+        Err(RunError::Unstable(i)) => {
+            let log = dir.join("error.txt");
+            let origin = built
+                .origins
+                .get(i_particle(&i))
+                .cloned()
+                .unwrap_or_default();
+            let message = format!(
+                "{i} [{origin}; dt = {:e} s{}]; the series up to the failure is in {}",
+                scene.dt,
+                built
+                    .advice
+                    .map(|a| format!(", recommended ≤ {:e} s", a.recommended))
+                    .unwrap_or_default(),
+                series_path.display()
+            );
+            std::fs::write(&log, format!("{message}\n")).map_err(|e| e.to_string())?;
+            return Ok(RunStatus::Failed { message, log });
+        }
+        Err(e @ RunError::InvalidScene(_)) => return Err(e.to_string()),
+    };
+
+    let n = scene.particles.len();
+    let particle_steps = (n as u64 * stats.steps) as f64;
+    let (collision, bulk) = match kind {
+        CaseKind::Collision => {
+            let bodies = TwoBodies {
+                mass: scene.particles.mass.clone(),
+                inertia: scene.particles.inertia.clone(),
+                wall_normal: scene.walls.first().map(|w| w.normal),
+            };
+            match collision::measure(&recorder.series, &bodies) {
+                Ok(c) => (Some(c), None),
+                Err(message) => {
+                    return Ok(RunStatus::Failed {
+                        message: format!("cannot measure the collision: {message}"),
+                        log: series_path,
+                    })
+                }
+            }
+        }
+        CaseKind::Bulk => {
+            let final_state = recorder.series.rows.last().cloned().unwrap_or_default();
+            let delta_p = recorder.momentum - recorder.momentum0;
+            let balance = (delta_p - recorder.impulse).norm() / recorder.impulse.norm().max(1e-300);
+            (
+                None,
+                Some(BulkSummary {
+                    final_kinetic_energy: final_state.get(1).copied().unwrap_or(0.0)
+                        + final_state.get(2).copied().unwrap_or(0.0),
+                    max_contacts: stats.max_contacts,
+                    momentum_balance: balance,
+                }),
+            )
+        }
+    };
+    let summary = Summary {
+        case: case.name().to_string(),
+        code: "engine".into(),
+        kind,
+        model: case.file.contact.normal.model().into(),
+        limit_force: case.file.contact.normal.limit_force(),
+        dt: scene.dt,
+        steps: stats.steps,
+        particles: n,
+        wall_seconds: stats.wall_seconds,
+        cpu_seconds,
+        particle_steps_per_second: particle_steps / stats.wall_seconds.max(1e-12),
+        particle_steps_per_cpu_second: particle_steps / cpu_seconds.max(1e-12),
+        threads: rayon::current_num_threads(),
+        neighbor_rebuilds: stats.neighbor_rebuilds,
+        contact_steps: stats.contact_steps,
+        collision,
+        bulk,
+    };
+    write_summary(&dir, &summary)?;
+    Ok(RunStatus::Finished(Box::new(summary)))
+}
+
+fn i_particle(i: &engine::stability::Instability) -> usize {
+    use engine::stability::Instability::*;
+    match i {
+        NonFinite { particle, .. }
+        | ExcessiveOverlap { particle, .. }
+        | EnergyGrowth { particle, .. } => *particle,
+    }
+}
+
+/// Writes `summary.json` into a code's directory.
+pub fn write_summary(dir: &Path, summary: &Summary) -> Result<PathBuf, String> {
+    let path = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())?;
+    std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
+}

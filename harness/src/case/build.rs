@@ -1,0 +1,461 @@
+//! Validation of a case and its translation into an engine scene.
+//!
+//! Every check names the field it rejects, in the same dotted form the parser uses
+//! (`particle[1].radius`), and says what was expected.
+
+use super::lattice;
+use super::load::{Case, CaseError};
+use super::schema::{CaseKind, NormalSpec, UnstableDt};
+use engine::neighbor::NeighborList;
+use engine::simulation::{LawSpec, LinearDamping, NormalSpec as EngineNormal, Scene};
+use engine::state::{ParticleInit, ParticleState};
+use engine::timestep::{self, TimeStepAdvice};
+use engine::wall::PlaneWall;
+use engine::Vec3;
+use std::collections::HashMap;
+
+/// The quantities a `[verify]` table may set tolerances for, by kind.
+pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
+    match kind {
+        CaseKind::Collision => &[
+            "restitution",
+            "contact_duration",
+            "force_duration",
+            "max_overlap",
+            "max_normal_force",
+            "kinetic_energy_ratio",
+        ],
+        CaseKind::Bulk => &["momentum_balance"],
+    }
+}
+
+/// A validated case, ready to run.
+#[derive(Clone, Debug)]
+pub struct BuiltCase {
+    pub scene: Scene,
+    /// Where each particle came from, for messages: `particle[3]` or `lattice[0] sphere 17`.
+    pub origins: Vec<String>,
+    pub advice: Option<TimeStepAdvice>,
+}
+
+fn positive(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(CaseError::new(
+            &case.path,
+            field,
+            format!("expected a positive {what}, got {value}"),
+        ))
+    }
+}
+
+fn finite3(case: &Case, field: &str, v: &[f64; 3]) -> Result<Vec3, CaseError> {
+    if v.iter().all(|c| c.is_finite()) {
+        Ok(Vec3::from(*v))
+    } else {
+        Err(CaseError::new(
+            &case.path,
+            field,
+            format!("expected three finite numbers, got {v:?}"),
+        ))
+    }
+}
+
+fn restitution_ok(case: &Case, e: Option<f64>) -> Result<(), CaseError> {
+    match e {
+        Some(e) if !(e > 0.0 && e <= 1.0) => Err(CaseError::new(
+            &case.path,
+            "contact.normal.restitution",
+            format!("expected a restitution in (0, 1], got {e}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// Validates a case and builds its scene.
+pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    if f.case.name.trim().is_empty() {
+        return Err(CaseError::new(
+            path,
+            "case.name",
+            "expected a non-empty name",
+        ));
+    }
+    positive(case, "time.dt", f.time.dt, "time step in s")?;
+    positive(case, "time.duration", f.time.duration, "duration in s")?;
+    let gravity = finite3(case, "scene.gravity", &f.scene.gravity)?;
+    if let Some(skin) = f.scene.skin {
+        positive(case, "scene.skin", skin, "skin distance in m")?;
+    }
+    positive(
+        case,
+        "scene.max_overlap_fraction",
+        f.scene.max_overlap_fraction,
+        "fraction of the radius",
+    )?;
+    if !(f.scene.initial_overlap_tolerance >= 0.0) {
+        return Err(CaseError::new(
+            path,
+            "scene.initial_overlap_tolerance",
+            "expected a non-negative fraction of the radius",
+        ));
+    }
+    for key in f.verify.keys() {
+        let known = known_quantities(f.case.kind);
+        if !known.contains(&key.as_str()) {
+            return Err(CaseError::new(
+                path,
+                format!("verify.{key}"),
+                format!(
+                    "unknown quantity for a {} case, expected one of {}",
+                    f.case.kind.as_str(),
+                    known.join(", ")
+                ),
+            ));
+        }
+        positive(case, &format!("verify.{key}"), f.verify[key], "tolerance")?;
+    }
+
+    // Materials.
+    if f.materials.is_empty() {
+        return Err(CaseError::new(
+            path,
+            "material",
+            "expected at least one [[material]]",
+        ));
+    }
+    let mut material_index = HashMap::new();
+    for (k, m) in f.materials.iter().enumerate() {
+        if material_index.insert(m.name.as_str(), k).is_some() {
+            return Err(CaseError::new(
+                path,
+                format!("material[{k}].name"),
+                format!("expected a unique name, `{}` is defined twice", m.name),
+            ));
+        }
+        positive(
+            case,
+            &format!("material[{k}].density"),
+            m.density,
+            "density in kg/m³",
+        )?;
+        if let Some(e) = m.youngs_modulus {
+            positive(
+                case,
+                &format!("material[{k}].youngs_modulus"),
+                e,
+                "modulus in Pa",
+            )?;
+        }
+        if let Some(nu) = m.poisson_ratio {
+            if !(nu > -1.0 && nu < 0.5) {
+                return Err(CaseError::new(
+                    path,
+                    format!("material[{k}].poisson_ratio"),
+                    format!("expected a Poisson ratio in (−1, 0.5), got {nu}"),
+                ));
+            }
+        }
+    }
+    let lookup = |field: String, name: &str| {
+        material_index.get(name).copied().ok_or_else(|| {
+            CaseError::new(
+                path,
+                field,
+                format!(
+                    "unknown material `{name}`, expected one of {}",
+                    f.materials
+                        .iter()
+                        .map(|m| format!("`{}`", m.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })
+    };
+
+    // Contact law.
+    let law = match &f.contact.normal {
+        NormalSpec::Linear {
+            stiffness,
+            damping,
+            restitution,
+            limit_force,
+        } => {
+            positive(
+                case,
+                "contact.normal.stiffness",
+                *stiffness,
+                "stiffness in N/m",
+            )?;
+            restitution_ok(case, *restitution)?;
+            let damping = match (damping, restitution) {
+                (Some(_), Some(_)) => {
+                    return Err(CaseError::new(
+                        path,
+                        "contact.normal.damping",
+                        "expected either `damping` or `restitution`, not both",
+                    ))
+                }
+                (Some(g), None) if !(*g >= 0.0 && g.is_finite()) => {
+                    return Err(CaseError::new(
+                        path,
+                        "contact.normal.damping",
+                        format!("expected a non-negative damping in kg/s, got {g}"),
+                    ))
+                }
+                (Some(g), None) => LinearDamping::Absolute(*g),
+                (None, Some(e)) => LinearDamping::Restitution(*e),
+                (None, None) => LinearDamping::None,
+            };
+            LawSpec {
+                normal: EngineNormal::Linear {
+                    stiffness: *stiffness,
+                    damping,
+                },
+                non_negative: *limit_force,
+            }
+        }
+        NormalSpec::Hertz {
+            restitution,
+            limit_force,
+        } => {
+            restitution_ok(case, *restitution)?;
+            for (k, m) in f.materials.iter().enumerate() {
+                for (value, name) in [
+                    (m.youngs_modulus, "youngs_modulus"),
+                    (m.poisson_ratio, "poisson_ratio"),
+                ] {
+                    if value.is_none() {
+                        return Err(CaseError::new(
+                            path,
+                            format!("material[{k}].{name}"),
+                            format!(
+                                "missing: the Hertz law needs `{name}` for material `{}`",
+                                m.name
+                            ),
+                        ));
+                    }
+                }
+            }
+            LawSpec {
+                normal: EngineNormal::Hertz {
+                    restitution: *restitution,
+                },
+                non_negative: *limit_force,
+            }
+        }
+    };
+
+    // Particles.
+    let mut particles = ParticleState::default();
+    let mut origins = Vec::new();
+    for (k, p) in f.particles.iter().enumerate() {
+        let material = lookup(format!("particle[{k}].material"), &p.material)?;
+        positive(
+            case,
+            &format!("particle[{k}].radius"),
+            p.radius,
+            "radius in m",
+        )?;
+        particles.push_sphere(ParticleInit {
+            position: finite3(case, &format!("particle[{k}].position"), &p.position)?,
+            velocity: finite3(case, &format!("particle[{k}].velocity"), &p.velocity)?,
+            angular_velocity: finite3(
+                case,
+                &format!("particle[{k}].angular_velocity"),
+                &p.angular_velocity,
+            )?,
+            radius: p.radius,
+            density: f.materials[material].density,
+            material,
+        });
+        origins.push(format!("particle[{k}]"));
+    }
+    for (k, l) in f.lattices.iter().enumerate() {
+        let material = lookup(format!("lattice[{k}].material"), &l.material)?;
+        positive(
+            case,
+            &format!("lattice[{k}].radius"),
+            l.radius,
+            "radius in m",
+        )?;
+        positive(
+            case,
+            &format!("lattice[{k}].spacing"),
+            l.spacing,
+            "spacing in m",
+        )?;
+        if l.count.contains(&0) {
+            return Err(CaseError::new(
+                path,
+                format!("lattice[{k}].count"),
+                format!("expected three positive counts, got {:?}", l.count),
+            ));
+        }
+        finite3(case, &format!("lattice[{k}].origin"), &l.origin)?;
+        if !(l.velocity_jitter >= 0.0 && l.velocity_jitter.is_finite()) {
+            return Err(CaseError::new(
+                path,
+                format!("lattice[{k}].velocity_jitter"),
+                "expected a non-negative speed in m/s",
+            ));
+        }
+        for (n, s) in lattice::generate(l).into_iter().enumerate() {
+            particles.push_sphere(ParticleInit {
+                position: Vec3::from(s.position),
+                velocity: Vec3::from(s.velocity),
+                angular_velocity: Vec3::zeros(),
+                radius: l.radius,
+                density: f.materials[material].density,
+                material,
+            });
+            origins.push(format!("lattice[{k}] sphere {n}"));
+        }
+    }
+    if particles.is_empty() {
+        return Err(CaseError::new(
+            path,
+            "particle",
+            "expected at least one [[particle]] or [[lattice]]",
+        ));
+    }
+
+    // Walls: contact partners after the materials.
+    let mut walls = Vec::new();
+    let mut compliances: Vec<Option<f64>> = f
+        .materials
+        .iter()
+        .map(|m| {
+            engine::material::Material {
+                name: m.name.clone(),
+                density: m.density,
+                youngs_modulus: m.youngs_modulus,
+                poisson_ratio: m.poisson_ratio,
+            }
+            .compliance()
+        })
+        .collect();
+    for (k, w) in f.walls.iter().enumerate() {
+        let point = finite3(case, &format!("wall[{k}].point"), &w.point)?;
+        let normal = finite3(case, &format!("wall[{k}].normal"), &w.normal)?;
+        let partner = f.materials.len() + k;
+        let wall = PlaneWall::new(&w.name, point, normal, partner).ok_or_else(|| {
+            CaseError::new(
+                path,
+                format!("wall[{k}].normal"),
+                "expected a non-zero normal",
+            )
+        })?;
+        compliances.push(match &w.material {
+            None => Some(0.0),
+            Some(name) => compliances[lookup(format!("wall[{k}].material"), name)?],
+        });
+        walls.push(wall);
+    }
+
+    if f.case.kind == CaseKind::Collision {
+        let bodies = (particles.len(), walls.len());
+        if bodies != (2, 0) && bodies != (1, 1) {
+            return Err(CaseError::new(
+                path,
+                "case.kind",
+                format!(
+                    "a collision needs two particles, or one particle and one wall; got {} \
+                     particles and {} walls",
+                    bodies.0, bodies.1
+                ),
+            ));
+        }
+    }
+
+    check_initial_overlaps(case, &particles, &walls, &origins)?;
+
+    let steps = (f.time.duration / f.time.dt).round() as u64;
+    let scene = Scene {
+        particles,
+        walls,
+        compliances,
+        gravity,
+        dt: f.time.dt,
+        steps,
+        law,
+        skin: f.scene.skin,
+        max_overlap_fraction: f.scene.max_overlap_fraction,
+    };
+    let advice =
+        timestep::advise(&scene).map_err(|e| CaseError::new(path, "contact", e.to_string()))?;
+    if let Some(a) = advice {
+        if f.time.dt > a.critical && f.time.unstable_dt == UnstableDt::Error {
+            return Err(CaseError::new(
+                path,
+                "time.dt",
+                format!(
+                    "expected at most the stability limit 2/ω = {:.4e} s of the stiffest contact \
+                     (k = {:.4e} N/m, m* = {:.4e} kg), got {:.4e} s; recommended dt ≤ {:.4e} s \
+                     (set time.unstable_dt = \"allow\" to run it anyway)",
+                    a.critical, a.stiffness, a.reduced_mass, f.time.dt, a.recommended
+                ),
+            ));
+        }
+    }
+    Ok(BuiltCase {
+        scene,
+        origins,
+        advice,
+    })
+}
+
+/// Rejects initial overlaps beyond the tolerance, between particles (through the cell list)
+/// and against walls.
+fn check_initial_overlaps(
+    case: &Case,
+    particles: &ParticleState,
+    walls: &[PlaneWall],
+    origins: &[String],
+) -> Result<(), CaseError> {
+    let tol = case.file.scene.initial_overlap_tolerance;
+    let mut list = NeighborList::new(0.0);
+    list.build(&particles.position, &particles.radius);
+    let (x, r) = (&particles.position, &particles.radius);
+    for [a, b] in &list.pairs {
+        let (a, b) = (*a as usize, *b as usize);
+        let overlap = r[a] + r[b] - (x[b] - x[a]).norm();
+        let smaller = r[a].min(r[b]);
+        if overlap > tol * smaller {
+            return Err(CaseError::new(
+                &case.path,
+                origins[b].clone(),
+                format!(
+                    "initial overlap with {} is {:.4e} m = {:.4} of the smaller radius, expected \
+                     at most scene.initial_overlap_tolerance = {tol}",
+                    origins[a],
+                    overlap,
+                    overlap / smaller
+                ),
+            ));
+        }
+    }
+    for (i, xi) in x.iter().enumerate() {
+        for (k, w) in walls.iter().enumerate() {
+            let overlap = r[i] - w.distance(xi);
+            if overlap > tol * r[i] {
+                return Err(CaseError::new(
+                    &case.path,
+                    origins[i].clone(),
+                    format!(
+                        "initial overlap with wall[{k}] `{}` is {:.4e} m = {:.4} of the radius, \
+                         expected at most scene.initial_overlap_tolerance = {tol}",
+                        w.name,
+                        overlap,
+                        overlap / r[i]
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}

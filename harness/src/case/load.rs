@@ -1,0 +1,118 @@
+//! Reading a case file, with one-line errors that name the file, the field and what was
+//! expected.
+
+use super::schema::CaseFile;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A loaded case: its path and its parsed content.
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub path: PathBuf,
+    pub file: CaseFile,
+}
+
+impl Case {
+    pub fn name(&self) -> &str {
+        &self.file.case.name
+    }
+}
+
+/// Bad input in a case file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseError {
+    pub file: PathBuf,
+    /// 1-based line, where known.
+    pub line: Option<usize>,
+    /// The field, as a dotted path such as `particle[1].radius`; empty for the whole file.
+    pub field: String,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+impl CaseError {
+    pub fn new(file: &Path, field: impl Into<String>, message: impl Into<String>) -> Self {
+        CaseError {
+            file: file.to_path_buf(),
+            line: None,
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        if !self.field.is_empty() {
+            write!(f, ": field `{}`", self.field)?;
+        }
+        // Keep it to one line whatever the parser said.
+        let message = self
+            .message
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        write!(f, ": {message}")
+    }
+}
+
+impl std::error::Error for CaseError {}
+
+fn line_of(source: &str, offset: usize) -> usize {
+    source[..offset.min(source.len())].matches('\n').count() + 1
+}
+
+/// Parses case text; `path` is used in error messages only.
+pub fn parse(path: &Path, source: &str) -> Result<Case, CaseError> {
+    let de = toml::Deserializer::parse(source).map_err(|e| CaseError {
+        file: path.to_path_buf(),
+        line: e.span().map(|s| line_of(source, s.start)),
+        field: String::new(),
+        message: format!("malformed TOML: {}", e.message()),
+    })?;
+    let file: CaseFile = serde_path_to_error::deserialize(de).map_err(|e| {
+        let field = e.path().to_string();
+        let inner = e.into_inner();
+        CaseError {
+            file: path.to_path_buf(),
+            line: inner.span().map(|s| line_of(source, s.start)),
+            field: if field == "." { String::new() } else { field },
+            message: inner.message().to_string(),
+        }
+    })?;
+    Ok(Case {
+        path: path.to_path_buf(),
+        file,
+    })
+}
+
+/// Reads and parses a case file.
+pub fn load(path: &Path) -> Result<Case, CaseError> {
+    let source = std::fs::read_to_string(path)
+        .map_err(|e| CaseError::new(path, "", format!("cannot read the case file: {e}")))?;
+    parse(path, &source)
+}
+
+/// Every `*.toml` case under a directory, sorted by path.
+pub fn discover(dir: &Path) -> Result<Vec<PathBuf>, CaseError> {
+    let mut found = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let entries = std::fs::read_dir(&d)
+            .map_err(|e| CaseError::new(&d, "", format!("cannot read the case directory: {e}")))?;
+        for entry in entries.flatten() {
+            let p = entry.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "toml") {
+                found.push(p);
+            }
+        }
+    }
+    found.sort();
+    Ok(found)
+}

@@ -1,0 +1,14 @@
+//! Case files: one physical scene each, code-neutral, in SI units.
+//!
+//! - [`schema`]: the TOML format (serde, unknown fields rejected).
+//! - [`load`]: reading a file, with errors that name the file, the field and what was expected.
+//! - [`build`]: validation and the translation into an engine [`engine::simulation::Scene`].
+//! - [`lattice`]: the seeded particle generator for bulk scenes.
+
+pub mod build;
+pub mod lattice;
+pub mod load;
+pub mod schema;
+
+pub use load::{load, Case, CaseError};
+pub use schema::{CaseFile, CaseKind};

@@ -1,0 +1,153 @@
+//! What a two-body collision measures, from its series.
+//!
+//! - Contact start and end: the zero crossings of the overlap δ(t), linearly interpolated
+//!   between output rows (not rounded to whole steps).
+//! - Contact duration t_c: end − start.
+//! - Force duration: from the start to the first zero of the normal force, interpolated between
+//!   the last positive and the first negative value; when the force is clamped at zero (or drops
+//!   to zero as the contact opens), extrapolated from the last two positive values. It differs
+//!   from t_c only where the force reaches zero before the overlap does (Schwager & Pöschel 2007).
+//! - Restitution e: the separation normal speed after the contact divided by the approach normal
+//!   speed before it, both along the line of centres (or the wall normal) at the rows just
+//!   outside the contact.
+//! - Kinetic energy (translational and rotational) at those two rows.
+
+use crate::series::Series;
+use engine::Vec3;
+use serde::Serialize;
+
+/// The bodies of a two-body case, as the measurement needs them.
+#[derive(Clone, Debug)]
+pub struct TwoBodies {
+    /// Masses and moments of inertia; one entry for a sphere–wall case.
+    pub mass: Vec<f64>,
+    pub inertia: Vec<f64>,
+    /// For a sphere–wall case, the wall normal pointing at the sphere.
+    pub wall_normal: Option<Vec3>,
+}
+
+/// The summary of one collision.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CollisionSummary {
+    pub restitution: f64,
+    pub contact_duration: f64,
+    pub force_duration: f64,
+    pub max_overlap: f64,
+    pub max_normal_force: f64,
+    pub kinetic_energy_before: f64,
+    pub kinetic_energy_after: f64,
+    /// Time of first touch [s].
+    pub contact_start: f64,
+    /// Approach and separation normal speeds [m/s].
+    pub approach_speed: f64,
+    pub separation_speed: f64,
+}
+
+fn vec_at(series: &Series, row: usize, names: [&str; 3]) -> Result<Vec3, String> {
+    let mut v = Vec3::zeros();
+    for (k, n) in names.iter().enumerate() {
+        let c = series
+            .index(n)
+            .ok_or_else(|| format!("the series has no column `{n}`"))?;
+        v[k] = series.rows[row][c];
+    }
+    Ok(v)
+}
+
+fn body(n: usize, prefix: char, suffix: bool) -> [String; 3] {
+    ["x", "y", "z"].map(|a| {
+        if suffix {
+            format!("{prefix}{n}{a}")
+        } else {
+            format!("{a}{n}")
+        }
+    })
+}
+
+fn names(s: &[String; 3]) -> [&str; 3] {
+    [s[0].as_str(), s[1].as_str(), s[2].as_str()]
+}
+
+/// Zero crossing of the line through (t0, y0) and (t1, y1).
+fn crossing(t0: f64, y0: f64, t1: f64, y1: f64) -> f64 {
+    t0 + (t1 - t0) * y0 / (y0 - y1)
+}
+
+/// Measures the first collision in a two-body series.
+pub fn measure(series: &Series, bodies: &TwoBodies) -> Result<CollisionSummary, String> {
+    let t = series.column("t").ok_or("the series has no column `t`")?;
+    let delta = series
+        .column("overlap")
+        .ok_or("the series has no column `overlap`")?;
+    let force = series
+        .column("normal_force")
+        .ok_or("the series has no column `normal_force`")?;
+    let first = delta
+        .iter()
+        .position(|&d| d > 0.0)
+        .ok_or("the bodies never touch")?;
+    if first == 0 {
+        return Err("the bodies touch at the first row; start them apart".into());
+    }
+    let last = first
+        + delta[first..]
+            .iter()
+            .position(|&d| d <= 0.0)
+            .ok_or("the contact has not ended when the run ends; run longer")?;
+    let (before, after) = (first - 1, last);
+    let start = crossing(t[before], delta[before], t[first], delta[first]);
+    let end = crossing(t[last - 1], delta[last - 1], t[last], delta[last]);
+
+    let zero = (first..=last)
+        .find(|&k| force[k] <= 0.0)
+        .expect("force is zero once the contact has ended");
+    let force_end = if force[zero] < 0.0 && zero > first {
+        crossing(t[zero - 1], force[zero - 1], t[zero], force[zero])
+    } else if zero >= first + 2 {
+        crossing(t[zero - 2], force[zero - 2], t[zero - 1], force[zero - 1]).min(t[zero])
+    } else {
+        t[zero]
+    };
+
+    let kinetic = |row: usize| -> Result<f64, String> {
+        let mut e = 0.0;
+        for (b, (m, i)) in bodies.mass.iter().zip(&bodies.inertia).enumerate() {
+            let v = vec_at(series, row, names(&body(b + 1, 'v', true)))?;
+            let w = vec_at(series, row, names(&body(b + 1, 'w', true)))?;
+            e += 0.5 * m * v.norm_squared() + 0.5 * i * w.norm_squared();
+        }
+        Ok(e)
+    };
+    // Normal relative speed, positive when approaching.
+    let approach = |row: usize| -> Result<f64, String> {
+        let v1 = vec_at(series, row, names(&body(1, 'v', true)))?;
+        match bodies.wall_normal {
+            Some(n) => Ok(-v1.dot(&n)),
+            None => {
+                let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
+                let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
+                let v2 = vec_at(series, row, names(&body(2, 'v', true)))?;
+                let n = (x2 - x1).normalize();
+                Ok((v1 - v2).dot(&n))
+            }
+        }
+    };
+    let approach_speed = approach(before)?;
+    let separation_speed = -approach(after)?;
+    let window = &delta[first..last];
+    Ok(CollisionSummary {
+        restitution: separation_speed / approach_speed,
+        contact_duration: end - start,
+        force_duration: force_end - start,
+        max_overlap: window.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        max_normal_force: force[first..last]
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max),
+        kinetic_energy_before: kinetic(before)?,
+        kinetic_energy_after: kinetic(after)?,
+        contact_start: start,
+        approach_speed,
+        separation_speed,
+    })
+}

@@ -1,0 +1,3 @@
+//! Measurements computed from a series, the same for every code.
+
+pub mod collision;

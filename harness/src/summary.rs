@@ -1,0 +1,40 @@
+//! `summary.json`: what one code measured in one case.
+
+use crate::case::CaseKind;
+use crate::measure::collision::CollisionSummary;
+use serde::Serialize;
+
+/// The summary of a bulk run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BulkSummary {
+    pub final_kinetic_energy: f64,
+    pub max_contacts: usize,
+    /// |ΔP − J| / |J|: the change of total momentum against the impulse of gravity and walls,
+    /// integrated with the same trapezoidal weights velocity Verlet applies. Pair forces cancel
+    /// in this balance only if they are equal and opposite.
+    pub momentum_balance: f64,
+}
+
+/// The summary of one run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub case: String,
+    pub code: String,
+    pub kind: CaseKind,
+    pub model: String,
+    pub limit_force: bool,
+    pub dt: f64,
+    pub steps: u64,
+    pub particles: usize,
+    pub wall_seconds: f64,
+    pub cpu_seconds: f64,
+    pub particle_steps_per_second: f64,
+    pub particle_steps_per_cpu_second: f64,
+    pub threads: usize,
+    pub neighbor_rebuilds: u64,
+    pub contact_steps: u64,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub collision: Option<CollisionSummary>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub bulk: Option<BulkSummary>,
+}

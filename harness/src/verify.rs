@@ -1,0 +1,276 @@
+//! `dembench verify`: run cases, compare each measured quantity with its reference and
+//! tolerance, and collect the verdicts.
+
+use crate::backend::{engine as engine_backend, RunStatus};
+use crate::case::build::{self, BuiltCase};
+use crate::case::{self, Case, CaseKind};
+use crate::reference::{self, Reference};
+use crate::summary::Summary;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// One measured quantity against its reference.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Check {
+    pub quantity: String,
+    pub reference: f64,
+    pub measured: f64,
+    /// |measured − reference| / |reference|, or the absolute difference for a zero reference.
+    pub error: f64,
+    pub tolerance: f64,
+    pub pass: bool,
+    pub source: String,
+}
+
+/// The verdict of one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseVerdict {
+    pub name: String,
+    pub path: PathBuf,
+    pub kind: Option<CaseKind>,
+    /// "pass", "fail" or "error".
+    pub status: String,
+    pub message: Option<String>,
+    pub checks: Vec<Check>,
+    pub out_dir: PathBuf,
+    pub summary: Option<Summary>,
+}
+
+/// The default relative tolerance of a quantity, by kind and normal law. A case may override it
+/// in its `[verify]` table.
+pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
+    match (kind, model, quantity) {
+        (CaseKind::Collision, _, "restitution") => 1e-3,
+        (CaseKind::Collision, "linear", "contact_duration") => 1e-3,
+        (CaseKind::Collision, "linear", "force_duration") => 2e-3,
+        (CaseKind::Collision, _, "kinetic_energy_ratio") => 2e-3,
+        (CaseKind::Collision, _, _) => 5e-3,
+        (CaseKind::Bulk, _, "momentum_balance") => 1e-9,
+        (CaseKind::Bulk, _, _) => 1e-3,
+    }
+}
+
+/// Compares measured values with references.
+pub fn compare(
+    case: &Case,
+    refs: &[Reference],
+    measured: impl Fn(&str) -> Option<f64>,
+) -> Vec<Check> {
+    let f = &case.file;
+    refs.iter()
+        .filter_map(|r| {
+            let m = measured(&r.quantity)?;
+            let tolerance = f.verify.get(&r.quantity).copied().unwrap_or_else(|| {
+                default_tolerance(f.case.kind, f.contact.normal.model(), &r.quantity)
+            });
+            let error = if r.value == 0.0 {
+                m.abs()
+            } else {
+                (m - r.value).abs() / r.value.abs()
+            };
+            Some(Check {
+                quantity: r.quantity.clone(),
+                reference: r.value,
+                measured: m,
+                error,
+                tolerance,
+                pass: error <= tolerance,
+                source: r.source.clone(),
+            })
+        })
+        .collect()
+}
+
+/// The references of a case, by kind.
+pub fn references(case: &Case) -> Result<Vec<Reference>, String> {
+    match case.file.case.kind {
+        CaseKind::Collision => reference::collision::references(&case.file),
+        CaseKind::Bulk => Ok(vec![Reference {
+            quantity: "momentum_balance".into(),
+            value: 0.0,
+            source: "ΔP = ∫(M·g + F_walls) dt: pair forces cancel (Newton's third law)".into(),
+        }]),
+    }
+}
+
+/// A summary's value of a quantity.
+pub fn measured(summary: &Summary, quantity: &str) -> Option<f64> {
+    if let Some(c) = &summary.collision {
+        return match quantity {
+            "restitution" => Some(c.restitution),
+            "contact_duration" => Some(c.contact_duration),
+            "force_duration" => Some(c.force_duration),
+            "max_overlap" => Some(c.max_overlap),
+            "max_normal_force" => Some(c.max_normal_force),
+            "kinetic_energy_ratio" => Some(c.kinetic_energy_after / c.kinetic_energy_before),
+            _ => None,
+        };
+    }
+    if let Some(b) = &summary.bulk {
+        return match quantity {
+            "momentum_balance" => Some(b.momentum_balance),
+            _ => None,
+        };
+    }
+    None
+}
+
+/// Where a case's outputs go under a run directory: its name as a relative path.
+pub fn case_dir(out: &Path, name: &str) -> PathBuf {
+    let safe: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_./".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    out.join(safe.trim_matches('/').replace("..", "_"))
+}
+
+/// Runs a loaded and built case in the engine and checks it.
+pub fn verify_built(case: &Case, built: &BuiltCase, out_dir: &Path) -> CaseVerdict {
+    let mut verdict = CaseVerdict {
+        name: case.name().to_string(),
+        path: case.path.clone(),
+        kind: Some(case.file.case.kind),
+        status: "error".into(),
+        message: None,
+        checks: Vec::new(),
+        out_dir: out_dir.to_path_buf(),
+        summary: None,
+    };
+    let refs = match references(case) {
+        Ok(r) => r,
+        Err(e) => {
+            verdict.message = Some(format!("no reference: {e}"));
+            return verdict;
+        }
+    };
+    match engine_backend::run(case, built, out_dir) {
+        Err(e) => verdict.message = Some(e),
+        Ok(RunStatus::Failed { message, log }) => {
+            verdict.message = Some(format!("{message} (log: {})", log.display()))
+        }
+        Ok(RunStatus::Finished(summary)) => {
+            verdict.checks = compare(case, &refs, |q| measured(&summary, q));
+            let all = verdict.checks.iter().all(|c| c.pass);
+            verdict.status = if all { "pass" } else { "fail" }.into();
+            verdict.summary = Some(*summary);
+        }
+    }
+    verdict
+}
+
+/// Loads, builds, runs and checks one case file.
+pub fn verify_path(path: &Path, out: &Path) -> CaseVerdict {
+    let fail = |name: String, message: String| CaseVerdict {
+        name,
+        path: path.to_path_buf(),
+        kind: None,
+        status: "error".into(),
+        message: Some(message),
+        checks: Vec::new(),
+        out_dir: out.to_path_buf(),
+        summary: None,
+    };
+    let case = match case::load(path) {
+        Ok(c) => c,
+        Err(e) => return fail(path.display().to_string(), e.to_string()),
+    };
+    let built = match build::build(&case) {
+        Ok(b) => b,
+        Err(e) => return fail(case.name().to_string(), e.to_string()),
+    };
+    verify_built(&case, &built, &case_dir(out, case.name()))
+}
+
+/// The whole verify run, as written to `verify.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct VerifyReport {
+    pub passed: usize,
+    pub failed: usize,
+    pub errors: usize,
+    pub cases: Vec<CaseVerdict>,
+}
+
+impl VerifyReport {
+    pub fn from_verdicts(cases: Vec<CaseVerdict>) -> Self {
+        let count = |s: &str| cases.iter().filter(|c| c.status == s).count();
+        VerifyReport {
+            passed: count("pass"),
+            failed: count("fail"),
+            errors: count("error"),
+            cases,
+        }
+    }
+
+    pub fn ok(&self) -> bool {
+        self.failed == 0 && self.errors == 0
+    }
+}
+
+/// The check table as text: case, quantity, reference, measured, relative error, tolerance,
+/// result.
+pub fn table(verdicts: &[CaseVerdict]) -> String {
+    let mut rows = vec![[
+        "case".to_string(),
+        "quantity".into(),
+        "reference".into(),
+        "measured".into(),
+        "rel.error".into(),
+        "tolerance".into(),
+        "result".into(),
+    ]];
+    for v in verdicts {
+        if v.checks.is_empty() {
+            rows.push([
+                v.name.clone(),
+                "-".into(),
+                "-".into(),
+                "-".into(),
+                "-".into(),
+                "-".into(),
+                format!(
+                    "{}: {}",
+                    v.status.to_uppercase(),
+                    v.message.clone().unwrap_or_default()
+                ),
+            ]);
+        }
+        for c in &v.checks {
+            rows.push([
+                v.name.clone(),
+                c.quantity.clone(),
+                format!("{:.6e}", c.reference),
+                format!("{:.6e}", c.measured),
+                format!("{:.2e}", c.error),
+                format!("{:.0e}", c.tolerance),
+                if c.pass { "pass" } else { "FAIL" }.into(),
+            ]);
+        }
+    }
+    let widths: Vec<usize> = (0..7)
+        .map(|k| rows.iter().map(|r| r[k].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for r in &rows {
+        let line: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .enumerate()
+            .map(|(k, (cell, w))| {
+                if k == 6 {
+                    cell.clone()
+                } else {
+                    format!("{cell:<w$}")
+                }
+            })
+            .collect();
+        out.push_str(line.join("  ").trim_end());
+        out.push('\n');
+    }
+    out
+}
