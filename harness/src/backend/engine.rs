@@ -207,7 +207,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
                 scene.dt,
                 built
                     .advice
-                    .map(|a| format!(", recommended ≤ {:e} s", a.recommended))
+                    .map(|a| format!(", recommended ≤ {:.4e} s", a.recommended))
                     .unwrap_or_default(),
                 series_path.display()
             );

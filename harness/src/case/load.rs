@@ -75,8 +75,20 @@ pub fn parse(path: &Path, source: &str) -> Result<Case, CaseError> {
         message: format!("malformed TOML: {}", e.message()),
     })?;
     let file: CaseFile = serde_path_to_error::deserialize(de).map_err(|e| {
-        let field = e.path().to_string();
+        let mut field = e.path().to_string();
         let inner = e.into_inner();
+        // Name the missing field itself, not only the table that lacks it.
+        if let Some(missing) = inner
+            .message()
+            .strip_prefix("missing field `")
+            .and_then(|m| m.strip_suffix('`'))
+        {
+            field = if field == "." {
+                missing.to_string()
+            } else {
+                format!("{field}.{missing}")
+            };
+        }
         CaseError {
             file: path.to_path_buf(),
             line: inner.span().map(|s| line_of(source, s.start)),

@@ -3,10 +3,11 @@
 //! - Contact start and end: the zero crossings of the overlap δ(t), linearly interpolated
 //!   between output rows (not rounded to whole steps).
 //! - Contact duration t_c: end − start.
-//! - Force duration: from the start to the first zero of the normal force, interpolated between
-//!   the last positive and the first negative value; when the force is clamped at zero (or drops
-//!   to zero as the contact opens), extrapolated from the last two positive values. It differs
-//!   from t_c only where the force reaches zero before the overlap does (Schwager & Pöschel 2007).
+//! - Force duration: from the start to the first zero of the normal force while the bodies still
+//!   overlap, interpolated between the last positive and the first negative value, or, when the
+//!   force is clamped at zero, extrapolated from the last two positive values. When the force
+//!   stays positive until the overlap closes, it equals t_c. It differs from t_c only where the
+//!   force reaches zero before the overlap does (Schwager & Pöschel 2007).
 //! - Restitution e: the separation normal speed after the contact divided by the approach normal
 //!   speed before it, both along the line of centres (or the wall normal) at the rows just
 //!   outside the contact.
@@ -98,15 +99,15 @@ pub fn measure(series: &Series, bodies: &TwoBodies) -> Result<CollisionSummary, 
     let start = crossing(t[before], delta[before], t[first], delta[first]);
     let end = crossing(t[last - 1], delta[last - 1], t[last], delta[last]);
 
-    let zero = (first..=last)
-        .find(|&k| force[k] <= 0.0)
-        .expect("force is zero once the contact has ended");
-    let force_end = if force[zero] < 0.0 && zero > first {
-        crossing(t[zero - 1], force[zero - 1], t[zero], force[zero])
-    } else if zero >= first + 2 {
-        crossing(t[zero - 2], force[zero - 2], t[zero - 1], force[zero - 1]).min(t[zero])
-    } else {
-        t[zero]
+    // The force ends with the overlap unless it reaches zero while the bodies still overlap.
+    let zero = (first..last).find(|&k| force[k] <= 0.0);
+    let force_end = match zero {
+        None => end,
+        Some(k) if force[k] < 0.0 && k > first => crossing(t[k - 1], force[k - 1], t[k], force[k]),
+        Some(k) if k >= first + 2 => {
+            crossing(t[k - 2], force[k - 2], t[k - 1], force[k - 1]).min(t[k])
+        }
+        Some(k) => t[k],
     };
 
     let kinetic = |row: usize| -> Result<f64, String> {

@@ -1,0 +1,121 @@
+//! Results do not depend on the number of threads, and pair forces obey Newton's third law.
+
+use engine::observe::{NoObserver, Observer, StepView};
+use engine::simulation::{run, LawSpec, LinearDamping, NormalSpec, Scene};
+use engine::state::{ParticleInit, ParticleState};
+use engine::wall::PlaneWall;
+use engine::Vec3;
+
+/// A dense, polydisperse column of spheres falling into a box.
+fn scene(steps: u64) -> Scene {
+    let mut particles = ParticleState::default();
+    let mut seed = 99u64;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for k in 0..12 {
+        for j in 0..12 {
+            for i in 0..12 {
+                particles.push_sphere(ParticleInit {
+                    position: Vec3::new(i as f64, j as f64, k as f64) * 1.05e-3
+                        + Vec3::repeat(6.0e-4),
+                    velocity: Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 0.4,
+                    angular_velocity: Vec3::zeros(),
+                    radius: 4.0e-4 + 1.0e-4 * rnd(),
+                    density: 2000.0,
+                    material: 0,
+                });
+            }
+        }
+    }
+    let wall = |name: &str, p: Vec3, n: Vec3, k| PlaneWall::new(name, p, n, k).unwrap();
+    Scene {
+        particles,
+        walls: vec![
+            wall("floor", Vec3::zeros(), Vec3::z(), 1),
+            wall("x0", Vec3::zeros(), Vec3::x(), 2),
+            wall("x1", Vec3::repeat(0.0132), -Vec3::x(), 3),
+        ],
+        compliances: vec![None, Some(0.0), Some(0.0), Some(0.0)],
+        gravity: Vec3::new(0.0, 0.0, -9.81),
+        dt: 1.0e-6,
+        steps,
+        law: LawSpec {
+            normal: NormalSpec::Linear {
+                stiffness: 1000.0,
+                damping: LinearDamping::Restitution(0.5),
+            },
+            non_negative: false,
+        },
+        skin: None,
+        max_overlap_fraction: 0.5,
+    }
+}
+
+struct Final(Vec<Vec3>, Vec<Vec3>);
+
+impl Observer for Final {
+    fn observe(&mut self, view: &StepView<'_>) {
+        if view.step == view.total_steps {
+            self.0 = view.state.position.clone();
+            self.1 = view.state.velocity.clone();
+        }
+    }
+}
+
+fn final_state(threads: usize) -> Final {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let scene = scene(3000);
+    pool.install(|| {
+        let mut f = Final(Vec::new(), Vec::new());
+        let stats = run(&scene, &mut f).unwrap();
+        assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
+        assert!(stats.max_contacts > 100, "the test must have contacts");
+        f
+    })
+}
+
+#[test]
+fn trajectories_are_bitwise_identical_on_one_and_two_threads() {
+    let (one, two) = (final_state(1), final_state(2));
+    assert_eq!(one.0, two.0);
+    assert_eq!(one.1, two.1);
+}
+
+/// Without walls and gravity, the total momentum is conserved to round-off: every pair force
+/// is applied equal and opposite.
+#[test]
+fn pair_forces_conserve_momentum() {
+    let mut s = scene(2000);
+    s.walls.clear();
+    s.compliances.truncate(1);
+    s.gravity = Vec3::zeros();
+    struct Momentum(Vec<Vec3>, f64);
+    impl Observer for Momentum {
+        fn observe(&mut self, view: &StepView<'_>) {
+            self.0.push(view.state.momentum());
+            self.1 = self.1.max(view.contacts as f64);
+        }
+    }
+    let mut m = Momentum(Vec::new(), 0.0);
+    run(&s, &mut m).unwrap();
+    assert!(m.1 > 100.0);
+    let p0 = m.0[0];
+    let scale: f64 = s
+        .particles
+        .mass
+        .iter()
+        .zip(&s.particles.velocity)
+        .map(|(m, v)| m * v.norm())
+        .sum();
+    for p in &m.0 {
+        assert!((p - p0).norm() < 1e-13 * scale, "{p} vs {p0}");
+    }
+    run(&s, &mut NoObserver).unwrap();
+}

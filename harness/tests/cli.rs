@@ -1,0 +1,219 @@
+//! The `dembench` CLI: bad input, instability, and the run/check/verify/list commands.
+
+mod common;
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::{Path, PathBuf};
+
+fn dembench() -> Command {
+    Command::cargo_bin("dembench").unwrap()
+}
+
+/// The example case of the foundation issue, verbatim.
+const EXAMPLE: &str = include_str!("../../cases/collision/linear-e0.5.toml");
+
+fn write_case(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Runs `dembench check` on a bad case and returns its single stderr line.
+fn rejected(text: &str) -> (String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_case(dir.path(), "bad.toml", text);
+    let out = dembench().arg("check").arg(&path).output().unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
+    assert!(stderr.contains(&path.display().to_string()), "{stderr}");
+    // `run` rejects it the same way, before writing anything.
+    let out_dir = dir.path().join("out");
+    dembench()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out_dir)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("error: "));
+    assert!(!out_dir.exists());
+    (stderr, path.display().to_string())
+}
+
+#[test]
+fn malformed_case() {
+    let (e, _) = rejected(&EXAMPLE.replace("[contact.normal]", "[contact.normal"));
+    assert!(e.contains("malformed TOML"), "{e}");
+    assert!(e.contains("expected"), "{e}");
+}
+
+#[test]
+fn negative_radius() {
+    let text = EXAMPLE.replacen("radius = 5.0e-4", "radius = -5.0e-4", 2);
+    let text = text.replacen("radius = -5.0e-4", "radius = 5.0e-4", 1);
+    let (e, _) = rejected(&text);
+    assert!(e.contains("field `particle[1].radius`"), "{e}");
+    assert!(
+        e.contains("expected a positive radius in m, got -0.0005"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unknown_model() {
+    let (e, _) = rejected(&EXAMPLE.replace("model = \"linear\"", "model = \"hooke\""));
+    assert!(e.contains("field `contact.normal.model`"), "{e}");
+    assert!(
+        e.contains("unknown variant `hooke`, expected `linear` or `hertz`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_density() {
+    let (e, _) = rejected(&EXAMPLE.replace("density = 2000.0\n", ""));
+    assert!(e.contains("field `material[0].density`"), "{e}");
+    assert!(e.contains("missing field `density`"), "{e}");
+}
+
+#[test]
+fn unknown_field() {
+    let (e, _) = rejected(&EXAMPLE.replace("stiffness = 1000.0", "stifness = 1000.0"));
+    assert!(e.contains("field `contact.normal`"), "{e}");
+    assert!(e.contains("unknown field `stifness`"), "{e}");
+}
+
+#[test]
+fn overlapping_initial_particles() {
+    let (e, _) = rejected(&EXAMPLE.replace("5.01e-4, 0.0, 0.0]", "4.0e-4, 0.0, 0.0]"));
+    assert!(e.contains("field `particle[1]`"), "{e}");
+    assert!(e.contains("initial overlap with particle[0]"), "{e}");
+    assert!(
+        e.contains("expected at most scene.initial_overlap_tolerance"),
+        "{e}"
+    );
+}
+
+#[test]
+fn time_step_above_the_stability_limit() {
+    let (e, _) = rejected(&EXAMPLE.replace("dt = 1.0e-7", "dt = 6.0e-5"));
+    assert!(e.contains("field `time.dt`"), "{e}");
+    assert!(
+        e.contains("expected at most the stability limit 2/ω = 4.5765e-5 s"),
+        "{e}"
+    );
+    assert!(e.contains("recommended dt ≤"), "{e}");
+}
+
+#[test]
+fn an_unstable_run_stops_with_a_diagnostic_and_keeps_its_series() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = EXAMPLE
+        .replace("dt = 1.0e-7", "dt = 6.0e-5\nunstable_dt = \"allow\"")
+        .replace("duration = 1.5e-4", "duration = 6.0e-3");
+    let path = write_case(dir.path(), "unstable.toml", &text);
+    let out = dir.path().join("out");
+    let assert = dembench()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(3);
+    let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+    assert!(stderr.contains("unstable at step"), "{stderr}");
+    assert!(stderr.contains("particle 1"), "{stderr}");
+    assert!(stderr.contains("time step too large"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let series = std::fs::read_to_string(out.join("engine/series.csv")).unwrap();
+    assert!(series.lines().count() >= 2, "{series}");
+    assert!(out.join("engine/error.txt").exists());
+}
+
+#[test]
+fn run_writes_series_and_summary_and_prints_the_comparison() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = common::root().join("cases/collision/linear-e0.5.toml");
+    dembench()
+        .arg("run")
+        .arg(&case)
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("restitution"))
+        .stdout(predicate::str::contains("pass"));
+    let series = std::fs::read_to_string(dir.path().join("engine/series.csv")).unwrap();
+    let header = series.lines().next().unwrap();
+    for column in ["t", "overlap", "normal_force", "v1x", "v2x"] {
+        assert!(header.split(',').any(|c| c == column), "{header}");
+    }
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("engine/summary.json")).unwrap(),
+    )
+    .unwrap();
+    for key in [
+        "restitution",
+        "contact_duration",
+        "max_overlap",
+        "max_normal_force",
+        "kinetic_energy_before",
+        "kinetic_energy_after",
+    ] {
+        assert!(summary[key].is_number(), "{key}: {summary}");
+    }
+    assert_eq!(summary["limit_force"], false);
+}
+
+#[test]
+fn check_prints_the_time_step_advice() {
+    dembench()
+        .arg("check")
+        .arg(common::root().join("cases/collision/hertz-elastic.toml"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("stability limit 2/ω"))
+        .stdout(predicate::str::contains("recommended ≤"));
+}
+
+#[test]
+fn verify_fails_when_a_quantity_is_out_of_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = dir.path().join("cases");
+    std::fs::create_dir(&cases).unwrap();
+    write_case(&cases, "good.toml", EXAMPLE);
+    let strict =
+        EXAMPLE.replace("linear-e0.5\"", "strict\"") + "\n[verify]\nrestitution = 1.0e-9\n";
+    write_case(&cases, "strict.toml", &strict);
+    let out = dir.path().join("out");
+    dembench()
+        .arg("verify")
+        .arg("--cases")
+        .arg(&cases)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains("FAIL"))
+        .stdout(predicate::str::contains("1 passed, 1 failed"));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("verify.json")).unwrap()).unwrap();
+    assert_eq!(report["passed"], 1);
+    assert_eq!(report["failed"], 1);
+}
+
+#[test]
+fn list_shows_every_shipped_case() {
+    dembench()
+        .arg("list")
+        .arg("--cases")
+        .arg(common::root().join("cases"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("collision/linear-e0.5"))
+        .stdout(predicate::str::contains("bench/settle-10k"))
+        .stdout(predicate::str::contains("wall/hertz-elastic"));
+}

@@ -1,0 +1,46 @@
+//! Helpers shared by the integration tests.
+
+#![allow(dead_code)]
+
+use harness::backend::{engine, RunStatus};
+use harness::case::{self, build, Case};
+use harness::summary::Summary;
+use std::path::{Path, PathBuf};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Loads a shipped case by its path under `cases/`.
+pub fn shipped(name: &str) -> Case {
+    case::load(&root().join("cases").join(format!("{name}.toml"))).expect("shipped case loads")
+}
+
+/// Runs a case in the engine into a temporary directory and returns its summary.
+pub fn run(case: &Case) -> Summary {
+    let built = build::build(case).expect("case builds");
+    let dir = tempfile::tempdir().unwrap();
+    match engine::run(case, &built, dir.path()).expect("engine runs") {
+        RunStatus::Finished(s) => *s,
+        RunStatus::Failed { message, .. } => panic!("{}: {message}", case.name()),
+    }
+}
+
+/// The same case with another time step (and the duration kept).
+pub fn with_dt(case: &Case, dt: f64) -> Case {
+    let mut c = case.clone();
+    c.file.time.dt = dt;
+    c
+}
+
+/// Least-squares slope of log(err) against log(dt).
+pub fn order(dts: &[f64], errors: &[f64]) -> f64 {
+    let xs: Vec<f64> = dts.iter().map(|d| d.ln()).collect();
+    let ys: Vec<f64> = errors.iter().map(|e| e.ln()).collect();
+    let n = xs.len() as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    sxy / sxx
+}
