@@ -15,6 +15,7 @@
 //! - [`stability`]: detection of runs that go unstable.
 //! - [`observe`]: energies and the per-step view handed to observers.
 //! - [`simulation`]: the scene description and one time step, composed once per run.
+//! - [`prescribed`]: a contact law driven along a prescribed overlap path (loading loops).
 //!
 //! The engine does no I/O; the harness turns case files into a [`simulation::Scene`].
 
@@ -26,6 +27,7 @@ pub mod integrate;
 pub mod material;
 pub mod neighbor;
 pub mod observe;
+pub mod prescribed;
 pub mod simulation;
 pub mod stability;
 pub mod state;

@@ -9,8 +9,12 @@
 //! pair, wall and gravity forces in parallel over particles → half kick → stability checks →
 //! observer.
 
-use crate::contact::geometry::{sphere_sphere, sphere_wall};
-use crate::contact::normal::{Hertz, LinearSpringDashpot, NormalForce};
+use crate::contact::geometry::{sphere_sphere, sphere_wall, BodyState};
+use crate::contact::normal::{Hertz, LinearSpringDashpot, LudingHysteretic, NormalForce};
+use crate::contact::tangential::{
+    FrictionPart, Off, RollingResistance, SlidingFriction, TorsionResistance,
+};
+use crate::contact::tangential_spring::CoulombSpring;
 use crate::contact::{ContactLaw, Law, PairProperties};
 use crate::integrate::verlet;
 use crate::material::{reduced_mass, reduced_radius, ModulusTable};
@@ -46,14 +50,40 @@ pub enum NormalSpec {
         /// A target restitution; `None` for the elastic law.
         restitution: Option<f64>,
     },
+    /// Luding's adhesive elasto-plastic law.
+    Luding {
+        k1: f64,
+        k2_max: f64,
+        kc: f64,
+        phi_f: f64,
+        damping: f64,
+        constant_k2: bool,
+    },
 }
 
-/// The contact law of a scene.
+/// The contact law of a scene: a normal part, optional friction parts, and the clamp option.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LawSpec {
     pub normal: NormalSpec,
+    /// Sliding, rolling and torsion springs; `None` where the part is off.
+    pub sliding: Option<CoulombSpring>,
+    pub rolling: Option<CoulombSpring>,
+    pub torsion: Option<CoulombSpring>,
     /// Clamp the normal force at zero (no attractive forces).
     pub non_negative: bool,
+}
+
+impl LawSpec {
+    /// A law with only a normal part.
+    pub fn normal(normal: NormalSpec, non_negative: bool) -> Self {
+        LawSpec {
+            normal,
+            sliding: None,
+            rolling: None,
+            torsion: None,
+            non_negative,
+        }
+    }
 }
 
 /// Everything the engine needs to run a scene.
@@ -108,9 +138,10 @@ impl fmt::Display for RunError {
 impl std::error::Error for RunError {}
 
 /// Calls `f` with the concrete law of a scene. This is the one place where the model choice is
-/// matched; everything `f` does is monomorphised for the law.
+/// matched, part by part; everything `f` does is monomorphised for the composed law.
 pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, RunError> {
-    match scene.law.normal {
+    let spec = &scene.law;
+    match spec.normal {
         NormalSpec::Linear { stiffness, damping } => {
             let normal = match damping {
                 LinearDamping::None => LinearSpringDashpot::with_damping(stiffness, 0.0),
@@ -119,7 +150,7 @@ pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, R
                     LinearSpringDashpot::with_restitution(stiffness, e)
                 }
             };
-            Ok(with_clamp(scene.law.non_negative, normal, f))
+            Ok(with_sliding(scene, normal, f))
         }
         NormalSpec::Hertz { restitution } => {
             let compliances = scene
@@ -140,20 +171,106 @@ pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, R
                 Some(e) => Hertz::with_restitution(moduli, e),
                 None => Hertz::elastic(moduli),
             };
-            Ok(with_clamp(scene.law.non_negative, normal, f))
+            Ok(with_sliding(scene, normal, f))
+        }
+        NormalSpec::Luding {
+            k1,
+            k2_max,
+            kc,
+            phi_f,
+            damping,
+            constant_k2,
+        } => {
+            if !(k1 < k2_max) {
+                return Err(RunError::InvalidScene(format!(
+                    "Luding's law needs k1 < k2_max, got k1 = {k1}, k2_max = {k2_max}"
+                )));
+            }
+            let normal = LudingHysteretic::new(k1, k2_max, kc, phi_f, damping, constant_k2);
+            Ok(with_sliding(scene, normal, f))
         }
     }
 }
 
-fn with_clamp<N: NormalForce + 'static, R>(
-    non_negative: bool,
+fn with_sliding<N: NormalForce + 'static, R>(
+    scene: &Scene,
     normal: N,
     f: impl LawVisitor<Output = R>,
 ) -> R {
-    if non_negative {
-        f.visit(ContactLaw::<N, true> { normal })
+    let dt = scene.dt;
+    match scene.law.sliding {
+        None => with_rolling(scene, normal, Off, f),
+        Some(spring) => with_rolling(scene, normal, SlidingFriction { spring, dt }, f),
+    }
+}
+
+fn with_rolling<N: NormalForce + 'static, T: FrictionPart + 'static, R>(
+    scene: &Scene,
+    normal: N,
+    sliding: T,
+    f: impl LawVisitor<Output = R>,
+) -> R {
+    let dt = scene.dt;
+    match scene.law.rolling {
+        None => with_torsion(scene, normal, sliding, Off, f),
+        Some(spring) => with_torsion(scene, normal, sliding, RollingResistance { spring, dt }, f),
+    }
+}
+
+fn with_torsion<N, T, Ro, R>(
+    scene: &Scene,
+    normal: N,
+    sliding: T,
+    rolling: Ro,
+    f: impl LawVisitor<Output = R>,
+) -> R
+where
+    N: NormalForce + 'static,
+    T: FrictionPart + 'static,
+    Ro: FrictionPart + 'static,
+{
+    let dt = scene.dt;
+    match scene.law.torsion {
+        None => with_clamp(scene, normal, sliding, rolling, Off, f),
+        Some(spring) => with_clamp(
+            scene,
+            normal,
+            sliding,
+            rolling,
+            TorsionResistance { spring, dt },
+            f,
+        ),
+    }
+}
+
+fn with_clamp<N, T, Ro, O, R>(
+    scene: &Scene,
+    normal: N,
+    sliding: T,
+    rolling: Ro,
+    torsion: O,
+    f: impl LawVisitor<Output = R>,
+) -> R
+where
+    N: NormalForce + 'static,
+    T: FrictionPart + 'static,
+    Ro: FrictionPart + 'static,
+    O: FrictionPart + 'static,
+{
+    if scene.law.non_negative {
+        f.visit(ContactLaw::<N, T, Ro, O, true> {
+            normal,
+            sliding,
+            rolling,
+            torsion,
+        })
     } else {
-        f.visit(ContactLaw::<N, false> { normal })
+        f.visit(ContactLaw::<N, T, Ro, O, false> {
+            normal,
+            sliding,
+            rolling,
+            torsion,
+        })
     }
 }
 
@@ -322,28 +439,39 @@ impl<'a, L: Law> Simulation<'a, L> {
     }
 
     /// Rebuilds the Verlet list. The history of every pair that touches is carried to the new
-    /// list; both lists are sorted by (i, j), so one merge pass finds the survivors.
+    /// list, keyed by the pair's particle ids, so it survives any change of the list's order or
+    /// of the particles' order.
     fn rebuild_neighbors(&mut self) {
-        let old_pairs = std::mem::take(&mut self.neighbors.pairs);
+        let ids = &self.state.id;
+        let key = |[a, b]: [u32; 2]| {
+            let (p, q) = (ids[a as usize], ids[b as usize]);
+            (p.min(q), p.max(q))
+        };
+        let mut carried: Vec<((u32, u32), L::History)> = Vec::new();
+        if std::mem::size_of::<L::History>() > 0 {
+            carried.extend(
+                self.neighbors
+                    .pairs
+                    .iter()
+                    .zip(&self.pair_results)
+                    .zip(&self.pair_history)
+                    .filter(|((_, r), _)| r.overlap > 0.0)
+                    .map(|((p, _), h)| (key(*p), *h)),
+            );
+            carried.sort_unstable_by_key(|(k, _)| *k);
+        }
         self.neighbors
             .build(&self.state.position, &self.state.radius);
         let n_pairs = self.neighbors.pairs.len();
-        let mut history = vec![L::History::default(); n_pairs];
-        if std::mem::size_of::<L::History>() > 0 {
-            let mut k = 0;
+        self.pair_history.clear();
+        self.pair_history.resize(n_pairs, L::History::default());
+        if !carried.is_empty() {
             for (p, pair) in self.neighbors.pairs.iter().enumerate() {
-                while k < old_pairs.len() && old_pairs[k] < *pair {
-                    k += 1;
-                }
-                if k < old_pairs.len()
-                    && old_pairs[k] == *pair
-                    && self.pair_results[k].overlap > 0.0
-                {
-                    history[p] = self.pair_history[k];
+                if let Ok(k) = carried.binary_search_by_key(&key(*pair), |(k, _)| *k) {
+                    self.pair_history[p] = carried[k].1;
                 }
             }
         }
-        self.pair_history = history;
         self.pair_results.clear();
         self.pair_results.resize(n_pairs, PairResult::default());
     }
@@ -352,7 +480,20 @@ impl<'a, L: Law> Simulation<'a, L> {
     fn compute_forces(&mut self) {
         let law = &self.law;
         let s = &self.state;
-        let (x, v, r, m, mat) = (&s.position, &s.velocity, &s.radius, &s.mass, &s.material);
+        let (x, v, w, r, m, mat) = (
+            &s.position,
+            &s.velocity,
+            &s.angular_velocity,
+            &s.radius,
+            &s.mass,
+            &s.material,
+        );
+        let body = |i: usize| BodyState {
+            position: &x[i],
+            velocity: &v[i],
+            spin: &w[i],
+            radius: r[i],
+        };
         let (pair_fraction, pair_contacts) = self
             .pair_results
             .par_iter_mut()
@@ -361,7 +502,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             .with_min_len(256)
             .map(|((res, hist), [a, b])| {
                 let (a, b) = (*a as usize, *b as usize);
-                match sphere_sphere(&x[a], &x[b], r[a], r[b], &v[a], &v[b]) {
+                match sphere_sphere(body(a), body(b)) {
                     Some(kin) => {
                         let pair = PairProperties {
                             reduced_mass: reduced_mass(m[a], m[b]),
@@ -372,6 +513,8 @@ impl<'a, L: Law> Simulation<'a, L> {
                         let f = law.evaluate(&kin, &pair, hist);
                         *res = PairResult {
                             force_on_a: f.force_on_a,
+                            torque_on_a: f.torque_on_a,
+                            torque_on_b: f.torque_on_b,
                             normal_force: f.normal_force,
                             overlap: kin.overlap,
                         };
@@ -392,7 +535,14 @@ impl<'a, L: Law> Simulation<'a, L> {
         let neighbors = &self.neighbors;
         let stride = self.wall_stride;
         let s = &mut self.state;
-        let (x, v, r, m, mat) = (&s.position, &s.velocity, &s.radius, &s.mass, &s.material);
+        let (x, v, w, r, m, mat) = (
+            &s.position,
+            &s.velocity,
+            &s.angular_velocity,
+            &s.radius,
+            &s.mass,
+            &s.material,
+        );
         let walls_total = s
             .force
             .par_iter_mut()
@@ -404,16 +554,25 @@ impl<'a, L: Law> Simulation<'a, L> {
             .map(|(i, (((f, t), wres), whist))| {
                 let mut total = WallTotals::default();
                 let mut fi = m[i] * gravity;
+                let mut ti = Vec3::zeros();
                 for &e in neighbors.incident(i) {
                     let res = &pair_results[(e / 2) as usize];
                     if e % 2 == 0 {
                         fi += res.force_on_a;
+                        ti += res.torque_on_a;
                     } else {
                         fi -= res.force_on_a;
+                        ti += res.torque_on_b;
                     }
                 }
-                for (w, wall) in walls.iter().enumerate() {
-                    match sphere_wall(&x[i], r[i], &v[i], wall) {
+                let me = BodyState {
+                    position: &x[i],
+                    velocity: &v[i],
+                    spin: &w[i],
+                    radius: r[i],
+                };
+                for (k, wall) in walls.iter().enumerate() {
+                    match sphere_wall(me, wall) {
                         Some(kin) => {
                             let pair = PairProperties {
                                 reduced_mass: m[i],
@@ -421,25 +580,28 @@ impl<'a, L: Law> Simulation<'a, L> {
                                 partner_a: mat[i],
                                 partner_b: wall.partner,
                             };
-                            let c = law.evaluate(&kin, &pair, &mut whist[w]);
+                            let c = law.evaluate(&kin, &pair, &mut whist[k]);
                             fi += c.force_on_a;
+                            ti += c.torque_on_a;
                             total.force += c.force_on_a;
                             total.contacts += 1;
                             total.max_fraction = max_nan(total.max_fraction, kin.overlap / r[i]);
-                            wres[w] = PairResult {
+                            wres[k] = PairResult {
                                 force_on_a: c.force_on_a,
+                                torque_on_a: c.torque_on_a,
+                                torque_on_b: Vec3::zeros(),
                                 normal_force: c.normal_force,
                                 overlap: kin.overlap,
                             };
                         }
                         None => {
-                            whist[w] = L::History::default();
-                            wres[w] = PairResult::default();
+                            whist[k] = L::History::default();
+                            wres[k] = PairResult::default();
                         }
                     }
                 }
                 *f = fi;
-                *t = Vec3::zeros();
+                *t = ti;
                 total
             })
             .reduce(WallTotals::default, WallTotals::merge);

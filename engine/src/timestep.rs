@@ -138,11 +138,7 @@ fn impact_overlap<L: Law>(law: &L, pair: &PairProperties, speed: f64, radius: f6
             if s <= 0.0 {
                 return 0.0;
             }
-            let kin = ContactKinematics {
-                normal: Vec3::x(),
-                overlap: s,
-                approach_speed: 0.0,
-            };
+            let kin = ContactKinematics::normal_only(Vec3::x(), s, 0.0);
             law.evaluate(&kin, pair, &mut L::History::default())
                 .normal_force
         };

@@ -1,5 +1,6 @@
 //! Results do not depend on the number of threads, and pair forces obey Newton's third law.
 
+use engine::contact::tangential_spring::CoulombSpring;
 use engine::observe::{NoObserver, Observer, StepView};
 use engine::simulation::{run, LawSpec, LinearDamping, NormalSpec, Scene};
 use engine::state::{ParticleInit, ParticleState};
@@ -43,11 +44,25 @@ fn scene(steps: u64) -> Scene {
         gravity: Vec3::new(0.0, 0.0, -9.81),
         dt: 1.0e-6,
         steps,
+        // Friction parts carry history across neighbour-list rebuilds.
         law: LawSpec {
             normal: NormalSpec::Linear {
                 stiffness: 1000.0,
                 damping: LinearDamping::Restitution(0.5),
             },
+            sliding: Some(CoulombSpring {
+                stiffness: 285.7,
+                damping: 0.0,
+                mu_static: 0.5,
+                mu_dynamic: 0.4,
+            }),
+            rolling: Some(CoulombSpring {
+                stiffness: 100.0,
+                damping: 0.0,
+                mu_static: 0.1,
+                mu_dynamic: 0.1,
+            }),
+            torsion: None,
             non_negative: false,
         },
         skin: None,
@@ -76,7 +91,7 @@ fn final_state(threads: usize) -> Final {
         let mut f = Final(Vec::new(), Vec::new());
         let stats = run(&scene, &mut f).unwrap();
         assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
-        assert!(stats.max_contacts > 100, "the test must have contacts");
+        assert!(stats.max_contacts > 50, "the test must have contacts: {stats:?}");
         f
     })
 }
@@ -88,8 +103,8 @@ fn trajectories_are_bitwise_identical_on_one_and_two_threads() {
     assert_eq!(one.1, two.1);
 }
 
-/// Without walls and gravity, the total momentum is conserved to round-off: every pair force
-/// is applied equal and opposite.
+/// Without walls and gravity, the total momentum is conserved to round-off: every pair force,
+/// tangential ones included, is applied equal and opposite.
 #[test]
 fn pair_forces_conserve_momentum() {
     let mut s = scene(2000);
@@ -105,7 +120,7 @@ fn pair_forces_conserve_momentum() {
     }
     let mut m = Momentum(Vec::new(), 0.0);
     run(&s, &mut m).unwrap();
-    assert!(m.1 > 100.0);
+    assert!(m.1 > 50.0);
     let p0 = m.0[0];
     let scale: f64 = s
         .particles

@@ -4,7 +4,6 @@
 //! the field and what was expected); 3 a run went unstable or could not be measured.
 
 use clap::{Parser, Subcommand};
-use harness::backend::{engine as engine_backend, RunStatus};
 use harness::case::{self, build};
 use harness::verify::{self, VerifyReport};
 use std::path::{Path, PathBuf};
@@ -118,20 +117,14 @@ fn cmd_run(path: &Path, out: &Path) -> ExitCode {
             );
         }
     }
-    let summary = match engine_backend::run(&case, &built, out) {
-        Err(e) => {
-            eprintln!("error: {}: {e}", path.display());
-            return ExitCode::from(3);
-        }
-        Ok(RunStatus::Failed { message, log }) => {
-            eprintln!(
-                "error: {}: {message} (log: {})",
-                path.display(),
-                log.display()
-            );
-            return ExitCode::from(3);
-        }
-        Ok(RunStatus::Finished(s)) => s,
+    let verdict = verify::verify_built(&case, &built, out);
+    let Some(summary) = &verdict.summary else {
+        eprintln!(
+            "error: {}: {}",
+            path.display(),
+            verdict.message.as_deref().unwrap_or("the run failed")
+        );
+        return ExitCode::from(3);
     };
     println!(
         "{}: {} particles, {} steps in {:.3} s wall, {:.3} s CPU on {} threads: {:.4e} \
@@ -145,22 +138,13 @@ fn cmd_run(path: &Path, out: &Path) -> ExitCode {
         summary.particle_steps_per_second,
         summary.particle_steps_per_cpu_second
     );
-    match verify::references(&case) {
-        Ok(refs) => {
-            let checks = verify::compare(&case, &refs, |q| verify::measured(&summary, q));
-            let verdict = verify::CaseVerdict {
-                name: case.name().into(),
-                path: path.into(),
-                kind: Some(case.file.case.kind),
-                status: String::new(),
-                message: None,
-                checks,
-                out_dir: out.into(),
-                summary: None,
-            };
-            print!("{}", verify::table(&[verdict]));
-        }
-        Err(e) => println!("no reference: {e}"),
+    if verdict.checks.is_empty() {
+        println!(
+            "no reference: {}",
+            verdict.message.as_deref().unwrap_or("-")
+        );
+    } else {
+        print!("{}", verify::table(std::slice::from_ref(&verdict)));
     }
     println!("wrote {}", out.join("engine").display());
     ExitCode::SUCCESS

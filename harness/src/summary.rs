@@ -3,6 +3,7 @@
 use crate::case::CaseKind;
 use crate::measure::collision::CollisionSummary;
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// The summary of a bulk run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -37,4 +38,7 @@ pub struct Summary {
     pub collision: Option<CollisionSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub bulk: Option<BulkSummary>,
+    /// Further named measurements (loop and motion cases).
+    #[serde(flatten)]
+    pub measured: BTreeMap<String, f64>,
 }

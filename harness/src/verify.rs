@@ -3,8 +3,11 @@
 
 use crate::backend::{engine as engine_backend, RunStatus};
 use crate::case::build::{self, BuiltCase};
+use crate::case::schema::NormalSpec;
 use crate::case::{self, Case, CaseKind};
+use crate::reference::luding::LudingLaw;
 use crate::reference::{self, Reference};
+use crate::series::Series;
 use crate::summary::Summary;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -47,6 +50,8 @@ pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
         (CaseKind::Collision, _, _) => 5e-3,
         (CaseKind::Bulk, _, "momentum_balance") => 1e-9,
         (CaseKind::Bulk, _, _) => 1e-3,
+        (CaseKind::Loop, _, _) => 1e-12,
+        (CaseKind::Motion, _, _) => 5e-3,
     }
 }
 
@@ -90,6 +95,12 @@ pub fn references(case: &Case) -> Result<Vec<Reference>, String> {
             value: 0.0,
             source: "ΔP = ∫(M·g + F_walls) dt: pair forces cancel (Newton's third law)".into(),
         }]),
+        CaseKind::Loop => Ok(vec![Reference {
+            quantity: "loop_force_error".into(),
+            value: 0.0,
+            source: "Luding's piecewise law along the same path (clamp form)".into(),
+        }]),
+        CaseKind::Motion => reference::motion::references(&case.file),
     }
 }
 
@@ -112,7 +123,43 @@ pub fn measured(summary: &Summary, quantity: &str) -> Option<f64> {
             _ => None,
         };
     }
-    None
+    summary.measured.get(quantity).copied()
+}
+
+/// The largest deviation of a loop series' force from the piecewise law along the same path,
+/// relative to the largest force: max_k |f_k − f_ref,k| / max_k |f_ref,k|.
+pub fn loop_force_error(case: &Case, series: &Series) -> Result<f64, String> {
+    let NormalSpec::Luding {
+        k1,
+        k2_max,
+        kc,
+        phi_f,
+        damping,
+        constant_k2,
+        ..
+    } = case.file.contact.normal
+    else {
+        return Err("a loop reference needs Luding's law".into());
+    };
+    let law = LudingLaw {
+        k1,
+        k2_max,
+        kc,
+        phi_f,
+        damping,
+        constant_k2,
+    };
+    let pair = reference::collision::pair(&case.file)?;
+    let col = |name: &str| series.column(name).ok_or(format!("no column `{name}`"));
+    let (d, rate, f) = (col("overlap")?, col("overlap_rate")?, col("normal_force")?);
+    let path: Vec<(f64, f64)> = d.iter().copied().zip(rate).collect();
+    let expected = law.forces(pair.reduced_radius, &path);
+    let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = f
+        .iter()
+        .zip(&expected)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    Ok(worst / scale)
 }
 
 /// Where a case's outputs go under a run directory: its name as a relative path.
@@ -146,7 +193,7 @@ pub fn verify_built(case: &Case, built: &BuiltCase, out_dir: &Path) -> CaseVerdi
         Ok(r) => r,
         Err(e) => {
             verdict.message = Some(format!("no reference: {e}"));
-            return verdict;
+            Vec::new()
         }
     };
     match engine_backend::run(case, built, out_dir) {
@@ -154,10 +201,29 @@ pub fn verify_built(case: &Case, built: &BuiltCase, out_dir: &Path) -> CaseVerdi
         Ok(RunStatus::Failed { message, log }) => {
             verdict.message = Some(format!("{message} (log: {})", log.display()))
         }
-        Ok(RunStatus::Finished(summary)) => {
+        Ok(RunStatus::Finished(mut summary)) => {
+            if case.file.case.kind == CaseKind::Loop {
+                let path = out_dir.join("engine/series.csv");
+                match Series::read_csv(&path).and_then(|s| loop_force_error(case, &s)) {
+                    Ok(e) => {
+                        summary.measured.insert("loop_force_error".into(), e);
+                    }
+                    Err(e) => {
+                        verdict.message = Some(e);
+                        return verdict;
+                    }
+                }
+            }
             verdict.checks = compare(case, &refs, |q| measured(&summary, q));
             let all = verdict.checks.iter().all(|c| c.pass);
-            verdict.status = if all { "pass" } else { "fail" }.into();
+            verdict.status = if refs.is_empty() {
+                "error"
+            } else if all {
+                "pass"
+            } else {
+                "fail"
+            }
+            .into();
             verdict.summary = Some(*summary);
         }
     }

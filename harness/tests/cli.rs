@@ -67,7 +67,7 @@ fn unknown_model() {
     let (e, _) = rejected(&EXAMPLE.replace("model = \"linear\"", "model = \"hooke\""));
     assert!(e.contains("field `contact.normal.model`"), "{e}");
     assert!(
-        e.contains("unknown variant `hooke`, expected `linear` or `hertz`"),
+        e.contains("unknown variant `hooke`, expected one of `linear`, `hertz`, `luding`"),
         "{e}"
     );
 }

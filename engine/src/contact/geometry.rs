@@ -6,6 +6,13 @@
 //!
 //! For a sphere a against a plane wall with normal n_w (pointing at the particle), the normal from
 //! the sphere into the wall is n = −n_w, the overlap is δ = r_a − (x_a − p)·n_w and δ̇ = v_a·n.
+//!
+//! **Contact point.** The contact point lies in the middle of the overlap, at the distance
+//! r − δ/2 from each centre along ±n (LIGGGHTS's convention, for walls too; LAMMPS uses r). The
+//! relative velocity of a's contact point against b's is
+//! v_rel = (v_a + ω_a × (r_a − δ/2)·n) − (v_b − ω_b × (r_b − δ/2)·n), and its tangential part is
+//! v_t = v_rel − (v_rel·n)·n. These are computed on demand, so a law without friction never pays
+//! for them.
 
 use crate::wall::PlaneWall;
 use crate::Vec3;
@@ -19,6 +26,52 @@ pub struct ContactKinematics {
     pub overlap: f64,
     /// Approach speed δ̇ = dδ/dt [m/s], positive while approaching.
     pub approach_speed: f64,
+    /// Velocities and angular velocities of both bodies (zero for a wall).
+    pub velocity_a: Vec3,
+    pub velocity_b: Vec3,
+    pub spin_a: Vec3,
+    pub spin_b: Vec3,
+    /// Distances from the centres to the contact point, r − δ/2 [m].
+    pub arm_a: f64,
+    pub arm_b: f64,
+}
+
+impl ContactKinematics {
+    /// Kinematics of a purely normal contact with the bodies at rest but for the approach.
+    pub fn normal_only(normal: Vec3, overlap: f64, approach_speed: f64) -> Self {
+        ContactKinematics {
+            normal,
+            overlap,
+            approach_speed,
+            velocity_a: approach_speed * normal,
+            velocity_b: Vec3::zeros(),
+            spin_a: Vec3::zeros(),
+            spin_b: Vec3::zeros(),
+            arm_a: 0.0,
+            arm_b: 0.0,
+        }
+    }
+
+    /// v_rel: the velocity of a's contact point relative to b's.
+    #[inline(always)]
+    pub fn contact_velocity(&self) -> Vec3 {
+        let n = self.normal;
+        (self.velocity_a + self.spin_a.cross(&n) * self.arm_a)
+            - (self.velocity_b - self.spin_b.cross(&n) * self.arm_b)
+    }
+
+    /// v_t = v_rel − (v_rel·n)·n.
+    #[inline(always)]
+    pub fn tangential_velocity(&self) -> Vec3 {
+        let v = self.contact_velocity();
+        v - v.dot(&self.normal) * self.normal
+    }
+
+    /// ω_a − ω_b.
+    #[inline(always)]
+    pub fn relative_spin(&self) -> Vec3 {
+        self.spin_a - self.spin_b
+    }
 }
 
 /// The properties of the pair that the laws need, resolved once per contact.
@@ -33,16 +86,19 @@ pub struct PairProperties {
     pub partner_b: usize,
 }
 
+/// The state of one body that the contact geometry reads.
+#[derive(Clone, Copy, Debug)]
+pub struct BodyState<'a> {
+    pub position: &'a Vec3,
+    pub velocity: &'a Vec3,
+    pub spin: &'a Vec3,
+    pub radius: f64,
+}
+
 /// Sphere–sphere kinematics, or `None` when the spheres do not overlap.
 #[inline(always)]
-pub fn sphere_sphere(
-    xa: &Vec3,
-    xb: &Vec3,
-    ra: f64,
-    rb: f64,
-    va: &Vec3,
-    vb: &Vec3,
-) -> Option<ContactKinematics> {
+pub fn sphere_sphere(a: BodyState<'_>, b: BodyState<'_>) -> Option<ContactKinematics> {
+    let (xa, xb, ra, rb) = (a.position, b.position, a.radius, b.radius);
     let d = xb - xa;
     let dist2 = d.norm_squared();
     let reach = ra + rb;
@@ -51,17 +107,24 @@ pub fn sphere_sphere(
     }
     let dist = dist2.sqrt();
     let normal = d / dist;
+    let overlap = reach - dist;
     Some(ContactKinematics {
         normal,
-        overlap: reach - dist,
-        approach_speed: (va - vb).dot(&normal),
+        overlap,
+        approach_speed: (a.velocity - b.velocity).dot(&normal),
+        velocity_a: *a.velocity,
+        velocity_b: *b.velocity,
+        spin_a: *a.spin,
+        spin_b: *b.spin,
+        arm_a: ra - 0.5 * overlap,
+        arm_b: rb - 0.5 * overlap,
     })
 }
 
 /// Sphere–wall kinematics, or `None` when the sphere does not touch the wall.
 #[inline(always)]
-pub fn sphere_wall(x: &Vec3, r: f64, v: &Vec3, wall: &PlaneWall) -> Option<ContactKinematics> {
-    let overlap = r - wall.distance(x);
+pub fn sphere_wall(a: BodyState<'_>, wall: &PlaneWall) -> Option<ContactKinematics> {
+    let overlap = a.radius - wall.distance(a.position);
     if overlap <= 0.0 {
         return None;
     }
@@ -69,7 +132,13 @@ pub fn sphere_wall(x: &Vec3, r: f64, v: &Vec3, wall: &PlaneWall) -> Option<Conta
     Some(ContactKinematics {
         normal,
         overlap,
-        approach_speed: v.dot(&normal),
+        approach_speed: a.velocity.dot(&normal),
+        velocity_a: *a.velocity,
+        velocity_b: Vec3::zeros(),
+        spin_a: *a.spin,
+        spin_b: Vec3::zeros(),
+        arm_a: a.radius - 0.5 * overlap,
+        arm_b: 0.0,
     })
 }
 
@@ -79,41 +148,63 @@ mod tests {
 
     #[test]
     fn head_on_spheres_overlap_and_approach() {
+        let w = Vec3::zeros();
         let k = sphere_sphere(
-            &Vec3::new(-4.0e-4, 0.0, 0.0),
-            &Vec3::new(4.0e-4, 0.0, 0.0),
-            5.0e-4,
-            5.0e-4,
-            &Vec3::new(0.5, 0.0, 0.0),
-            &Vec3::new(-0.5, 0.0, 0.0),
+            body(
+                &Vec3::new(-4.0e-4, 0.0, 0.0),
+                &Vec3::new(0.5, 0.0, 0.0),
+                &w,
+                5.0e-4,
+            ),
+            body(
+                &Vec3::new(4.0e-4, 0.0, 0.0),
+                &Vec3::new(-0.5, 0.0, 0.0),
+                &w,
+                5.0e-4,
+            ),
         )
         .unwrap();
         assert_eq!(k.normal, Vec3::new(1.0, 0.0, 0.0));
         assert!((k.overlap - 2.0e-4).abs() < 1e-18);
         assert_eq!(k.approach_speed, 1.0);
-        assert!(sphere_sphere(
-            &Vec3::zeros(),
-            &Vec3::new(1.0, 0.0, 0.0),
-            0.5,
-            0.5,
-            &Vec3::zeros(),
-            &Vec3::zeros()
-        )
-        .is_none());
+        assert_eq!(k.tangential_velocity(), Vec3::zeros());
+        assert!((k.arm_a - 4.0e-4).abs() < 1e-18);
+        let z = Vec3::zeros();
+        let far = Vec3::new(1.0, 0.0, 0.0);
+        assert!(sphere_sphere(body(&z, &z, &z, 0.5), body(&far, &z, &z, 0.5)).is_none());
     }
 
     #[test]
     fn sphere_on_floor() {
         let floor = PlaneWall::new("floor", Vec3::zeros(), Vec3::new(0.0, 0.0, 1.0), 1).unwrap();
+        let spin = Vec3::new(0.0, 100.0, 0.0);
         let k = sphere_wall(
-            &Vec3::new(0.3, 0.2, 4.0e-4),
-            5.0e-4,
-            &Vec3::new(0.0, 0.0, -1.0),
+            body(
+                &Vec3::new(0.3, 0.2, 4.0e-4),
+                &Vec3::new(0.0, 0.0, -1.0),
+                &spin,
+                5.0e-4,
+            ),
             &floor,
         )
         .unwrap();
         assert_eq!(k.normal, Vec3::new(0.0, 0.0, -1.0));
         assert!((k.overlap - 1.0e-4).abs() < 1e-18);
         assert_eq!(k.approach_speed, 1.0);
+        // Spinning about +y, the bottom of the sphere moves along −x.
+        let vt = k.tangential_velocity();
+        assert!(
+            (vt - Vec3::new(-100.0 * 4.5e-4, 0.0, 0.0)).norm() < 1e-15,
+            "{vt}"
+        );
+    }
+
+    fn body<'a>(x: &'a Vec3, v: &'a Vec3, w: &'a Vec3, r: f64) -> BodyState<'a> {
+        BodyState {
+            position: x,
+            velocity: v,
+            spin: w,
+            radius: r,
+        }
     }
 }

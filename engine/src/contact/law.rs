@@ -1,8 +1,10 @@
 //! The composition of a contact law from its parts.
 //!
-//! A law is a normal part `N` plus an option that forbids attractive normal forces. The option is
-//! a const generic, so a run picks its whole law once (see [`crate::simulation::run`]) and the
-//! compiler removes what is off: there is no branch per contact on the choice of model.
+//! A law is a normal part `N` and three friction parts, sliding `T`, rolling `R` and torsion
+//! `O`, each either a real part or [`Off`], plus an option that forbids attractive normal
+//! forces. The parts are generic parameters and the option is a const generic, so a run picks
+//! its whole law once (see [`crate::simulation::with_law`]) and the compiler removes what is
+//! off: a part that is off has no history, no code and no branch per contact.
 //!
 //! The force-clamping option mirrors LIGGGHTS `limitForce on` and LAMMPS `limit_damping`: the
 //! total normal force is max(f_n, 0), so a damped contact ends when the force reaches zero
@@ -10,6 +12,7 @@
 
 use super::geometry::{ContactKinematics, PairProperties};
 use super::normal::NormalForce;
+use super::tangential::{FrictionPart, Off};
 use crate::Vec3;
 
 /// The result of one contact evaluation.
@@ -17,6 +20,9 @@ use crate::Vec3;
 pub struct ContactForce {
     /// The force on body a [N]; body b gets its negative.
     pub force_on_a: Vec3,
+    /// The torques on a and on b [N·m].
+    pub torque_on_a: Vec3,
+    pub torque_on_b: Vec3,
     /// The scalar normal force f_n [N], positive when repulsive.
     pub normal_force: f64,
 }
@@ -38,14 +44,44 @@ pub trait Law: Send + Sync {
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64;
 }
 
-/// A law composed of a normal part and the attractive-force option.
-#[derive(Clone, Debug)]
-pub struct ContactLaw<N, const NON_NEGATIVE: bool> {
-    pub normal: N,
+/// The history of a composed law: one field per part (zero-sized for parts that are off).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactHistory<HN, HT, HR, HO> {
+    pub normal: HN,
+    pub sliding: HT,
+    pub rolling: HR,
+    pub torsion: HO,
 }
 
-impl<N: NormalForce, const NON_NEGATIVE: bool> Law for ContactLaw<N, NON_NEGATIVE> {
-    type History = N::History;
+/// A law composed of a normal part, three friction parts and the attractive-force option.
+#[derive(Clone, Debug)]
+pub struct ContactLaw<N, T = Off, R = Off, O = Off, const NON_NEGATIVE: bool = false> {
+    pub normal: N,
+    pub sliding: T,
+    pub rolling: R,
+    pub torsion: O,
+}
+
+impl<N> ContactLaw<N> {
+    /// A law with only a normal part.
+    pub fn normal_only(normal: N) -> Self {
+        ContactLaw {
+            normal,
+            sliding: Off,
+            rolling: Off,
+            torsion: Off,
+        }
+    }
+}
+
+impl<N, T, R, O, const NON_NEGATIVE: bool> Law for ContactLaw<N, T, R, O, NON_NEGATIVE>
+where
+    N: NormalForce,
+    T: FrictionPart,
+    R: FrictionPart,
+    O: FrictionPart,
+{
+    type History = ContactHistory<N::History, T::History, R::History, O::History>;
 
     #[inline(always)]
     fn evaluate(
@@ -56,14 +92,24 @@ impl<N: NormalForce, const NON_NEGATIVE: bool> Law for ContactLaw<N, NON_NEGATIV
     ) -> ContactForce {
         let mut f_n = self
             .normal
-            .force(pair, kin.overlap, kin.approach_speed, history);
+            .force(pair, kin.overlap, kin.approach_speed, &mut history.normal);
         if NON_NEGATIVE {
             f_n = f_n.max(0.0);
         }
-        ContactForce {
+        let mut out = ContactForce {
             force_on_a: -f_n * kin.normal,
+            torque_on_a: Vec3::zeros(),
+            torque_on_b: Vec3::zeros(),
             normal_force: f_n,
-        }
+        };
+        let load = self.normal.friction_load(f_n, kin.overlap);
+        self.sliding
+            .apply(kin, pair, load, &mut history.sliding, &mut out);
+        self.rolling
+            .apply(kin, pair, load, &mut history.rolling, &mut out);
+        self.torsion
+            .apply(kin, pair, load, &mut history.torsion, &mut out);
+        out
     }
 
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64 {
@@ -79,29 +125,29 @@ mod tests {
     #[test]
     fn clamping_removes_only_attractive_forces() {
         let normal = LinearSpringDashpot::with_damping(1000.0, 1.0);
-        let kin = ContactKinematics {
-            normal: Vec3::new(1.0, 0.0, 0.0),
-            overlap: 1.0e-5,
-            approach_speed: -1.0,
-        };
+        let kin = ContactKinematics::normal_only(Vec3::new(1.0, 0.0, 0.0), 1.0e-5, -1.0);
         let pair = PairProperties {
             reduced_mass: 1.0,
             reduced_radius: 1.0,
             partner_a: 0,
             partner_b: 0,
         };
-        let free = ContactLaw::<_, false> { normal }.evaluate(&kin, &pair, &mut ());
-        let clamped = ContactLaw::<_, true> { normal }.evaluate(&kin, &pair, &mut ());
+        let mut h = ContactHistory::default();
+        let free = ContactLaw::normal_only(normal).evaluate(&kin, &pair, &mut h);
+        let clamped = ContactLaw::<_, Off, Off, Off, true> {
+            normal,
+            sliding: Off,
+            rolling: Off,
+            torsion: Off,
+        };
+        let c = clamped.evaluate(&kin, &pair, &mut h);
         assert!((free.normal_force - (0.01 - 1.0)).abs() < 1e-15);
         // Attractive force acts on a towards b, i.e. along +n.
         assert!(free.force_on_a.x > 0.0);
-        assert_eq!(clamped.normal_force, 0.0);
-        assert_eq!(clamped.force_on_a, Vec3::zeros());
-        let pushing = ContactKinematics {
-            approach_speed: 0.0,
-            ..kin
-        };
-        let r = ContactLaw::<_, true> { normal }.evaluate(&pushing, &pair, &mut ());
+        assert_eq!(c.normal_force, 0.0);
+        assert_eq!(c.force_on_a, Vec3::zeros());
+        let pushing = ContactKinematics::normal_only(Vec3::new(1.0, 0.0, 0.0), 1.0e-5, 0.0);
+        let r = clamped.evaluate(&pushing, &pair, &mut h);
         assert_eq!(r.normal_force, 0.01);
         assert_eq!(r.force_on_a, Vec3::new(-0.01, 0.0, 0.0));
     }

@@ -6,6 +6,8 @@
 pub mod geometry;
 pub mod law;
 pub mod normal;
+pub mod tangential;
+pub mod tangential_spring;
 
 pub use geometry::{ContactKinematics, PairProperties};
-pub use law::{ContactForce, ContactLaw, Law};
+pub use law::{ContactForce, ContactHistory, ContactLaw, Law};

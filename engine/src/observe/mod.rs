@@ -14,6 +14,9 @@ use crate::Vec3;
 pub struct PairResult {
     /// Force on the pair's first body [N]; the second body gets its negative.
     pub force_on_a: Vec3,
+    /// Torques on the first and the second body [N·m].
+    pub torque_on_a: Vec3,
+    pub torque_on_b: Vec3,
     /// f_n [N], positive when repulsive.
     pub normal_force: f64,
     /// δ [m]; zero when the pair does not touch.

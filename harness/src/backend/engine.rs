@@ -4,12 +4,14 @@ use super::RunStatus;
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::measure::collision::{self, TwoBodies};
+use crate::measure::motion;
 use crate::series::{Series, SeriesWriter};
 use crate::summary::{BulkSummary, Summary};
 use engine::observe::{Body, Observer, StepView};
 use engine::simulation::{self, RunError};
 use engine::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -127,8 +129,8 @@ impl Observer for Recorder {
         }
         if view.step.is_multiple_of(self.every) || view.step == view.total_steps {
             let row = match self.kind {
-                CaseKind::Collision => Self::two_body_row(view),
                 CaseKind::Bulk => Self::bulk_row(view),
+                _ => Self::two_body_row(view),
             };
             self.push(row);
         }
@@ -146,16 +148,20 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let scene = &built.scene;
     let kind = case.file.case.kind;
+    if kind == CaseKind::Loop {
+        return run_loop(case, built, &dir);
+    }
     let columns = match kind {
-        CaseKind::Collision => two_body_columns(scene.particles.len()),
         CaseKind::Bulk => BULK_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        _ => two_body_columns(scene.particles.len()),
     };
     let series_path = dir.join("series.csv");
     let writer = SeriesWriter::create(&series_path, &columns)
         .map_err(|e| format!("{}: {e}", series_path.display()))?;
     let every = case.file.output.every.unwrap_or(match kind {
-        CaseKind::Collision => 1,
         CaseKind::Bulk => (scene.steps / 200).max(1),
+        CaseKind::Motion => (scene.steps / 4000).max(1),
+        _ => 1,
     });
     let progress = (std::io::stderr().is_terminal() && scene.steps >= 20_000).then(|| {
         let p = ProgressBar::new(scene.steps);
@@ -219,7 +225,28 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
 
     let n = scene.particles.len();
     let particle_steps = (n as u64 * stats.steps) as f64;
+    let mut measured = BTreeMap::new();
     let (collision, bulk) = match kind {
+        CaseKind::Loop => unreachable!("loop cases return above"),
+        CaseKind::Motion => {
+            let expect = case
+                .file
+                .motion
+                .as_ref()
+                .map(|m| m.expect)
+                .ok_or("a motion case needs [motion]")?;
+            let geometry = motion::MotionGeometry::of(scene);
+            match motion::measure(&recorder.series, &geometry, expect) {
+                Ok(m) => measured = m,
+                Err(message) => {
+                    return Ok(RunStatus::Failed {
+                        message: format!("cannot measure the motion: {message}"),
+                        log: series_path,
+                    })
+                }
+            }
+            (None, None)
+        }
         CaseKind::Collision => {
             let bodies = TwoBodies {
                 mass: scene.particles.mass.clone(),
@@ -269,10 +296,87 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         contact_steps: stats.contact_steps,
         collision,
         bulk,
+        measured,
     };
     write_summary(&dir, &summary)?;
     Ok(RunStatus::Finished(Box::new(summary)))
 }
+
+/// Runs a loop case: the scene's law driven along the prescribed overlap path.
+fn run_loop(case: &Case, built: &BuiltCase, dir: &Path) -> Result<RunStatus, String> {
+    let path: Vec<(f64, f64)> = case
+        .file
+        .overlap_loop
+        .as_ref()
+        .ok_or("a loop case needs a [loop] path")?
+        .path
+        .iter()
+        .map(|p| (p[0], p[1]))
+        .collect();
+    let start = std::time::Instant::now();
+    let cpu0 = crate::cpu::process_seconds();
+    let samples =
+        engine::prescribed::overlap_path(&built.scene, &path).map_err(|e| e.to_string())?;
+    let (wall, cpu) = (
+        start.elapsed().as_secs_f64(),
+        crate::cpu::process_seconds() - cpu0,
+    );
+    let columns: Vec<String> = LOOP_COLUMNS.iter().map(|c| c.to_string()).collect();
+    let series_path = dir.join("series.csv");
+    let mut writer = SeriesWriter::create(&series_path, &columns)
+        .map_err(|e| format!("{}: {e}", series_path.display()))?;
+    for p in &samples {
+        writer
+            .write(&[p.time, p.overlap, p.overlap_rate, p.normal_force])
+            .map_err(|e| format!("{}: {e}", series_path.display()))?;
+    }
+    writer
+        .flush()
+        .map_err(|e| format!("{}: {e}", series_path.display()))?;
+    let fold =
+        |f: fn(f64, f64) -> f64, init: f64, get: fn(&engine::prescribed::PathSample) -> f64| {
+            samples.iter().map(get).fold(init, f)
+        };
+    let mut measured = BTreeMap::new();
+    measured.insert(
+        "max_overlap".into(),
+        fold(f64::max, f64::NEG_INFINITY, |p| p.overlap),
+    );
+    measured.insert(
+        "max_normal_force".into(),
+        fold(f64::max, f64::NEG_INFINITY, |p| p.normal_force),
+    );
+    measured.insert(
+        "min_normal_force".into(),
+        fold(f64::min, f64::INFINITY, |p| p.normal_force),
+    );
+    let steps = samples.len().saturating_sub(1) as u64;
+    let summary = Summary {
+        case: case.name().to_string(),
+        code: "engine".into(),
+        kind: CaseKind::Loop,
+        model: case.file.contact.normal.model().into(),
+        limit_force: case.file.contact.normal.limit_force(),
+        dt: built.scene.dt,
+        steps,
+        particles: 2,
+        wall_seconds: wall,
+        cpu_seconds: cpu,
+        particle_steps_per_second: 2.0 * steps as f64 / wall.max(1e-12),
+        particle_steps_per_cpu_second: 2.0 * steps as f64 / cpu.max(1e-12),
+        threads: 1,
+        neighbor_rebuilds: 0,
+        contact_steps: samples.iter().filter(|p| p.overlap > 0.0).count() as u64,
+        collision: None,
+        bulk: None,
+        measured,
+    };
+    write_summary(dir, &summary)?;
+    Ok(RunStatus::Finished(Box::new(summary)))
+}
+
+/// Column names of a loop series.
+pub const LOOP_COLUMNS: [&str; 4] = ["t", "overlap", "overlap_rate", "normal_force"];
 
 fn i_particle(i: &engine::stability::Instability) -> usize {
     use engine::stability::Instability::*;

@@ -5,7 +5,8 @@
 
 use super::lattice;
 use super::load::{Case, CaseError};
-use super::schema::{CaseKind, NormalSpec, UnstableDt};
+use super::schema::{CaseKind, MotionKind, NormalSpec, SpringSpec, UnstableDt};
+use engine::contact::tangential_spring::CoulombSpring;
 use engine::neighbor::NeighborList;
 use engine::simulation::{LawSpec, LinearDamping, NormalSpec as EngineNormal, Scene};
 use engine::state::{ParticleInit, ParticleState};
@@ -26,6 +27,83 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
             "kinetic_energy_ratio",
         ],
         CaseKind::Bulk => &["momentum_balance"],
+        CaseKind::Loop => &["loop_force_error"],
+        CaseKind::Motion => &[
+            "slip_deceleration",
+            "slip_duration",
+            "rolling_speed",
+            "acceleration",
+            "angular_acceleration",
+            "deceleration",
+            "angular_deceleration",
+        ],
+    }
+}
+
+/// The quantities a motion case measures.
+pub fn motion_quantities(kind: MotionKind) -> &'static [&'static str] {
+    match kind {
+        MotionKind::SlidingToRolling => &["slip_deceleration", "slip_duration", "rolling_speed"],
+        MotionKind::Incline => &["acceleration", "angular_acceleration"],
+        MotionKind::RollingResistance => &["deceleration"],
+        MotionKind::TorsionResistance => &["angular_deceleration"],
+    }
+}
+
+/// Validates a Coulomb spring and converts it for the engine.
+fn coulomb_spring(case: &Case, field: &str, s: &SpringSpec) -> Result<CoulombSpring, CaseError> {
+    positive(
+        case,
+        &format!("{field}.stiffness"),
+        s.stiffness,
+        "stiffness in N/m",
+    )?;
+    non_negative(
+        case,
+        &format!("{field}.damping"),
+        s.damping,
+        "damping in kg/s",
+    )?;
+    non_negative(
+        case,
+        &format!("{field}.mu_static"),
+        s.mu_static,
+        "friction coefficient",
+    )?;
+    let mu_d = s.mu_dynamic();
+    non_negative(
+        case,
+        &format!("{field}.mu_dynamic"),
+        mu_d,
+        "friction coefficient",
+    )?;
+    if mu_d > s.mu_static {
+        return Err(CaseError::new(
+            &case.path,
+            format!("{field}.mu_dynamic"),
+            format!(
+                "expected mu_dynamic ≤ mu_static = {}, got {mu_d}",
+                s.mu_static
+            ),
+        ));
+    }
+    Ok(CoulombSpring {
+        stiffness: s.stiffness,
+        damping: s.damping,
+        mu_static: s.mu_static,
+        mu_dynamic: mu_d,
+    })
+}
+
+fn non_negative(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
+    if value >= 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(CaseError::new(
+            &case.path,
+            field,
+            format!("expected a non-negative {what}, got {value}"),
+        ))
     }
 }
 
@@ -211,13 +289,13 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
                 (None, Some(e)) => LinearDamping::Restitution(*e),
                 (None, None) => LinearDamping::None,
             };
-            LawSpec {
-                normal: EngineNormal::Linear {
+            LawSpec::normal(
+                EngineNormal::Linear {
                     stiffness: *stiffness,
                     damping,
                 },
-                non_negative: *limit_force,
-            }
+                *limit_force,
+            )
         }
         NormalSpec::Hertz {
             restitution,
@@ -241,14 +319,62 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
                     }
                 }
             }
-            LawSpec {
-                normal: EngineNormal::Hertz {
+            LawSpec::normal(
+                EngineNormal::Hertz {
                     restitution: *restitution,
                 },
-                non_negative: *limit_force,
+                *limit_force,
+            )
+        }
+        NormalSpec::Luding {
+            k1,
+            k2_max,
+            kc,
+            phi_f,
+            damping,
+            constant_k2,
+            limit_force,
+        } => {
+            positive(case, "contact.normal.k1", *k1, "stiffness in N/m")?;
+            if !(k2_max > k1) || !k2_max.is_finite() {
+                return Err(CaseError::new(
+                    path,
+                    "contact.normal.k2_max",
+                    format!("expected a stiffness above k1 = {k1} N/m, got {k2_max}"),
+                ));
             }
+            non_negative(case, "contact.normal.kc", *kc, "stiffness in N/m")?;
+            if !(*phi_f > 0.0 && *phi_f <= 1.0) {
+                return Err(CaseError::new(
+                    path,
+                    "contact.normal.phi_f",
+                    format!("expected a plastic-flow fraction in (0, 1], got {phi_f}"),
+                ));
+            }
+            non_negative(case, "contact.normal.damping", *damping, "damping in kg/s")?;
+            LawSpec::normal(
+                EngineNormal::Luding {
+                    k1: *k1,
+                    k2_max: *k2_max,
+                    kc: *kc,
+                    phi_f: *phi_f,
+                    damping: *damping,
+                    constant_k2: *constant_k2,
+                },
+                *limit_force,
+            )
         }
     };
+    let mut law = law;
+    if let Some(t) = &f.contact.tangential {
+        law.sliding = Some(coulomb_spring(case, "contact.tangential", &t.spring())?);
+    }
+    if let Some(r) = &f.contact.rolling {
+        law.rolling = Some(coulomb_spring(case, "contact.rolling", r)?);
+    }
+    if let Some(o) = &f.contact.torsion {
+        law.torsion = Some(coulomb_spring(case, "contact.torsion", o)?);
+    }
 
     // Particles.
     let mut particles = ParticleState::default();
@@ -357,18 +483,77 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         walls.push(wall);
     }
 
-    if f.case.kind == CaseKind::Collision {
-        let bodies = (particles.len(), walls.len());
-        if bodies != (2, 0) && bodies != (1, 1) {
+    let bodies = (particles.len(), walls.len());
+    let bodies_ok = match f.case.kind {
+        CaseKind::Collision => bodies == (2, 0) || bodies == (1, 1),
+        CaseKind::Loop => bodies == (2, 0),
+        CaseKind::Motion => bodies == (1, 1),
+        CaseKind::Bulk => true,
+    };
+    if !bodies_ok {
+        let expected = match f.case.kind {
+            CaseKind::Collision => "two particles, or one particle and one wall",
+            CaseKind::Loop => "two particles and no wall",
+            _ => "one particle and one wall",
+        };
+        return Err(CaseError::new(
+            path,
+            "case.kind",
+            format!(
+                "a {} case needs {expected}; got {} particles and {} walls",
+                f.case.kind.as_str(),
+                bodies.0,
+                bodies.1
+            ),
+        ));
+    }
+    match (f.case.kind, &f.overlap_loop, &f.motion) {
+        (CaseKind::Loop, None, _) => {
             return Err(CaseError::new(
                 path,
-                "case.kind",
-                format!(
-                    "a collision needs two particles, or one particle and one wall; got {} \
-                     particles and {} walls",
-                    bodies.0, bodies.1
-                ),
+                "loop",
+                "a loop case needs a [loop] path",
+            ))
+        }
+        (CaseKind::Motion, _, None) => {
+            return Err(CaseError::new(
+                path,
+                "motion",
+                "a motion case needs [motion] expect",
+            ))
+        }
+        (k, Some(_), _) if k != CaseKind::Loop => {
+            return Err(CaseError::new(
+                path,
+                "loop",
+                "only a loop case takes a [loop] path",
+            ))
+        }
+        (k, _, Some(_)) if k != CaseKind::Motion => {
+            return Err(CaseError::new(
+                path,
+                "motion",
+                "only a motion case takes [motion]",
+            ))
+        }
+        _ => {}
+    }
+    if let Some(l) = &f.overlap_loop {
+        if l.path.len() < 2 {
+            return Err(CaseError::new(
+                path,
+                "loop.path",
+                "expected at least two [t, δ] points",
             ));
+        }
+        for (k, w) in l.path.windows(2).enumerate() {
+            if !(w[1][0] > w[0][0]) || w.iter().any(|p| !p[1].is_finite()) {
+                return Err(CaseError::new(
+                    path,
+                    format!("loop.path[{}]", k + 1),
+                    "expected finite points with strictly increasing times",
+                ));
+            }
         }
     }
 

@@ -7,7 +7,14 @@
 //! [[material]]      name, density [kg/m³], youngs_modulus [Pa], poisson_ratio
 //! [contact.normal]  model = "linear": stiffness [N/m], damping [kg/s] | restitution
 //!                   model = "hertz":  restitution (optional)
+//!                   model = "luding": k1, k2_max, kc, phi_f [N/m, -], damping [kg/s], constant_k2
 //!                   limit_force = false (true clamps attractive normal forces to zero)
+//! [contact.tangential] model = "sliding": stiffness, damping, mu_static, mu_dynamic
+//! [contact.rolling]    stiffness, damping, mu_static, mu_dynamic
+//! [contact.torsion]    stiffness, damping, mu_static, mu_dynamic
+//! [loop]            path = [[t, δ], ...]: a prescribed overlap path (kind = "loop")
+//! [motion]          expect = "sliding_to_rolling" | "incline" | "rolling_resistance" |
+//!                   "torsion_resistance" (kind = "motion")
 //! [[particle]]      material, radius [m], position [m], velocity [m/s], angular_velocity [rad/s]
 //! [[lattice]]       material, radius, origin, spacing, count, velocity_jitter, seed
 //! [[wall]]          name, point [m], normal, material (optional; rigid without)
@@ -37,6 +44,9 @@ pub struct CaseFile {
     pub walls: Vec<WallSpec>,
     #[serde(default)]
     pub output: OutputSpec,
+    #[serde(rename = "loop")]
+    pub overlap_loop: Option<LoopSpec>,
+    pub motion: Option<MotionSpec>,
     /// `[verify]`: relative tolerances by quantity name, overriding the defaults, e.g.
     /// `restitution = 1e-3`.
     #[serde(default)]
@@ -61,6 +71,10 @@ pub enum CaseKind {
     Collision,
     /// Many particles; measured by energies, contacts and throughput.
     Bulk,
+    /// Two bodies whose overlap follows a prescribed path; measures the force along it.
+    Loop,
+    /// One sphere moving on a wall under gravity and friction; measures its accelerations.
+    Motion,
 }
 
 impl CaseKind {
@@ -68,8 +82,40 @@ impl CaseKind {
         match self {
             CaseKind::Collision => "collision",
             CaseKind::Bulk => "bulk",
+            CaseKind::Loop => "loop",
+            CaseKind::Motion => "motion",
         }
     }
+}
+
+/// `[loop]`: the prescribed overlap δ(t), piecewise linear through the points.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoopSpec {
+    /// [[t (s), δ (m)], ...], t strictly increasing.
+    pub path: Vec<[f64; 2]>,
+}
+
+/// `[motion]`: which closed form the motion of the sphere is measured against.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    pub expect: MotionKind,
+}
+
+/// The closed-form motions of a sphere on a wall.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionKind {
+    /// Thrown without spin: slides at deceleration μ_d·g until it rolls at 5/7 of v0.
+    SlidingToRolling,
+    /// Released on a plane tilted against gravity: rolls at (5/7)·g·sinθ if tanθ ≤ 3.5·μ_s,
+    /// else slides at g·(sinθ − μ_d·cosθ).
+    Incline,
+    /// Rolling without slip, slowed by rolling resistance at (5/7)·μ_r·g.
+    RollingResistance,
+    /// Spinning about the wall normal, slowed by torsion resistance at (5/2)·μ_o·g/r.
+    TorsionResistance,
 }
 
 /// `[time]`
@@ -144,11 +190,71 @@ pub struct MaterialSpec {
     pub poisson_ratio: Option<f64>,
 }
 
-/// `[contact]`
+/// `[contact]`: the parts of the contact law; a part left out is off.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSpec {
     pub normal: NormalSpec,
+    pub tangential: Option<TangentialSpec>,
+    pub rolling: Option<SpringSpec>,
+    pub torsion: Option<SpringSpec>,
+}
+
+/// `[contact.tangential]`
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TangentialSpec {
+    pub model: TangentialModel,
+    /// k_t [N/m].
+    pub stiffness: f64,
+    /// γ_t [kg/s].
+    #[serde(default)]
+    pub damping: f64,
+    /// μ_s [-].
+    pub mu_static: f64,
+    /// μ_d [-]; μ_s when absent.
+    pub mu_dynamic: Option<f64>,
+}
+
+impl SpringSpec {
+    /// μ_d, defaulting to μ_s.
+    pub fn mu_dynamic(&self) -> f64 {
+        self.mu_dynamic.unwrap_or(self.mu_static)
+    }
+}
+
+/// The tangential models.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TangentialModel {
+    /// A tangential spring with static and dynamic Coulomb limits.
+    Sliding,
+}
+
+impl TangentialSpec {
+    pub fn spring(&self) -> SpringSpec {
+        SpringSpec {
+            stiffness: self.stiffness,
+            damping: self.damping,
+            mu_static: self.mu_static,
+            mu_dynamic: self.mu_dynamic,
+        }
+    }
+}
+
+/// A Coulomb spring: the parameters of sliding, rolling and torsion resistance.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringSpec {
+    /// k [N/m].
+    pub stiffness: f64,
+    /// γ [kg/s].
+    #[serde(default)]
+    pub damping: f64,
+    /// μ_s [-].
+    pub mu_static: f64,
+    /// μ_d [-]; μ_s when absent.
+    pub mu_dynamic: Option<f64>,
 }
 
 /// `[contact.normal]`
@@ -172,6 +278,26 @@ pub enum NormalSpec {
         #[serde(default)]
         limit_force: bool,
     },
+    /// Luding's adhesive elasto-plastic hysteretic law.
+    Luding {
+        /// k1 [N/m], loading.
+        k1: f64,
+        /// k̂2 [N/m], the largest un/re-loading stiffness.
+        k2_max: f64,
+        /// kc [N/m], adhesion.
+        #[serde(default)]
+        kc: f64,
+        /// φ_f [-], the plastic-flow overlap fraction.
+        phi_f: f64,
+        /// γ0 [kg/s].
+        #[serde(default)]
+        damping: f64,
+        /// Keep k2 = k̂2 instead of growing it with δ_max.
+        #[serde(default)]
+        constant_k2: bool,
+        #[serde(default)]
+        limit_force: bool,
+    },
 }
 
 impl NormalSpec {
@@ -179,22 +305,15 @@ impl NormalSpec {
         match self {
             NormalSpec::Linear { .. } => "linear",
             NormalSpec::Hertz { .. } => "hertz",
+            NormalSpec::Luding { .. } => "luding",
         }
     }
 
     pub fn limit_force(&self) -> bool {
         match self {
-            NormalSpec::Linear { limit_force, .. } | NormalSpec::Hertz { limit_force, .. } => {
-                *limit_force
-            }
-        }
-    }
-
-    pub fn restitution(&self) -> Option<f64> {
-        match self {
-            NormalSpec::Linear { restitution, .. } | NormalSpec::Hertz { restitution, .. } => {
-                *restitution
-            }
+            NormalSpec::Linear { limit_force, .. }
+            | NormalSpec::Hertz { limit_force, .. }
+            | NormalSpec::Luding { limit_force, .. } => *limit_force,
         }
     }
 }

@@ -42,6 +42,9 @@ pub struct CollisionSummary {
     /// Approach and separation normal speeds [m/s].
     pub approach_speed: f64,
     pub separation_speed: f64,
+    /// Whether the bodies were still in contact at the end of the run: they stuck, and the
+    /// restitution is 0 and the durations are lower bounds.
+    pub stuck: bool,
 }
 
 fn vec_at(series: &Series, row: usize, names: [&str; 3]) -> Result<Vec3, String> {
@@ -69,6 +72,59 @@ fn names(s: &[String; 3]) -> [&str; 3] {
     [s[0].as_str(), s[1].as_str(), s[2].as_str()]
 }
 
+/// The summary of bodies that never separate: e = 0.
+fn stuck(
+    series: &Series,
+    bodies: &TwoBodies,
+    t: &[f64],
+    delta: &[f64],
+    force: &[f64],
+    first: usize,
+) -> Result<CollisionSummary, String> {
+    let before = first - 1;
+    let end = t.len() - 1;
+    let start = crossing(t[before], delta[before], t[first], delta[first]);
+    let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok(CollisionSummary {
+        restitution: 0.0,
+        contact_duration: t[end] - start,
+        force_duration: t[end] - start,
+        max_overlap: max(&delta[first..]),
+        max_normal_force: max(&force[first..]),
+        kinetic_energy_before: kinetic_energy(series, bodies, before)?,
+        kinetic_energy_after: kinetic_energy(series, bodies, end)?,
+        contact_start: start,
+        approach_speed: approach_speed(series, bodies, before)?,
+        separation_speed: 0.0,
+        stuck: true,
+    })
+}
+
+/// Translational plus rotational kinetic energy at a row.
+fn kinetic_energy(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64, String> {
+    let mut e = 0.0;
+    for (b, (m, i)) in bodies.mass.iter().zip(&bodies.inertia).enumerate() {
+        let v = vec_at(series, row, names(&body(b + 1, 'v', true)))?;
+        let w = vec_at(series, row, names(&body(b + 1, 'w', true)))?;
+        e += 0.5 * m * v.norm_squared() + 0.5 * i * w.norm_squared();
+    }
+    Ok(e)
+}
+
+/// The normal relative speed at a row, positive when approaching.
+fn approach_speed(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64, String> {
+    let v1 = vec_at(series, row, names(&body(1, 'v', true)))?;
+    match bodies.wall_normal {
+        Some(n) => Ok(-v1.dot(&n)),
+        None => {
+            let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
+            let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
+            let v2 = vec_at(series, row, names(&body(2, 'v', true)))?;
+            Ok((v1 - v2).dot(&(x2 - x1).normalize()))
+        }
+    }
+}
+
 /// Zero crossing of the line through (t0, y0) and (t1, y1).
 fn crossing(t0: f64, y0: f64, t1: f64, y1: f64) -> f64 {
     t0 + (t1 - t0) * y0 / (y0 - y1)
@@ -90,11 +146,10 @@ pub fn measure(series: &Series, bodies: &TwoBodies) -> Result<CollisionSummary, 
     if first == 0 {
         return Err("the bodies touch at the first row; start them apart".into());
     }
-    let last = first
-        + delta[first..]
-            .iter()
-            .position(|&d| d <= 0.0)
-            .ok_or("the contact has not ended when the run ends; run longer")?;
+    let Some(open) = delta[first..].iter().position(|&d| d <= 0.0) else {
+        return stuck(series, bodies, &t, &delta, &force, first);
+    };
+    let last = first + open;
     let (before, after) = (first - 1, last);
     let start = crossing(t[before], delta[before], t[first], delta[first]);
     let end = crossing(t[last - 1], delta[last - 1], t[last], delta[last]);
@@ -110,34 +165,11 @@ pub fn measure(series: &Series, bodies: &TwoBodies) -> Result<CollisionSummary, 
         Some(k) => t[k],
     };
 
-    let kinetic = |row: usize| -> Result<f64, String> {
-        let mut e = 0.0;
-        for (b, (m, i)) in bodies.mass.iter().zip(&bodies.inertia).enumerate() {
-            let v = vec_at(series, row, names(&body(b + 1, 'v', true)))?;
-            let w = vec_at(series, row, names(&body(b + 1, 'w', true)))?;
-            e += 0.5 * m * v.norm_squared() + 0.5 * i * w.norm_squared();
-        }
-        Ok(e)
-    };
-    // Normal relative speed, positive when approaching.
-    let approach = |row: usize| -> Result<f64, String> {
-        let v1 = vec_at(series, row, names(&body(1, 'v', true)))?;
-        match bodies.wall_normal {
-            Some(n) => Ok(-v1.dot(&n)),
-            None => {
-                let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
-                let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
-                let v2 = vec_at(series, row, names(&body(2, 'v', true)))?;
-                let n = (x2 - x1).normalize();
-                Ok((v1 - v2).dot(&n))
-            }
-        }
-    };
-    let approach_speed = approach(before)?;
-    let separation_speed = -approach(after)?;
+    let approach = approach_speed(series, bodies, before)?;
+    let separation_speed = -approach_speed(series, bodies, after)?;
     let window = &delta[first..last];
     Ok(CollisionSummary {
-        restitution: separation_speed / approach_speed,
+        restitution: separation_speed / approach,
         contact_duration: end - start,
         force_duration: force_end - start,
         max_overlap: window.iter().copied().fold(f64::NEG_INFINITY, f64::max),
@@ -145,10 +177,11 @@ pub fn measure(series: &Series, bodies: &TwoBodies) -> Result<CollisionSummary, 
             .iter()
             .copied()
             .fold(f64::NEG_INFINITY, f64::max),
-        kinetic_energy_before: kinetic(before)?,
-        kinetic_energy_after: kinetic(after)?,
+        kinetic_energy_before: kinetic_energy(series, bodies, before)?,
+        kinetic_energy_after: kinetic_energy(series, bodies, after)?,
         contact_start: start,
-        approach_speed,
+        approach_speed: approach,
         separation_speed,
+        stuck: false,
     })
 }

@@ -6,12 +6,14 @@
 //! | linear, `limit_force` | closed form, contact ends at f_n = 0 (Schwager & Pöschel) |
 //! | Hertz, elastic | Johnson's closed form (§1) |
 //! | Hertz, damped | fine RK4 solution of the same law ([`super::ode`]) |
+//! | Luding, undamped | the four-phase closed form of [`super::luding`] |
 //!
 //! The kinetic-energy ratio after/before is e² for these central impacts without rotation.
 //! Masses, radii and moduli are recomputed here from the case file, not taken from the engine.
 
 use super::hertz::HertzImpact;
 use super::linear_dashpot::{damping_for_restitution, LinearImpact};
+use super::luding::{self, LudingLaw};
 use super::ode;
 use super::Reference;
 use crate::case::schema::{CaseFile, NormalSpec};
@@ -154,6 +156,43 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
                 e * e,
                 "e² (central impact)",
             ));
+        }
+        NormalSpec::Luding {
+            k1,
+            k2_max,
+            kc,
+            phi_f,
+            damping,
+            constant_k2,
+            ..
+        } => {
+            if *damping != 0.0 {
+                return Err("no closed form for a damped Luding collision".into());
+            }
+            let law = LudingLaw {
+                k1: *k1,
+                k2_max: *k2_max,
+                kc: *kc,
+                phi_f: *phi_f,
+                damping: 0.0,
+                constant_k2: *constant_k2,
+            };
+            let i = luding::impact(&law, p.reduced_mass, p.reduced_radius, p.speed);
+            let src = "closed form, Luding's law without viscosity (loading, unloading, tension)";
+            refs.push(reference("restitution", i.restitution, src));
+            refs.push(reference("max_overlap", i.max_overlap, src));
+            refs.push(reference("max_normal_force", i.max_force, src));
+            if !i.sticks {
+                refs.push(reference("force_duration", i.force_duration, src));
+                refs.push(reference(
+                    "kinetic_energy_ratio",
+                    i.restitution.powi(2),
+                    src,
+                ));
+            }
+            if let Some(tc) = i.contact_duration {
+                refs.push(reference("contact_duration", tc, src));
+            }
         }
         NormalSpec::Hertz {
             restitution,

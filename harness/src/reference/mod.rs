@@ -8,12 +8,16 @@
 //! - [`hertz`]: Hertz's elastic impact (Johnson 1985).
 //! - [`ode`]: a fine RK4 solution of a two-body normal-force ODE, for laws without a closed form
 //!   (damped Hertz).
+//! - [`luding`]: Luding's piecewise law and its plastic and adhesive collisions.
+//! - [`motion`]: a sphere sliding, rolling and spinning on a wall.
 //! - [`collision`]: the references of a collision case, chosen from its law.
 
 pub mod collision;
 pub mod gamma;
 pub mod hertz;
 pub mod linear_dashpot;
+pub mod luding;
+pub mod motion;
 pub mod ode;
 
 /// A reference value and where it comes from.

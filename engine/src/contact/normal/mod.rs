@@ -5,9 +5,11 @@
 
 pub mod hertz;
 pub mod linear;
+pub mod luding;
 
 pub use hertz::Hertz;
 pub use linear::LinearSpringDashpot;
+pub use luding::LudingHysteretic;
 
 use super::PairProperties;
 
@@ -24,6 +26,13 @@ pub trait NormalForce: Send + Sync {
         approach_speed: f64,
         history: &mut Self::History,
     ) -> f64;
+
+    /// The normal load of the Coulomb limits of the friction parts [N]: |f_n| unless the law
+    /// measures it otherwise (Luding's adhesive law measures it from the adhesive branch).
+    #[inline(always)]
+    fn friction_load(&self, normal_force: f64, _overlap: f64) -> f64 {
+        normal_force.abs()
+    }
 
     /// The largest contact stiffness dF/dδ [N/m] this law reaches for the given pair at overlap δ,
     /// used for the stability limit and the time-step advice.

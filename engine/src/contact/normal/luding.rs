@@ -1,0 +1,167 @@
+//! Luding's adhesive elasto-plastic hysteretic normal force.
+//!
+//! f_n = f_hys + γ0·δ̇, with three branches (Luding, Granular Matter 10 (2008) 235, eq. 6):
+//!
+//! | branch | f_hys | when |
+//! |---|---|---|
+//! | virgin loading | k1·δ | k2·(δ − δ0) ≥ k1·δ |
+//! | un-/re-loading | k2·(δ − δ0) | k1·δ > k2·(δ − δ0) > −kc·δ |
+//! | tension (adhesive) | −kc·δ | k2·(δ − δ0) ≤ −kc·δ |
+//!
+//! - δ_max is the largest overlap of the contact; the force-free overlap is δ0 = (1 − k1/k2)·δ_max.
+//! - The un/re-loading stiffness grows with δ_max (eq. 8):
+//!   k2(δ_max) = k1 + (k̂2 − k1)·δ_max/δ*_max, capped at k̂2 = `k2_max`, with the plastic-flow
+//!   limit δ*_max = k̂2/(k̂2 − k1)·φ_f·a12 (eq. 7) and a12 = 2·R* = 2·a1·a2/(a1 + a2) (2r against
+//!   a wall), as in Yade's `LudingPM` and MercuryDPM. With `constant_k2`, k2 = k̂2 always.
+//! - On the tensile branch δ_max is reset to (k2 + kc)/(k2 − k1)·δ, so that the branches meet
+//!   where the contact now is (Singh, Magnanimo & Luding 2013, eq. 9; MercuryDPM does the same).
+//! - The normal load of the Coulomb limits is measured from the adhesive branch, f_n + kc·δ
+//!   (WooDEM's Luding law, physics.md §2.3): an adhesive contact resists sliding even at zero
+//!   net normal force.
+//!
+//! Requires k1 < k̂2. physics.md §2.1.
+
+use super::NormalForce;
+use crate::contact::PairProperties;
+
+/// The adhesive elasto-plastic law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LudingHysteretic {
+    /// k1 [N/m], loading.
+    pub k1: f64,
+    /// k̂2 [N/m], the largest un/re-loading stiffness.
+    pub k2_max: f64,
+    /// kc [N/m], adhesion.
+    pub kc: f64,
+    /// γ0 [kg/s], normal viscous damping.
+    pub damping: f64,
+    /// k̂2/(k̂2 − k1)·φ_f, so that δ*_max = this·a12; zero keeps k2 = k̂2.
+    plastic_limit_factor: f64,
+}
+
+/// The state of one Luding contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LudingHistory {
+    /// δ_max [m].
+    pub max_overlap: f64,
+}
+
+impl LudingHysteretic {
+    /// A law with k2 growing with δ_max (φ_f > 0), or constant k2 = k̂2 when `constant_k2`.
+    pub fn new(k1: f64, k2_max: f64, kc: f64, phi_f: f64, damping: f64, constant_k2: bool) -> Self {
+        LudingHysteretic {
+            k1,
+            k2_max,
+            kc,
+            damping,
+            plastic_limit_factor: if constant_k2 {
+                0.0
+            } else {
+                k2_max / (k2_max - k1) * phi_f
+            },
+        }
+    }
+
+    /// k2(δ_max) for a contact with a12 = 2R*.
+    #[inline(always)]
+    pub fn unloading_stiffness(&self, max_overlap: f64, a12: f64) -> f64 {
+        let limit = self.plastic_limit_factor * a12;
+        if max_overlap >= limit {
+            self.k2_max
+        } else {
+            self.k1 + (self.k2_max - self.k1) * max_overlap / limit
+        }
+    }
+}
+
+impl NormalForce for LudingHysteretic {
+    type History = LudingHistory;
+
+    #[inline(always)]
+    fn force(
+        &self,
+        pair: &PairProperties,
+        overlap: f64,
+        approach_speed: f64,
+        h: &mut LudingHistory,
+    ) -> f64 {
+        if overlap > h.max_overlap {
+            h.max_overlap = overlap;
+        }
+        let k2 = self.unloading_stiffness(h.max_overlap, 2.0 * pair.reduced_radius);
+        let delta0 = (1.0 - self.k1 / k2) * h.max_overlap;
+        let mut f = k2 * (overlap - delta0);
+        let loading = self.k1 * overlap;
+        let tension = -self.kc * overlap;
+        if f >= loading {
+            f = loading;
+        } else if f <= tension {
+            f = tension;
+            h.max_overlap = (k2 + self.kc) / (k2 - self.k1) * overlap;
+        }
+        f + self.damping * approach_speed
+    }
+
+    #[inline(always)]
+    fn friction_load(&self, normal_force: f64, overlap: f64) -> f64 {
+        (normal_force + self.kc * overlap).abs()
+    }
+
+    fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
+        self.k2_max.max(self.k1).max(self.kc)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pair() -> PairProperties {
+        PairProperties {
+            reduced_mass: 1.0,
+            reduced_radius: 0.5,
+            partner_a: 0,
+            partner_b: 0,
+        }
+    }
+
+    /// Load to 1, unload into tension, reload beyond: the textbook loop with constant k2.
+    #[test]
+    fn branches_with_constant_k2() {
+        let law = LudingHysteretic::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
+        let mut h = LudingHistory::default();
+        let f = |d: f64, h: &mut LudingHistory| law.force(&pair(), d, 0.0, h);
+        assert_eq!(f(0.5, &mut h), 0.5);
+        assert_eq!(f(1.0, &mut h), 1.0);
+        // Unloading on k2 = 2 from δ0 = 0.5.
+        assert_eq!(f(0.75, &mut h), 0.5);
+        assert_eq!(f(0.5, &mut h), 0.0);
+        // k2(δ − δ0) = −kc·δ at δ_min = (k2 − k1)/(k2 + kc)·δ_max = 0.4.
+        assert!((f(0.4, &mut h) + 0.2).abs() < 1e-15);
+        // Below δ_min: the tensile branch −kc·δ, and δ_max follows.
+        assert!((f(0.2, &mut h) + 0.1).abs() < 1e-15);
+        assert!((h.max_overlap - 2.5 / 1.0 * 0.2).abs() < 1e-15);
+        // Reload on k2 from the new δ0 = 0.25, up to the loading line, then along it.
+        assert!((f(0.4, &mut h) - 0.3).abs() < 1e-15);
+        assert!((f(1.2, &mut h) - 1.2).abs() < 1e-15);
+        assert_eq!(h.max_overlap, 1.2);
+    }
+
+    #[test]
+    fn k2_grows_with_the_largest_overlap_up_to_k2_max() {
+        let law = LudingHysteretic::new(1.0, 3.0, 0.0, 0.1, 0.0, false);
+        let a12 = 1.0;
+        // δ*_max = 3/2 · 0.1 · 1 = 0.15.
+        assert_eq!(law.unloading_stiffness(0.0, a12), 1.0);
+        assert!((law.unloading_stiffness(0.075, a12) - 2.0).abs() < 1e-15);
+        assert!((law.unloading_stiffness(0.15, a12) - 3.0).abs() < 1e-15);
+        assert_eq!(law.unloading_stiffness(1.0, a12), 3.0);
+    }
+
+    #[test]
+    fn friction_load_is_measured_from_the_adhesive_branch() {
+        let law = LudingHysteretic::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
+        assert_eq!(law.friction_load(-0.1, 0.2), 0.0);
+        assert_eq!(law.friction_load(0.3, 0.2), 0.4);
+    }
+}

@@ -1,0 +1,43 @@
+//! Rolling resistance: a Coulomb spring on the rolling velocity.
+//!
+//! v_r = −a·n × (ω_a − ω_b), with a = R* = a_i·a_j/(a_i + a_j) the reduced radius (R* = r
+//! against a wall). The spring is projected into the tangent plane and limited like the sliding
+//! spring ([`crate::contact::tangential_spring`]), with its own k_r, γ_r, μ_r,s and μ_r,d. Its
+//! force is a pseudo-force: it only yields the torques a·n × f_r on a and −a·n × f_r on b.
+//! Source: Luding, EJECE 12 (2008) 785, objective rolling velocity; MercuryDPM
+//! `FrictionInteraction` (which uses 2R* where this uses R*); physics.md §2.4.
+
+use super::FrictionPart;
+use crate::contact::geometry::{ContactKinematics, PairProperties};
+use crate::contact::law::ContactForce;
+use crate::contact::tangential_spring::{CoulombSpring, SpringState};
+
+/// Rolling resistance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RollingResistance {
+    pub spring: CoulombSpring,
+    pub dt: f64,
+}
+
+impl FrictionPart for RollingResistance {
+    type History = SpringState;
+
+    #[inline(always)]
+    fn apply(
+        &self,
+        kin: &ContactKinematics,
+        pair: &PairProperties,
+        load: f64,
+        h: &mut SpringState,
+        out: &mut ContactForce,
+    ) {
+        let n = kin.normal;
+        let a = pair.reduced_radius;
+        let v = -a * n.cross(&kin.relative_spin());
+        let projected = h.elongation - h.elongation.dot(&n) * n;
+        let f = self.spring.update(h, projected, v, load, self.dt);
+        let torque = a * n.cross(&f);
+        out.torque_on_a += torque;
+        out.torque_on_b -= torque;
+    }
+}

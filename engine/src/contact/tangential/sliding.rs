@@ -1,0 +1,48 @@
+//! Sliding friction: a tangential Coulomb spring at the contact point.
+//!
+//! With v_t the tangential relative velocity of the contact point (see
+//! [`crate::contact::geometry`]), the spring ξ is projected into the current tangent plane,
+//! ξ ← ξ − (ξ·n)·n, advanced by v_t·Δt, and limited as in [`crate::contact::tangential_spring`]:
+//! f_t = −k_t·ξ − γ_t·v_t while |f_t| ≤ μ_s·f, else μ_d·f along the trial force.
+//!
+//! The force f_t acts on a at the contact point and −f_t on b, so the torques are
+//! (r_a − δ/2)·n × f_t on a and (r_b − δ/2)·n × f_t on b.
+//! Source: Luding, EJECE 12 (2008) 785, eqs. for the tangential force; MercuryDPM
+//! `SlidingFrictionInteraction`; physics.md §2.3.
+
+use super::FrictionPart;
+use crate::contact::geometry::{ContactKinematics, PairProperties};
+use crate::contact::law::ContactForce;
+use crate::contact::tangential_spring::{CoulombSpring, SpringState};
+
+/// Sliding friction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlidingFriction {
+    pub spring: CoulombSpring,
+    /// The run's time step Δt [s].
+    pub dt: f64,
+}
+
+impl FrictionPart for SlidingFriction {
+    type History = SpringState;
+
+    #[inline(always)]
+    fn apply(
+        &self,
+        kin: &ContactKinematics,
+        _: &PairProperties,
+        load: f64,
+        h: &mut SpringState,
+        out: &mut ContactForce,
+    ) {
+        let n = kin.normal;
+        let projected = h.elongation - h.elongation.dot(&n) * n;
+        let f = self
+            .spring
+            .update(h, projected, kin.tangential_velocity(), load, self.dt);
+        let arm_cross = n.cross(&f);
+        out.force_on_a += f;
+        out.torque_on_a += kin.arm_a * arm_cross;
+        out.torque_on_b += kin.arm_b * arm_cross;
+    }
+}

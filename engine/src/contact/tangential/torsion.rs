@@ -1,0 +1,42 @@
+//! Torsion resistance: a Coulomb spring on the relative spin about the normal.
+//!
+//! v_o = a·(n·(ω_a − ω_b))·n, with a = R* the reduced radius (r against a wall). The spring is
+//! projected onto the current normal, ξ ← (ξ·n)·n, and limited like the sliding spring
+//! ([`crate::contact::tangential_spring`]), with its own k_o, γ_o, μ_o,s and μ_o,d. It yields
+//! the torques a·f_o on a and −a·f_o on b.
+//! Source: Luding, EJECE 12 (2008) 785, spin velocity; MercuryDPM `FrictionInteraction`;
+//! physics.md §2.4.
+
+use super::FrictionPart;
+use crate::contact::geometry::{ContactKinematics, PairProperties};
+use crate::contact::law::ContactForce;
+use crate::contact::tangential_spring::{CoulombSpring, SpringState};
+
+/// Torsion resistance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TorsionResistance {
+    pub spring: CoulombSpring,
+    pub dt: f64,
+}
+
+impl FrictionPart for TorsionResistance {
+    type History = SpringState;
+
+    #[inline(always)]
+    fn apply(
+        &self,
+        kin: &ContactKinematics,
+        pair: &PairProperties,
+        load: f64,
+        h: &mut SpringState,
+        out: &mut ContactForce,
+    ) {
+        let n = kin.normal;
+        let a = pair.reduced_radius;
+        let v = a * kin.relative_spin().dot(&n) * n;
+        let projected = h.elongation.dot(&n) * n;
+        let f = self.spring.update(h, projected, v, load, self.dt);
+        out.torque_on_a += a * f;
+        out.torque_on_b -= a * f;
+    }
+}

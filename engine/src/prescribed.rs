@@ -1,0 +1,96 @@
+//! Prescribed motion: a scene's contact law driven along a given overlap path.
+//!
+//! For loading–unloading loops of history-dependent laws (Luding's hysteretic law), the two
+//! bodies of a scene do not move under their forces; their relative normal position follows a
+//! piecewise-linear path δ(t) instead. At every step t_k = t_0 + k·Δt the law is evaluated with
+//! δ(t_k), the path's slope as δ̇, and the contact's history, exactly as the time step would
+//! (same composed law, same history handling: created at first touch, dropped at δ ≤ 0).
+
+use crate::contact::{ContactKinematics, Law, PairProperties};
+use crate::material::{reduced_mass, reduced_radius};
+use crate::simulation::{with_law, LawVisitor, RunError, Scene};
+use crate::Vec3;
+
+/// One sample of a driven contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathSample {
+    pub time: f64,
+    pub overlap: f64,
+    pub overlap_rate: f64,
+    pub normal_force: f64,
+}
+
+/// The overlap and its slope at time t on a piecewise-linear path of (t, δ) points.
+pub fn path_at(path: &[(f64, f64)], t: f64) -> (f64, f64) {
+    let k = path
+        .windows(2)
+        .position(|w| t < w[1].0)
+        .unwrap_or(path.len().saturating_sub(2));
+    let (t0, d0) = path[k];
+    let (t1, d1) = path[k + 1];
+    let slope = (d1 - d0) / (t1 - t0);
+    (d0 + slope * (t - t0), slope)
+}
+
+/// Drives the contact between the scene's first two particles along `path`, with the scene's
+/// law and time step.
+pub fn overlap_path(scene: &Scene, path: &[(f64, f64)]) -> Result<Vec<PathSample>, RunError> {
+    if scene.particles.len() < 2 || path.len() < 2 {
+        return Err(RunError::InvalidScene(
+            "a prescribed path needs two particles and two points".into(),
+        ));
+    }
+    struct Driver<'a> {
+        scene: &'a Scene,
+        path: &'a [(f64, f64)],
+    }
+    impl LawVisitor for Driver<'_> {
+        type Output = Vec<PathSample>;
+        fn visit<L: Law + 'static>(self, law: L) -> Vec<PathSample> {
+            let s = &self.scene.particles;
+            let pair = PairProperties {
+                reduced_mass: reduced_mass(s.mass[0], s.mass[1]),
+                reduced_radius: reduced_radius(s.radius[0], s.radius[1]),
+                partner_a: s.material[0],
+                partner_b: s.material[1],
+            };
+            let (t0, t_end) = (self.path[0].0, self.path[self.path.len() - 1].0);
+            let dt = self.scene.dt;
+            let steps = ((t_end - t0) / dt).round() as u64;
+            let mut history = L::History::default();
+            let mut out = Vec::with_capacity(steps as usize + 1);
+            for k in 0..=steps {
+                let time = t0 + k as f64 * dt;
+                let (overlap, rate) = path_at(self.path, time);
+                let normal_force = if overlap > 0.0 {
+                    let kin = ContactKinematics::normal_only(Vec3::x(), overlap, rate);
+                    law.evaluate(&kin, &pair, &mut history).normal_force
+                } else {
+                    history = L::History::default();
+                    0.0
+                };
+                out.push(PathSample {
+                    time,
+                    overlap,
+                    overlap_rate: rate,
+                    normal_force,
+                });
+            }
+            out
+        }
+    }
+    with_law(scene, Driver { scene, path })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn path_interpolates_and_reports_the_segment_slope() {
+        let path = [(0.0, 0.0), (1.0, 2.0), (3.0, -2.0)];
+        assert_eq!(path_at(&path, 0.5), (1.0, 2.0));
+        assert_eq!(path_at(&path, 1.0), (2.0, -2.0));
+        assert_eq!(path_at(&path, 3.0), (-2.0, -2.0));
+    }
+}

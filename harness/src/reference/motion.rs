@@ -1,0 +1,105 @@
+//! Closed forms for a sphere on a plane wall with Coulomb friction and rolling and torsion
+//! resistance (rigid-body mechanics of a solid sphere, I = (2/5)·m·r²).
+//!
+//! With g_n the component of gravity into the wall and g_t its component along it:
+//! - **sliding to rolling** (thrown at v0 without spin): the contact slides, so friction μ_d·m·g_n
+//!   decelerates at μ_d·g_n and spins the sphere up at (5/2)·μ_d·g_n/r, until v = r·ω at
+//!   t* = 2·v0/(7·μ_d·g_n), after which it rolls at 5·v0/7;
+//! - **incline** (released at rest): rolling without slip needs a friction force (2/7)·m·g_t, so
+//!   the sphere rolls at a = (5/7)·g_t, α = a/r while g_t/g_n ≤ (7/2)·μ_s; otherwise it slides
+//!   at a = g_t − μ_d·g_n with α = (5/2)·μ_d·g_n/r;
+//! - **rolling resistance** (rolling at v0 = r·ω0): the torque a·μ_r·m·g_n, with a = R* = r for a
+//!   wall, slows the rolling sphere (friction keeps v = r·ω) at (5/7)·μ_r·g_n·a/r;
+//! - **torsion resistance** (spinning at ω0 about the normal): the torque a·μ_o·m·g_n slows the
+//!   spin at (5/2)·μ_o·g_n·a/r².
+
+use super::Reference;
+use crate::case::schema::{CaseFile, MotionKind};
+use engine::Vec3;
+
+fn reference(quantity: &str, value: f64, source: &str) -> Reference {
+    Reference {
+        quantity: quantity.into(),
+        value,
+        source: source.into(),
+    }
+}
+
+/// The references of a motion case.
+pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
+    let kind = file
+        .motion
+        .as_ref()
+        .ok_or("a motion case needs [motion]")?
+        .expect;
+    let (p, w) = match (file.particles.as_slice(), file.walls.as_slice()) {
+        ([p], [w]) => (p, w),
+        _ => return Err("a motion case needs one particle and one wall".into()),
+    };
+    let n = Vec3::from(w.normal).normalize();
+    let g = Vec3::from(file.scene.gravity);
+    let g_n = -g.dot(&n);
+    if !(g_n > 0.0) {
+        return Err("gravity must press the sphere onto the wall".into());
+    }
+    let g_t = (g + g_n * n).norm();
+    let r = p.radius;
+    let a = r; // R* against a wall.
+    let v0 = Vec3::from(p.velocity);
+    let v0_t = (v0 - v0.dot(&n) * n).norm();
+    let tangential = file.contact.tangential.as_ref();
+    let need = |what: &str| format!("a {what} motion needs [contact.{what}]");
+    let mut refs = Vec::new();
+    match kind {
+        MotionKind::SlidingToRolling => {
+            let mu = tangential.ok_or(need("tangential"))?.spring().mu_dynamic();
+            let src =
+                "rigid sphere sliding then rolling: a = μ_d·g_n, t* = 2v0/(7μ_d·g_n), v = 5v0/7";
+            refs.push(reference("slip_deceleration", mu * g_n, src));
+            refs.push(reference(
+                "slip_duration",
+                2.0 * v0_t / (7.0 * mu * g_n),
+                src,
+            ));
+            refs.push(reference("rolling_speed", 5.0 / 7.0 * v0_t, src));
+        }
+        MotionKind::Incline => {
+            let spring = tangential.ok_or(need("tangential"))?.spring();
+            if g_t / g_n <= 3.5 * spring.mu_static {
+                let src = "rolling without slip down an incline (tanθ ≤ 3.5μ_s): a = (5/7)·g_t";
+                refs.push(reference("acceleration", 5.0 / 7.0 * g_t, src));
+                refs.push(reference("angular_acceleration", 5.0 / 7.0 * g_t / r, src));
+            } else {
+                let mu = spring.mu_dynamic();
+                let src = "sliding down an incline (tanθ > 3.5μ_s): a = g_t − μ_d·g_n";
+                refs.push(reference("acceleration", g_t - mu * g_n, src));
+                refs.push(reference("angular_acceleration", 2.5 * mu * g_n / r, src));
+            }
+        }
+        MotionKind::RollingResistance => {
+            let mu = file
+                .contact
+                .rolling
+                .as_ref()
+                .ok_or(need("rolling"))?
+                .mu_dynamic();
+            let src = "rolling sphere slowed by the rolling torque a·μ_r·m·g_n: (5/7)·μ_r·g_n·a/r";
+            refs.push(reference("deceleration", 5.0 / 7.0 * mu * g_n * a / r, src));
+        }
+        MotionKind::TorsionResistance => {
+            let mu = file
+                .contact
+                .torsion
+                .as_ref()
+                .ok_or(need("torsion"))?
+                .mu_dynamic();
+            let src = "spin about the normal slowed by the torque a·μ_o·m·g_n: (5/2)·μ_o·g_n·a/r²";
+            refs.push(reference(
+                "angular_deceleration",
+                2.5 * mu * g_n * a / (r * r),
+                src,
+            ));
+        }
+    }
+    Ok(refs)
+}
