@@ -91,7 +91,10 @@ fn final_state(threads: usize) -> Final {
         let mut f = Final(Vec::new(), Vec::new());
         let stats = run(&scene, &mut f).unwrap();
         assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
-        assert!(stats.max_contacts > 50, "the test must have contacts: {stats:?}");
+        assert!(
+            stats.max_contacts > 50,
+            "the test must have contacts: {stats:?}"
+        );
         f
     })
 }
@@ -133,4 +136,23 @@ fn pair_forces_conserve_momentum() {
         assert!((p - p0).norm() < 1e-13 * scale, "{p} vs {p0}");
     }
     run(&s, &mut NoObserver).unwrap();
+}
+
+/// Contact history survives neighbour-list rebuilds: rebuilding (almost) every step gives the
+/// same trajectories, bit for bit, as rebuilding only when the skin runs out. Were the sliding
+/// and rolling springs lost at a rebuild, the frictional forces would differ.
+#[test]
+fn friction_history_survives_neighbor_rebuilds() {
+    let run_with = |skin: Option<f64>| {
+        let mut s = scene(3000);
+        s.skin = skin;
+        let mut f = Final(Vec::new(), Vec::new());
+        let stats = run(&s, &mut f).unwrap();
+        (f, stats.neighbor_rebuilds)
+    };
+    let (lazy, few) = run_with(None);
+    let (eager, many) = run_with(Some(1.0e-9));
+    assert!(many > 20 * few, "rebuilds: {many} against {few}");
+    assert_eq!(lazy.0, eager.0);
+    assert_eq!(lazy.1, eager.1);
 }
