@@ -11,10 +11,13 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod backend;
+pub mod bench;
 pub mod case;
+pub mod compare;
 pub mod cpu;
 pub mod measure;
 pub mod reference;
 pub mod series;
 pub mod summary;
+pub mod translate;
 pub mod verify;

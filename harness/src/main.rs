@@ -4,6 +4,8 @@
 //! the field and what was expected); 3 a run went unstable or could not be measured.
 
 use clap::{Parser, Subcommand};
+use harness::backend::{self, external, ExternalCode};
+use harness::bench;
 use harness::case::{self, build};
 use harness::verify::{self, VerifyReport};
 use std::path::{Path, PathBuf};
@@ -27,6 +29,10 @@ enum Command {
         case: PathBuf,
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Codes to run, comma-separated: engine, liggghts, lammps, yade. Default: the engine and
+        /// every installed code.
+        #[arg(long, value_delimiter = ',')]
+        codes: Option<Vec<String>>,
     },
     /// Validate cases without running them, and print the time-step advice.
     Check {
@@ -39,6 +45,27 @@ enum Command {
         #[arg(long)]
         cases: Option<PathBuf>,
         /// Output directory; reports/<run-id> by default.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Codes to run, comma-separated: engine, liggghts, lammps, yade. Default: the engine and
+        /// every installed code.
+        #[arg(long, value_delimiter = ',')]
+        codes: Option<Vec<String>>,
+    },
+    /// Print the capability matrix of every code against the shipped cases, and the versions.
+    Codes {
+        #[arg(long)]
+        cases: Option<PathBuf>,
+    },
+    /// Run cases/bench/settle-10k.toml in each code, one after another, and compare throughput.
+    Bench {
+        #[arg(long, value_delimiter = ',')]
+        codes: Option<Vec<String>>,
+        /// Run only this many steps (default: the case's).
+        #[arg(long)]
+        steps: Option<u64>,
+        #[arg(long)]
+        case: Option<PathBuf>,
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -97,7 +124,58 @@ fn bad_input(message: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
-fn cmd_run(path: &Path, out: &Path) -> ExitCode {
+/// The external codes asked for, or every known one by default; unknown names are bad input.
+/// Prints a loud line for each code that is not installed.
+fn select_codes(codes: Option<Vec<String>>) -> Result<Vec<&'static dyn ExternalCode>, String> {
+    let all = backend::external_codes();
+    let chosen: Vec<&'static dyn ExternalCode> = match &codes {
+        None => all.clone(),
+        Some(names) => {
+            let mut v = Vec::new();
+            for n in names {
+                if n == "engine" {
+                    continue;
+                }
+                match all.iter().find(|c| c.name() == n) {
+                    Some(c) => v.push(*c),
+                    None => {
+                        return Err(format!(
+                            "--codes: unknown code `{n}`, expected engine, liggghts, lammps or yade"
+                        ))
+                    }
+                }
+            }
+            v
+        }
+    };
+    let ci = verify::in_ci();
+    let mut out = Vec::new();
+    for c in chosen {
+        if backend::on_path(c.binary()) {
+            out.push(c);
+        } else {
+            eprintln!(
+                "{}: {} is not installed (`{}` not on PATH); install it with: {}",
+                if ci { "error" } else { "NOT INSTALLED" },
+                c.name(),
+                c.binary(),
+                external::install_command(c)
+            );
+            // In CI, or when asked for by name, a missing code is run anyway and reported as
+            // not installed (a failure in CI).
+            if ci || codes.is_some() {
+                out.push(c);
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn cmd_run(path: &Path, out: &Path, codes: Option<Vec<String>>) -> ExitCode {
+    let codes = match select_codes(codes) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
     let case = match case::load(path) {
         Ok(c) => c,
         Err(e) => return bad_input(e),
@@ -117,7 +195,7 @@ fn cmd_run(path: &Path, out: &Path) -> ExitCode {
             );
         }
     }
-    let verdict = verify::verify_built(&case, &built, out);
+    let verdict = verify::verify_built(&case, &built, out, &codes);
     let Some(summary) = &verdict.summary else {
         eprintln!(
             "error: {}: {}",
@@ -190,7 +268,15 @@ fn cmd_check(paths: &[PathBuf]) -> ExitCode {
     code
 }
 
-fn cmd_verify(cases: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
+fn cmd_verify(
+    cases: Option<PathBuf>,
+    out: Option<PathBuf>,
+    codes: Option<Vec<String>>,
+) -> ExitCode {
+    let codes = match select_codes(codes) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
     let paths = match case_paths(cases) {
         Ok(p) => p,
         Err(e) => return bad_input(e),
@@ -201,8 +287,13 @@ fn cmd_verify(cases: Option<PathBuf>, out: Option<PathBuf>) -> ExitCode {
     }
     let mut verdicts = Vec::new();
     for path in &paths {
-        let v = verify::verify_path(path, &out);
-        eprintln!("{:<5} {}", v.status, v.name);
+        let v = verify::verify_path(path, &out, &codes);
+        let codes_line: Vec<String> = v
+            .codes
+            .iter()
+            .map(|c| format!("{} {}", c.code, c.status))
+            .collect();
+        eprintln!("{:<5} {}  {}", v.status, v.name, codes_line.join(", "));
         verdicts.push(v);
     }
     print!("{}", verify::table(&verdicts));
@@ -257,12 +348,107 @@ fn cmd_list(cases: Option<PathBuf>) -> ExitCode {
     code
 }
 
+fn cmd_codes(cases: Option<PathBuf>) -> ExitCode {
+    let paths = match case_paths(cases) {
+        Ok(p) => p,
+        Err(e) => return bad_input(e),
+    };
+    let codes = backend::external_codes();
+    println!("code      installed  version");
+    println!(
+        "engine    yes        dembench {}",
+        env!("CARGO_PKG_VERSION")
+    );
+    for c in &codes {
+        let installed = backend::on_path(c.binary());
+        let version = if installed {
+            c.version().unwrap_or_else(|| "?".into())
+        } else {
+            format!("(install: {})", external::install_command(*c))
+        };
+        println!(
+            "{:<9} {:<10} {}",
+            c.name(),
+            if installed { "yes" } else { "NO" },
+            version
+        );
+    }
+    println!();
+    let mut header = format!("{:<34}", "case");
+    for c in &codes {
+        header.push_str(&format!(" {:<10}", c.name()));
+    }
+    println!("{header}");
+    let mut reasons = Vec::new();
+    for path in paths {
+        let Ok(case) = case::load(&path) else {
+            continue;
+        };
+        let Ok(built) = build::build(&case) else {
+            continue;
+        };
+        let mut line = format!("{:<34}", case.name());
+        for c in &codes {
+            match c.supports(&case, &built) {
+                Ok(()) => line.push_str(&format!(" {:<10}", "yes")),
+                Err(r) => {
+                    line.push_str(&format!(" {:<10}", "-"));
+                    reasons.push(format!("{} / {}: unsupported: {r}", case.name(), c.name()));
+                }
+            }
+        }
+        println!("{line}");
+    }
+    println!();
+    for r in reasons {
+        println!("{r}");
+    }
+    ExitCode::SUCCESS
+}
+
+fn cmd_bench(
+    codes: Option<Vec<String>>,
+    steps: Option<u64>,
+    case_path: Option<PathBuf>,
+    out: Option<PathBuf>,
+) -> ExitCode {
+    let codes = match select_codes(codes) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
+    let path = case_path.unwrap_or_else(|| default_cases().join("bench/settle-10k.toml"));
+    let out = out.unwrap_or_else(|| PathBuf::from("reports").join(format!("bench-{}", run_id())));
+    match bench::run(&path, &out, &codes, steps) {
+        Err(e) => bad_input(e),
+        Ok(report) => {
+            print!("{}", bench::table(&report));
+            println!("wrote {}", out.join("bench.json").display());
+            if report
+                .results
+                .iter()
+                .any(|r| r.status == "failed" || (r.status == "not-installed" && verify::in_ci()))
+            {
+                ExitCode::from(3)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { case, out } => cmd_run(&case, &out),
+        Command::Run { case, out, codes } => cmd_run(&case, &out, codes),
         Command::Check { cases } => cmd_check(&cases),
-        Command::Verify { cases, out } => cmd_verify(cases, out),
+        Command::Verify { cases, out, codes } => cmd_verify(cases, out, codes),
+        Command::Codes { cases } => cmd_codes(cases),
+        Command::Bench {
+            codes,
+            steps,
+            case,
+            out,
+        } => cmd_bench(codes, steps, case, out),
         Command::List { cases } => cmd_list(cases),
     }
 }

@@ -12,8 +12,9 @@ pub struct BulkSummary {
     pub max_contacts: usize,
     /// |ΔP − J| / |J|: the change of total momentum against the impulse of gravity and walls,
     /// integrated with the same trapezoidal weights velocity Verlet applies. Pair forces cancel
-    /// in this balance only if they are equal and opposite.
-    pub momentum_balance: f64,
+    /// in this balance only if they are equal and opposite. Engine only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub momentum_balance: Option<f64>,
 }
 
 /// The summary of one run.

@@ -1,7 +1,7 @@
 //! `dembench verify`: run cases, compare each measured quantity with its reference and
 //! tolerance, and collect the verdicts.
 
-use crate::backend::{engine as engine_backend, RunStatus};
+use crate::backend::{engine as engine_backend, external, ExternalCode, RunStatus};
 use crate::case::build::{self, BuiltCase};
 use crate::case::schema::NormalSpec;
 use crate::case::{self, Case, CaseKind};
@@ -37,6 +37,125 @@ pub struct CaseVerdict {
     pub checks: Vec<Check>,
     pub out_dir: PathBuf,
     pub summary: Option<Summary>,
+    /// The external codes' results.
+    pub codes: Vec<CodeResult>,
+}
+
+/// One external code's result for one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct CodeResult {
+    pub code: String,
+    /// "finished", "failed", "unsupported" or "not-installed".
+    pub status: String,
+    pub message: Option<String>,
+    pub log: Option<PathBuf>,
+    /// Against the closed form.
+    pub checks: Vec<Check>,
+    /// Against the engine.
+    pub cross: Vec<Check>,
+    pub summary: Option<Summary>,
+}
+
+impl CodeResult {
+    /// Whether this result fails the case: a failed run, a failed check, or (in CI) a missing
+    /// code.
+    pub fn fails(&self, ci: bool) -> bool {
+        match self.status.as_str() {
+            "failed" => true,
+            "not-installed" => ci,
+            "finished" => self.checks.iter().chain(&self.cross).any(|c| !c.pass),
+            _ => false,
+        }
+    }
+}
+
+/// Whether this process runs in CI (`CI=true`).
+pub fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
+}
+
+/// The quantities a summary holds that codes are compared on.
+pub fn comparable(summary: &Summary) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    if let Some(c) = &summary.collision {
+        for (q, v) in [
+            ("restitution", c.restitution),
+            ("contact_duration", c.contact_duration),
+            ("force_duration", c.force_duration),
+            ("max_overlap", c.max_overlap),
+            ("max_normal_force", c.max_normal_force),
+            (
+                "kinetic_energy_ratio",
+                c.kinetic_energy_after / c.kinetic_energy_before,
+            ),
+            ("tangential_speed_after", c.tangential_speed_after),
+            ("spin_after", c.spin_after),
+        ] {
+            out.push((q.to_string(), v));
+        }
+    }
+    for (q, v) in &summary.measured {
+        out.push((q.clone(), *v));
+    }
+    out
+}
+
+/// Runs a case in each external code and compares it with the closed form and the engine.
+pub fn run_codes(
+    case: &Case,
+    built: &BuiltCase,
+    out_dir: &Path,
+    codes: &[&dyn ExternalCode],
+    refs: &[Reference],
+    engine: Option<&Summary>,
+) -> Vec<CodeResult> {
+    let engine_series = Series::read_csv(&out_dir.join("engine/series.csv")).ok();
+    codes
+        .iter()
+        .map(|code| {
+            let status = external::run(*code, case, built, out_dir, external::DEFAULT_TIMEOUT);
+            let mut r = CodeResult {
+                code: code.name().into(),
+                status: status.word().into(),
+                message: None,
+                log: None,
+                checks: Vec::new(),
+                cross: Vec::new(),
+                summary: None,
+            };
+            match status {
+                RunStatus::Finished(summary) => {
+                    r.checks = compare(case, refs, |q| measured(&summary, q));
+                    if let Some(e) = engine {
+                        let other = comparable(&summary);
+                        let get = |q: &str| other.iter().find(|(k, _)| k == q).map(|(_, v)| *v);
+                        let series =
+                            Series::read_csv(&out_dir.join(code.name()).join("series.csv")).ok();
+                        let curves = match (&engine_series, &series) {
+                            (Some(a), Some(b)) if case.file.case.kind != CaseKind::Bulk => {
+                                Some((a, b))
+                            }
+                            _ => None,
+                        };
+                        r.cross =
+                            crate::compare::checks(case, code.name(), &comparable(e), get, curves);
+                    }
+                    r.summary = Some(*summary);
+                }
+                RunStatus::Failed { message, log } => {
+                    r.message = Some(message);
+                    r.log = Some(log);
+                }
+                RunStatus::Unsupported(reason) => {
+                    r.message = Some(format!("unsupported: {reason}"))
+                }
+                RunStatus::NotInstalled { install } => {
+                    r.message = Some(format!("not installed: {install}"))
+                }
+            }
+            r
+        })
+        .collect()
 }
 
 /// The default relative tolerance of a quantity, by kind and normal law. A case may override it
@@ -119,7 +238,7 @@ pub fn measured(summary: &Summary, quantity: &str) -> Option<f64> {
     }
     if let Some(b) = &summary.bulk {
         return match quantity {
-            "momentum_balance" => Some(b.momentum_balance),
+            "momentum_balance" => b.momentum_balance,
             _ => None,
         };
     }
@@ -177,8 +296,13 @@ pub fn case_dir(out: &Path, name: &str) -> PathBuf {
     out.join(safe.trim_matches('/').replace("..", "_"))
 }
 
-/// Runs a loaded and built case in the engine and checks it.
-pub fn verify_built(case: &Case, built: &BuiltCase, out_dir: &Path) -> CaseVerdict {
+/// Runs a loaded and built case in the engine and in `codes`, and checks it.
+pub fn verify_built(
+    case: &Case,
+    built: &BuiltCase,
+    out_dir: &Path,
+    codes: &[&dyn ExternalCode],
+) -> CaseVerdict {
     let mut verdict = CaseVerdict {
         name: case.name().to_string(),
         path: case.path.clone(),
@@ -188,6 +312,7 @@ pub fn verify_built(case: &Case, built: &BuiltCase, out_dir: &Path) -> CaseVerdi
         checks: Vec::new(),
         out_dir: out_dir.to_path_buf(),
         summary: None,
+        codes: Vec::new(),
     };
     let refs = match references(case) {
         Ok(r) => r,
@@ -226,12 +351,21 @@ pub fn verify_built(case: &Case, built: &BuiltCase, out_dir: &Path) -> CaseVerdi
             .into();
             verdict.summary = Some(*summary);
         }
+        Ok(other) => verdict.message = Some(format!("engine: {}", other.word())),
+    }
+    // Bulk cases have no cross-code quantity (their trajectories diverge); `dembench bench`
+    // runs them in every code.
+    if !codes.is_empty() && case.file.case.kind != CaseKind::Bulk {
+        verdict.codes = run_codes(case, built, out_dir, codes, &refs, verdict.summary.as_ref());
+        if verdict.status == "pass" && verdict.codes.iter().any(|c| c.fails(in_ci())) {
+            verdict.status = "fail".into();
+        }
     }
     verdict
 }
 
 /// Loads, builds, runs and checks one case file.
-pub fn verify_path(path: &Path, out: &Path) -> CaseVerdict {
+pub fn verify_path(path: &Path, out: &Path, codes: &[&dyn ExternalCode]) -> CaseVerdict {
     let fail = |name: String, message: String| CaseVerdict {
         name,
         path: path.to_path_buf(),
@@ -241,6 +375,7 @@ pub fn verify_path(path: &Path, out: &Path) -> CaseVerdict {
         checks: Vec::new(),
         out_dir: out.to_path_buf(),
         summary: None,
+        codes: Vec::new(),
     };
     let case = match case::load(path) {
         Ok(c) => c,
@@ -250,7 +385,10 @@ pub fn verify_path(path: &Path, out: &Path) -> CaseVerdict {
         Ok(b) => b,
         Err(e) => return fail(case.name().to_string(), e.to_string()),
     };
-    verify_built(&case, &built, &case_dir(out, case.name()))
+    if let Err(e) = crate::compare::validate(&case, &crate::backend::all_code_names()) {
+        return fail(case.name().to_string(), format!("{}: {e}", path.display()));
+    }
+    verify_built(&case, &built, &case_dir(out, case.name()), codes)
 }
 
 /// The whole verify run, as written to `verify.json`.
@@ -306,10 +444,31 @@ pub fn table(verdicts: &[CaseVerdict]) -> String {
                 ),
             ]);
         }
-        for c in &v.checks {
+        let mut all: Vec<(String, &Check)> =
+            v.checks.iter().map(|c| ("engine".to_string(), c)).collect();
+        for r in &v.codes {
+            if r.status != "finished" {
+                rows.push([
+                    v.name.clone(),
+                    format!("[{}]", r.code),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                    format!("{}: {}", r.status, r.message.clone().unwrap_or_default()),
+                ]);
+            }
+            all.extend(r.checks.iter().map(|c| (r.code.clone(), c)));
+            all.extend(r.cross.iter().map(|c| (format!("{} vs engine", r.code), c)));
+        }
+        for (who, c) in all {
             rows.push([
                 v.name.clone(),
-                c.quantity.clone(),
+                if who == "engine" {
+                    c.quantity.clone()
+                } else {
+                    format!("[{who}] {}", c.quantity)
+                },
                 format!("{:.6e}", c.reference),
                 format!("{:.6e}", c.measured),
                 format!("{:.2e}", c.error),

@@ -12,7 +12,7 @@ fn verify_table_of_the_collision_cases() {
     let mut verdicts = Vec::new();
     for dir in ["collision", "wall"] {
         for path in discover(&common::root().join("cases").join(dir)).unwrap() {
-            verdicts.push(verify_path(&path, out.path()));
+            verdicts.push(verify_path(&path, out.path(), &[]));
         }
     }
     assert!(verdicts.iter().all(|v| v.status == "pass"));
@@ -25,7 +25,7 @@ fn verify_table_of_the_collision_cases() {
 fn luding_loop_series_at_fixed_points() {
     let out = tempfile::tempdir().unwrap();
     let path = common::root().join("cases/luding/loop.toml");
-    let verdict = verify_path(&path, out.path());
+    let verdict = verify_path(&path, out.path(), &[]);
     assert_eq!(verdict.status, "pass", "{:?}", verdict.message);
     let series =
         harness::series::Series::read_csv(&verdict.out_dir.join("engine/series.csv")).unwrap();

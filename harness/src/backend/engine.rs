@@ -223,11 +223,69 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         Err(e @ RunError::InvalidScene(_)) => return Err(e.to_string()),
     };
 
-    let n = scene.particles.len();
-    let particle_steps = (n as u64 * stats.steps) as f64;
+    let bulk = (kind == CaseKind::Bulk).then(|| {
+        let delta_p = recorder.momentum - recorder.momentum0;
+        BulkSummary {
+            final_kinetic_energy: 0.0,
+            max_contacts: stats.max_contacts,
+            momentum_balance: Some(
+                (delta_p - recorder.impulse).norm() / recorder.impulse.norm().max(1e-300),
+            ),
+        }
+    });
+    let timing = Timing {
+        wall_seconds: stats.wall_seconds,
+        cpu_seconds,
+        threads: rayon::current_num_threads(),
+        neighbor_rebuilds: stats.neighbor_rebuilds,
+        contact_steps: stats.contact_steps,
+    };
+    match summarize(case, built, "engine", &recorder.series, timing, bulk) {
+        Ok(summary) => {
+            write_summary(&dir, &summary)?;
+            Ok(RunStatus::Finished(Box::new(summary)))
+        }
+        Err(message) => Ok(RunStatus::Failed {
+            message: format!("cannot measure the run: {message}"),
+            log: series_path,
+        }),
+    }
+}
+
+/// The cost of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timing {
+    pub wall_seconds: f64,
+    pub cpu_seconds: f64,
+    pub threads: usize,
+    pub neighbor_rebuilds: u64,
+    pub contact_steps: u64,
+}
+
+/// Measures a series of any code into a summary, by the case's kind. `bulk` carries what only
+/// the engine measures in-process (the momentum balance, the contact count).
+pub fn summarize(
+    case: &Case,
+    built: &BuiltCase,
+    code: &str,
+    series: &Series,
+    timing: Timing,
+    bulk: Option<BulkSummary>,
+) -> Result<Summary, String> {
+    let scene = &built.scene;
+    let kind = case.file.case.kind;
     let mut measured = BTreeMap::new();
-    let (collision, bulk) = match kind {
-        CaseKind::Loop => unreachable!("loop cases return above"),
+    let mut collision_summary = None;
+    let mut bulk_summary = None;
+    match kind {
+        CaseKind::Collision => {
+            let bodies = TwoBodies {
+                mass: scene.particles.mass.clone(),
+                inertia: scene.particles.inertia.clone(),
+                wall_normal: scene.walls.first().map(|w| w.normal),
+            };
+            collision_summary = Some(collision::measure(series, &bodies)?);
+        }
         CaseKind::Motion => {
             let expect = case
                 .file
@@ -235,71 +293,51 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
                 .as_ref()
                 .map(|m| m.expect)
                 .ok_or("a motion case needs [motion]")?;
-            let geometry = motion::MotionGeometry::of(scene);
-            match motion::measure(&recorder.series, &geometry, expect) {
-                Ok(m) => measured = m,
-                Err(message) => {
-                    return Ok(RunStatus::Failed {
-                        message: format!("cannot measure the motion: {message}"),
-                        log: series_path,
-                    })
-                }
-            }
-            (None, None)
-        }
-        CaseKind::Collision => {
-            let bodies = TwoBodies {
-                mass: scene.particles.mass.clone(),
-                inertia: scene.particles.inertia.clone(),
-                wall_normal: scene.walls.first().map(|w| w.normal),
-            };
-            match collision::measure(&recorder.series, &bodies) {
-                Ok(c) => (Some(c), None),
-                Err(message) => {
-                    return Ok(RunStatus::Failed {
-                        message: format!("cannot measure the collision: {message}"),
-                        log: series_path,
-                    })
-                }
-            }
+            measured = motion::measure(series, &motion::MotionGeometry::of(scene), expect)?;
         }
         CaseKind::Bulk => {
-            let final_state = recorder.series.rows.last().cloned().unwrap_or_default();
-            let delta_p = recorder.momentum - recorder.momentum0;
-            let balance = (delta_p - recorder.impulse).norm() / recorder.impulse.norm().max(1e-300);
-            (
-                None,
-                Some(BulkSummary {
-                    final_kinetic_energy: final_state.get(1).copied().unwrap_or(0.0)
-                        + final_state.get(2).copied().unwrap_or(0.0),
-                    max_contacts: stats.max_contacts,
-                    momentum_balance: balance,
-                }),
-            )
+            let last = series.rows.last().ok_or("empty series")?;
+            let energy = |name: &str| series.index(name).map_or(0.0, |k| last[k]);
+            let mut b = bulk.unwrap_or(BulkSummary {
+                final_kinetic_energy: 0.0,
+                max_contacts: 0,
+                momentum_balance: None,
+            });
+            b.final_kinetic_energy = energy("kinetic_energy") + energy("rotational_energy");
+            bulk_summary = Some(b);
         }
-    };
-    let summary = Summary {
+        CaseKind::Loop => {
+            let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
+            let (d, f) = (col("overlap")?, col("normal_force")?);
+            let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+            measured.insert("max_overlap".into(), max(&d));
+            measured.insert("max_normal_force".into(), max(&f));
+            measured.insert("min_normal_force".into(), min(&f));
+        }
+    }
+    let n = scene.particles.len();
+    let particle_steps = (n as u64 * scene.steps) as f64;
+    Ok(Summary {
         case: case.name().to_string(),
-        code: "engine".into(),
+        code: code.into(),
         kind,
         model: case.file.contact.normal.model().into(),
         limit_force: case.file.contact.normal.limit_force(),
         dt: scene.dt,
-        steps: stats.steps,
+        steps: scene.steps,
         particles: n,
-        wall_seconds: stats.wall_seconds,
-        cpu_seconds,
-        particle_steps_per_second: particle_steps / stats.wall_seconds.max(1e-12),
-        particle_steps_per_cpu_second: particle_steps / cpu_seconds.max(1e-12),
-        threads: rayon::current_num_threads(),
-        neighbor_rebuilds: stats.neighbor_rebuilds,
-        contact_steps: stats.contact_steps,
-        collision,
-        bulk,
+        wall_seconds: timing.wall_seconds,
+        cpu_seconds: timing.cpu_seconds,
+        particle_steps_per_second: particle_steps / timing.wall_seconds.max(1e-12),
+        particle_steps_per_cpu_second: particle_steps / timing.cpu_seconds.max(1e-12),
+        threads: timing.threads,
+        neighbor_rebuilds: timing.neighbor_rebuilds,
+        contact_steps: timing.contact_steps,
+        collision: collision_summary,
+        bulk: bulk_summary,
         measured,
-    };
-    write_summary(&dir, &summary)?;
-    Ok(RunStatus::Finished(Box::new(summary)))
+    })
 }
 
 /// Runs a loop case: the scene's law driven along the prescribed overlap path.
@@ -322,55 +360,29 @@ fn run_loop(case: &Case, built: &BuiltCase, dir: &Path) -> Result<RunStatus, Str
         crate::cpu::process_seconds() - cpu0,
     );
     let columns: Vec<String> = LOOP_COLUMNS.iter().map(|c| c.to_string()).collect();
+    let series = Series {
+        columns,
+        rows: samples
+            .iter()
+            .map(|p| vec![p.time, p.overlap, p.overlap_rate, p.normal_force])
+            .collect(),
+    };
     let series_path = dir.join("series.csv");
-    let mut writer = SeriesWriter::create(&series_path, &columns)
-        .map_err(|e| format!("{}: {e}", series_path.display()))?;
-    for p in &samples {
-        writer
-            .write(&[p.time, p.overlap, p.overlap_rate, p.normal_force])
-            .map_err(|e| format!("{}: {e}", series_path.display()))?;
-    }
-    writer
-        .flush()
-        .map_err(|e| format!("{}: {e}", series_path.display()))?;
-    let fold =
-        |f: fn(f64, f64) -> f64, init: f64, get: fn(&engine::prescribed::PathSample) -> f64| {
-            samples.iter().map(get).fold(init, f)
-        };
-    let mut measured = BTreeMap::new();
-    measured.insert(
-        "max_overlap".into(),
-        fold(f64::max, f64::NEG_INFINITY, |p| p.overlap),
-    );
-    measured.insert(
-        "max_normal_force".into(),
-        fold(f64::max, f64::NEG_INFINITY, |p| p.normal_force),
-    );
-    measured.insert(
-        "min_normal_force".into(),
-        fold(f64::min, f64::INFINITY, |p| p.normal_force),
-    );
-    let steps = samples.len().saturating_sub(1) as u64;
-    let summary = Summary {
-        case: case.name().to_string(),
-        code: "engine".into(),
-        kind: CaseKind::Loop,
-        model: case.file.contact.normal.model().into(),
-        limit_force: case.file.contact.normal.limit_force(),
-        dt: built.scene.dt,
-        steps,
-        particles: 2,
+    let written = SeriesWriter::create(&series_path, &series.columns).and_then(|mut w| {
+        for r in &series.rows {
+            w.write(r)?;
+        }
+        w.flush()
+    });
+    written.map_err(|e| format!("{}: {e}", series_path.display()))?;
+    let timing = Timing {
         wall_seconds: wall,
         cpu_seconds: cpu,
-        particle_steps_per_second: 2.0 * steps as f64 / wall.max(1e-12),
-        particle_steps_per_cpu_second: 2.0 * steps as f64 / cpu.max(1e-12),
         threads: 1,
         neighbor_rebuilds: 0,
         contact_steps: samples.iter().filter(|p| p.overlap > 0.0).count() as u64,
-        collision: None,
-        bulk: None,
-        measured,
     };
+    let summary = summarize(case, built, "engine", &series, timing, None)?;
     write_summary(dir, &summary)?;
     Ok(RunStatus::Finished(Box::new(summary)))
 }

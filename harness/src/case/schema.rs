@@ -51,6 +51,11 @@ pub struct CaseFile {
     /// `restitution = 1e-3`.
     #[serde(default)]
     pub verify: BTreeMap<String, f64>,
+    /// `[compare]`: cross-code tolerances, relative to the engine. `tolerance` sets the default;
+    /// `[compare.<code>]` tables set a code's default (`tolerance`) and per-quantity values, and
+    /// name known convention differences in comments beside them.
+    #[serde(default)]
+    pub compare: BTreeMap<String, toml::Value>,
 }
 
 /// `[case]`

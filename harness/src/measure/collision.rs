@@ -45,6 +45,9 @@ pub struct CollisionSummary {
     /// Whether the bodies were still in contact at the end of the run: they stuck, and the
     /// restitution is 0 and the durations are lower bounds.
     pub stuck: bool,
+    /// The tangential speed of the centre and the spin magnitude after the contact.
+    pub tangential_speed_after: f64,
+    pub spin_after: f64,
 }
 
 fn vec_at(series: &Series, row: usize, names: [&str; 3]) -> Result<Vec3, String> {
@@ -97,6 +100,8 @@ fn stuck(
         approach_speed: approach_speed(series, bodies, before)?,
         separation_speed: 0.0,
         stuck: true,
+        tangential_speed_after: f64::NAN,
+        spin_after: f64::NAN,
     })
 }
 
@@ -123,6 +128,20 @@ fn approach_speed(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64
             Ok((v1 - v2).dot(&(x2 - x1).normalize()))
         }
     }
+}
+
+/// The speed of body 1 across the normal at a row.
+fn tangential_speed(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64, String> {
+    let v1 = vec_at(series, row, names(&body(1, 'v', true)))?;
+    let n = match bodies.wall_normal {
+        Some(n) => n,
+        None => {
+            let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
+            let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
+            (x2 - x1).normalize()
+        }
+    };
+    Ok((v1 - v1.dot(&n) * n).norm())
 }
 
 /// Zero crossing of the line through (t0, y0) and (t1, y1).
@@ -183,5 +202,7 @@ pub fn measure(series: &Series, bodies: &TwoBodies) -> Result<CollisionSummary, 
         approach_speed: approach,
         separation_speed,
         stuck: false,
+        tangential_speed_after: tangential_speed(series, bodies, after)?,
+        spin_after: vec_at(series, after, names(&body(1, 'w', true)))?.norm(),
     })
 }

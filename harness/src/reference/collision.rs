@@ -93,12 +93,42 @@ fn reference(quantity: &str, value: f64, source: &str) -> Reference {
     }
 }
 
+/// Whether the impact is central: no relative velocity across the normal, no spin. Only then
+/// is the kinetic-energy ratio e².
+fn central(file: &CaseFile) -> bool {
+    let spin = file
+        .particles
+        .iter()
+        .any(|p| Vec3::from(p.angular_velocity).norm() > 0.0);
+    let normal = match (file.particles.as_slice(), file.walls.as_slice()) {
+        ([a, b], []) => (Vec3::from(b.position) - Vec3::from(a.position)).normalize(),
+        (_, [w]) => Vec3::from(w.normal).normalize(),
+        _ => return false,
+    };
+    let v = match file.particles.as_slice() {
+        [a, b] => Vec3::from(a.velocity) - Vec3::from(b.velocity),
+        [a] => Vec3::from(a.velocity),
+        _ => return false,
+    };
+    let across = (v - v.dot(&normal) * normal).norm();
+    !spin && across <= 1e-12 * v.norm()
+}
+
 /// The references of a collision case.
 pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
     let p = pair(file)?;
     if !(p.speed > 0.0) {
         return Err("the bodies do not approach each other".into());
     }
+    let mut refs = references_of_law(file, &p)?;
+    if !central(file) {
+        refs.retain(|r| r.quantity != "kinetic_energy_ratio");
+    }
+    Ok(refs)
+}
+
+fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String> {
+    let p = *p;
     let mut refs = Vec::new();
     match &file.contact.normal {
         NormalSpec::Linear {

@@ -24,6 +24,7 @@ pub fn run(case: &Case) -> Summary {
     match engine::run(case, &built, dir.path()).expect("engine runs") {
         RunStatus::Finished(s) => *s,
         RunStatus::Failed { message, .. } => panic!("{}: {message}", case.name()),
+        other => panic!("{}: {}", case.name(), other.word()),
     }
 }
 

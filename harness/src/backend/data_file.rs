@@ -1,0 +1,79 @@
+//! The LAMMPS-style data file that LIGGGHTS (`atom_style granular`) and LAMMPS
+//! (`atom_style sphere`) both read: `id type diameter density x y z`, then velocities
+//! `id vx vy vz ωx ωy ωz`. Numbers are written with round-trip precision.
+//!
+//! Atom types are the case's materials (type k + 1 for material k); the walls get the types
+//! after them, so that their contact parameters can be set per type pair.
+
+use engine::simulation::Scene;
+use std::fmt::Write;
+
+/// The simulation box: the particles' extent, the wall points, and a margin of ten radii.
+pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
+    let s = &scene.particles;
+    let r_max = s.radius.iter().copied().fold(0.0, f64::max);
+    let mut b = [(f64::INFINITY, f64::NEG_INFINITY); 3];
+    for x in s
+        .position
+        .iter()
+        .chain(scene.walls.iter().map(|w| &w.point))
+    {
+        for k in 0..3 {
+            b[k].0 = b[k].0.min(x[k]);
+            b[k].1 = b[k].1.max(x[k]);
+        }
+    }
+    let m = margin_radii * r_max;
+    b.map(|(lo, hi)| (lo - m, hi + m))
+}
+
+/// The number of atom types: one per material and one per wall.
+pub fn atom_types(scene: &Scene) -> usize {
+    scene.compliances.len()
+}
+
+/// Writes the data file text.
+pub fn write(scene: &Scene) -> String {
+    let s = &scene.particles;
+    let b = bounding_box(scene, 10.0);
+    let mut out = String::from(
+        "dembench data file (LIGGGHTS atom_style granular, LAMMPS atom_style sphere)\n\n",
+    );
+    let _ = writeln!(out, "{} atoms", s.len());
+    let _ = writeln!(out, "{} atom types\n", atom_types(scene));
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        let _ = writeln!(out, "{:?} {:?} {axis}lo {axis}hi", b[k].0, b[k].1);
+    }
+    out.push_str("\nAtoms\n\n");
+    for i in 0..s.len() {
+        let density = s.mass[i] / (4.0 / 3.0 * std::f64::consts::PI * s.radius[i].powi(3));
+        let x = s.position[i];
+        let _ = writeln!(
+            out,
+            "{} {} {:?} {:?} {:?} {:?} {:?}",
+            i + 1,
+            s.material[i] + 1,
+            2.0 * s.radius[i],
+            density,
+            x.x,
+            x.y,
+            x.z
+        );
+    }
+    out.push_str("\nVelocities\n\n");
+    for i in 0..s.len() {
+        let (v, w) = (s.velocity[i], s.angular_velocity[i]);
+        let _ = writeln!(
+            out,
+            "{} {:?} {:?} {:?} {:?} {:?} {:?}",
+            i + 1,
+            v.x,
+            v.y,
+            v.z,
+            w.x,
+            w.y,
+            w.z
+        );
+    }
+    out
+}

@@ -1,0 +1,234 @@
+//! What LIGGGHTS and LAMMPS share: the capability checks, the per-type-pair parameters, the
+//! deck skeleton, and reading their output back.
+//!
+//! Both read the same data file ([`super::data_file`]) with one atom type per material and one
+//! per wall, print the same `dump custom` columns every output step, and report their main loop
+//! as `Loop time of …`.
+
+use super::dump;
+use crate::case::build::BuiltCase;
+use crate::case::{Case, CaseKind};
+use crate::series::Series;
+use crate::translate;
+use engine::simulation::{LinearDamping, NormalSpec, Scene};
+use engine::Vec3;
+use std::fmt::Write;
+use std::path::Path;
+
+/// The axis (0, 1, 2) and the plane coordinate of an axis-aligned wall, with the sign of its
+/// normal.
+pub fn axis_plane(normal: &Vec3, point: &Vec3) -> Option<(usize, f64, f64)> {
+    (0..3).find_map(|k| {
+        let others = (0..3).filter(|&j| j != k).all(|j| normal[j].abs() < 1e-12);
+        (others && (normal[k].abs() - 1.0).abs() < 1e-12).then(|| (k, point[k], normal[k].signum()))
+    })
+}
+
+/// The representability checks LIGGGHTS and LAMMPS share.
+pub fn supports(case: &Case, built: &BuiltCase) -> Result<(), String> {
+    let f = &case.file;
+    let law = &built.scene.law;
+    match f.case.kind {
+        CaseKind::Collision | CaseKind::Bulk => {}
+        CaseKind::Loop => return Err("prescribed-overlap loops are engine-only".into()),
+        CaseKind::Motion => return Err("motion cases are not mapped to this code yet".into()),
+    }
+    if law.rolling.is_some() || law.torsion.is_some() {
+        return Err("Luding's rolling and torsion springs are not mapped to this code".into());
+    }
+    if let Some(t) = law.sliding {
+        if t.mu_static != t.mu_dynamic {
+            return Err("the code has one friction coefficient; μ_s ≠ μ_d".into());
+        }
+        if t.damping != 0.0 {
+            return Err(
+                "the code damps the tangential spring only while sticking; set the tangential \
+                 damping to 0"
+                    .into(),
+            );
+        }
+        if !matches!(law.normal, NormalSpec::Linear { .. }) {
+            return Err("sliding friction is mapped with the linear normal law only".into());
+        }
+    }
+    for w in &built.scene.walls {
+        if axis_plane(&w.normal, &w.point).is_none() {
+            return Err(format!("wall '{}' is not axis-aligned", w.name));
+        }
+    }
+    if let NormalSpec::Linear {
+        damping: LinearDamping::Restitution(_),
+        ..
+    } = law.normal
+    {
+        one_mass_per_type(&built.scene)?;
+    }
+    Ok(())
+}
+
+/// The mass of each material's particles, when each material has one size: the per-type-pair
+/// damping of a restitution-calibrated law is exact only then.
+pub fn one_mass_per_type(scene: &Scene) -> Result<Vec<f64>, String> {
+    let s = &scene.particles;
+    let n_mat = scene.compliances.len() - scene.walls.len();
+    let mut mass = vec![f64::NAN; n_mat];
+    for i in 0..s.len() {
+        let m = &mut mass[s.material[i]];
+        if m.is_nan() {
+            *m = s.mass[i];
+        } else if (*m - s.mass[i]).abs() > 1e-12 * *m {
+            return Err(
+                "a restitution-calibrated damping maps to a per-type constant only when every \
+                 material has one particle size"
+                    .into(),
+            );
+        }
+    }
+    Ok(mass)
+}
+
+/// The reduced mass of atom types a and b (0-based; wall types count as infinitely heavy).
+pub fn type_reduced_mass(mass: &[f64], a: usize, b: usize) -> f64 {
+    match (mass.get(a), mass.get(b)) {
+        (Some(ma), Some(mb)) if ma.is_finite() && mb.is_finite() => ma * mb / (ma + mb),
+        (Some(m), _) | (_, Some(m)) if m.is_finite() => *m,
+        _ => 1.0,
+    }
+}
+
+/// E* between atom types a and b from the scene's compliances (rigid walls have 0).
+pub fn type_modulus(scene: &Scene, a: usize, b: usize) -> f64 {
+    let c = |k: usize| scene.compliances[k].unwrap_or(0.0);
+    1.0 / (c(a) + c(b))
+}
+
+/// The normal damping per unit mass γ/m* [1/s] (or γ [kg/s] when `absolute`) of a linear law
+/// between atom types a and b.
+pub fn linear_damping(
+    scene: &Scene,
+    stiffness: f64,
+    damping: LinearDamping,
+    a: usize,
+    b: usize,
+) -> f64 {
+    match damping {
+        LinearDamping::None => 0.0,
+        LinearDamping::Absolute(g) => g,
+        LinearDamping::Restitution(e) => {
+            let mass = one_mass_per_type(scene).unwrap_or_default();
+            translate::gamma_per_mass(stiffness, type_reduced_mass(&mass, a, b), e)
+        }
+    }
+}
+
+/// Lines that set gravity, the integrator, the time step, the output and the run.
+pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
+    let mut d = String::new();
+    let g = scene.gravity;
+    if g.norm() > 0.0 {
+        let u = g / g.norm();
+        let _ = writeln!(
+            d,
+            "fix             grav all gravity {:?} vector {:?} {:?} {:?}",
+            g.norm(),
+            u.x,
+            u.y,
+            u.z
+        );
+    }
+    d.push_str("fix             integr all nve/sphere\n");
+    let _ = writeln!(d, "timestep        {:?}", scene.dt);
+    match case.file.case.kind {
+        CaseKind::Bulk => {
+            let every = (scene.steps / 20).max(1);
+            d.push_str("compute         rke all erotate/sphere\n");
+            d.push_str("thermo_style    custom step atoms ke c_rke\n");
+            let _ = writeln!(d, "thermo          {every}");
+            d.push_str("thermo_modify   norm no\n");
+        }
+        _ => {
+            let every = case.file.output.every.unwrap_or(1);
+            let _ = writeln!(
+                d,
+                "dump            d1 all custom {every} dump.txt {}",
+                dump::DUMP_COLUMNS
+            );
+            if liggghts {
+                let fmt = std::iter::once("%d")
+                    .chain(std::iter::repeat_n("%.17g", 12))
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                let _ = writeln!(d, "dump_modify     d1 sort id format \"{fmt}\"");
+            } else {
+                d.push_str("dump_modify     d1 sort id format float %.17g\n");
+            }
+            d.push_str("thermo          1000\n");
+        }
+    }
+    let _ = writeln!(d, "run             {}", scene.steps);
+    d
+}
+
+/// Reads the output of a LIGGGHTS or LAMMPS run in `dir`.
+pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+    match case.file.case.kind {
+        CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),
+        _ => {
+            let frames = dump::read(&dir.join("dump.txt"))?;
+            dump::two_body_series(&frames, &built.scene)
+        }
+    }
+}
+
+/// The thermo table (`step atoms ke c_rke`) of a log as a bulk series.
+pub fn thermo_series(log: &Path, dt: f64) -> Result<Series, String> {
+    let text = std::fs::read_to_string(log).map_err(|e| format!("{}: {e}", log.display()))?;
+    let mut series = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
+    let mut in_table = false;
+    for line in text.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        if words.first() == Some(&"Step") {
+            in_table = true;
+            continue;
+        }
+        if in_table {
+            match words
+                .iter()
+                .map(|w| w.parse::<f64>())
+                .collect::<Result<Vec<_>, _>>()
+            {
+                Ok(v) if v.len() >= 4 => series.rows.push(vec![v[0] * dt, v[2], v[3]]),
+                _ => in_table = false,
+            }
+        }
+    }
+    if series.rows.is_empty() {
+        return Err(format!("{}: no thermo table", log.display()));
+    }
+    Ok(series)
+}
+
+/// The main-loop seconds from a log.
+pub fn loop_seconds(dir: &Path) -> Option<f64> {
+    dump::loop_time(&std::fs::read_to_string(dir.join("log.txt")).ok()?)
+}
+
+/// The first line of `<binary> -h`-style output that names the version.
+pub fn version_line(binary: &str, args: &[&str], starts: &str) -> Option<String> {
+    let out = std::process::Command::new(binary)
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .ok()?;
+    let text =
+        String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    text.lines()
+        .map(str::trim)
+        .find(|l| l.starts_with(starts))
+        .map(str::to_string)
+}
+
+/// The number of atom types of a scene (materials, then walls).
+pub fn atom_types_of(scene: &Scene) -> usize {
+    super::data_file::atom_types(scene)
+}

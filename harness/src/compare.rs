@@ -1,0 +1,169 @@
+//! Cross-code comparison: each code's summary and curves against the engine's.
+//!
+//! - Scalars: the relative difference of every quantity both summaries hold.
+//! - Curves: the code's `normal_force(t)` and `overlap(t)` interpolated linearly onto the
+//!   engine's output times (where both cover them), as the largest and the root-mean-square
+//!   difference relative to the engine's largest |value|: `force_curve_max`, `force_curve_rms`,
+//!   `overlap_curve_max`, `overlap_curve_rms`. Together they compare the force–overlap curves.
+//!
+//! Tolerances come from the case's `[compare]` table: a quantity under `[compare.<code>]`, else
+//! that table's `tolerance`, else the top-level `tolerance`, else a default by normal law.
+
+use crate::case::Case;
+use crate::series::Series;
+use crate::verify::Check;
+
+/// The default cross-code tolerance of a normal law.
+pub fn default_tolerance(model: &str) -> f64 {
+    match model {
+        "linear" => 1e-6,
+        "hertz" => 1e-4,
+        _ => 1e-3,
+    }
+}
+
+/// The tolerance of one quantity for one code.
+pub fn tolerance(case: &Case, code: &str, quantity: &str) -> f64 {
+    let c = &case.file.compare;
+    let float = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+    c.get(code)
+        .and_then(|t| t.as_table())
+        .and_then(|t| t.get(quantity).or_else(|| t.get("tolerance")))
+        .and_then(float)
+        .or_else(|| c.get("tolerance").and_then(float))
+        .unwrap_or_else(|| default_tolerance(case.file.contact.normal.model()))
+}
+
+/// Validates a `[compare]` table: known codes, numbers only.
+pub fn validate(case: &Case, codes: &[&str]) -> Result<(), String> {
+    for (key, value) in &case.file.compare {
+        match value {
+            toml::Value::Float(_) | toml::Value::Integer(_) if key == "tolerance" => {}
+            toml::Value::Table(t) if codes.contains(&key.as_str()) => {
+                for (q, v) in t {
+                    if v.as_float()
+                        .or_else(|| v.as_integer().map(|i| i as f64))
+                        .is_none()
+                    {
+                        return Err(format!("compare.{key}.{q}: expected a number"));
+                    }
+                }
+            }
+            _ => {
+                return Err(format!(
+                    "compare.{key}: expected `tolerance` or a table named after one of {}",
+                    codes.join(", ")
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Linear interpolation of (t, y) at time x; None outside the range.
+fn interpolate(t: &[f64], y: &[f64], x: f64) -> Option<f64> {
+    if t.is_empty() || x < t[0] || x > t[t.len() - 1] {
+        return None;
+    }
+    let k = t.partition_point(|&v| v < x);
+    if k == 0 {
+        return Some(y[0]);
+    }
+    let (t0, t1) = (t[k - 1], t[k]);
+    if t1 == t0 {
+        return Some(y[k]);
+    }
+    Some(y[k - 1] + (y[k] - y[k - 1]) * (x - t0) / (t1 - t0))
+}
+
+/// Max and RMS difference of `column` of `other` against `engine` on the engine's times,
+/// relative to the engine's largest |value|.
+pub fn curve_difference(engine: &Series, other: &Series, column: &str) -> Option<(f64, f64)> {
+    let (te, ye) = (engine.column("t")?, engine.column(column)?);
+    let (to, yo) = (other.column("t")?, other.column(column)?);
+    let scale = ye.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if scale == 0.0 {
+        return None;
+    }
+    let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
+    for (t, y) in te.iter().zip(&ye) {
+        if let Some(v) = interpolate(&to, &yo, *t) {
+            let d = (v - y).abs() / scale;
+            max = max.max(d);
+            sum += d * d;
+            n += 1;
+        }
+    }
+    (n > 0).then(|| (max, (sum / n as f64).sqrt()))
+}
+
+/// The cross-code checks of one code against the engine.
+pub fn checks(
+    case: &Case,
+    code: &str,
+    engine: &[(String, f64)],
+    other: impl Fn(&str) -> Option<f64>,
+    curves: Option<(&Series, &Series)>,
+) -> Vec<Check> {
+    let mut out = Vec::new();
+    for (q, e) in engine {
+        let Some(m) = other(q) else { continue };
+        let error = if *e == 0.0 {
+            m.abs()
+        } else {
+            (m - e).abs() / e.abs()
+        };
+        let tol = tolerance(case, code, q);
+        out.push(Check {
+            quantity: q.clone(),
+            reference: *e,
+            measured: m,
+            error,
+            tolerance: tol,
+            pass: error <= tol,
+            source: "engine".into(),
+        });
+    }
+    if let Some((e, o)) = curves {
+        for column in ["normal_force", "overlap"] {
+            if let Some((max, rms)) = curve_difference(e, o, column) {
+                let short = column.split('_').next_back().unwrap_or(column);
+                for (name, value) in [("max", max), ("rms", rms)] {
+                    let q = format!("{short}_curve_{name}");
+                    let tol = tolerance(case, code, &q);
+                    out.push(Check {
+                        quantity: q,
+                        reference: 0.0,
+                        measured: value,
+                        error: value,
+                        tolerance: tol,
+                        pass: value <= tol,
+                        source: "engine curve".into(),
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn curves_compare_on_the_engine_grid() {
+        let mut a = Series::new(&["t", "normal_force"]);
+        let mut b = Series::new(&["t", "normal_force"]);
+        for k in 0..=10 {
+            let t = k as f64;
+            a.rows.push(vec![t, t]);
+            b.rows
+                .push(vec![t + 0.5, t + 0.5 + if k == 4 { 0.1 } else { 0.0 }]);
+        }
+        let (max, rms) = curve_difference(&a, &b, "normal_force").unwrap();
+        // b is a shifted copy of a, except near t = 4.5, where it is 0.1 high.
+        assert!((max - 0.05 / 10.0).abs() < 1e-12, "{max}");
+        assert!(rms > 0.0 && rms < max);
+    }
+}
