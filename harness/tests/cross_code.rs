@@ -45,17 +45,29 @@ fn relative(a: f64, b: f64) -> f64 {
 #[test]
 fn linear_collisions_agree_to_1e6() {
     for name in ["liggghts", "lammps"] {
-        for case in ["collision/linear-e0.5", "collision/linear-e0.9", "wall/linear-e0.5"] {
-            let Some((e, c)) = run(name, case) else { continue };
+        for case in [
+            "collision/linear-e0.5",
+            "collision/linear-e0.9",
+            "wall/linear-e0.5",
+        ] {
+            let Some((e, c)) = run(name, case) else {
+                continue;
+            };
             let (e, c) = (e.collision.unwrap(), c.collision.unwrap());
             let d = relative(c.restitution, e.restitution);
-            println!("{name} {case}: e = {} against {}: {d:.2e}", c.restitution, e.restitution);
+            println!(
+                "{name} {case}: e = {} against {}: {d:.2e}",
+                c.restitution, e.restitution
+            );
             assert!(d < 1e-6, "{name} {case}: {d}");
             assert!(relative(c.max_normal_force, e.max_normal_force) < 1e-6);
         }
     }
     if let Some((e, c)) = run("yade", "collision/linear-e0.5-limited") {
-        let d = relative(c.collision.unwrap().restitution, e.collision.unwrap().restitution);
+        let d = relative(
+            c.collision.unwrap().restitution,
+            e.collision.unwrap().restitution,
+        );
         println!("yade linear-e0.5-limited: {d:.2e}");
         assert!(d < 1e-6, "yade: {d}");
     }
@@ -71,7 +83,9 @@ fn hertz_collisions_agree_to_1e4() {
         ("lammps", "wall/hertz-e0.5-glass-wall"),
         ("yade", "collision/hertz-elastic"),
     ] {
-        let Some((e, c)) = run(name, case) else { continue };
+        let Some((e, c)) = run(name, case) else {
+            continue;
+        };
         let (e, c) = (e.collision.unwrap(), c.collision.unwrap());
         for (q, a, b) in [
             ("restitution", c.restitution, e.restitution),
@@ -88,7 +102,9 @@ fn hertz_collisions_agree_to_1e4() {
 /// (YADE's k2 lags the largest overlap by one step).
 #[test]
 fn luding_plastic_collision_in_yade() {
-    let Some((e, c)) = run("yade", "luding/plastic-growing-k2") else { return };
+    let Some((e, c)) = run("yade", "luding/plastic-growing-k2") else {
+        return;
+    };
     let (e, c) = (e.collision.unwrap(), c.collision.unwrap());
     assert!(relative(c.restitution, e.restitution) < 1e-5);
     assert!(relative(c.max_normal_force, e.max_normal_force) < 1e-5);
@@ -99,7 +115,9 @@ fn luding_plastic_collision_in_yade() {
 #[test]
 fn oblique_impact_with_friction() {
     for (name, spin_tol) in [("liggghts", 1e-9), ("lammps", 2e-2), ("yade", 2e-2)] {
-        let Some((e, c)) = run(name, "wall/oblique-friction") else { continue };
+        let Some((e, c)) = run(name, "wall/oblique-friction") else {
+            continue;
+        };
         let (e, c) = (e.collision.unwrap(), c.collision.unwrap());
         println!(
             "{name}: e {:.3e}, v_t {:.3e}, spin {:.3e}",
