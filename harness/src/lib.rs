@@ -17,6 +17,7 @@ pub mod compare;
 pub mod cpu;
 pub mod measure;
 pub mod reference;
+pub mod report;
 pub mod series;
 pub mod summary;
 pub mod translate;

@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 use harness::backend::{self, external, ExternalCode};
 use harness::bench;
 use harness::case::{self, build};
+use harness::report;
 use harness::verify::{self, VerifyReport};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,6 +53,8 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         codes: Option<Vec<String>>,
     },
+    /// Write the HTML report and summary.md of an earlier verify run's directory.
+    Report { dir: PathBuf },
     /// Print the capability matrix of every code against the shipped cases, and the versions.
     Codes {
         #[arg(long)]
@@ -297,7 +300,7 @@ fn cmd_verify(
         verdicts.push(v);
     }
     print!("{}", verify::table(&verdicts));
-    let report = VerifyReport::from_verdicts(verdicts);
+    let report = VerifyReport::from_verdicts(verdicts).with_codes(&codes);
     let json = out.join("verify.json");
     match serde_json::to_string_pretty(&report) {
         Ok(text) => {
@@ -310,6 +313,10 @@ fn cmd_verify(
             eprintln!("error: {e}");
             return ExitCode::from(3);
         }
+    }
+    match report::write(&out) {
+        Ok(index) => println!("report: {}", index.display()),
+        Err(e) => eprintln!("error: cannot write the report: {e}"),
     }
     println!(
         "{} passed, {} failed, {} errors; wrote {}",
@@ -443,6 +450,13 @@ fn main() -> ExitCode {
         Command::Check { cases } => cmd_check(&cases),
         Command::Verify { cases, out, codes } => cmd_verify(cases, out, codes),
         Command::Codes { cases } => cmd_codes(cases),
+        Command::Report { dir } => match report::write(&dir) {
+            Ok(index) => {
+                println!("report: {}", index.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => bad_input(e),
+        },
         Command::Bench {
             codes,
             steps,

@@ -391,6 +391,13 @@ pub fn verify_path(path: &Path, out: &Path, codes: &[&dyn ExternalCode]) -> Case
     verify_built(&case, &built, &case_dir(out, case.name()), codes)
 }
 
+/// A code and its detected version.
+#[derive(Clone, Debug, Serialize)]
+pub struct Version {
+    pub code: String,
+    pub version: String,
+}
+
 /// The whole verify run, as written to `verify.json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct VerifyReport {
@@ -398,6 +405,44 @@ pub struct VerifyReport {
     pub failed: usize,
     pub errors: usize,
     pub cases: Vec<CaseVerdict>,
+    /// The engine and every code asked for, with their versions.
+    pub versions: Vec<Version>,
+    /// The machine the run ran on.
+    pub machine: std::collections::BTreeMap<String, String>,
+}
+
+/// What this machine is: CPU model, cores, memory, OS.
+pub fn machine() -> std::collections::BTreeMap<String, String> {
+    let mut m = std::collections::BTreeMap::new();
+    let read = |p: &str| std::fs::read_to_string(p).unwrap_or_default();
+    let cpu = read("/proc/cpuinfo");
+    if let Some(model) = cpu.lines().find_map(|l| l.strip_prefix("model name")) {
+        m.insert(
+            "cpu".into(),
+            model.trim_start_matches([' ', '\t', ':']).to_string(),
+        );
+    }
+    m.insert(
+        "cores".into(),
+        std::thread::available_parallelism().map_or("?".into(), |n| n.to_string()),
+    );
+    if let Some(mem) = read("/proc/meminfo")
+        .lines()
+        .find_map(|l| l.strip_prefix("MemTotal:"))
+    {
+        m.insert("memory".into(), mem.trim().to_string());
+    }
+    if let Some(os) = read("/etc/os-release")
+        .lines()
+        .find_map(|l| l.strip_prefix("PRETTY_NAME="))
+    {
+        m.insert("os".into(), os.trim_matches('"').to_string());
+    }
+    m.insert(
+        "engine threads".into(),
+        rayon::current_num_threads().to_string(),
+    );
+    m
 }
 
 impl VerifyReport {
@@ -408,7 +453,28 @@ impl VerifyReport {
             failed: count("fail"),
             errors: count("error"),
             cases,
+            versions: vec![Version {
+                code: "engine".into(),
+                version: format!("dembench {}", env!("CARGO_PKG_VERSION")),
+            }],
+            machine: machine(),
         }
+    }
+
+    /// Records the versions of the external codes that ran.
+    pub fn with_codes(mut self, codes: &[&dyn ExternalCode]) -> Self {
+        for c in codes {
+            let version = if crate::backend::on_path(c.binary()) {
+                c.version().unwrap_or_else(|| "unknown version".into())
+            } else {
+                format!("not installed ({})", external::install_command(*c))
+            };
+            self.versions.push(Version {
+                code: c.name().into(),
+                version,
+            });
+        }
+        self
     }
 
     pub fn ok(&self) -> bool {

@@ -1,0 +1,265 @@
+//! The report's plots, as SVG files: force–time, force–overlap, velocities, energies.
+//!
+//! plotters' SVG backend writes text as SVG `<text>` elements that the browser renders, so no
+//! font library is needed where the report is written (rust-crates.md). Every code keeps one
+//! colour in every plot, and every plot has axis labels with units and a legend by code.
+
+use super::input::{self, Case};
+use crate::series::Series;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Plot size in pixels.
+pub const WIDTH: u32 = 640;
+pub const HEIGHT: u32 = 400;
+
+/// The most points drawn per curve.
+const MAX_POINTS: usize = 1500;
+
+/// One plot file of a case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// Path relative to the report.
+    pub file: String,
+    pub caption: String,
+}
+
+/// The figures of one case.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CaseFigures {
+    pub case: String,
+    pub figures: Vec<Figure>,
+}
+
+/// The colour of a code, the same everywhere.
+pub fn code_colour(code: &str) -> RGBColor {
+    match code {
+        "engine" => RGBColor(0, 0, 0),
+        "liggghts" => RGBColor(31, 119, 180),
+        "lammps" => RGBColor(214, 39, 40),
+        "yade" => RGBColor(44, 160, 44),
+        _ => RGBColor(148, 103, 189),
+    }
+}
+
+/// A curve of one code.
+pub struct Curve {
+    pub code: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let step = points.len().div_ceil(MAX_POINTS).max(1);
+    points.into_iter().step_by(step).collect()
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        lo.abs().max(1e-30) * 0.1
+    };
+    (lo - pad, hi + pad)
+}
+
+/// Draws curves into an SVG file.
+pub fn line_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[Curve],
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let root = SVGBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let x = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
+    let y = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(72)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| format!("{v:.3e}"))
+        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .draw()
+        .map_err(|e| err(&e))?;
+    for c in curves {
+        let colour = code_colour(&c.code);
+        let width = if c.code == "engine" { 3 } else { 1 };
+        chart
+            .draw_series(LineSeries::new(
+                c.points.iter().copied(),
+                colour.stroke_width(width),
+            ))
+            .map_err(|e| err(&e))?
+            .label(c.code.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// (x, y) pairs of two columns.
+fn columns(s: &Series, x: &str, y: &str) -> Option<Vec<(f64, f64)>> {
+    let (xs, ys) = (s.column(x)?, s.column(y)?);
+    Some(thin(xs.into_iter().zip(ys).collect()))
+}
+
+/// (t, |v_1|) and (t, |ω_1|).
+fn magnitude(s: &Series, prefix: &str) -> Option<Vec<(f64, f64)>> {
+    let t = s.column("t")?;
+    let c: Vec<Vec<f64>> = ["x", "y", "z"]
+        .iter()
+        .map(|a| s.column(&format!("{prefix}{a}")))
+        .collect::<Option<_>>()?;
+    Some(thin(
+        t.iter()
+            .enumerate()
+            .map(|(k, t)| {
+                (
+                    *t,
+                    (c[0][k].powi(2) + c[1][k].powi(2) + c[2][k].powi(2)).sqrt(),
+                )
+            })
+            .collect(),
+    ))
+}
+
+/// Points taken from a series.
+type Extract = dyn Fn(&Series) -> Option<Vec<(f64, f64)>>;
+
+/// The codes of a case that wrote a series, the engine first.
+fn all_series(case: &Case) -> Vec<(String, Series)> {
+    std::iter::once("engine".to_string())
+        .chain(
+            case.codes
+                .iter()
+                .filter(|c| c.status == "finished")
+                .map(|c| c.code.clone()),
+        )
+        .filter_map(|code| input::series(case, &code).map(|s| (code, s)))
+        .collect()
+}
+
+/// A file-name stem for a case.
+pub fn stem(name: &str) -> String {
+    name.chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+        .collect()
+}
+
+/// Draws every plot of a case into `plots_dir`.
+pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String> {
+    let series = all_series(case);
+    let mut out = CaseFigures {
+        case: case.name.clone(),
+        figures: Vec::new(),
+    };
+    if series.is_empty() {
+        return Ok(out);
+    }
+    let kind = case.kind.as_deref().unwrap_or("");
+    let mut plots: Vec<(&str, String, &str, &str, Vec<Curve>)> = Vec::new();
+    let curves = |f: &Extract| -> Vec<Curve> {
+        series
+            .iter()
+            .filter_map(|(code, s)| {
+                f(s).map(|points| Curve {
+                    code: code.clone(),
+                    points,
+                })
+            })
+            .collect()
+    };
+    match kind {
+        "bulk" => {
+            plots.push((
+                "energy",
+                "Kinetic energy".into(),
+                "t [s]",
+                "E_kin [J]",
+                curves(&|s| columns(s, "t", "kinetic_energy")),
+            ));
+        }
+        _ => {
+            plots.push((
+                "force-time",
+                "Normal force against time".into(),
+                "t [s]",
+                "f_n [N]",
+                curves(&|s| columns(s, "t", "normal_force")),
+            ));
+            plots.push((
+                "force-overlap",
+                "Normal force against overlap".into(),
+                "overlap δ [m]",
+                "f_n [N]",
+                curves(&|s| {
+                    columns(s, "overlap", "normal_force")
+                        .map(|p| p.into_iter().filter(|(d, _)| *d > 0.0).collect())
+                }),
+            ));
+            if kind != "loop" {
+                plots.push((
+                    "speed",
+                    "Speed of body 1".into(),
+                    "t [s]",
+                    "|v₁| [m/s]",
+                    curves(&|s| magnitude(s, "v1")),
+                ));
+                plots.push((
+                    "spin",
+                    "Angular speed of body 1".into(),
+                    "t [s]",
+                    "|ω₁| [rad/s]",
+                    curves(&|s| magnitude(s, "w1")),
+                ));
+            }
+        }
+    }
+    for (tag, title, xl, yl, curves) in plots {
+        // A plot of nothing but zeros (the spin of a head-on impact) says nothing.
+        if curves.iter().all(|c| c.points.iter().all(|p| p.1 == 0.0)) {
+            continue;
+        }
+        let file = format!("plots/{}-{tag}.svg", stem(&case.name));
+        line_plot(
+            &plots_dir.join(format!("{}-{tag}.svg", stem(&case.name))),
+            &format!("{}: {title}", case.name),
+            xl,
+            yl,
+            &curves,
+        )?;
+        out.figures.push(Figure {
+            file,
+            caption: title,
+        });
+    }
+    Ok(out)
+}
