@@ -3,7 +3,6 @@
 
 use crate::backend::{engine as engine_backend, external, ExternalCode, RunStatus};
 use crate::case::build::{self, BuiltCase};
-use crate::case::schema::NormalSpec;
 use crate::case::{self, Case, CaseKind};
 use crate::reference::luding::LudingLaw;
 use crate::reference::{self, Reference};
@@ -13,7 +12,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// One measured quantity against its reference.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Check {
     pub quantity: String,
     pub reference: f64,
@@ -248,26 +247,8 @@ pub fn measured(summary: &Summary, quantity: &str) -> Option<f64> {
 /// The largest deviation of a loop series' force from the piecewise law along the same path,
 /// relative to the largest force: max_k |f_k − f_ref,k| / max_k |f_ref,k|.
 pub fn loop_force_error(case: &Case, series: &Series) -> Result<f64, String> {
-    let NormalSpec::Luding {
-        k1,
-        k2_max,
-        kc,
-        phi_f,
-        damping,
-        constant_k2,
-        ..
-    } = case.file.contact.normal
-    else {
-        return Err("a loop reference needs Luding's law".into());
-    };
-    let law = LudingLaw {
-        k1,
-        k2_max,
-        kc,
-        phi_f,
-        damping,
-        constant_k2,
-    };
+    let law =
+        LudingLaw::of(&case.file.contact.normal).ok_or("a loop reference needs Luding's law")?;
     let pair = reference::collision::pair(&case.file)?;
     let col = |name: &str| series.column(name).ok_or(format!("no column `{name}`"));
     let (d, rate, f) = (col("overlap")?, col("overlap_rate")?, col("normal_force")?);

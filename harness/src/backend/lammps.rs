@@ -146,17 +146,11 @@ impl ExternalCode for Lammps {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        let write = |name: &str, text: String| {
-            std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
-        };
-        write("particles.data", super::data_file::write(&built.scene))?;
-        write("in.deck", deck(case, &built.scene))
+        family::prepare(&built.scene, deck(case, &built.scene), dir)
     }
 
     fn command(&self, _dir: &Path) -> Command {
-        let mut c = Command::new("lmp");
-        c.args(["-in", "in.deck", "-log", "log.txt", "-screen", "none"]);
-        c
+        family::command("lmp")
     }
 
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {

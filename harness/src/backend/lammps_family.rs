@@ -169,6 +169,22 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     d
 }
 
+/// Writes the data file and the deck into `dir`.
+pub fn prepare(scene: &Scene, deck: String, dir: &Path) -> Result<(), String> {
+    let write = |name: &str, text: String| {
+        std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
+    };
+    write("particles.data", super::data_file::write(scene))?;
+    write("in.deck", deck)
+}
+
+/// The command that runs `in.deck` with a LIGGGHTS or LAMMPS binary.
+pub fn command(binary: &str) -> std::process::Command {
+    let mut c = std::process::Command::new(binary);
+    c.args(["-in", "in.deck", "-log", "log.txt", "-screen", "none"]);
+    c
+}
+
 /// Reads the output of a LIGGGHTS or LAMMPS run in `dir`.
 pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
     match case.file.case.kind {

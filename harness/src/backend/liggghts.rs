@@ -15,7 +15,7 @@ use crate::case::Case;
 use crate::series::Series;
 use engine::simulation::{LinearDamping, NormalSpec, Scene};
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 /// The LIGGGHTS backend.
@@ -162,25 +162,15 @@ impl ExternalCode for Liggghts {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        let write = |name: &str, text: String| {
-            std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
-        };
-        write("particles.data", super::data_file::write(&built.scene))?;
-        write("in.deck", deck(case, &built.scene))
+        family::prepare(&built.scene, deck(case, &built.scene), dir)
     }
 
     fn command(&self, _dir: &Path) -> Command {
-        let mut c = Command::new("liggghts");
-        c.args(["-in", "in.deck", "-log", "log.txt", "-screen", "none"]);
-        c
+        family::command("liggghts")
     }
 
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
         family::parse(case, built, dir)
-    }
-
-    fn log(&self, dir: &Path) -> PathBuf {
-        dir.join("log.txt")
     }
 
     fn loop_seconds(&self, dir: &Path) -> Option<f64> {

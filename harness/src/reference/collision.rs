@@ -187,26 +187,11 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
                 "e² (central impact)",
             ));
         }
-        NormalSpec::Luding {
-            k1,
-            k2_max,
-            kc,
-            phi_f,
-            damping,
-            constant_k2,
-            ..
-        } => {
-            if *damping != 0.0 {
+        NormalSpec::Luding { .. } => {
+            let law = LudingLaw::of(&file.contact.normal).expect("matched Luding");
+            if law.damping != 0.0 {
                 return Err("no closed form for a damped Luding collision".into());
             }
-            let law = LudingLaw {
-                k1: *k1,
-                k2_max: *k2_max,
-                kc: *kc,
-                phi_f: *phi_f,
-                damping: 0.0,
-                constant_k2: *constant_k2,
-            };
             let i = luding::impact(&law, p.reduced_mass, p.reduced_radius, p.speed);
             let src = "closed form, Luding's law without viscosity (loading, unloading, tension)";
             refs.push(reference("restitution", i.restitution, src));

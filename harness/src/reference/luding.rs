@@ -29,6 +29,29 @@ pub struct LudingLaw {
 }
 
 impl LudingLaw {
+    /// The law of a case's `[contact.normal]`, when it is Luding's.
+    pub fn of(spec: &crate::case::schema::NormalSpec) -> Option<LudingLaw> {
+        match *spec {
+            crate::case::schema::NormalSpec::Luding {
+                k1,
+                k2_max,
+                kc,
+                phi_f,
+                damping,
+                constant_k2,
+                ..
+            } => Some(LudingLaw {
+                k1,
+                k2_max,
+                kc,
+                phi_f,
+                damping,
+                constant_k2,
+            }),
+            _ => None,
+        }
+    }
+
     /// k2(δ_max) for a12 = 2R*: k1 + (k̂2 − k1)·δ_max/δ*_max, capped at k̂2,
     /// δ*_max = k̂2/(k̂2 − k1)·φ_f·a12.
     pub fn k2(&self, max_overlap: f64, a12: f64) -> f64 {

@@ -5,16 +5,7 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// One check row.
-#[derive(Clone, Debug, Deserialize)]
-pub struct Check {
-    pub quantity: String,
-    pub reference: f64,
-    pub measured: f64,
-    pub error: f64,
-    pub tolerance: f64,
-    pub pass: bool,
-}
+pub use crate::verify::Check;
 
 /// The parts of a summary a report shows.
 #[derive(Clone, Debug, Deserialize)]
