@@ -20,5 +20,6 @@ pub mod reference;
 pub mod report;
 pub mod series;
 pub mod summary;
+pub mod sweep;
 pub mod translate;
 pub mod verify;

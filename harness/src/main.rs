@@ -53,6 +53,11 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         codes: Option<Vec<String>>,
     },
+    /// Sweep a case's time step: `dembench sweep dt CASE`.
+    Sweep {
+        #[command(subcommand)]
+        what: SweepKind,
+    },
     /// Write the HTML report and summary.md of an earlier verify run's directory.
     Report { dir: PathBuf },
     /// Print the capability matrix of every code against the shipped cases, and the versions.
@@ -76,6 +81,21 @@ enum Command {
     List {
         #[arg(long)]
         cases: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum SweepKind {
+    /// Run a case at Δt = t_c/n for each n; report errors, costs and fitted orders.
+    Dt {
+        case: PathBuf,
+        /// The n of Δt = t_c/n, comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        divisions: Option<Vec<f64>>,
+        #[arg(long, value_delimiter = ',')]
+        codes: Option<Vec<String>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -450,6 +470,31 @@ fn main() -> ExitCode {
         Command::Check { cases } => cmd_check(&cases),
         Command::Verify { cases, out, codes } => cmd_verify(cases, out, codes),
         Command::Codes { cases } => cmd_codes(cases),
+        Command::Sweep {
+            what:
+                SweepKind::Dt {
+                    case,
+                    divisions,
+                    codes,
+                    out,
+                },
+        } => {
+            let codes = match select_codes(codes.or(Some(vec!["engine".into()]))) {
+                Ok(c) => c,
+                Err(e) => return bad_input(e),
+            };
+            let divisions = divisions.unwrap_or_else(|| harness::sweep::DEFAULT_DIVISIONS.to_vec());
+            let out =
+                out.unwrap_or_else(|| PathBuf::from("reports").join(format!("sweep-{}", run_id())));
+            match harness::sweep::dt_sweep(&case, &divisions, &codes, &out) {
+                Ok(r) => {
+                    print!("{}", harness::sweep::table(&r));
+                    println!("wrote {}", out.join("index.html").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(e),
+            }
+        }
         Command::Report { dir } => match report::write(&dir) {
             Ok(index) => {
                 println!("report: {}", index.display());

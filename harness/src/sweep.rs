@@ -1,0 +1,315 @@
+//! `dembench sweep dt`: a case over a range of time steps, given as fractions of its contact
+//! time, with the error of every measured quantity, the cost of every run, and the fitted
+//! convergence order per quantity and code.
+//!
+//! The error is against the closed form where the case has one, else against the finest run of
+//! the same code. The order is the least-squares slope of log(error) against log(Δt) over the
+//! runs whose error is above round-off (1e-13). What the orders mean (velocity Verlet, dashpot
+//! on the half-step velocity, as LIGGGHTS and LAMMPS):
+//!
+//! | quantity | expected order | why |
+//! |---|---|---|
+//! | restitution, durations, peaks of a damped contact | 1 | the dashpot sees v(n+½), lagging the positions by Δt/2: an O(η·Δt) error per contact |
+//! | contact duration of an undamped contact | 2 | velocity Verlet's O((ω·Δt)²) period error; the zero crossings are interpolated |
+//! | peaks (δ_max, F_max) of an undamped contact | ≈ 2 | sampling a smooth maximum at the steps is O(Δt²), with a phase-dependent constant |
+//! | restitution and energy of an undamped contact | ≥ 2, erratic | the O(Δt²) energy error of Verlet oscillates and largely cancels over a symmetric contact |
+//! | with forces clamped at zero | 1, scattered | the contact ends between two steps at a phase that changes with Δt |
+
+use crate::backend::ExternalCode;
+use crate::case::{self, build, CaseKind};
+use crate::report::plot::{self, Curve};
+use crate::verify::{self, CaseVerdict};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The default fractions: Δt = t_c/n.
+pub const DEFAULT_DIVISIONS: [f64; 8] = [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0];
+
+/// Errors below this are round-off and are not fitted.
+const ROUND_OFF: f64 = 1e-13;
+
+/// One run of the sweep, for one code.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepRun {
+    pub code: String,
+    /// n in Δt = t_c/n.
+    pub divisions: f64,
+    pub dt: f64,
+    pub steps: u64,
+    pub cpu_seconds: f64,
+    pub contact_steps: u64,
+    /// Measured values and their errors, by quantity.
+    pub values: BTreeMap<String, f64>,
+    pub errors: BTreeMap<String, f64>,
+}
+
+/// A fitted order.
+#[derive(Clone, Debug, Serialize)]
+pub struct Order {
+    pub code: String,
+    pub quantity: String,
+    pub order: f64,
+    pub points: usize,
+}
+
+/// The whole sweep, as written to `sweep.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepReport {
+    pub case: String,
+    /// "closed form" or "finest run".
+    pub reference: String,
+    pub contact_time: f64,
+    pub runs: Vec<SweepRun>,
+    pub orders: Vec<Order>,
+}
+
+/// Least-squares slope of log(y) against log(x).
+pub fn fitted_order(points: &[(f64, f64)]) -> Option<f64> {
+    let p: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(x, y)| *x > 0.0 && *y > ROUND_OFF)
+        .map(|(x, y)| (x.ln(), y.ln()))
+        .collect();
+    if p.len() < 3 {
+        return None;
+    }
+    let n = p.len() as f64;
+    let (mx, my) = (
+        p.iter().map(|q| q.0).sum::<f64>() / n,
+        p.iter().map(|q| q.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = p.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum();
+    let sxx: f64 = p.iter().map(|q| (q.0 - mx).powi(2)).sum();
+    Some(sxy / sxx)
+}
+
+fn runs_of(verdict: &CaseVerdict, divisions: f64) -> Vec<SweepRun> {
+    let mut out = Vec::new();
+    let mut push =
+        |code: &str, summary: Option<&crate::summary::Summary>, checks: &[verify::Check]| {
+            let Some(s) = summary else { return };
+            let mut values: BTreeMap<String, f64> = verify::comparable(s).into_iter().collect();
+            values.retain(|_, v| v.is_finite());
+            let errors = checks
+                .iter()
+                .map(|c| (c.quantity.clone(), c.error))
+                .collect();
+            out.push(SweepRun {
+                code: code.into(),
+                divisions,
+                dt: s.dt,
+                steps: s.steps,
+                cpu_seconds: s.cpu_seconds,
+                contact_steps: s.contact_steps,
+                values,
+                errors,
+            });
+        };
+    push("engine", verdict.summary.as_ref(), &verdict.checks);
+    for r in &verdict.codes {
+        push(&r.code, r.summary.as_ref(), &r.checks);
+    }
+    out
+}
+
+/// Runs the sweep and writes `sweep.json`, the plots and `index.html` into `out`.
+pub fn dt_sweep(
+    path: &Path,
+    divisions: &[f64],
+    codes: &[&dyn ExternalCode],
+    out: &Path,
+) -> Result<SweepReport, String> {
+    let base = case::load(path).map_err(|e| e.to_string())?;
+    if base.file.case.kind == CaseKind::Bulk {
+        return Err(format!(
+            "{}: a dt sweep needs a case with a contact time",
+            path.display()
+        ));
+    }
+    let refs = verify::references(&base).unwrap_or_default();
+    let reference = if refs.is_empty() {
+        "finest run"
+    } else {
+        "closed form"
+    };
+    // t_c from the closed form, else from the time-step advice (π/ω of the stiffest contact).
+    let tc = refs
+        .iter()
+        .find(|r| r.quantity == "contact_duration")
+        .map(|r| r.value)
+        .or_else(|| {
+            build::build(&base)
+                .ok()
+                .and_then(|b| b.advice)
+                .map(|a| 50.0 * a.recommended)
+        })
+        .ok_or("the case has no contact time to take fractions of")?;
+    std::fs::create_dir_all(out.join("plots")).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut runs = Vec::new();
+    for &n in divisions {
+        let mut c = base.clone();
+        c.file.time.dt = tc / n;
+        let built = build::build(&c).map_err(|e| e.to_string())?;
+        let dir = out.join(format!("dt-tc-over-{n}"));
+        eprintln!("sweep: dt = t_c/{n} = {:.4e} s", c.file.time.dt);
+        let verdict = verify::verify_built(&c, &built, &dir, codes);
+        runs.extend(runs_of(&verdict, n));
+    }
+    let code_names: Vec<String> = {
+        let mut v: Vec<String> = runs.iter().map(|r| r.code.clone()).collect();
+        v.dedup();
+        v.sort();
+        v.dedup();
+        v
+    };
+    if refs.is_empty() {
+        // Against the finest run of the same code.
+        for code in &code_names {
+            let finest = runs
+                .iter()
+                .filter(|r| &r.code == code)
+                .min_by(|a, b| a.dt.total_cmp(&b.dt))
+                .map(|r| r.values.clone())
+                .unwrap_or_default();
+            for r in runs.iter_mut().filter(|r| &r.code == code) {
+                r.errors = r
+                    .values
+                    .iter()
+                    .filter_map(|(q, v)| {
+                        let f = finest.get(q)?;
+                        (*f != 0.0).then(|| (q.clone(), (v - f).abs() / f.abs()))
+                    })
+                    .collect();
+            }
+        }
+    }
+    let mut orders = Vec::new();
+    let quantities: Vec<String> = {
+        let mut q: Vec<String> = runs.iter().flat_map(|r| r.errors.keys().cloned()).collect();
+        q.sort();
+        q.dedup();
+        q
+    };
+    for code in &code_names {
+        for q in &quantities {
+            let pts: Vec<(f64, f64)> = runs
+                .iter()
+                .filter(|r| &r.code == code)
+                .filter_map(|r| r.errors.get(q).map(|e| (r.dt, *e)))
+                .collect();
+            if let Some(order) = fitted_order(&pts) {
+                orders.push(Order {
+                    code: code.clone(),
+                    quantity: q.clone(),
+                    order,
+                    points: pts.iter().filter(|p| p.1 > ROUND_OFF).count(),
+                });
+            }
+        }
+    }
+    let report = SweepReport {
+        case: base.name().into(),
+        reference: reference.into(),
+        contact_time: tc,
+        runs,
+        orders,
+    };
+    write(&report, out)?;
+    Ok(report)
+}
+
+/// Writes `sweep.json`, the error–Δt and error–cost plots, and `index.html`.
+fn write(report: &SweepReport, out: &Path) -> Result<(), String> {
+    let json = serde_json::to_string_pretty(report).map_err(|e| e.to_string())?;
+    std::fs::write(out.join("sweep.json"), json + "\n").map_err(|e| e.to_string())?;
+    let curves = |x: &dyn Fn(&SweepRun) -> f64| -> Vec<Curve> {
+        report
+            .orders
+            .iter()
+            .map(|o| Curve {
+                code: format!("{} {} (order {:.2})", o.code, o.quantity, o.order),
+                points: report
+                    .runs
+                    .iter()
+                    .filter(|r| r.code == o.code)
+                    .filter_map(|r| r.errors.get(&o.quantity).map(|e| (x(r), *e)))
+                    .collect(),
+            })
+            .collect()
+    };
+    let title = format!(
+        "{}: error against time step ({})",
+        report.case, report.reference
+    );
+    plot::log_plot(
+        &out.join("plots/sweep-error-dt.svg"),
+        &title,
+        "Δt [s]",
+        "relative error [-]",
+        &curves(&|r| r.dt),
+    )?;
+    let title = format!("{}: error against cost", report.case);
+    plot::log_plot(
+        &out.join("plots/sweep-error-cost.svg"),
+        &title,
+        "cost: contacts × steps [-]",
+        "relative error [-]",
+        &curves(&|r| (r.contact_steps.max(r.steps)) as f64),
+    )?;
+    let mut rows = String::new();
+    for o in &report.orders {
+        rows.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{}</td></tr>\n",
+            o.code, o.quantity, o.order, o.points
+        ));
+    }
+    let html = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dt sweep: {case}</title>\
+         <style>body{{font-family:sans-serif;margin:2em}}td,th{{border:1px solid #ccc;padding:2px 8px}}table{{border-collapse:collapse}}</style></head><body>\
+         <h1>Time-step sweep: {case}</h1><p>Errors against the {reference}; t_c = {tc:.4e} s.</p>\
+         <img src=\"plots/sweep-error-dt.svg\" width=\"{w}\" height=\"{h}\" alt=\"error against dt\">\
+         <img src=\"plots/sweep-error-cost.svg\" width=\"{w}\" height=\"{h}\" alt=\"error against cost\">\
+         <h2>Fitted orders</h2><table><tr><th>code</th><th>quantity</th><th>order</th><th>points</th></tr>\n{rows}</table></body></html>\n",
+        case = report.case,
+        reference = report.reference,
+        tc = report.contact_time,
+        w = plot::WIDTH,
+        h = plot::HEIGHT
+    );
+    std::fs::write(out.join("index.html"), html).map_err(|e| e.to_string())
+}
+
+/// The order table as text.
+pub fn table(report: &SweepReport) -> String {
+    let mut s = format!(
+        "{}: errors against the {}, t_c = {:.4e} s\n{:<10} {:<24} {:>8} {:>7}\n",
+        report.case, report.reference, report.contact_time, "code", "quantity", "order", "points"
+    );
+    for o in &report.orders {
+        s.push_str(&format!(
+            "{:<10} {:<24} {:>8.3} {:>7}\n",
+            o.code, o.quantity, o.order, o.points
+        ));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn order_of_a_power_law() {
+        let pts: Vec<(f64, f64)> = [1e-3, 2e-3, 4e-3, 8e-3]
+            .iter()
+            .map(|&x: &f64| (x, 3.0 * x.powi(2)))
+            .collect();
+        assert!((fitted_order(&pts).unwrap() - 2.0).abs() < 1e-12);
+        // Round-off points are left out.
+        let mut with_floor = pts.clone();
+        with_floor.push((1e-4, 1e-16));
+        assert!((fitted_order(&with_floor).unwrap() - 2.0).abs() < 1e-12);
+        assert!(fitted_order(&pts[..2]).is_none());
+    }
+}
