@@ -19,6 +19,7 @@ pub mod measure;
 pub mod reference;
 pub mod report;
 pub mod series;
+pub mod stability;
 pub mod summary;
 pub mod sweep;
 pub mod translate;

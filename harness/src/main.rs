@@ -97,6 +97,19 @@ enum SweepKind {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Sweep one parameter of a case to its extremes and classify each run.
+    Stability {
+        case: PathBuf,
+        /// dt_omega, stiffness, speed, restitution, friction, size_ratio, k1_ratio, adhesion.
+        #[arg(long, default_value = "dt_omega")]
+        parameter: String,
+        #[arg(long, value_delimiter = ',')]
+        values: Option<Vec<f64>>,
+        #[arg(long, value_delimiter = ',')]
+        codes: Option<Vec<String>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// `cases/` in the working directory, or the workspace's own.
@@ -470,6 +483,39 @@ fn main() -> ExitCode {
         Command::Check { cases } => cmd_check(&cases),
         Command::Verify { cases, out, codes } => cmd_verify(cases, out, codes),
         Command::Codes { cases } => cmd_codes(cases),
+        Command::Sweep {
+            what:
+                SweepKind::Stability {
+                    case,
+                    parameter,
+                    values,
+                    codes,
+                    out,
+                },
+        } => {
+            let codes = match select_codes(codes.or(Some(vec!["engine".into()]))) {
+                Ok(c) => c,
+                Err(e) => return bad_input(e),
+            };
+            if !harness::stability::PARAMETERS.contains(&parameter.as_str()) {
+                return bad_input(format!(
+                    "--parameter: unknown `{parameter}`, expected one of {}",
+                    harness::stability::PARAMETERS.join(", ")
+                ));
+            }
+            let values = values.unwrap_or_else(|| harness::stability::default_values(&parameter));
+            let out = out.unwrap_or_else(|| {
+                PathBuf::from("reports").join(format!("stability-{}", run_id()))
+            });
+            match harness::stability::sweep(&case, &parameter, &values, &codes, &out) {
+                Ok(r) => {
+                    print!("{}", harness::stability::table(&r));
+                    println!("wrote {}", out.join("index.html").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(e),
+            }
+        }
         Command::Sweep {
             what:
                 SweepKind::Dt {

@@ -10,11 +10,15 @@ use std::collections::BTreeMap;
 pub struct BulkSummary {
     pub final_kinetic_energy: f64,
     pub max_contacts: usize,
-    /// |ΔP − J| / |J|: the change of total momentum against the impulse of gravity and walls,
+    /// |ΔP − J| / J_gross: the change of total momentum against the impulse J of gravity and
+    /// walls, relative to the gross impulse ∫(|M·g| + |F_walls|) dt,
     /// integrated with the same trapezoidal weights velocity Verlet applies. Pair forces cancel
     /// in this balance only if they are equal and opposite. Engine only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub momentum_balance: Option<f64>,
+    /// The largest gain of kinetic plus gravitational energy, relative to the initial kinetic
+    /// energy plus M·|g|·r_max (gravity along z).
+    pub energy_gain: f64,
 }
 
 /// The summary of one run.

@@ -52,6 +52,8 @@ struct Recorder {
     impulse: Vec3,
     momentum0: Vec3,
     total_mass: f64,
+    impulse_scale: f64,
+    last_scale: f64,
     /// The momentum at the last step seen.
     momentum: Vec3,
     last_external: Vec3,
@@ -119,12 +121,17 @@ impl Observer for Recorder {
                 self.total_mass = view.state.mass.iter().sum();
             }
             let external = self.total_mass * view.gravity + view.wall_force;
+            // The gross impulse, Σ|M·g| + |F_walls|, scales the balance: the net impulse of a
+            // sample resting on a floor is zero.
+            let external_scale = (self.total_mass * view.gravity).norm() + view.wall_force.norm();
             if view.step == 0 {
                 self.momentum0 = view.momentum;
             } else {
                 self.impulse += 0.5 * view.dt * (self.last_external + external);
+                self.impulse_scale += 0.5 * view.dt * (self.last_scale + external_scale);
             }
             self.last_external = external;
+            self.last_scale = external_scale;
             self.momentum = view.momentum;
         }
         if view.step.is_multiple_of(self.every) || view.step == view.total_steps {
@@ -186,6 +193,8 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         impulse: Vec3::zeros(),
         momentum0: Vec3::zeros(),
         total_mass: 0.0,
+        impulse_scale: 0.0,
+        last_scale: 0.0,
         momentum: Vec3::zeros(),
         last_external: Vec3::zeros(),
     };
@@ -229,8 +238,9 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             final_kinetic_energy: 0.0,
             max_contacts: stats.max_contacts,
             momentum_balance: Some(
-                (delta_p - recorder.impulse).norm() / recorder.impulse.norm().max(1e-300),
+                (delta_p - recorder.impulse).norm() / recorder.impulse_scale.max(1e-300),
             ),
+            energy_gain: 0.0,
         }
     });
     let timing = Timing {
@@ -302,8 +312,10 @@ pub fn summarize(
                 final_kinetic_energy: 0.0,
                 max_contacts: 0,
                 momentum_balance: None,
+                energy_gain: 0.0,
             });
             b.final_kinetic_energy = energy("kinetic_energy") + energy("rotational_energy");
+            b.energy_gain = energy_gain(series, scene).unwrap_or(0.0);
             bulk_summary = Some(b);
         }
         CaseKind::Loop => {
@@ -338,6 +350,27 @@ pub fn summarize(
         bulk: bulk_summary,
         measured,
     })
+}
+
+/// The largest gain of kinetic plus gravitational energy over the run, relative to the initial
+/// kinetic energy plus M·|g|·r_max. A stable run stays near zero (losing energy, or storing a
+/// little in the springs); an integration that creates energy grows without bound.
+fn energy_gain(series: &Series, scene: &engine::simulation::Scene) -> Option<f64> {
+    let (ke, rot, com) = (
+        series.column("kinetic_energy")?,
+        series.column("rotational_energy")?,
+        series.column("center_of_mass_z")?,
+    );
+    let mass: f64 = scene.particles.mass.iter().sum();
+    let g = scene.gravity;
+    let r_max = scene.particles.radius.iter().copied().fold(0.0, f64::max);
+    // E = KE − M·g_z·z (the series keeps the z of the centre of mass only).
+    let e: Vec<f64> = (0..ke.len())
+        .map(|k| ke[k] + rot[k] - mass * g.z * com[k])
+        .collect();
+    let scale = ke[0] + rot[0] + mass * g.norm() * r_max;
+    let gain = e.iter().fold(f64::NEG_INFINITY, |m, x| m.max(x - e[0]));
+    Some(gain / scale.max(1e-300))
 }
 
 /// Runs a loop case: the scene's law driven along the prescribed overlap path.
