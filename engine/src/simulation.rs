@@ -16,7 +16,8 @@ use crate::contact::tangential::{
 };
 use crate::contact::tangential_spring::CoulombSpring;
 use crate::contact::{ContactLaw, Law, PairProperties};
-use crate::integrate::verlet;
+use crate::integrate::gear::GearState;
+use crate::integrate::{symplectic_euler, verlet, IntegratorKind};
 use crate::material::{reduced_mass, reduced_radius, ModulusTable};
 use crate::neighbor::NeighborList;
 use crate::observe::{energy, Observer, PairResult, StepView};
@@ -103,6 +104,8 @@ pub struct Scene {
     pub skin: Option<f64>,
     /// A run stops when an overlap exceeds this fraction of the smaller radius.
     pub max_overlap_fraction: f64,
+    /// The time integrator.
+    pub integrator: IntegratorKind,
 }
 
 /// Counters of a finished run.
@@ -342,6 +345,7 @@ pub struct Simulation<'a, L: Law> {
     energy0: f64,
     energy_budget: f64,
     stats: RunStats,
+    gear: GearState,
     /// Per-step reductions, computed inside the force and kick passes.
     momentum: Vec3,
     wall_force: Vec3,
@@ -372,6 +376,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             energy0: 0.0,
             energy_budget: 0.0,
             stats: RunStats::default(),
+            gear: GearState::default(),
             momentum: Vec3::zeros(),
             wall_force: Vec3::zeros(),
             contacts: 0,
@@ -393,12 +398,29 @@ impl<'a, L: Law> Simulation<'a, L> {
         let dt = self.scene.dt;
         for _ in 0..self.scene.steps {
             self.step += 1;
-            let moved = verlet::kick_drift(&mut self.state, dt, self.neighbors.reference());
+            // One match per step on the integrator, never per contact.
+            let reference = self.neighbors.reference();
+            let moved = match self.scene.integrator {
+                IntegratorKind::VelocityVerlet => {
+                    verlet::kick_drift(&mut self.state, dt, reference)
+                }
+                IntegratorKind::SymplecticEuler => {
+                    symplectic_euler::kick_drift(&mut self.state, dt, reference)
+                }
+                IntegratorKind::Gear => self.gear.predict(&mut self.state, dt, reference),
+            };
             if self.neighbors.moved_too_far(moved) {
                 self.rebuild_neighbors();
             }
             self.compute_forces();
-            let kick = verlet::kick(&mut self.state, dt);
+            let kick = match self.scene.integrator {
+                IntegratorKind::VelocityVerlet => verlet::kick(&mut self.state, dt),
+                IntegratorKind::SymplecticEuler => symplectic_euler::report(&self.state),
+                IntegratorKind::Gear => {
+                    self.gear.correct(&mut self.state, dt);
+                    symplectic_euler::report(&self.state)
+                }
+            };
             self.momentum = kick.momentum;
             if !kick.finite {
                 return Err(self.non_finite());

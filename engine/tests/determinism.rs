@@ -67,6 +67,7 @@ fn scene(steps: u64) -> Scene {
         },
         skin: None,
         max_overlap_fraction: 0.5,
+        integrator: Default::default(),
     }
 }
 

@@ -98,6 +98,7 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
         law: full_spec(),
         skin: None,
         max_overlap_fraction: 0.5,
+        integrator: Default::default(),
     }
 }
 

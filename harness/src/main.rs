@@ -92,6 +92,9 @@ enum SweepKind {
         /// The n of Δt = t_c/n, comma-separated.
         #[arg(long, value_delimiter = ',')]
         divisions: Option<Vec<f64>>,
+        /// Engine integrators to compare: velocity_verlet, symplectic_euler, gear.
+        #[arg(long, value_delimiter = ',')]
+        integrators: Option<Vec<String>>,
         #[arg(long, value_delimiter = ',')]
         codes: Option<Vec<String>>,
         #[arg(long)]
@@ -521,10 +524,24 @@ fn main() -> ExitCode {
                 SweepKind::Dt {
                     case,
                     divisions,
+                    integrators,
                     codes,
                     out,
                 },
         } => {
+            let mut chosen = Vec::new();
+            for name in integrators.unwrap_or_default() {
+                match name.as_str() {
+                    "velocity_verlet" => chosen.push(harness::case::schema::Integrator::VelocityVerlet),
+                    "symplectic_euler" => chosen.push(harness::case::schema::Integrator::SymplecticEuler),
+                    "gear" => chosen.push(harness::case::schema::Integrator::Gear),
+                    other => {
+                        return bad_input(format!(
+                            "--integrators: unknown `{other}`, expected velocity_verlet, symplectic_euler or gear"
+                        ))
+                    }
+                }
+            }
             let codes = match select_codes(codes.or(Some(vec!["engine".into()]))) {
                 Ok(c) => c,
                 Err(e) => return bad_input(e),
@@ -532,7 +549,7 @@ fn main() -> ExitCode {
             let divisions = divisions.unwrap_or_else(|| harness::sweep::DEFAULT_DIVISIONS.to_vec());
             let out =
                 out.unwrap_or_else(|| PathBuf::from("reports").join(format!("sweep-{}", run_id())));
-            match harness::sweep::dt_sweep(&case, &divisions, &codes, &out) {
+            match harness::sweep::dt_sweep(&case, &divisions, &codes, &chosen, &out) {
                 Ok(r) => {
                     print!("{}", harness::sweep::table(&r));
                     println!("wrote {}", out.join("index.html").display());

@@ -16,6 +16,7 @@
 //! | with forces clamped at zero | 1, scattered | the contact ends between two steps at a phase that changes with Δt |
 
 use crate::backend::ExternalCode;
+use crate::case::schema::Integrator;
 use crate::case::{self, build, CaseKind};
 use crate::report::plot::{self, Curve};
 use crate::verify::{self, CaseVerdict};
@@ -53,6 +54,17 @@ pub struct Order {
     pub points: usize,
 }
 
+/// The cheapest run that reaches an error level.
+#[derive(Clone, Debug, Serialize)]
+pub struct Cheapest {
+    /// The largest relative error allowed over every quantity.
+    pub error: f64,
+    /// The setting: code (and integrator) and n of Δt = t_c/n, or None if no run reaches it.
+    pub code: Option<String>,
+    pub divisions: Option<f64>,
+    pub cpu_seconds: Option<f64>,
+}
+
 /// The whole sweep, as written to `sweep.json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct SweepReport {
@@ -62,6 +74,8 @@ pub struct SweepReport {
     pub contact_time: f64,
     pub runs: Vec<SweepRun>,
     pub orders: Vec<Order>,
+    /// The cheapest setting (by CPU-seconds) that reaches 1 % and 0.1 % on every quantity.
+    pub cheapest: Vec<Cheapest>,
 }
 
 /// Least-squares slope of log(y) against log(x).
@@ -113,11 +127,13 @@ fn runs_of(verdict: &CaseVerdict, divisions: f64) -> Vec<SweepRun> {
     out
 }
 
-/// Runs the sweep and writes `sweep.json`, the plots and `index.html` into `out`.
+/// Runs the sweep and writes `sweep.json`, the plots and `index.html` into `out`. With more than
+/// one integrator the engine runs with each, labelled `engine/<integrator>`.
 pub fn dt_sweep(
     path: &Path,
     divisions: &[f64],
     codes: &[&dyn ExternalCode],
+    integrators: &[Integrator],
     out: &Path,
 ) -> Result<SweepReport, String> {
     let base = case::load(path).map_err(|e| e.to_string())?;
@@ -147,14 +163,31 @@ pub fn dt_sweep(
         .ok_or("the case has no contact time to take fractions of")?;
     std::fs::create_dir_all(out.join("plots")).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut runs = Vec::new();
-    for &n in divisions {
-        let mut c = base.clone();
-        c.file.time.dt = tc / n;
-        let built = build::build(&c).map_err(|e| e.to_string())?;
-        let dir = out.join(format!("dt-tc-over-{n}"));
-        eprintln!("sweep: dt = t_c/{n} = {:.4e} s", c.file.time.dt);
-        let verdict = verify::verify_built(&c, &built, &dir, codes);
-        runs.extend(runs_of(&verdict, n));
+    let integrators = if integrators.is_empty() {
+        vec![base.file.time.integrator]
+    } else {
+        integrators.to_vec()
+    };
+    let labelled = integrators.len() > 1;
+    for (k, integrator) in integrators.iter().enumerate() {
+        for &n in divisions {
+            let mut c = base.clone();
+            c.file.time.dt = tc / n;
+            c.file.time.integrator = *integrator;
+            let built = build::build(&c).map_err(|e| e.to_string())?;
+            let name = integrator_name(*integrator);
+            let dir = out.join(format!("{name}/dt-tc-over-{n}"));
+            eprintln!("sweep: {name}, dt = t_c/{n} = {:.4e} s", c.file.time.dt);
+            // The external codes run once, with the first integrator's sweep.
+            let verdict = verify::verify_built(&c, &built, &dir, if k == 0 { codes } else { &[] });
+            let mut these = runs_of(&verdict, n);
+            if labelled {
+                for r in these.iter_mut().filter(|r| r.code == "engine") {
+                    r.code = format!("engine/{name}");
+                }
+            }
+            runs.extend(these);
+        }
     }
     let code_names: Vec<String> = {
         let mut v: Vec<String> = runs.iter().map(|r| r.code.clone()).collect();
@@ -208,12 +241,28 @@ pub fn dt_sweep(
             }
         }
     }
+    let cheapest = [1e-2, 1e-3]
+        .iter()
+        .map(|&level| {
+            let best = runs
+                .iter()
+                .filter(|r| !r.errors.is_empty() && r.errors.values().all(|e| *e <= level))
+                .min_by(|a, b| a.cpu_seconds.total_cmp(&b.cpu_seconds));
+            Cheapest {
+                error: level,
+                code: best.map(|r| r.code.clone()),
+                divisions: best.map(|r| r.divisions),
+                cpu_seconds: best.map(|r| r.cpu_seconds),
+            }
+        })
+        .collect();
     let report = SweepReport {
         case: base.name().into(),
         reference: reference.into(),
         contact_time: tc,
         runs,
         orders,
+        cheapest,
     };
     write(&report, out)?;
     Ok(report)
@@ -280,6 +329,15 @@ fn write(report: &SweepReport, out: &Path) -> Result<(), String> {
     std::fs::write(out.join("index.html"), html).map_err(|e| e.to_string())
 }
 
+/// The name of an integrator, as the case file spells it.
+pub fn integrator_name(i: Integrator) -> &'static str {
+    match i {
+        Integrator::VelocityVerlet => "velocity_verlet",
+        Integrator::SymplecticEuler => "symplectic_euler",
+        Integrator::Gear => "gear",
+    }
+}
+
 /// The order table as text.
 pub fn table(report: &SweepReport) -> String {
     let mut s = format!(
@@ -291,6 +349,18 @@ pub fn table(report: &SweepReport) -> String {
             "{:<10} {:<24} {:>8.3} {:>7}\n",
             o.code, o.quantity, o.order, o.points
         ));
+    }
+    for c in &report.cheapest {
+        match (&c.code, c.divisions, c.cpu_seconds) {
+            (Some(code), Some(n), Some(cpu)) => s.push_str(&format!(
+                "cheapest to reach {:.0e} on every quantity: {code} at dt = t_c/{n} ({cpu:.3e} CPU-s)\n",
+                c.error
+            )),
+            _ => s.push_str(&format!(
+                "no setting reaches {:.0e} on every quantity\n",
+                c.error
+            )),
+        }
     }
     s
 }

@@ -33,6 +33,7 @@ fn dt_sweep_orders_match_the_scheme() {
         &common::root().join("cases/collision/linear-e0.5.toml"),
         &n,
         &[],
+        &[],
         &out.path().join("linear"),
     )
     .unwrap();
@@ -58,6 +59,7 @@ fn dt_sweep_orders_match_the_scheme() {
     let hertz = sweep::dt_sweep(
         &common::root().join("cases/collision/hertz-elastic.toml"),
         &n,
+        &[],
         &[],
         &out.path().join("hertz"),
     )

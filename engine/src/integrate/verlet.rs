@@ -31,6 +31,24 @@ pub struct KickReport {
     pub momentum: Vec3,
 }
 
+impl KickReport {
+    /// The report of no particles.
+    pub fn identity() -> Self {
+        KickReport {
+            finite: true,
+            momentum: Vec3::zeros(),
+        }
+    }
+
+    /// Two reports combined.
+    pub fn merge(a: Self, b: Self) -> Self {
+        KickReport {
+            finite: a.finite && b.finite,
+            momentum: a.momentum + b.momentum,
+        }
+    }
+}
+
 /// Step 1: the first half kick and the drift. Returns the largest squared displacement since
 /// `reference` (the positions of the last neighbour-list build), or infinity when `reference`
 /// does not match, so that the rebuild test costs no extra pass over the particles.
@@ -89,16 +107,7 @@ pub fn kick(s: &mut ParticleState, dt: f64) -> KickReport {
                 momentum: *m * *v,
             }
         })
-        .reduce(
-            || KickReport {
-                finite: true,
-                momentum: Vec3::zeros(),
-            },
-            |a, b| KickReport {
-                finite: a.finite && b.finite,
-                momentum: a.momentum + b.momentum,
-            },
-        )
+        .reduce(KickReport::identity, KickReport::merge)
 }
 
 #[cfg(test)]

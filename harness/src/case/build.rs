@@ -5,8 +5,9 @@
 
 use super::lattice;
 use super::load::{Case, CaseError};
-use super::schema::{CaseKind, MotionKind, NormalSpec, SpringSpec, UnstableDt};
+use super::schema::{CaseKind, Integrator, MotionKind, NormalSpec, SpringSpec, UnstableDt};
 use engine::contact::tangential_spring::CoulombSpring;
+use engine::integrate::IntegratorKind;
 use engine::neighbor::NeighborList;
 use engine::simulation::{LawSpec, LinearDamping, NormalSpec as EngineNormal, Scene};
 use engine::state::{ParticleInit, ParticleState};
@@ -570,6 +571,11 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         law,
         skin: f.scene.skin,
         max_overlap_fraction: f.scene.max_overlap_fraction,
+        integrator: match f.time.integrator {
+            Integrator::VelocityVerlet => IntegratorKind::VelocityVerlet,
+            Integrator::SymplecticEuler => IntegratorKind::SymplecticEuler,
+            Integrator::Gear => IntegratorKind::Gear,
+        },
     };
     let advice =
         timestep::advise(&scene).map_err(|e| CaseError::new(path, "contact", e.to_string()))?;

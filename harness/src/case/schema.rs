@@ -2,7 +2,7 @@
 //!
 //! ```toml
 //! [case]            name, description, kind = "collision" | "bulk"
-//! [time]            dt [s], duration [s]
+//! [time]            dt [s], duration [s], integrator, unstable_dt
 //! [scene]           gravity [m/s²], skin [m], max_overlap_fraction, initial_overlap_tolerance
 //! [[material]]      name, density [kg/m³], youngs_modulus [Pa], poisson_ratio
 //! [contact.normal]  model = "linear": stiffness [N/m], damping [kg/s] | restitution
@@ -135,6 +135,22 @@ pub struct TimeSpec {
     /// cases that probe instability on purpose.
     #[serde(default)]
     pub unstable_dt: UnstableDt,
+    /// The time integrator: "velocity_verlet" (default), "symplectic_euler" or "gear".
+    #[serde(default)]
+    pub integrator: Integrator,
+}
+
+/// The integrators a case can select.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Velocity Verlet, as LIGGGHTS and LAMMPS: second order, the dashpot on v(n+½).
+    #[default]
+    VelocityVerlet,
+    /// Semi-implicit Euler: one pass per step, first order.
+    SymplecticEuler,
+    /// Gear's fifth-value predictor–corrector.
+    Gear,
 }
 
 /// The policy for a Δt above the stability limit.
