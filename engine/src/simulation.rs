@@ -394,7 +394,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             return Err(self.excessive_overlap());
         }
         self.init_energy_budget();
-        observer.observe(&self.view());
+        observer.observe(&self.view(&|| self.elastic_energy()));
         let dt = self.scene.dt;
         for _ in 0..self.scene.steps {
             self.step += 1;
@@ -433,7 +433,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             if self.step.is_multiple_of(ENERGY_CHECK_EVERY) {
                 self.check_energy()?;
             }
-            observer.observe(&self.view());
+            observer.observe(&self.view(&|| self.elastic_energy()));
         }
         self.stats.steps = self.step;
         self.stats.wall_seconds = start.elapsed().as_secs_f64();
@@ -441,7 +441,46 @@ impl<'a, L: Law> Simulation<'a, L> {
         Ok(self.stats.clone())
     }
 
-    fn view(&self) -> StepView<'_> {
+    /// The elastic energy of every active contact's normal spring [J].
+    fn elastic_energy(&self) -> f64 {
+        let s = &self.state;
+        let pairs: f64 = self
+            .pair_results
+            .iter()
+            .zip(&self.neighbors.pairs)
+            .filter(|(r, _)| r.overlap > 0.0)
+            .map(|(r, [a, b])| {
+                let (a, b) = (*a as usize, *b as usize);
+                let pair = PairProperties {
+                    reduced_mass: reduced_mass(s.mass[a], s.mass[b]),
+                    reduced_radius: reduced_radius(s.radius[a], s.radius[b]),
+                    partner_a: s.material[a],
+                    partner_b: s.material[b],
+                };
+                self.law.elastic_energy(&pair, r.overlap)
+            })
+            .sum();
+        let stride = self.wall_stride;
+        let walls: f64 = self
+            .wall_results
+            .iter()
+            .enumerate()
+            .filter(|(k, r)| r.overlap > 0.0 && k % stride < self.scene.walls.len())
+            .map(|(k, r)| {
+                let i = k / stride;
+                let pair = PairProperties {
+                    reduced_mass: s.mass[i],
+                    reduced_radius: s.radius[i],
+                    partner_a: s.material[i],
+                    partner_b: self.scene.walls[k % stride].partner,
+                };
+                self.law.elastic_energy(&pair, r.overlap)
+            })
+            .sum();
+        pairs + walls
+    }
+
+    fn view<'s>(&'s self, elastic: &'s dyn Fn() -> f64) -> StepView<'s> {
         StepView {
             step: self.step,
             total_steps: self.scene.steps,
@@ -457,6 +496,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             momentum: self.momentum,
             wall_force: self.wall_force,
             contacts: self.contacts,
+            elastic_energy: elastic,
         }
     }
 

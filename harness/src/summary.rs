@@ -19,6 +19,9 @@ pub struct BulkSummary {
     /// The largest gain of kinetic plus gravitational energy, relative to the initial kinetic
     /// energy plus M·|g|·r_max (gravity along z).
     pub energy_gain: f64,
+    /// (E_end − E_0)/|E_0| of kinetic + elastic + gravitational energy, per step and per second.
+    pub energy_drift_per_step: f64,
+    pub energy_drift_per_second: f64,
 }
 
 /// The summary of one run.

@@ -208,11 +208,22 @@ pub fn compare(
 pub fn references(case: &Case) -> Result<Vec<Reference>, String> {
     match case.file.case.kind {
         CaseKind::Collision => reference::collision::references(&case.file),
-        CaseKind::Bulk => Ok(vec![Reference {
-            quantity: "momentum_balance".into(),
-            value: 0.0,
-            source: "ΔP = ∫(M·g + F_walls) dt: pair forces cancel (Newton's third law)".into(),
-        }]),
+        CaseKind::Bulk => {
+            let mut refs = vec![Reference {
+                quantity: "momentum_balance".into(),
+                value: 0.0,
+                source: "ΔP = ∫(M·g + F_walls) dt: pair forces cancel (Newton's third law)".into(),
+            }];
+            // Only a conservative case asks for energy conservation, by naming its tolerance.
+            if case.file.verify.contains_key("energy_drift_per_step") {
+                refs.push(Reference {
+                    quantity: "energy_drift_per_step".into(),
+                    value: 0.0,
+                    source: "energy conservation of an elastic, frictionless scene".into(),
+                });
+            }
+            Ok(refs)
+        }
         CaseKind::Loop => Ok(vec![Reference {
             quantity: "loop_force_error".into(),
             value: 0.0,
@@ -238,6 +249,7 @@ pub fn measured(summary: &Summary, quantity: &str) -> Option<f64> {
     if let Some(b) = &summary.bulk {
         return match quantity {
             "momentum_balance" => b.momentum_balance,
+            "energy_drift_per_step" => Some(b.energy_drift_per_step),
             _ => None,
         };
     }

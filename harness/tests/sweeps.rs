@@ -68,3 +68,26 @@ fn dt_sweep_orders_match_the_scheme() {
     assert!(out.path().join("hertz/plots/sweep-error-dt.svg").exists());
     assert!(out.path().join("hertz/plots/sweep-error-cost.svg").exists());
 }
+
+/// The conservative Hertz gas keeps its total energy with velocity Verlet and Gear (|drift| per
+/// step below 1e-9 of the total); symplectic Euler reports a larger drift because its velocities
+/// are the half-step ones, out of phase with the positions the elastic energy comes from.
+#[test]
+fn energy_drift_of_each_integrator() {
+    use harness::case::schema::Integrator;
+    let base = common::shipped("stability/energy-drift-hertz");
+    let drift = |i: Integrator| {
+        let mut c = base.clone();
+        c.file.time.integrator = i;
+        c.file.time.duration = 0.004;
+        common::run(&c).bulk.unwrap().energy_drift_per_step
+    };
+    let (verlet, euler, gear) = (
+        drift(Integrator::VelocityVerlet),
+        drift(Integrator::SymplecticEuler),
+        drift(Integrator::Gear),
+    );
+    println!("drift per step: verlet {verlet:e}, symplectic Euler {euler:e}, gear {gear:e}");
+    assert!(verlet.abs() < 1e-9 && gear.abs() < 1e-9);
+    assert!(euler.abs() > 10.0 * verlet.abs());
+}

@@ -42,6 +42,9 @@ pub trait Law: Send + Sync {
 
     /// The normal contact stiffness dF/dδ [N/m] at overlap δ, for time-step advice.
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64;
+
+    /// The elastic energy of the normal spring at overlap δ [J], for energy balances.
+    fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64;
 }
 
 /// The history of a composed law: one field per part (zero-sized for parts that are off).
@@ -114,6 +117,10 @@ where
 
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64 {
         self.normal.stiffness(pair, overlap)
+    }
+
+    fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64 {
+        self.normal.elastic_energy(pair, overlap)
     }
 }
 

@@ -62,6 +62,8 @@ pub struct StepView<'a> {
     pub wall_force: Vec3,
     /// Active contacts, sphere–sphere and sphere–wall.
     pub contacts: usize,
+    /// Computes, on demand, the elastic energy of every active contact's normal spring [J].
+    pub elastic_energy: &'a dyn Fn() -> f64,
 }
 
 impl StepView<'_> {

@@ -30,10 +30,11 @@ pub fn two_body_columns(bodies: usize) -> Vec<String> {
 }
 
 /// Column names of a bulk series.
-pub const BULK_COLUMNS: [&str; 7] = [
+pub const BULK_COLUMNS: [&str; 8] = [
     "t",
     "kinetic_energy",
     "rotational_energy",
+    "elastic_energy",
     "contacts",
     "max_overlap",
     "wall_force_z",
@@ -106,6 +107,7 @@ impl Recorder {
             view.time,
             s.translational_energy(),
             s.rotational_energy(),
+            (view.elastic_energy)(),
             view.contacts as f64,
             max_overlap,
             view.wall_force.z,
@@ -241,6 +243,8 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
                 (delta_p - recorder.impulse).norm() / recorder.impulse_scale.max(1e-300),
             ),
             energy_gain: 0.0,
+            energy_drift_per_step: 0.0,
+            energy_drift_per_second: 0.0,
         }
     });
     let timing = Timing {
@@ -313,9 +317,17 @@ pub fn summarize(
                 max_contacts: 0,
                 momentum_balance: None,
                 energy_gain: 0.0,
+                energy_drift_per_step: 0.0,
+                energy_drift_per_second: 0.0,
             });
             b.final_kinetic_energy = energy("kinetic_energy") + energy("rotational_energy");
             b.energy_gain = energy_gain(series, scene).unwrap_or(0.0);
+            if let Some(e) = total_energy(series, scene) {
+                let (first, last) = (e[0], e[e.len() - 1]);
+                let drift = (last - first) / first.abs().max(1e-300);
+                b.energy_drift_per_step = drift / scene.steps.max(1) as f64;
+                b.energy_drift_per_second = drift / (scene.steps as f64 * scene.dt);
+            }
             bulk_summary = Some(b);
         }
         CaseKind::Loop => {
@@ -371,6 +383,26 @@ fn energy_gain(series: &Series, scene: &engine::simulation::Scene) -> Option<f64
     let scale = ke[0] + rot[0] + mass * g.norm() * r_max;
     let gain = e.iter().fold(f64::NEG_INFINITY, |m, x| m.max(x - e[0]));
     Some(gain / scale.max(1e-300))
+}
+
+/// Kinetic + elastic + gravitational energy at each row: KE + U − M·g_z·z_com (the series keeps
+/// the z of the centre of mass only). Where a code wrote no elastic energy, U = 0.
+fn total_energy(series: &Series, scene: &engine::simulation::Scene) -> Option<Vec<f64>> {
+    let (ke, rot, com) = (
+        series.column("kinetic_energy")?,
+        series.column("rotational_energy")?,
+        series.column("center_of_mass_z")?,
+    );
+    let elastic = series
+        .column("elastic_energy")
+        .unwrap_or_else(|| vec![0.0; ke.len()]);
+    let mass: f64 = scene.particles.mass.iter().sum();
+    let g = scene.gravity.z;
+    (!ke.is_empty()).then(|| {
+        (0..ke.len())
+            .map(|k| ke[k] + rot[k] + elastic[k] - mass * g * com[k])
+            .collect()
+    })
 }
 
 /// Runs a loop case: the scene's law driven along the prescribed overlap path.

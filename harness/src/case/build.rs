@@ -27,7 +27,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
             "max_normal_force",
             "kinetic_energy_ratio",
         ],
-        CaseKind::Bulk => &["momentum_balance"],
+        CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step"],
         CaseKind::Loop => &["loop_force_error"],
         CaseKind::Motion => &[
             "slip_deceleration",

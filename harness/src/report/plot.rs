@@ -206,6 +206,23 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
                 "E_kin [J]",
                 curves(&|s| columns(s, "t", "kinetic_energy")),
             ));
+            plots.push((
+                "elastic-energy",
+                "Kinetic plus elastic energy".into(),
+                "t [s]",
+                "E_kin + E_el [J]",
+                curves(&|s| {
+                    let t = s.column("t")?;
+                    let (k, r, e) = (
+                        s.column("kinetic_energy")?,
+                        s.column("rotational_energy")?,
+                        s.column("elastic_energy")?,
+                    );
+                    Some(thin(
+                        (0..t.len()).map(|i| (t[i], k[i] + r[i] + e[i])).collect(),
+                    ))
+                }),
+            ));
         }
         _ => {
             plots.push((

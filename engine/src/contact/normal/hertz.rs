@@ -58,6 +58,12 @@ impl NormalForce for Hertz {
         elastic + damping * approach_speed
     }
 
+    /// (8/15)·E*·√R*·δ^{5/2} = (2/5)·f_el·δ.
+    fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64 {
+        let e_star = self.moduli.get(pair.partner_a, pair.partner_b);
+        8.0 / 15.0 * e_star * pair.reduced_radius.sqrt() * overlap * overlap * overlap.sqrt()
+    }
+
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64 {
         2.0 * self.moduli.get(pair.partner_a, pair.partner_b)
             * (pair.reduced_radius * overlap).sqrt()

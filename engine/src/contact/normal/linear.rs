@@ -69,6 +69,11 @@ impl NormalForce for LinearSpringDashpot {
     fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
         self.stiffness
     }
+
+    /// ½·k·δ².
+    fn elastic_energy(&self, _: &PairProperties, overlap: f64) -> f64 {
+        0.5 * self.stiffness * overlap * overlap
+    }
 }
 
 #[cfg(test)]

@@ -110,6 +110,11 @@ impl NormalForce for LudingHysteretic {
     fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
         self.k2_max.max(self.k1).max(self.kc)
     }
+
+    /// ½·k1·δ², the loading branch (the energy recoverable on unloading is less).
+    fn elastic_energy(&self, _: &PairProperties, overlap: f64) -> f64 {
+        0.5 * self.k1 * overlap * overlap
+    }
 }
 
 #[cfg(test)]

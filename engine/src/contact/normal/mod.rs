@@ -34,6 +34,10 @@ pub trait NormalForce: Send + Sync {
         normal_force.abs()
     }
 
+    /// The elastic energy stored in a contact at overlap δ [J] (the work of the elastic part of
+    /// the force from 0 to δ, on the loading branch for a hysteretic law).
+    fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64;
+
     /// The largest contact stiffness dF/dδ [N/m] this law reaches for the given pair at overlap δ,
     /// used for the stability limit and the time-step advice.
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64;
