@@ -91,6 +91,8 @@ fn scale_stiffness(f: &mut CaseFile, x: f64) {
 /// The case with the parameter set to `value`, and Δt allowed past the stability limit.
 pub fn vary(base: &Case, parameter: &str, value: f64) -> Result<Case, String> {
     let mut c = base.clone();
+    // The runs of a sweep are plain runs: no sweep inside a sweep.
+    c.file.sweep = None;
     c.file.time.unstable_dt = UnstableDt::Allow;
     let f = &mut c.file;
     match parameter {

@@ -11,7 +11,7 @@
 //! |---|---|---|
 //! | restitution, durations, peaks of a damped contact | 1 | the dashpot sees v(n+½), lagging the positions by Δt/2: an O(η·Δt) error per contact |
 //! | contact duration of an undamped contact | 2 | velocity Verlet's O((ω·Δt)²) period error; the zero crossings are interpolated |
-//! | peaks (δ_max, F_max) of an undamped contact | ≈ 2 | sampling a smooth maximum at the steps is O(Δt²), with a phase-dependent constant |
+//! | peaks (δ_max, F_max) of an undamped contact | ≈ 2, erratic | sampling a smooth maximum at the steps is O(Δt²) with a constant that depends on where the steps fall (fitted 2.1–2.4) |
 //! | restitution and energy of an undamped contact | ≥ 2, erratic | the O(Δt²) energy error of Verlet oscillates and largely cancels over a symmetric contact |
 //! | with forces clamped at zero | 1, scattered | the contact ends between two steps at a phase that changes with Δt |
 
@@ -172,6 +172,8 @@ pub fn dt_sweep(
     for (k, integrator) in integrators.iter().enumerate() {
         for &n in divisions {
             let mut c = base.clone();
+            // The runs of a sweep are plain runs: no sweep inside a sweep.
+            c.file.sweep = None;
             c.file.time.dt = tc / n;
             c.file.time.integrator = *integrator;
             let built = build::build(&c).map_err(|e| e.to_string())?;

@@ -357,6 +357,68 @@ pub fn verify_built(
     verdict
 }
 
+/// The fitted orders (to ±0.2) and the stability boundary (to 2 %) of a case's `[sweep]`.
+fn sweep_checks(
+    case: &Case,
+    spec: &crate::case::schema::SweepSpec,
+    out_dir: &Path,
+) -> Result<Vec<Check>, String> {
+    let mut checks = Vec::new();
+    if !spec.divisions.is_empty() {
+        let report = crate::sweep::dt_sweep(
+            &case.path,
+            &spec.divisions,
+            &[],
+            &[],
+            &out_dir.join("sweep-dt"),
+        )?;
+        for (q, expected) in &spec.orders {
+            let fitted = report
+                .orders
+                .iter()
+                .find(|o| o.code == "engine" && &o.quantity == q)
+                .map(|o| o.order)
+                .ok_or(format!("no fitted order for `{q}`"))?;
+            let error = (fitted - expected).abs();
+            checks.push(Check {
+                quantity: format!("order[{q}]"),
+                reference: *expected,
+                measured: fitted,
+                error,
+                tolerance: 0.2,
+                pass: error <= 0.2,
+                source: "dt sweep: fitted slope of log(error) against log(dt), ±0.2".into(),
+            });
+        }
+    }
+    if let (Some(parameter), Some(expected)) = (&spec.parameter, spec.boundary) {
+        let report = crate::stability::sweep(
+            &case.path,
+            parameter,
+            &spec.values,
+            &[],
+            &out_dir.join("sweep-stability"),
+        )?;
+        let found = report
+            .boundaries
+            .iter()
+            .find(|(c, _)| c == "engine")
+            .and_then(|(_, b)| *b)
+            .ok_or("no stability boundary in the range")?;
+        let error = (found - expected).abs() / expected;
+        checks.push(Check {
+            quantity: format!("stability_boundary[{parameter}]"),
+            reference: expected,
+            measured: found,
+            error,
+            tolerance: 0.02,
+            pass: error <= 0.02,
+            source: "stability sweep: the first unstable value after a stable one".into(),
+        });
+    }
+    Ok(checks)
+}
+
 /// Loads, builds, runs and checks one case file.
 pub fn verify_path(path: &Path, out: &Path, codes: &[&dyn ExternalCode]) -> CaseVerdict {
     let fail = |name: String, message: String| CaseVerdict {
@@ -381,7 +443,25 @@ pub fn verify_path(path: &Path, out: &Path, codes: &[&dyn ExternalCode]) -> Case
     if let Err(e) = crate::compare::validate(&case, &crate::backend::all_code_names()) {
         return fail(case.name().to_string(), format!("{}: {e}", path.display()));
     }
-    verify_built(&case, &built, &case_dir(out, case.name()), codes)
+    let mut verdict = verify_built(&case, &built, &case_dir(out, case.name()), codes);
+    // A case's fixed sweep is a verify regression (not part of `dembench run`).
+    if let Some(spec) = &case.file.sweep {
+        if verdict.summary.is_some() {
+            match sweep_checks(&case, spec, &case_dir(out, case.name())) {
+                Ok(checks) => {
+                    if checks.iter().any(|c| !c.pass) && verdict.status == "pass" {
+                        verdict.status = "fail".into();
+                    }
+                    verdict.checks.extend(checks);
+                }
+                Err(e) => {
+                    verdict.status = "error".into();
+                    verdict.message = Some(format!("sweep: {e}"));
+                }
+            }
+        }
+    }
+    verdict
 }
 
 /// A code and its detected version.

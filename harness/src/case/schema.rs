@@ -47,6 +47,8 @@ pub struct CaseFile {
     #[serde(rename = "loop")]
     pub overlap_loop: Option<LoopSpec>,
     pub motion: Option<MotionSpec>,
+    /// `[sweep]`: a fixed sweep that `verify` runs as a regression case.
+    pub sweep: Option<SweepSpec>,
     /// `[verify]`: relative tolerances by quantity name, overriding the defaults, e.g.
     /// `restitution = 1e-3`.
     #[serde(default)]
@@ -99,6 +101,24 @@ impl CaseKind {
 pub struct LoopSpec {
     /// [[t (s), δ (m)], ...], t strictly increasing.
     pub path: Vec<[f64; 2]>,
+}
+
+/// `[sweep]`: a fixed dt sweep (`divisions` + expected `orders`) or stability sweep
+/// (`parameter` + `values` + expected `boundary`), checked by `verify`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// n of Δt = t_c/n, for a dt sweep.
+    #[serde(default)]
+    pub divisions: Vec<f64>,
+    /// The predicted convergence order of each quantity; checked to ±0.2.
+    #[serde(default)]
+    pub orders: BTreeMap<String, f64>,
+    /// The parameter of a stability sweep, its values, and the value the boundary should be at.
+    pub parameter: Option<String>,
+    #[serde(default)]
+    pub values: Vec<f64>,
+    pub boundary: Option<f64>,
 }
 
 /// `[motion]`: which closed form the motion of the sphere is measured against.
