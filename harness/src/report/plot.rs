@@ -260,6 +260,36 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
             }
         }
     }
+    // The plots of the case's regression sweeps, where verify ran them.
+    for (sub, file, caption) in [
+        (
+            "sweep-dt",
+            "sweep-error-dt.svg",
+            "Error against time step (regression sweep)",
+        ),
+        (
+            "sweep-dt",
+            "sweep-error-cost.svg",
+            "Error against cost (regression sweep)",
+        ),
+        (
+            "sweep-stability",
+            "stability-map.svg",
+            "Stability map (regression sweep)",
+        ),
+    ] {
+        let path = case.out_dir.join(sub).join("plots").join(file);
+        if path.exists() {
+            let rel = crate::verify::case_dir(Path::new(""), &case.name)
+                .join(sub)
+                .join("plots")
+                .join(file);
+            out.figures.push(Figure {
+                file: rel.to_string_lossy().into_owned(),
+                caption: caption.into(),
+            });
+        }
+    }
     for (tag, title, xl, yl, curves) in plots {
         // A plot of nothing but zeros (the spin of a head-on impact) says nothing.
         if curves.iter().all(|c| c.points.iter().all(|p| p.1 == 0.0)) {
