@@ -7,7 +7,6 @@
 //! (same composed law, same history handling: created at first touch, dropped at δ ≤ 0).
 
 use crate::contact::{ContactKinematics, Law, PairProperties};
-use crate::material::{reduced_mass, reduced_radius};
 use crate::simulation::{with_law, LawVisitor, RunError, Scene};
 use crate::Vec3;
 
@@ -48,12 +47,7 @@ pub fn overlap_path(scene: &Scene, path: &[(f64, f64)]) -> Result<Vec<PathSample
         type Output = Vec<PathSample>;
         fn visit<L: Law + 'static>(self, law: L) -> Vec<PathSample> {
             let s = &self.scene.particles;
-            let pair = PairProperties {
-                reduced_mass: reduced_mass(s.mass[0], s.mass[1]),
-                reduced_radius: reduced_radius(s.radius[0], s.radius[1]),
-                partner_a: s.material[0],
-                partner_b: s.material[1],
-            };
+            let pair = PairProperties::of_particles(s, 0, 1);
             let (t0, t_end) = (self.path[0].0, self.path[self.path.len() - 1].0);
             let dt = self.scene.dt;
             let steps = ((t_end - t0) / dt).round() as u64;

@@ -18,7 +18,7 @@ use crate::contact::tangential_spring::CoulombSpring;
 use crate::contact::{ContactLaw, Law, PairProperties};
 use crate::integrate::gear::GearState;
 use crate::integrate::{symplectic_euler, verlet, IntegratorKind};
-use crate::material::{reduced_mass, reduced_radius, ModulusTable};
+use crate::material::ModulusTable;
 use crate::neighbor::NeighborList;
 use crate::observe::{energy, Observer, PairResult, StepView};
 use crate::stability::{Instability, Partner};
@@ -451,12 +451,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             .filter(|(r, _)| r.overlap > 0.0)
             .map(|(r, [a, b])| {
                 let (a, b) = (*a as usize, *b as usize);
-                let pair = PairProperties {
-                    reduced_mass: reduced_mass(s.mass[a], s.mass[b]),
-                    reduced_radius: reduced_radius(s.radius[a], s.radius[b]),
-                    partner_a: s.material[a],
-                    partner_b: s.material[b],
-                };
+                let pair = PairProperties::of_particles(s, a, b);
                 self.law.elastic_energy(&pair, r.overlap)
             })
             .sum();
@@ -468,12 +463,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             .filter(|(k, r)| r.overlap > 0.0 && k % stride < self.scene.walls.len())
             .map(|(k, r)| {
                 let i = k / stride;
-                let pair = PairProperties {
-                    reduced_mass: s.mass[i],
-                    reduced_radius: s.radius[i],
-                    partner_a: s.material[i],
-                    partner_b: self.scene.walls[k % stride].partner,
-                };
+                let pair = PairProperties::of_wall(s, i, &self.scene.walls[k % stride]);
                 self.law.elastic_energy(&pair, r.overlap)
             })
             .sum();
@@ -542,14 +532,7 @@ impl<'a, L: Law> Simulation<'a, L> {
     fn compute_forces(&mut self) {
         let law = &self.law;
         let s = &self.state;
-        let (x, v, w, r, m, mat) = (
-            &s.position,
-            &s.velocity,
-            &s.angular_velocity,
-            &s.radius,
-            &s.mass,
-            &s.material,
-        );
+        let (x, v, w, r) = (&s.position, &s.velocity, &s.angular_velocity, &s.radius);
         let body = |i: usize| BodyState {
             position: &x[i],
             velocity: &v[i],
@@ -566,12 +549,7 @@ impl<'a, L: Law> Simulation<'a, L> {
                 let (a, b) = (*a as usize, *b as usize);
                 match sphere_sphere(body(a), body(b)) {
                     Some(kin) => {
-                        let pair = PairProperties {
-                            reduced_mass: reduced_mass(m[a], m[b]),
-                            reduced_radius: reduced_radius(r[a], r[b]),
-                            partner_a: mat[a],
-                            partner_b: mat[b],
-                        };
+                        let pair = PairProperties::of_particles(s, a, b);
                         let f = law.evaluate(&kin, &pair, hist);
                         *res = PairResult {
                             force_on_a: f.force_on_a,

@@ -86,6 +86,30 @@ pub struct PairProperties {
     pub partner_b: usize,
 }
 
+impl PairProperties {
+    /// The properties of particles a and b: m* = m_a·m_b/(m_a + m_b), R* = r_a·r_b/(r_a + r_b).
+    #[inline(always)]
+    pub fn of_particles(s: &crate::state::ParticleState, a: usize, b: usize) -> Self {
+        PairProperties {
+            reduced_mass: crate::material::reduced_mass(s.mass[a], s.mass[b]),
+            reduced_radius: crate::material::reduced_radius(s.radius[a], s.radius[b]),
+            partner_a: s.material[a],
+            partner_b: s.material[b],
+        }
+    }
+
+    /// The properties of particle i against a wall: m* = m, R* = r.
+    #[inline(always)]
+    pub fn of_wall(s: &crate::state::ParticleState, i: usize, wall: &PlaneWall) -> Self {
+        PairProperties {
+            reduced_mass: s.mass[i],
+            reduced_radius: s.radius[i],
+            partner_a: s.material[i],
+            partner_b: wall.partner,
+        }
+    }
+}
+
 /// The state of one body that the contact geometry reads.
 #[derive(Clone, Copy, Debug)]
 pub struct BodyState<'a> {
