@@ -44,11 +44,7 @@ pub fn report(s: &ParticleState) -> KickReport {
         .zip(s.mass.par_iter())
         .with_min_len(MIN_CHUNK)
         .map(|(((x, v), w), m)| KickReport {
-            finite: x
-                .iter()
-                .chain(v.iter())
-                .chain(w.iter())
-                .all(|c| c.is_finite()),
+            finite: super::verlet::all_finite(x, v, w),
             momentum: *m * *v,
         })
         .reduce(KickReport::identity, KickReport::merge)

@@ -31,6 +31,13 @@ pub struct KickReport {
     pub momentum: Vec3,
 }
 
+/// Whether nine components are finite: their sum is, unless one is NaN or infinite (or the
+/// numbers are near f64::MAX, which is unstable anyway). One branch instead of nine.
+#[inline(always)]
+pub fn all_finite(x: &Vec3, v: &Vec3, w: &Vec3) -> bool {
+    (x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z).is_finite()
+}
+
 impl KickReport {
     /// The report of no particles.
     pub fn identity() -> Self {
@@ -97,13 +104,8 @@ pub fn kick(s: &mut ParticleState, dt: f64) -> KickReport {
         .map(|((((((v, w), f), t), m), i), x)| {
             *v += (h / m) * f;
             *w += (h / i) * t;
-            let finite = x
-                .iter()
-                .chain(v.iter())
-                .chain(w.iter())
-                .all(|c| c.is_finite());
             KickReport {
-                finite,
+                finite: all_finite(x, v, w),
                 momentum: *m * *v,
             }
         })
