@@ -25,7 +25,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run one case in the engine; writes DIR/engine/series.csv and summary.json.
+    /// Run one case in the engine and the installed codes; writes DIR/<code>/series.csv and
+    /// summary.json, and prints each quantity beside its reference.
     Run {
         case: PathBuf,
         #[arg(long, default_value = "out")]
@@ -53,7 +54,7 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         codes: Option<Vec<String>>,
     },
-    /// Sweep a case's time step: `dembench sweep dt CASE`.
+    /// Sweep a case: `dembench sweep dt CASE` (time step) or `dembench sweep stability CASE`.
     Sweep {
         #[command(subcommand)]
         what: SweepKind,
