@@ -43,10 +43,7 @@ pub fn report(s: &ParticleState) -> KickReport {
         .zip(s.angular_velocity.par_iter())
         .zip(s.mass.par_iter())
         .with_min_len(MIN_CHUNK)
-        .map(|(((x, v), w), m)| KickReport {
-            finite: super::verlet::all_finite(x, v, w),
-            momentum: *m * *v,
-        })
+        .map(|(((x, v), w), m)| KickReport::of(x, v, w, *m))
         .reduce(KickReport::identity, KickReport::merge)
 }
 

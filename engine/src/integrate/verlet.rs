@@ -39,6 +39,15 @@ pub fn all_finite(x: &Vec3, v: &Vec3, w: &Vec3) -> bool {
 }
 
 impl KickReport {
+    /// The report of one particle at x with velocities v, ω and mass m.
+    #[inline(always)]
+    pub fn of(x: &Vec3, v: &Vec3, w: &Vec3, m: f64) -> Self {
+        KickReport {
+            finite: all_finite(x, v, w),
+            momentum: m * *v,
+        }
+    }
+
     /// The report of no particles.
     pub fn identity() -> Self {
         KickReport {
@@ -104,10 +113,7 @@ pub fn kick(s: &mut ParticleState, dt: f64) -> KickReport {
         .map(|((((((v, w), f), t), m), i), x)| {
             *v += (h / m) * f;
             *w += (h / i) * t;
-            KickReport {
-                finite: all_finite(x, v, w),
-                momentum: *m * *v,
-            }
+            KickReport::of(x, v, w, *m)
         })
         .reduce(KickReport::identity, KickReport::merge)
 }

@@ -243,8 +243,3 @@ pub fn version_line(binary: &str, args: &[&str], starts: &str) -> Option<String>
         .find(|l| l.starts_with(starts))
         .map(str::to_string)
 }
-
-/// The number of atom types of a scene (materials, then walls).
-pub fn atom_types_of(scene: &Scene) -> usize {
-    super::data_file::atom_types(scene)
-}
