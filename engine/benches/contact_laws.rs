@@ -59,6 +59,7 @@ fn bench_law<L: Law>(c: &mut Criterion, name: &str, law: L) {
         reduced_radius: 2.5e-4,
         partner_a: 0,
         partner_b: 0,
+        frictionless: false,
     };
     let mut group = c.benchmark_group("contact_law");
     group.throughput(Throughput::Elements(N as u64));

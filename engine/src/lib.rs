@@ -7,7 +7,9 @@
 //! The module tree follows the physics:
 //! - [`state`]: particle state as structure-of-arrays.
 //! - [`material`]: materials and the mixing rules for E*, R* and m*.
+//! - [`dimension`]: 2D (discs in the x–z plane) or 3D (spheres).
 //! - [`wall`]: infinite planar walls.
+//! - [`wall_control`]: fixed, strain-controlled and stress-controlled walls.
 //! - [`neighbor`]: the cell list and the Verlet neighbour list.
 //! - [`contact`]: contact geometry and the contact laws (one file per law).
 //! - [`integrate`]: the time integrator (velocity Verlet).
@@ -23,6 +25,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod contact;
+pub mod dimension;
 pub mod integrate;
 pub mod material;
 pub mod neighbor;
@@ -33,6 +36,7 @@ pub mod stability;
 pub mod state;
 pub mod timestep;
 pub mod wall;
+pub mod wall_control;
 
 /// The vector type used throughout the engine.
 pub type Vec3 = nalgebra::Vector3<f64>;

@@ -16,6 +16,7 @@ use crate::contact::tangential::{
 };
 use crate::contact::tangential_spring::CoulombSpring;
 use crate::contact::{ContactLaw, Law, PairProperties};
+use crate::dimension::Dimension;
 use crate::integrate::gear::GearState;
 use crate::integrate::{symplectic_euler, verlet, IntegratorKind};
 use crate::material::ModulusTable;
@@ -24,6 +25,7 @@ use crate::observe::{energy, Observer, PairResult, StepView};
 use crate::stability::{Instability, Partner};
 use crate::state::ParticleState;
 use crate::wall::PlaneWall;
+use crate::wall_control::{WallControl, WallDrive};
 use crate::Vec3;
 use rayon::prelude::*;
 use std::fmt;
@@ -92,6 +94,10 @@ impl LawSpec {
 pub struct Scene {
     pub particles: ParticleState,
     pub walls: Vec<PlaneWall>,
+    /// How each wall moves, index by index; missing entries are fixed walls.
+    pub wall_controls: Vec<WallControl>,
+    /// 2D (discs in the x–z plane) or 3D.
+    pub dimension: Dimension,
     /// Elastic compliance (1 − ν²)/E per contact partner: the materials, then the walls (0 for a
     /// rigid wall). `None` where a material has no elastic constants.
     pub compliances: Vec<Option<f64>>,
@@ -143,6 +149,19 @@ impl std::error::Error for RunError {}
 /// Calls `f` with the concrete law of a scene. This is the one place where the model choice is
 /// matched, part by part; everything `f` does is monomorphised for the composed law.
 pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, RunError> {
+    if scene.walls.len() > MAX_WALLS {
+        return Err(RunError::InvalidScene(format!(
+            "a scene has at most {MAX_WALLS} walls, got {}",
+            scene.walls.len()
+        )));
+    }
+    if scene.wall_controls.len() > scene.walls.len() {
+        return Err(RunError::InvalidScene(format!(
+            "{} wall controls for {} walls",
+            scene.wall_controls.len(),
+            scene.walls.len()
+        )));
+    }
     let spec = &scene.law;
     match spec.normal {
         NormalSpec::Linear { stiffness, damping } => {
@@ -309,21 +328,37 @@ fn max_nan(a: f64, b: f64) -> f64 {
     }
 }
 
+/// The most walls a scene can have (the per-wall force sums live in a fixed-size array, so the
+/// parallel reduction allocates nothing).
+pub const MAX_WALLS: usize = 16;
+
 /// Sums over the particle–wall contacts of one force evaluation.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 struct WallTotals {
-    force: Vec3,
+    /// The force of each wall on the particles.
+    forces: [Vec3; MAX_WALLS],
     contacts: usize,
     max_fraction: f64,
 }
 
-impl WallTotals {
-    fn merge(a: Self, b: Self) -> Self {
+impl Default for WallTotals {
+    fn default() -> Self {
         WallTotals {
-            force: a.force + b.force,
-            contacts: a.contacts + b.contacts,
-            max_fraction: max_nan(a.max_fraction, b.max_fraction),
+            forces: [Vec3::zeros(); MAX_WALLS],
+            contacts: 0,
+            max_fraction: 0.0,
         }
+    }
+}
+
+impl WallTotals {
+    fn merge(mut a: Self, b: Self) -> Self {
+        for (x, y) in a.forces.iter_mut().zip(&b.forces) {
+            *x += y;
+        }
+        a.contacts += b.contacts;
+        a.max_fraction = max_nan(a.max_fraction, b.max_fraction);
+        a
     }
 }
 
@@ -335,6 +370,14 @@ pub struct Simulation<'a, L: Law> {
     scene: &'a Scene,
     law: L,
     state: ParticleState,
+    /// The walls at their current positions and velocities.
+    walls: Vec<PlaneWall>,
+    controls: Vec<WallControl>,
+    drive: WallDrive,
+    /// The force the particles exert on each wall at the last evaluation [N].
+    wall_forces: Vec<Vec3>,
+    /// The work the walls have done on the particles, ∫ F·v_w dt [J].
+    wall_work: f64,
     neighbors: NeighborList,
     pair_history: Vec<L::History>,
     pair_results: Vec<PairResult>,
@@ -362,10 +405,19 @@ impl<'a, L: Law> Simulation<'a, L> {
         let skin = scene.skin.unwrap_or(0.4 * r_max);
         let wall_stride = scene.walls.len().max(1);
         let n = state.len();
+        let walls = scene.walls.clone();
+        let mut controls = scene.wall_controls.clone();
+        controls.resize(walls.len(), WallControl::Fixed);
+        let drive = WallDrive::new(&walls, &controls);
         Simulation {
             scene,
             law,
             state,
+            wall_forces: vec![Vec3::zeros(); walls.len()],
+            walls,
+            controls,
+            drive,
+            wall_work: 0.0,
             neighbors: NeighborList::new(skin),
             pair_history: Vec::new(),
             pair_results: Vec::new(),
@@ -398,6 +450,9 @@ impl<'a, L: Law> Simulation<'a, L> {
         let dt = self.scene.dt;
         for _ in 0..self.scene.steps {
             self.step += 1;
+            let t = (self.step - 1) as f64 * dt;
+            self.drive
+                .kick_drift(&mut self.walls, &self.controls, &self.wall_forces, t, dt);
             // One match per step on the integrator, never per contact.
             let reference = self.neighbors.reference();
             let moved = match self.scene.integrator {
@@ -413,6 +468,23 @@ impl<'a, L: Law> Simulation<'a, L> {
                 self.rebuild_neighbors();
             }
             self.compute_forces();
+            self.drive.kick(
+                &mut self.walls,
+                &self.controls,
+                &self.wall_forces,
+                t + dt,
+                dt,
+            );
+            if self.drive.is_active() {
+                // The walls' power on the particles at mid-step: −F_on_wall·v_w.
+                let power: f64 = self
+                    .walls
+                    .iter()
+                    .zip(&self.wall_forces)
+                    .map(|(w, f)| -f.dot(&w.velocity))
+                    .sum();
+                self.wall_work += power * dt;
+            }
             let kick = match self.scene.integrator {
                 IntegratorKind::VelocityVerlet => verlet::kick(&mut self.state, dt),
                 IntegratorKind::SymplecticEuler => symplectic_euler::report(&self.state),
@@ -460,10 +532,10 @@ impl<'a, L: Law> Simulation<'a, L> {
             .wall_results
             .iter()
             .enumerate()
-            .filter(|(k, r)| r.overlap > 0.0 && k % stride < self.scene.walls.len())
+            .filter(|(k, r)| r.overlap > 0.0 && k % stride < self.walls.len())
             .map(|(k, r)| {
                 let i = k / stride;
-                let pair = PairProperties::of_wall(s, i, &self.scene.walls[k % stride]);
+                let pair = PairProperties::of_wall(s, i, &self.walls[k % stride]);
                 self.law.elastic_energy(&pair, r.overlap)
             })
             .sum();
@@ -478,7 +550,8 @@ impl<'a, L: Law> Simulation<'a, L> {
             dt: self.scene.dt,
             gravity: self.scene.gravity,
             state: &self.state,
-            walls: &self.scene.walls,
+            walls: &self.walls,
+            wall_forces: &self.wall_forces,
             pairs: &self.neighbors.pairs,
             pair_results: &self.pair_results,
             wall_results: &self.wall_results,
@@ -569,8 +642,9 @@ impl<'a, L: Law> Simulation<'a, L> {
             })
             .reduce(|| (0.0, 0), |p, q| (max_nan(p.0, q.0), p.1 + q.1));
 
-        let walls = &self.scene.walls;
+        let walls = &self.walls;
         let gravity = self.scene.gravity;
+        let dimension = self.scene.dimension;
         let pair_results = &self.pair_results;
         let neighbors = &self.neighbors;
         let stride = self.wall_stride;
@@ -619,11 +693,12 @@ impl<'a, L: Law> Simulation<'a, L> {
                                 reduced_radius: r[i],
                                 partner_a: mat[i],
                                 partner_b: wall.partner,
+                                frictionless: wall.frictionless,
                             };
                             let c = law.evaluate(&kin, &pair, &mut whist[k]);
                             fi += c.force_on_a;
                             ti += c.torque_on_a;
-                            total.force += c.force_on_a;
+                            total.forces[k] += c.force_on_a;
                             total.contacts += 1;
                             total.max_fraction = max_nan(total.max_fraction, kin.overlap / r[i]);
                             wres[k] = PairResult {
@@ -640,12 +715,15 @@ impl<'a, L: Law> Simulation<'a, L> {
                         }
                     }
                 }
-                *f = fi;
-                *t = ti;
+                *f = dimension.project_force(fi);
+                *t = dimension.project_torque(ti);
                 total
             })
             .reduce(WallTotals::default, WallTotals::merge);
-        self.wall_force = walls_total.force;
+        self.wall_force = walls_total.forces.iter().sum();
+        for (out, f) in self.wall_forces.iter_mut().zip(&walls_total.forces) {
+            *out = -f;
+        }
         self.contacts = pair_contacts + walls_total.contacts;
         self.max_overlap_fraction = max_nan(pair_fraction, walls_total.max_fraction);
         self.stats.max_contacts = self.stats.max_contacts.max(pair_contacts);
@@ -685,8 +763,8 @@ impl<'a, L: Law> Simulation<'a, L> {
         let stride = self.wall_stride;
         for (k, res) in self.wall_results.iter().enumerate() {
             let fraction = res.overlap / r[k / stride];
-            if fraction > worst.0 && k % stride < self.scene.walls.len() {
-                let wall = self.scene.walls[k % stride].name.clone();
+            if fraction > worst.0 && k % stride < self.walls.len() {
+                let wall = self.walls[k % stride].name.clone();
                 worst = (fraction, k / stride, Partner::Wall(wall));
             }
         }
@@ -718,7 +796,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             .state
             .position
             .iter()
-            .chain(self.scene.walls.iter().map(|w| &w.point));
+            .chain(self.walls.iter().map(|w| &w.point));
         let (lo, hi) = points.fold(
             (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
             |(lo, hi), x| (lo.inf(x), hi.sup(x)),
@@ -736,7 +814,10 @@ impl<'a, L: Law> Simulation<'a, L> {
 
     fn check_energy(&self) -> Result<(), Instability> {
         let e = self.mechanical_energy();
-        let bound = self.energy0 + 2.0 * self.energy_budget + 1e-12 * self.energy0.abs();
+        let bound = self.energy0
+            + self.wall_work.max(0.0)
+            + 2.0 * self.energy_budget
+            + 1e-12 * self.energy0.abs();
         if e > bound {
             let particle = (0..self.state.len())
                 .max_by(|&i, &j| {

@@ -3,7 +3,7 @@
 //! Each field is one contiguous array indexed by particle, so that the hot loops read only the
 //! fields they need. Mass and moment of inertia are derived from the radius and the density of
 //! the particle's material when a particle is added: m = ρ·(4/3)·π·r³ and I = (2/5)·m·r² for a
-//! solid sphere.
+//! solid sphere, or m = ρ·π·r² and I = (1/2)·m·r² per unit thickness for a disc (2D).
 
 use crate::Vec3;
 
@@ -67,6 +67,21 @@ impl ParticleState {
         self.radius.push(p.radius);
         self.mass.push(mass);
         self.inertia.push(0.4 * mass * p.radius * p.radius);
+        self.material.push(p.material);
+    }
+
+    /// Appends a disc of unit thickness (2D): m = ρ·π·r², I = m·r²/2.
+    pub fn push_disc(&mut self, p: ParticleInit) {
+        let mass = p.density * std::f64::consts::PI * p.radius * p.radius;
+        self.id.push(self.position.len() as u32);
+        self.position.push(p.position);
+        self.velocity.push(p.velocity);
+        self.angular_velocity.push(p.angular_velocity);
+        self.force.push(Vec3::zeros());
+        self.torque.push(Vec3::zeros());
+        self.radius.push(p.radius);
+        self.mass.push(mass);
+        self.inertia.push(0.5 * mass * p.radius * p.radius);
         self.material.push(p.material);
     }
 

@@ -69,6 +69,7 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
                     reduced_radius: r,
                     partner_a: a,
                     partner_b: b,
+                    frictionless: false,
                 });
             }
         }
@@ -80,6 +81,7 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
                 reduced_radius: r_max,
                 partner_a: a,
                 partner_b: wall.partner,
+                frictionless: wall.frictionless,
             });
         }
     }

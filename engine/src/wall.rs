@@ -4,6 +4,9 @@
 //! particles live. A sphere of radius r at x touches the wall when its signed distance
 //! d = (x − p)·n is below r; the overlap is δ = r − d. For the contact law the wall has infinite
 //! mass and radius, so the reduced mass is m and the reduced radius is r.
+//!
+//! A wall may move (see [`crate::wall_control`]): `velocity` is its current velocity, which the
+//! contact laws see as the velocity of the second body.
 
 use crate::Vec3;
 
@@ -17,6 +20,10 @@ pub struct PlaneWall {
     pub normal: Vec3,
     /// The wall's partner index in the E* table (see [`crate::material::ModulusTable`]).
     pub partner: usize,
+    /// The wall's velocity [m/s]; zero for a fixed wall.
+    pub velocity: Vec3,
+    /// A frictionless wall takes only the normal part of the contact law.
+    pub frictionless: bool,
 }
 
 impl PlaneWall {
@@ -31,6 +38,8 @@ impl PlaneWall {
             point,
             normal: normal / len,
             partner,
+            velocity: Vec3::zeros(),
+            frictionless: false,
         })
     }
 

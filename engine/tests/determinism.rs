@@ -67,6 +67,8 @@ fn scene(steps: u64) -> Scene {
         },
         skin: None,
         max_overlap_fraction: 0.5,
+        wall_controls: Vec::new(),
+        dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
     }
 }

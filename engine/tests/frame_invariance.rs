@@ -98,6 +98,8 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
         law: full_spec(),
         skin: None,
         max_overlap_fraction: 0.5,
+        wall_controls: Vec::new(),
+        dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
     }
 }
@@ -184,6 +186,7 @@ fn rigid_rotation_builds_no_friction() {
         reduced_radius: 2.5e-4,
         partner_a: 0,
         partner_b: 0,
+        frictionless: false,
     };
     let mut rng = Rng(11);
     for _ in 0..5 {

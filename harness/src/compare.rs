@@ -6,12 +6,24 @@
 //!   difference relative to the engine's largest |value|: `force_curve_max`, `force_curve_rms`,
 //!   `overlap_curve_max`, `overlap_curve_rms`. Together they compare the force–overlap curves.
 //!
+//! - Biaxial cases: only the quantities in [`BIAXIAL_COMPARED`], and the curves q(ε_a) and
+//!   ε_v(ε_a) on the engine's axial strains (`deviatoric_curve_*`, `volumetric_curve_*`): many-body
+//!   trajectories diverge between codes, so the macroscopic response is what can agree.
+//!
 //! Tolerances come from the case's `[compare]` table: a quantity under `[compare.<code>]`, else
-//! that table's `tolerance`, else the top-level `tolerance`, else a default by normal law.
+//! that table's `tolerance`, else the quantity at the top level, else the top-level
+//! `tolerance`, else a default by normal law.
 
 use crate::case::Case;
 use crate::series::Series;
 use crate::verify::Check;
+
+/// The scalars a biaxial case compares across codes.
+pub const BIAXIAL_COMPARED: [&str; 3] = [
+    "peak_deviatoric_stress",
+    "residual_deviatoric_stress",
+    "initial_modulus",
+];
 
 /// The default cross-code tolerance of a normal law.
 pub fn default_tolerance(model: &str) -> f64 {
@@ -30,6 +42,7 @@ pub fn tolerance(case: &Case, code: &str, quantity: &str) -> f64 {
         .and_then(|t| t.as_table())
         .and_then(|t| t.get(quantity).or_else(|| t.get("tolerance")))
         .and_then(float)
+        .or_else(|| c.get(quantity).and_then(float))
         .or_else(|| c.get("tolerance").and_then(float))
         .unwrap_or_else(|| default_tolerance(case.file.contact.normal.model()))
 }
@@ -38,7 +51,8 @@ pub fn tolerance(case: &Case, code: &str, quantity: &str) -> f64 {
 pub fn validate(case: &Case, codes: &[&str]) -> Result<(), String> {
     for (key, value) in &case.file.compare {
         match value {
-            toml::Value::Float(_) | toml::Value::Integer(_) if key == "tolerance" => {}
+            // `tolerance`, or a quantity's tolerance for every code.
+            toml::Value::Float(_) | toml::Value::Integer(_) => {}
             toml::Value::Table(t) if codes.contains(&key.as_str()) => {
                 for (q, v) in t {
                     if v.as_float()
@@ -79,8 +93,18 @@ fn interpolate(t: &[f64], y: &[f64], x: f64) -> Option<f64> {
 /// Max and RMS difference of `column` of `other` against `engine` on the engine's times,
 /// relative to the engine's largest |value|.
 pub fn curve_difference(engine: &Series, other: &Series, column: &str) -> Option<(f64, f64)> {
-    let (te, ye) = (engine.column("t")?, engine.column(column)?);
-    let (to, yo) = (other.column("t")?, other.column(column)?);
+    curve_difference_on(engine, other, "t", column)
+}
+
+/// The same on the abscissa `x` (increasing in both series).
+pub fn curve_difference_on(
+    engine: &Series,
+    other: &Series,
+    x: &str,
+    column: &str,
+) -> Option<(f64, f64)> {
+    let (te, ye) = (engine.column(x)?, engine.column(column)?);
+    let (to, yo) = (other.column(x)?, other.column(column)?);
     let scale = ye.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if scale == 0.0 {
         return None;
@@ -106,7 +130,11 @@ pub fn checks(
     curves: Option<(&Series, &Series)>,
 ) -> Vec<Check> {
     let mut out = Vec::new();
+    let biaxial = case.file.case.kind == crate::case::CaseKind::Biaxial;
     for (q, e) in engine {
+        if biaxial && !BIAXIAL_COMPARED.contains(&q.as_str()) {
+            continue;
+        }
         let Some(m) = other(q) else { continue };
         let error = if *e == 0.0 {
             m.abs()
@@ -125,9 +153,18 @@ pub fn checks(
         });
     }
     if let Some((e, o)) = curves {
-        for column in ["normal_force", "overlap"] {
-            if let Some((max, rms)) = curve_difference(e, o, column) {
-                let short = column.split('_').next_back().unwrap_or(column);
+        let (x, columns) = if biaxial {
+            ("axial_strain", ["deviatoric_stress", "volumetric_strain"])
+        } else {
+            ("t", ["normal_force", "overlap"])
+        };
+        for column in columns {
+            if let Some((max, rms)) = curve_difference_on(e, o, x, column) {
+                let short = if biaxial {
+                    column.split('_').next().unwrap_or(column)
+                } else {
+                    column.split('_').next_back().unwrap_or(column)
+                };
                 for (name, value) in [("max", max), ("rms", rms)] {
                     let q = format!("{short}_curve_{name}");
                     let tol = tolerance(case, code, &q);

@@ -35,6 +35,18 @@ enum Command {
         /// every installed code.
         #[arg(long, value_delimiter = ',')]
         codes: Option<Vec<String>>,
+        /// Also write VTK files of the engine run (DIR/engine/vtk/*.vtu, *.vtp, *.pvd) for
+        /// ParaView.
+        #[arg(long)]
+        vtk: bool,
+    },
+    /// Make the packing a biaxial case starts from: a seeded loose packing compressed
+    /// isotropically to the case's [preparation] pressure, written to its [packing] file.
+    Prepare {
+        case: PathBuf,
+        /// Write the packing here instead of the case's [packing] file.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Validate cases without running them, and print the time-step advice.
     Check {
@@ -211,7 +223,39 @@ fn select_codes(codes: Option<Vec<String>>) -> Result<Vec<&'static dyn ExternalC
     Ok(out)
 }
 
-fn cmd_run(path: &Path, out: &Path, codes: Option<Vec<String>>) -> ExitCode {
+fn cmd_prepare(path: &Path, out: Option<&Path>) -> ExitCode {
+    let case = match case::load(path) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
+    match harness::prepare::prepare(&case, out) {
+        Ok(p) => {
+            let s = p.packing.stress;
+            println!(
+                "{}: {} particles compressed to p0 = {:e} Pa in {:.1} s: stress xx {:.4e}, yy \
+                 {:.4e}, zz {:.4e} Pa, solid fraction {:.4}, kinetic/elastic energy {:.2e}; \
+                 wrote {}",
+                case.name(),
+                p.packing.particles.len(),
+                p.packing.pressure,
+                p.wall_seconds,
+                s[0],
+                s[1],
+                s[2],
+                p.packing.solid_fraction,
+                p.kinetic_to_elastic,
+                p.path.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(3)
+        }
+    }
+}
+
+fn cmd_run(path: &Path, out: &Path, codes: Option<Vec<String>>, vtk: bool) -> ExitCode {
     let codes = match select_codes(codes) {
         Ok(c) => c,
         Err(e) => return bad_input(e),
@@ -220,10 +264,11 @@ fn cmd_run(path: &Path, out: &Path, codes: Option<Vec<String>>) -> ExitCode {
         Ok(c) => c,
         Err(e) => return bad_input(e),
     };
-    let built = match build::build(&case) {
+    let mut built = match build::build(&case) {
         Ok(b) => b,
         Err(e) => return bad_input(e),
     };
+    built.vtk = vtk;
     if let Some(a) = built.advice {
         if built.scene.dt > a.recommended {
             eprintln!(
@@ -483,7 +528,13 @@ fn cmd_bench(
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { case, out, codes } => cmd_run(&case, &out, codes),
+        Command::Run {
+            case,
+            out,
+            codes,
+            vtk,
+        } => cmd_run(&case, &out, codes, vtk),
+        Command::Prepare { case, out } => cmd_prepare(&case, out.as_deref()),
         Command::Check { cases } => cmd_check(&cases),
         Command::Verify { cases, out, codes } => cmd_verify(cases, out, codes),
         Command::Codes { cases } => cmd_codes(cases),

@@ -170,6 +170,7 @@ pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
         (CaseKind::Bulk, _, _) => 1e-3,
         (CaseKind::Loop, _, _) => 1e-12,
         (CaseKind::Motion, _, _) => 5e-3,
+        (CaseKind::Biaxial, _, _) => 1e-2,
     }
 }
 
@@ -230,6 +231,22 @@ pub fn references(case: &Case) -> Result<Vec<Reference>, String> {
             source: "Luding's piecewise law along the same path (clamp form)".into(),
         }]),
         CaseKind::Motion => reference::motion::references(&case.file),
+        CaseKind::Biaxial => Ok(vec![
+            Reference {
+                quantity: "lateral_pressure".into(),
+                value: 0.0,
+                source:
+                    "the stress-controlled wall's mean force balance: ⟨σ_l⟩ = p, as |⟨σ_l⟩/p − 1|"
+                        .into(),
+            },
+            Reference {
+                quantity: "wall_stress_balance".into(),
+                value: 0.0,
+                source: "quasi-static equilibrium: the contact stress (1/V)Σf⊗l equals the wall \
+                         stresses F/A, as max |σ_c − σ_wall|/p"
+                    .into(),
+            },
+        ]),
     }
 }
 

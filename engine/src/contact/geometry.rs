@@ -5,7 +5,8 @@
 //! is δ̇ = (v_a − v_b)·n, positive while the bodies move towards each other.
 //!
 //! For a sphere a against a plane wall with normal n_w (pointing at the particle), the normal from
-//! the sphere into the wall is n = −n_w, the overlap is δ = r_a − (x_a − p)·n_w and δ̇ = v_a·n.
+//! the sphere into the wall is n = −n_w, the overlap is δ = r_a − (x_a − p)·n_w and
+//! δ̇ = (v_a − v_w)·n, with v_w the wall's velocity.
 //!
 //! **Contact point.** The contact point lies in the middle of the overlap, at the distance
 //! r − δ/2 from each centre along ±n (LIGGGHTS's convention, for walls too; LAMMPS uses r). The
@@ -84,6 +85,8 @@ pub struct PairProperties {
     /// Partner indices into the E* table: materials, then walls.
     pub partner_a: usize,
     pub partner_b: usize,
+    /// No friction parts act on this contact (a frictionless wall).
+    pub frictionless: bool,
 }
 
 impl PairProperties {
@@ -95,6 +98,7 @@ impl PairProperties {
             reduced_radius: crate::material::reduced_radius(s.radius[a], s.radius[b]),
             partner_a: s.material[a],
             partner_b: s.material[b],
+            frictionless: false,
         }
     }
 
@@ -106,6 +110,7 @@ impl PairProperties {
             reduced_radius: s.radius[i],
             partner_a: s.material[i],
             partner_b: wall.partner,
+            frictionless: wall.frictionless,
         }
     }
 }
@@ -156,9 +161,9 @@ pub fn sphere_wall(a: BodyState<'_>, wall: &PlaneWall) -> Option<ContactKinemati
     Some(ContactKinematics {
         normal,
         overlap,
-        approach_speed: a.velocity.dot(&normal),
+        approach_speed: (a.velocity - wall.velocity).dot(&normal),
         velocity_a: *a.velocity,
-        velocity_b: Vec3::zeros(),
+        velocity_b: wall.velocity,
         spin_a: *a.spin,
         spin_b: Vec3::zeros(),
         arm_a: a.radius - 0.5 * overlap,

@@ -105,6 +105,9 @@ where
             torque_on_b: Vec3::zeros(),
             normal_force: f_n,
         };
+        if pair.frictionless {
+            return out;
+        }
         let load = self.normal.friction_load(f_n, kin.overlap);
         self.sliding
             .apply(kin, pair, load, &mut history.sliding, &mut out);
@@ -138,6 +141,7 @@ mod tests {
             reduced_radius: 1.0,
             partner_a: 0,
             partner_b: 0,
+            frictionless: false,
         };
         let mut h = ContactHistory::default();
         let free = ContactLaw::normal_only(normal).evaluate(&kin, &pair, &mut h);

@@ -4,6 +4,7 @@
 //! once after every step. The view borrows the engine's arrays; nothing is copied.
 
 pub mod energy;
+pub mod stress;
 
 use crate::state::ParticleState;
 use crate::wall::PlaneWall;
@@ -50,7 +51,10 @@ pub struct StepView<'a> {
     pub dt: f64,
     pub gravity: Vec3,
     pub state: &'a ParticleState,
+    /// The walls at their current positions and velocities.
     pub walls: &'a [PlaneWall],
+    /// The force the particles exert on each wall [N].
+    pub wall_forces: &'a [Vec3],
     pub pairs: &'a [[u32; 2]],
     pub pair_results: &'a [PairResult],
     /// Particle-major: the result for particle i and wall w is at `i * wall_stride + w`.

@@ -34,8 +34,13 @@ pub fn atom_types(scene: &Scene) -> usize {
 
 /// Writes the data file text.
 pub fn write(scene: &Scene) -> String {
+    write_with_margin(scene, 10.0)
+}
+
+/// Writes the data file text with a box margin of this many largest radii.
+pub fn write_with_margin(scene: &Scene, margin_radii: f64) -> String {
     let s = &scene.particles;
-    let b = bounding_box(scene, 10.0);
+    let b = bounding_box(scene, margin_radii);
     let mut out = String::from(
         "dembench data file (LIGGGHTS atom_style granular, LAMMPS atom_style sphere)\n\n",
     );

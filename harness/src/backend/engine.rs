@@ -1,8 +1,10 @@
 //! The built-in engine as a backend: runs a case in-process and writes its series and summary.
 
+use super::engine_biaxial::BiaxialRecorder;
 use super::RunStatus;
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
+use crate::measure::biaxial::{self, BiaxialBox};
 use crate::measure::collision::{self, TwoBodies};
 use crate::measure::motion;
 use crate::series::{Series, SeriesWriter};
@@ -58,6 +60,8 @@ struct Recorder {
     /// The momentum at the last step seen.
     momentum: Vec3,
     last_external: Vec3,
+    biaxial: Option<BiaxialRecorder>,
+    vtk: Option<crate::vtk::VtkWriter>,
 }
 
 impl Recorder {
@@ -136,9 +140,20 @@ impl Observer for Recorder {
             self.last_scale = external_scale;
             self.momentum = view.momentum;
         }
+        if let Some(b) = &mut self.biaxial {
+            if let Err(e) = b.observe(view) {
+                self.io_error.get_or_insert(e);
+            }
+        }
+        if let Some(v) = &mut self.vtk {
+            if let Err(e) = v.observe(view) {
+                self.io_error.get_or_insert(e);
+            }
+        }
         if view.step.is_multiple_of(self.every) || view.step == view.total_steps {
-            let row = match self.kind {
-                CaseKind::Bulk => Self::bulk_row(view),
+            let row = match (&self.biaxial, self.kind) {
+                (Some(b), _) => b.row(view),
+                (None, CaseKind::Bulk) => Self::bulk_row(view),
                 _ => Self::two_body_row(view),
             };
             self.push(row);
@@ -162,13 +177,18 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     }
     let columns = match kind {
         CaseKind::Bulk => BULK_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        CaseKind::Biaxial => biaxial::COLUMNS
+            .iter()
+            .chain(&biaxial::ENGINE_COLUMNS)
+            .map(|s| s.to_string())
+            .collect(),
         _ => two_body_columns(scene.particles.len()),
     };
     let series_path = dir.join("series.csv");
     let writer = SeriesWriter::create(&series_path, &columns)
         .map_err(|e| format!("{}: {e}", series_path.display()))?;
     let every = case.file.output.every.unwrap_or(match kind {
-        CaseKind::Bulk => (scene.steps / 200).max(1),
+        CaseKind::Bulk | CaseKind::Biaxial => (scene.steps / 400).max(1),
         CaseKind::Motion => (scene.steps / 4000).max(1),
         _ => 1,
     });
@@ -199,6 +219,18 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         last_scale: 0.0,
         momentum: Vec3::zeros(),
         last_external: Vec3::zeros(),
+        biaxial: match kind {
+            CaseKind::Biaxial => Some(BiaxialRecorder::new(
+                BiaxialBox::of(scene)?,
+                &case.file.output.snapshots,
+                &dir,
+            )),
+            _ => None,
+        },
+        vtk: built.vtk.then(|| {
+            let frames = case.file.output.vtk_frames.unwrap_or(20).max(1);
+            crate::vtk::VtkWriter::new(&dir.join("vtk"), (scene.steps / frames).max(1))
+        }),
     };
     let cpu0 = crate::cpu::process_seconds();
     let result = simulation::run(scene, &mut recorder);
@@ -329,6 +361,10 @@ pub fn summarize(
                 b.energy_drift_per_second = drift / (scene.steps as f64 * scene.dt);
             }
             bulk_summary = Some(b);
+        }
+        CaseKind::Biaxial => {
+            let geometry = BiaxialBox::of(scene)?;
+            measured = biaxial::measure(series, &geometry)?;
         }
         CaseKind::Loop => {
             let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));

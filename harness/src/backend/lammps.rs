@@ -134,6 +134,13 @@ impl ExternalCode for Lammps {
 
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
         family::supports(case, built)?;
+        if case.file.case.kind == crate::case::CaseKind::Biaxial {
+            return Err(
+                "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
+                 or shear)"
+                    .into(),
+            );
+        }
         let scene = &built.scene;
         if let NormalSpec::Luding { .. } = scene.law.normal {
             return Err("LAMMPS has no Luding plastic law".into());

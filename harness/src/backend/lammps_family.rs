@@ -29,7 +29,7 @@ pub fn supports(case: &Case, built: &BuiltCase) -> Result<(), String> {
     let f = &case.file;
     let law = &built.scene.law;
     match f.case.kind {
-        CaseKind::Collision | CaseKind::Bulk => {}
+        CaseKind::Collision | CaseKind::Bulk | CaseKind::Biaxial => {}
         CaseKind::Loop => return Err("prescribed-overlap loops are engine-only".into()),
         CaseKind::Motion => return Err("motion cases are not mapped to this code yet".into()),
     }

@@ -147,6 +147,9 @@ impl ExternalCode for Liggghts {
 
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
         family::supports(case, built)?;
+        if case.file.case.kind == crate::case::CaseKind::Biaxial {
+            return super::liggghts_biaxial::supports(built);
+        }
         match built.scene.law.normal {
             NormalSpec::Luding { .. } => Err(
                 "Luding's law is not mapped to LIGGGHTS (its hooke/hysteresis model has another \
@@ -162,14 +165,26 @@ impl ExternalCode for Liggghts {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
+        if case.file.case.kind == crate::case::CaseKind::Biaxial {
+            let every = super::yade::biaxial_every(case, built);
+            return super::liggghts_biaxial::prepare(built, every, dir);
+        }
         family::prepare(&built.scene, deck(case, &built.scene), dir)
     }
 
     fn command(&self, _dir: &Path) -> Command {
-        family::command("liggghts")
+        // `-screen none` crashes the servo wall module (it prints to a null screen): keep the
+        // screen output in a file.
+        let mut c = Command::new("liggghts");
+        c.args(["-in", "in.deck", "-log", "log.txt", "-screen", "screen.txt"]);
+        c
     }
 
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+        if case.file.case.kind == crate::case::CaseKind::Biaxial {
+            let rows = super::liggghts_biaxial::rows(dir)?;
+            return super::biaxial_walls::MovingWalls::of(built)?.series(built, &rows);
+        }
         family::parse(case, built, dir)
     }
 

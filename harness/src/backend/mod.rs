@@ -6,14 +6,18 @@
 //!   ([`external`] runs them), from decks written by [`data_file`] and the backends themselves,
 //!   parsed back through [`dump`].
 
+pub mod biaxial_walls;
 pub mod data_file;
 pub mod dump;
 pub mod engine;
+pub mod engine_biaxial;
 pub mod external;
 pub mod lammps;
 pub mod lammps_family;
 pub mod liggghts;
+pub mod liggghts_biaxial;
 pub mod yade;
+pub mod yade_biaxial;
 
 use crate::case::build::BuiltCase;
 use crate::case::Case;

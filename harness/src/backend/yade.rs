@@ -220,7 +220,7 @@ impl ExternalCode for Yade {
         let scene = &built.scene;
         let law = &scene.law;
         match case.file.case.kind {
-            CaseKind::Collision | CaseKind::Bulk => {}
+            CaseKind::Collision | CaseKind::Bulk | CaseKind::Biaxial => {}
             CaseKind::Loop => return Err("prescribed-overlap loops are engine-only".into()),
             CaseKind::Motion => return Err("motion cases are not mapped to YADE yet".into()),
         }
@@ -238,6 +238,9 @@ impl ExternalCode for Yade {
             if family::axis_plane(&w.normal, &w.point).is_none() {
                 return Err(format!("wall '{}' is not axis-aligned", w.name));
             }
+        }
+        if case.file.case.kind == CaseKind::Biaxial {
+            return super::yade_biaxial::script(built, 1).map(|_| ());
         }
         let bulk = case.file.case.kind == CaseKind::Bulk;
         match law.normal {
@@ -284,8 +287,12 @@ impl ExternalCode for Yade {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        std::fs::write(dir.join("script.py"), script(case, &built.scene))
-            .map_err(|e| format!("script.py: {e}"))
+        let text = if case.file.case.kind == CaseKind::Biaxial {
+            super::yade_biaxial::script(built, biaxial_every(case, built))?
+        } else {
+            script(case, &built.scene)
+        };
+        std::fs::write(dir.join("script.py"), text).map_err(|e| format!("script.py: {e}"))
     }
 
     fn command(&self, _dir: &Path) -> Command {
@@ -296,6 +303,9 @@ impl ExternalCode for Yade {
 
     fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
         let rows = read_rows(dir)?;
+        if rows.kind == "biaxial" {
+            return super::biaxial_walls::MovingWalls::of(built)?.series(built, &rows.rows);
+        }
         let dt = built.scene.dt;
         if rows.kind == "bulk" {
             let mut s = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
@@ -334,4 +344,13 @@ impl ExternalCode for Yade {
     fn loop_seconds(&self, dir: &Path) -> Option<f64> {
         read_rows(dir).ok().map(|r| r.loop_seconds)
     }
+}
+
+/// Steps between the rows of a biaxial case: the engine's default.
+pub fn biaxial_every(case: &Case, built: &BuiltCase) -> u64 {
+    case.file
+        .output
+        .every
+        .unwrap_or((built.scene.steps / 400).max(1))
+        .max(1)
 }

@@ -5,14 +5,20 @@
 
 use super::lattice;
 use super::load::{Case, CaseError};
-use super::schema::{CaseKind, Integrator, MotionKind, NormalSpec, SpringSpec, UnstableDt};
+use super::packing::Packing;
+use super::schema::{
+    CaseKind, Integrator, MotionKind, NormalSpec, SpringSpec, StrainProfile, UnstableDt,
+    WallControlSpec,
+};
 use engine::contact::tangential_spring::CoulombSpring;
+use engine::dimension::Dimension;
 use engine::integrate::IntegratorKind;
 use engine::neighbor::NeighborList;
 use engine::simulation::{LawSpec, LinearDamping, NormalSpec as EngineNormal, Scene};
 use engine::state::{ParticleInit, ParticleState};
 use engine::timestep::{self, TimeStepAdvice};
 use engine::wall::PlaneWall;
+use engine::wall_control::{Pressure, StressControl, WallArea, WallControl, WallMotion};
 use engine::Vec3;
 use std::collections::HashMap;
 
@@ -29,6 +35,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         ],
         CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step"],
         CaseKind::Loop => &["loop_force_error"],
+        CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
         CaseKind::Motion => &[
             "slip_deceleration",
             "slip_duration",
@@ -115,6 +122,8 @@ pub struct BuiltCase {
     /// Where each particle came from, for messages: `particle[3]` or `lattice[0] sphere 17`.
     pub origins: Vec<String>,
     pub advice: Option<TimeStepAdvice>,
+    /// Also write VTK files of the engine run (`--vtk`).
+    pub vtk: bool,
 }
 
 fn positive(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
@@ -166,6 +175,33 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     positive(case, "time.dt", f.time.dt, "time step in s")?;
     positive(case, "time.duration", f.time.duration, "duration in s")?;
     let gravity = finite3(case, "scene.gravity", &f.scene.gravity)?;
+    let dimension = match f.scene.dimension {
+        2 => Dimension::Two,
+        3 => Dimension::Three,
+        d => {
+            return Err(CaseError::new(
+                path,
+                "scene.dimension",
+                format!("expected 2 or 3, got {d}"),
+            ))
+        }
+    };
+    if dimension == Dimension::Two {
+        if gravity.y != 0.0 {
+            return Err(CaseError::new(
+                path,
+                "scene.gravity",
+                "expected no y component in 2D (the discs move in the x–z plane)",
+            ));
+        }
+        if matches!(f.contact.normal, NormalSpec::Hertz { .. }) {
+            return Err(CaseError::new(
+                path,
+                "contact.normal.model",
+                "the Hertz law is for spheres; in 2D use `linear` or `luding`",
+            ));
+        }
+    }
     if let Some(skin) = f.scene.skin {
         positive(case, "scene.skin", skin, "skin distance in m")?;
     }
@@ -380,6 +416,53 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     // Particles.
     let mut particles = ParticleState::default();
     let mut origins = Vec::new();
+    let push = |particles: &mut ParticleState, p: ParticleInit| match dimension {
+        Dimension::Two => particles.push_disc(p),
+        Dimension::Three => particles.push_sphere(p),
+    };
+    let packing = match &f.packing {
+        None => None,
+        Some(spec) => {
+            let material = lookup("packing.material".into(), &spec.material)?;
+            let file = packing_path(case, &spec.file);
+            let packing =
+                Packing::read(&file).map_err(|e| CaseError::new(path, "packing.file", e))?;
+            if packing.dimension as usize != dimension.count() {
+                return Err(CaseError::new(
+                    path,
+                    "packing.file",
+                    format!(
+                        "the packing {} is {}D, expected {}D as scene.dimension",
+                        file.display(),
+                        packing.dimension,
+                        dimension.count()
+                    ),
+                ));
+            }
+            for (n, q) in packing.particles.iter().enumerate() {
+                if !q.iter().all(|c| c.is_finite()) || !(q[3] > 0.0) {
+                    return Err(CaseError::new(
+                        path,
+                        "packing.file",
+                        format!("particle {n} of {} is not [x, y, z, r > 0]", file.display()),
+                    ));
+                }
+                push(
+                    &mut particles,
+                    ParticleInit {
+                        position: Vec3::new(q[0], q[1], q[2]),
+                        velocity: Vec3::zeros(),
+                        angular_velocity: Vec3::zeros(),
+                        radius: q[3],
+                        density: f.materials[material].density,
+                        material,
+                    },
+                );
+                origins.push(format!("packing particle {n}"));
+            }
+            Some(packing)
+        }
+    };
     for (k, p) in f.particles.iter().enumerate() {
         let material = lookup(format!("particle[{k}].material"), &p.material)?;
         positive(
@@ -388,18 +471,21 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
             p.radius,
             "radius in m",
         )?;
-        particles.push_sphere(ParticleInit {
-            position: finite3(case, &format!("particle[{k}].position"), &p.position)?,
-            velocity: finite3(case, &format!("particle[{k}].velocity"), &p.velocity)?,
-            angular_velocity: finite3(
-                case,
-                &format!("particle[{k}].angular_velocity"),
-                &p.angular_velocity,
-            )?,
-            radius: p.radius,
-            density: f.materials[material].density,
-            material,
-        });
+        push(
+            &mut particles,
+            ParticleInit {
+                position: finite3(case, &format!("particle[{k}].position"), &p.position)?,
+                velocity: finite3(case, &format!("particle[{k}].velocity"), &p.velocity)?,
+                angular_velocity: finite3(
+                    case,
+                    &format!("particle[{k}].angular_velocity"),
+                    &p.angular_velocity,
+                )?,
+                radius: p.radius,
+                density: f.materials[material].density,
+                material,
+            },
+        );
         origins.push(format!("particle[{k}]"));
     }
     for (k, l) in f.lattices.iter().enumerate() {
@@ -432,14 +518,17 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
             ));
         }
         for (n, s) in lattice::generate(l).into_iter().enumerate() {
-            particles.push_sphere(ParticleInit {
-                position: Vec3::from(s.position),
-                velocity: Vec3::from(s.velocity),
-                angular_velocity: Vec3::zeros(),
-                radius: l.radius,
-                density: f.materials[material].density,
-                material,
-            });
+            push(
+                &mut particles,
+                ParticleInit {
+                    position: Vec3::from(s.position),
+                    velocity: Vec3::from(s.velocity),
+                    angular_velocity: Vec3::zeros(),
+                    radius: l.radius,
+                    density: f.materials[material].density,
+                    material,
+                },
+            );
             origins.push(format!("lattice[{k}] sphere {n}"));
         }
     }
@@ -466,11 +555,46 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
             .compliance()
         })
         .collect();
+    if dimension == Dimension::Two {
+        for (i, origin) in origins.iter().enumerate() {
+            let (x, v, w) = (
+                particles.position[i],
+                particles.velocity[i],
+                particles.angular_velocity[i],
+            );
+            if x.y != 0.0 || v.y != 0.0 || w.x != 0.0 || w.z != 0.0 {
+                return Err(CaseError::new(
+                    path,
+                    origin.clone(),
+                    "expected a disc in the x–z plane: y = 0, no y velocity, and spin about y only",
+                ));
+            }
+        }
+    }
     for (k, w) in f.walls.iter().enumerate() {
-        let point = finite3(case, &format!("wall[{k}].point"), &w.point)?;
+        let point = match (&w.point, &packing) {
+            (Some(p), _) => finite3(case, &format!("wall[{k}].point"), p)?,
+            (None, Some(packing)) => match packing.walls.iter().find(|p| p.name == w.name) {
+                Some(p) => Vec3::from(p.point),
+                None => {
+                    return Err(CaseError::new(
+                        path,
+                        format!("wall[{k}].point"),
+                        format!("missing, and the packing has no wall named `{}`", w.name),
+                    ))
+                }
+            },
+            (None, None) => {
+                return Err(CaseError::new(
+                    path,
+                    format!("wall[{k}].point"),
+                    "missing: expected a point on the plane in m (or a [packing] that has it)",
+                ))
+            }
+        };
         let normal = finite3(case, &format!("wall[{k}].normal"), &w.normal)?;
         let partner = f.materials.len() + k;
-        let wall = PlaneWall::new(&w.name, point, normal, partner).ok_or_else(|| {
+        let mut wall = PlaneWall::new(&w.name, point, normal, partner).ok_or_else(|| {
             CaseError::new(
                 path,
                 format!("wall[{k}].normal"),
@@ -481,15 +605,24 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
             None => Some(0.0),
             Some(name) => compliances[lookup(format!("wall[{k}].material"), name)?],
         });
+        if dimension == Dimension::Two && wall.normal.y != 0.0 {
+            return Err(CaseError::new(
+                path,
+                format!("wall[{k}].normal"),
+                "expected a normal in the x–z plane in 2D",
+            ));
+        }
+        wall.frictionless = w.frictionless;
         walls.push(wall);
     }
+    let wall_controls = wall_controls(case, &walls, dimension)?;
 
     let bodies = (particles.len(), walls.len());
     let bodies_ok = match f.case.kind {
         CaseKind::Collision => bodies == (2, 0) || bodies == (1, 1),
         CaseKind::Loop => bodies == (2, 0),
         CaseKind::Motion => bodies == (1, 1),
-        CaseKind::Bulk => true,
+        CaseKind::Bulk | CaseKind::Biaxial => true,
     };
     if !bodies_ok {
         let expected = match f.case.kind {
@@ -560,10 +693,16 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
 
     check_initial_overlaps(case, &particles, &walls, &origins)?;
 
+    if f.case.kind == CaseKind::Biaxial {
+        check_biaxial_box(case, &walls, &wall_controls, dimension)?;
+    }
+
     let steps = (f.time.duration / f.time.dt).round() as u64;
     let scene = Scene {
         particles,
         walls,
+        wall_controls,
+        dimension,
         compliances,
         gravity,
         dt: f.time.dt,
@@ -597,6 +736,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         scene,
         origins,
         advice,
+        vtk: false,
     })
 }
 
@@ -647,6 +787,219 @@ fn check_initial_overlaps(
                 ));
             }
         }
+    }
+    Ok(())
+}
+
+/// A packing file named by a case, relative to the case file's directory.
+pub fn packing_path(case: &Case, file: &str) -> std::path::PathBuf {
+    case.path
+        .parent()
+        .unwrap_or(std::path::Path::new("."))
+        .join(file)
+}
+
+/// The index of the wall opposite wall k: the one whose normal is antiparallel to k's.
+pub fn opposite_wall(walls: &[PlaneWall], k: usize) -> Option<usize> {
+    walls
+        .iter()
+        .position(|w| (w.normal + walls[k].normal).norm() < 1e-9)
+}
+
+/// The box axis (0, 1, 2) of an axis-aligned normal.
+fn axis_of(n: &Vec3) -> Option<usize> {
+    (0..3).find(|&a| (n[a].abs() - 1.0).abs() < 1e-12)
+}
+
+/// The pairs of opposite walls across the box's other in-plane axes: what the area of a face
+/// normal to `axis` spans.
+pub fn face_spans(
+    walls: &[PlaneWall],
+    axis: usize,
+    dimension: Dimension,
+) -> Option<Vec<[usize; 2]>> {
+    let mut pairs = Vec::new();
+    for other in 0..3 {
+        if other == axis || (dimension == Dimension::Two && other == 1) {
+            continue;
+        }
+        let low = walls
+            .iter()
+            .position(|w| axis_of(&w.normal) == Some(other) && w.normal[other] > 0.0)?;
+        let high = walls
+            .iter()
+            .position(|w| axis_of(&w.normal) == Some(other) && w.normal[other] < 0.0)?;
+        pairs.push([low, high]);
+    }
+    Some(pairs)
+}
+
+/// The engine's wall controls from the case's `control` tables.
+fn wall_controls(
+    case: &Case,
+    walls: &[PlaneWall],
+    dimension: Dimension,
+) -> Result<Vec<WallControl>, CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    let mut out = Vec::new();
+    for (k, w) in f.walls.iter().enumerate() {
+        let field = format!("wall[{k}].control");
+        let control = match &w.control {
+            WallControlSpec::Fixed => WallControl::Fixed,
+            WallControlSpec::Strain {
+                profile,
+                strain,
+                displacement,
+                duration,
+            } => {
+                let duration = duration.unwrap_or(f.time.duration);
+                positive(
+                    case,
+                    &format!("{field}.duration"),
+                    duration,
+                    "duration in s",
+                )?;
+                let displacement = match (strain, displacement) {
+                    (Some(e), None) => {
+                        let Some(o) = opposite_wall(walls, k) else {
+                            return Err(CaseError::new(
+                                path,
+                                format!("{field}.strain"),
+                                "a strain needs an opposite wall (antiparallel normal) to measure                                  the distance; give `displacement` in m instead",
+                            ));
+                        };
+                        let span = (walls[o].point - walls[k].point).dot(&walls[k].normal);
+                        e * span
+                    }
+                    (None, Some(d)) => *d,
+                    _ => {
+                        return Err(CaseError::new(
+                            path,
+                            field,
+                            "expected exactly one of `strain` and `displacement`",
+                        ))
+                    }
+                };
+                if !displacement.is_finite() {
+                    return Err(CaseError::new(
+                        path,
+                        field,
+                        "expected a finite displacement",
+                    ));
+                }
+                WallControl::Prescribed(match profile {
+                    StrainProfile::Cosine => WallMotion::Cosine {
+                        displacement,
+                        duration,
+                    },
+                    StrainProfile::Ramp => WallMotion::Ramp {
+                        velocity: displacement / duration,
+                        duration,
+                    },
+                })
+            }
+            WallControlSpec::Stress {
+                pressure,
+                pressure_end,
+                ramp,
+                mass,
+                damping,
+            } => {
+                non_negative(
+                    case,
+                    &format!("{field}.pressure"),
+                    *pressure,
+                    "pressure in Pa",
+                )?;
+                positive(case, &format!("{field}.mass"), *mass, "wall mass in kg")?;
+                non_negative(
+                    case,
+                    &format!("{field}.damping"),
+                    *damping,
+                    "damping in kg/s",
+                )?;
+                let pressure = match (pressure_end, ramp) {
+                    (None, None) => Pressure::Constant(*pressure),
+                    (Some(to), Some(t)) => {
+                        positive(case, &format!("{field}.ramp"), *t, "ramp time in s")?;
+                        Pressure::Ramp {
+                            from: *pressure,
+                            to: *to,
+                            duration: *t,
+                        }
+                    }
+                    _ => {
+                        return Err(CaseError::new(
+                            path,
+                            field,
+                            "expected both `pressure_end` and `ramp`, or neither",
+                        ))
+                    }
+                };
+                let spans = axis_of(&walls[k].normal)
+                    .and_then(|a| face_spans(walls, a, dimension))
+                    .ok_or_else(|| {
+                        CaseError::new(
+                            path,
+                            field.clone(),
+                            "a stress-controlled wall needs an axis-aligned normal and a pair of                              opposite axis-aligned walls across each other box axis, to measure                              the area the pressure acts on",
+                        )
+                    })?;
+                WallControl::Stress(StressControl {
+                    pressure,
+                    mass: *mass,
+                    damping: *damping,
+                    area: WallArea::Spans {
+                        pairs: spans,
+                        depth: 1.0,
+                    },
+                })
+            }
+        };
+        out.push(control);
+    }
+    Ok(out)
+}
+
+/// A biaxial case needs a closed axis-aligned box (4 walls in 2D, 6 in 3D) with one
+/// strain-controlled wall and at least one stress-controlled wall on another axis.
+fn check_biaxial_box(
+    case: &Case,
+    walls: &[PlaneWall],
+    controls: &[WallControl],
+    dimension: Dimension,
+) -> Result<(), CaseError> {
+    let wanted = if dimension == Dimension::Two { 4 } else { 6 };
+    let closed = walls.len() == wanted
+        && (0..walls.len()).all(|k| axis_of(&walls[k].normal).is_some())
+        && face_spans(walls, 3, dimension).is_some();
+    if !closed {
+        return Err(CaseError::new(
+            &case.path,
+            "wall",
+            format!(
+                "a biaxial case needs a closed box of {wanted} axis-aligned walls, got {} walls",
+                walls.len()
+            ),
+        ));
+    }
+    let strain = controls
+        .iter()
+        .filter(|c| matches!(c, WallControl::Prescribed(_)))
+        .count();
+    let stress = controls
+        .iter()
+        .filter(|c| matches!(c, WallControl::Stress(_)))
+        .count();
+    if strain != 1 || stress == 0 {
+        return Err(CaseError::new(
+            &case.path,
+            "wall",
+            format!(
+                "a biaxial case needs one strain-controlled wall (the axial one) and at least one                  stress-controlled wall; got {strain} and {stress}"
+            ),
+        ));
     }
     Ok(())
 }

@@ -8,6 +8,7 @@
 pub mod build;
 pub mod lattice;
 pub mod load;
+pub mod packing;
 pub mod schema;
 
 pub use load::{load, Case, CaseError};

@@ -3,7 +3,8 @@
 //! ```toml
 //! [case]            name, description, kind = "collision" | "bulk"
 //! [time]            dt [s], duration [s], integrator, unstable_dt
-//! [scene]           gravity [m/s²], skin [m], max_overlap_fraction, initial_overlap_tolerance
+//! [scene]           dimension = 3 | 2 (discs in the x–z plane), gravity [m/s²], skin [m],
+//!                   max_overlap_fraction, initial_overlap_tolerance
 //! [[material]]      name, density [kg/m³], youngs_modulus [Pa], poisson_ratio
 //! [contact.normal]  model = "linear": stiffness [N/m], damping [kg/s] | restitution
 //!                   model = "hertz":  restitution (optional)
@@ -17,7 +18,11 @@
 //!                   "torsion_resistance" (kind = "motion")
 //! [[particle]]      material, radius [m], position [m], velocity [m/s], angular_velocity [rad/s]
 //! [[lattice]]       material, radius, origin, spacing, count, velocity_jitter, seed
-//! [[wall]]          name, point [m], normal, material (optional; rigid without)
+//! [[wall]]          name, point [m] (or from the packing), normal, material (optional; rigid
+//!                   without), control = { mode = "fixed" | "strain" | "stress", ... }
+//! [packing]         file (a packing written by `dembench prepare`), material (kind = "biaxial")
+//! [preparation]     count, radius = [min, max], solid_fraction, aspect, pressure, wall_mass,
+//!                   wall_damping, duration, seed, friction, file: how `dembench prepare` makes it
 //! [output]          every (steps between series rows)
 //! [verify]          per-quantity relative tolerances, e.g. restitution = 1e-3
 //! ```
@@ -47,6 +52,10 @@ pub struct CaseFile {
     #[serde(rename = "loop")]
     pub overlap_loop: Option<LoopSpec>,
     pub motion: Option<MotionSpec>,
+    /// `[packing]`: the saved packing a biaxial case starts from.
+    pub packing: Option<PackingSpec>,
+    /// `[preparation]`: how `dembench prepare` makes that packing.
+    pub preparation: Option<PreparationSpec>,
     /// `[sweep]`: a fixed sweep that `verify` runs as a regression case.
     pub sweep: Option<SweepSpec>,
     /// `[verify]`: relative tolerances by quantity name, overriding the defaults, e.g.
@@ -82,6 +91,9 @@ pub enum CaseKind {
     Loop,
     /// One sphere moving on a wall under gravity and friction; measures its accelerations.
     Motion,
+    /// A box of particles between walls: one strain-controlled, one stress-controlled; measures
+    /// the macroscopic stress–strain response.
+    Biaxial,
 }
 
 impl CaseKind {
@@ -91,6 +103,7 @@ impl CaseKind {
             CaseKind::Bulk => "bulk",
             CaseKind::Loop => "loop",
             CaseKind::Motion => "motion",
+            CaseKind::Biaxial => "biaxial",
         }
     }
 }
@@ -186,6 +199,9 @@ pub enum UnstableDt {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
+    /// 3 (spheres, the default) or 2 (discs of unit thickness in the x–z plane).
+    #[serde(default = "default_dimension")]
+    pub dimension: u8,
     /// Gravitational acceleration [m/s²].
     #[serde(default)]
     pub gravity: [f64; 3],
@@ -199,6 +215,10 @@ pub struct SceneSpec {
     pub initial_overlap_tolerance: f64,
 }
 
+fn default_dimension() -> u8 {
+    3
+}
+
 fn default_max_overlap_fraction() -> f64 {
     0.5
 }
@@ -210,6 +230,7 @@ fn default_initial_overlap_tolerance() -> f64 {
 impl Default for SceneSpec {
     fn default() -> Self {
         SceneSpec {
+            dimension: default_dimension(),
             gravity: [0.0; 3],
             skin: None,
             max_overlap_fraction: default_max_overlap_fraction(),
@@ -406,12 +427,100 @@ fn default_seed() -> u64 {
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
     pub name: String,
-    /// A point on the plane [m].
-    pub point: [f64; 3],
+    /// A point on the plane [m]; taken from the packing (by name) when absent.
+    pub point: Option<[f64; 3]>,
     /// The normal, pointing towards the particles (normalised on load).
     pub normal: [f64; 3],
     /// The wall's material; a wall without one is rigid.
     pub material: Option<String>,
+    /// How the wall moves; fixed when absent.
+    #[serde(default)]
+    pub control: WallControlSpec,
+    /// Only the normal part of the contact law acts on the wall's contacts.
+    #[serde(default)]
+    pub frictionless: bool,
+}
+
+/// `control = { mode = ... }` of a wall.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
+pub enum WallControlSpec {
+    #[default]
+    Fixed,
+    /// A prescribed displacement along the normal: `strain` (of the distance to the opposite
+    /// wall) or `displacement` [m], reached after `duration` [s] (the run's duration when
+    /// absent) along the `profile`.
+    Strain {
+        #[serde(default)]
+        profile: StrainProfile,
+        strain: Option<f64>,
+        displacement: Option<f64>,
+        duration: Option<f64>,
+    },
+    /// A wall of `mass` [kg] and `damping` [kg/s] pushed with `pressure` [Pa] over the current
+    /// area of its box face; with `pressure_end` the pressure goes linearly to it over `ramp` [s].
+    Stress {
+        pressure: f64,
+        pressure_end: Option<f64>,
+        ramp: Option<f64>,
+        mass: f64,
+        #[serde(default)]
+        damping: f64,
+    },
+}
+
+/// The time profile of a strain-controlled wall.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StrainProfile {
+    /// z(t) = z_f + (z₀ − z_f)/2·(1 + cos ωt): smooth start and stop (Luding).
+    #[default]
+    Cosine,
+    /// Constant speed.
+    Ramp,
+}
+
+/// `[packing]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PackingSpec {
+    /// The packing file, relative to the case file.
+    pub file: String,
+    /// The material of every particle.
+    pub material: String,
+}
+
+/// `[preparation]`: a seeded random packing at low density in a box, compressed isotropically
+/// by the box's stress-controlled walls to `pressure`, written to `[packing] file`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PreparationSpec {
+    /// Number of particles.
+    pub count: usize,
+    /// Radii uniform in [min, max] [m].
+    pub radius: [f64; 2],
+    /// The solid fraction of the initial loose packing.
+    pub solid_fraction: f64,
+    /// Box side ratios x : y : z (y ignored in 2D).
+    #[serde(default = "default_aspect")]
+    pub aspect: [f64; 3],
+    /// Target isotropic pressure p₀ [Pa].
+    pub pressure: f64,
+    /// Mass [kg] and damping [kg/s] of the compressing walls.
+    pub wall_mass: f64,
+    #[serde(default)]
+    pub wall_damping: f64,
+    /// Simulated time of the compression [s].
+    pub duration: f64,
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Keep friction on while compressing (off gives a denser packing).
+    #[serde(default)]
+    pub friction: bool,
+}
+
+fn default_aspect() -> [f64; 3] {
+    [1.0, 1.0, 1.0]
 }
 
 /// `[output]`
@@ -420,4 +529,10 @@ pub struct WallSpec {
 pub struct OutputSpec {
     /// Steps between series rows; every step for collisions, 1/200 of the run for bulk cases.
     pub every: Option<u64>,
+    /// Biaxial cases: the axial strains at which the engine saves packing snapshots (drawn in
+    /// the report for 2D cases).
+    #[serde(default)]
+    pub snapshots: Vec<f64>,
+    /// The number of VTK frames `--vtk` writes over the run (default 20).
+    pub vtk_frames: Option<u64>,
 }

@@ -1,4 +1,5 @@
 //! Measurements computed from a series, the same for every code.
 
+pub mod biaxial;
 pub mod collision;
 pub mod motion;

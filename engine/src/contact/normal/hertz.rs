@@ -83,6 +83,7 @@ mod tests {
             reduced_radius: 2.5e-4,
             partner_a: 0,
             partner_b: 1,
+            frictionless: false,
         };
         let d: f64 = 1.0e-5;
         let e_star = 5.0e7 / 1.82;

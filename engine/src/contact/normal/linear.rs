@@ -86,6 +86,7 @@ mod tests {
             reduced_radius: 2.5e-4,
             partner_a: 0,
             partner_b: 0,
+            frictionless: false,
         }
     }
 

@@ -127,6 +127,7 @@ mod tests {
             reduced_radius: 0.5,
             partner_a: 0,
             partner_b: 0,
+            frictionless: false,
         }
     }
 

@@ -1,0 +1,315 @@
+//! How a wall moves: fixed, strain-controlled (a prescribed displacement) or stress-controlled
+//! (a wall of mass M pushed by a pressure against the particles).
+//!
+//! A wall moves along its own normal n (pointing at the particles); s(t) is its displacement
+//! from its initial point p₀, positive towards the particles: p(t) = p₀ + s(t)·n.
+//!
+//! **Strain control** (Luding's biaxial box, IJSS 41 (2004) 5821, §2): the cosine profile
+//! z(t) = z_f + (z₀ − z_f)/2·(1 + cos ωt), with ω = π/T, starts and stops smoothly; it is
+//! s(t) = s_f/2·(1 − cos ωt) for t ≤ T and s_f after. The ramp moves at constant speed,
+//! s(t) = v·t, for t ≤ T.
+//!
+//! **Stress control**: M·s̈ = p(t)·A + F·n − γ·ṡ, where F is the force the particles exert on
+//! the wall (F·n < 0 while they push it back), p·A the load pushing the wall into the packing and
+//! γ a viscous damping. The area A is constant or the product of the current spans between
+//! pairs of opposite walls (times a depth, the unit thickness in 2D), so a box side carries the
+//! pressure over its current size. The wall is integrated with velocity Verlet, like the
+//! particles: half kick and drift before the forces, half kick after them; the damping sees the
+//! half-step velocity.
+
+use crate::wall::PlaneWall;
+use crate::Vec3;
+
+/// A prescribed displacement s(t) along the wall normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallMotion {
+    /// s(t) = s_f/2·(1 − cos(πt/T)) for t ≤ T, s_f after.
+    Cosine { displacement: f64, duration: f64 },
+    /// s(t) = v·min(t, T).
+    Ramp { velocity: f64, duration: f64 },
+}
+
+impl WallMotion {
+    /// s(t) [m].
+    pub fn displacement(&self, t: f64) -> f64 {
+        match *self {
+            WallMotion::Cosine {
+                displacement,
+                duration,
+            } => {
+                let phase = std::f64::consts::PI * (t / duration).clamp(0.0, 1.0);
+                0.5 * displacement * (1.0 - phase.cos())
+            }
+            WallMotion::Ramp { velocity, duration } => velocity * t.clamp(0.0, duration),
+        }
+    }
+
+    /// ṡ(t) [m/s].
+    pub fn speed(&self, t: f64) -> f64 {
+        match *self {
+            WallMotion::Cosine {
+                displacement,
+                duration,
+            } => {
+                if !(0.0..=duration).contains(&t) {
+                    return 0.0;
+                }
+                let omega = std::f64::consts::PI / duration;
+                0.5 * displacement * omega * (omega * t).sin()
+            }
+            WallMotion::Ramp { velocity, duration } => {
+                if (0.0..duration).contains(&t) {
+                    velocity
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+/// The pressure p(t) on a stress-controlled wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pressure {
+    /// p [Pa].
+    Constant(f64),
+    /// Linear from `from` to `to` over `duration`, constant after.
+    Ramp { from: f64, to: f64, duration: f64 },
+}
+
+impl Pressure {
+    /// p(t) [Pa].
+    pub fn at(&self, t: f64) -> f64 {
+        match *self {
+            Pressure::Constant(p) => p,
+            Pressure::Ramp { from, to, duration } => {
+                from + (to - from) * (t / duration).clamp(0.0, 1.0)
+            }
+        }
+    }
+}
+
+/// The area a pressure acts on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WallArea {
+    /// A [m²].
+    Constant(f64),
+    /// depth × Π over the pairs of the distance between the two walls, (p_b − p_a)·n_a.
+    Spans { pairs: Vec<[usize; 2]>, depth: f64 },
+}
+
+impl WallArea {
+    /// A [m²] for the walls' current positions.
+    pub fn of(&self, walls: &[PlaneWall]) -> f64 {
+        match self {
+            WallArea::Constant(a) => *a,
+            WallArea::Spans { pairs, depth } => pairs.iter().fold(*depth, |acc, [a, b]| {
+                let (wa, wb) = (&walls[*a], &walls[*b]);
+                acc * (wb.point - wa.point).dot(&wa.normal)
+            }),
+        }
+    }
+}
+
+/// A stress-controlled wall.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StressControl {
+    pub pressure: Pressure,
+    /// M [kg].
+    pub mass: f64,
+    /// γ [kg/s].
+    pub damping: f64,
+    pub area: WallArea,
+}
+
+/// How one wall moves.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum WallControl {
+    #[default]
+    Fixed,
+    /// Strain control: a prescribed displacement.
+    Prescribed(WallMotion),
+    /// Stress control.
+    Stress(StressControl),
+}
+
+/// The moving state of the walls of a running simulation.
+#[derive(Clone, Debug, Default)]
+pub struct WallDrive {
+    /// Initial points p₀.
+    origin: Vec<Vec3>,
+    /// s and ṡ per wall.
+    displacement: Vec<f64>,
+    speed: Vec<f64>,
+    /// Whether any wall moves; a scene of fixed walls skips all of this.
+    active: bool,
+}
+
+impl WallDrive {
+    /// The drive of walls at their initial points.
+    pub fn new(walls: &[PlaneWall], controls: &[WallControl]) -> Self {
+        WallDrive {
+            origin: walls.iter().map(|w| w.point).collect(),
+            displacement: vec![0.0; walls.len()],
+            speed: vec![0.0; walls.len()],
+            active: controls.iter().any(|c| *c != WallControl::Fixed),
+        }
+    }
+
+    /// Whether any wall moves.
+    pub fn is_active(&self) -> bool {
+        self.active
+    }
+
+    /// s [m] of wall k.
+    pub fn displacement(&self, k: usize) -> f64 {
+        self.displacement[k]
+    }
+
+    /// The net normal load on stress-controlled wall k: p·A + F·n [N], F the particles' force on
+    /// the wall, at time t.
+    fn load(walls: &[PlaneWall], k: usize, c: &StressControl, force: &Vec3, t: f64) -> f64 {
+        c.pressure.at(t) * c.area.of(walls) + force.dot(&walls[k].normal)
+    }
+
+    /// Step 1, from t to t + Δt: prescribed walls go to s(t + Δt) with the mid-step speed;
+    /// stress-controlled walls get a half kick from the forces at t and drift. `forces` holds
+    /// the particles' force on each wall at t.
+    pub fn kick_drift(
+        &mut self,
+        walls: &mut [PlaneWall],
+        controls: &[WallControl],
+        forces: &[Vec3],
+        t: f64,
+        dt: f64,
+    ) {
+        if !self.active {
+            return;
+        }
+        for k in 0..walls.len() {
+            match &controls[k] {
+                WallControl::Fixed => {}
+                WallControl::Prescribed(m) => {
+                    self.displacement[k] = m.displacement(t + dt);
+                    self.speed[k] = m.speed(t + 0.5 * dt);
+                }
+                WallControl::Stress(c) => {
+                    let a = (Self::load(walls, k, c, &forces[k], t) - c.damping * self.speed[k])
+                        / c.mass;
+                    self.speed[k] += 0.5 * dt * a;
+                    self.displacement[k] += dt * self.speed[k];
+                }
+            }
+        }
+        for (k, w) in walls.iter_mut().enumerate() {
+            w.point = self.origin[k] + self.displacement[k] * w.normal;
+            w.velocity = self.speed[k] * w.normal;
+        }
+    }
+
+    /// Step 3: the second half kick of the stress-controlled walls, from the forces at t + Δt.
+    pub fn kick(
+        &mut self,
+        walls: &mut [PlaneWall],
+        controls: &[WallControl],
+        forces: &[Vec3],
+        t_next: f64,
+        dt: f64,
+    ) {
+        if !self.active {
+            return;
+        }
+        for k in 0..walls.len() {
+            if let WallControl::Stress(c) = &controls[k] {
+                let a = (Self::load(walls, k, c, &forces[k], t_next) - c.damping * self.speed[k])
+                    / c.mass;
+                self.speed[k] += 0.5 * dt * a;
+                walls[k].velocity = self.speed[k] * walls[k].normal;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cosine_profile_starts_and_stops_smoothly() {
+        let m = WallMotion::Cosine {
+            displacement: 0.1,
+            duration: 2.0,
+        };
+        assert_eq!(m.displacement(0.0), 0.0);
+        assert!((m.displacement(1.0) - 0.05).abs() < 1e-15);
+        assert!((m.displacement(2.0) - 0.1).abs() < 1e-15);
+        assert!((m.displacement(5.0) - 0.1).abs() < 1e-15);
+        assert_eq!(m.speed(0.0), 0.0);
+        assert!(m.speed(2.0).abs() < 1e-15);
+        // ṡ = s_f/2·ω·sin ωt, largest at T/2.
+        let omega = std::f64::consts::PI / 2.0;
+        assert!((m.speed(1.0) - 0.05 * omega).abs() < 1e-15);
+        // The speed is the derivative of the displacement.
+        let h = 1e-6;
+        let fd = (m.displacement(0.7 + h) - m.displacement(0.7 - h)) / (2.0 * h);
+        assert!((fd - m.speed(0.7)).abs() < 1e-9);
+        let r = WallMotion::Ramp {
+            velocity: -2.0,
+            duration: 1.0,
+        };
+        assert_eq!(r.displacement(0.5), -1.0);
+        assert_eq!(r.displacement(3.0), -2.0);
+        assert_eq!(r.speed(3.0), 0.0);
+    }
+
+    #[test]
+    fn area_is_the_product_of_spans() {
+        let wall = |p: [f64; 3], n: [f64; 3]| {
+            PlaneWall::new("w", Vec3::from(p), Vec3::from(n), 0).unwrap()
+        };
+        let walls = [
+            wall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+            wall([0.0, 0.0, 3.0], [0.0, 0.0, -1.0]),
+            wall([0.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+            wall([0.0, 2.0, 0.0], [0.0, -1.0, 0.0]),
+        ];
+        let area = WallArea::Spans {
+            pairs: vec![[0, 1], [2, 3]],
+            depth: 1.0,
+        };
+        assert_eq!(area.of(&walls), 6.0);
+        assert_eq!(
+            Pressure::Ramp {
+                from: 1.0,
+                to: 3.0,
+                duration: 2.0
+            }
+            .at(1.0),
+            2.0
+        );
+    }
+
+    /// A free stress-controlled wall with no particles accelerates at p·A/M: velocity Verlet is
+    /// exact for a constant force.
+    #[test]
+    fn free_stress_wall_accelerates_at_p_a_over_m() {
+        let mut walls = [PlaneWall::new("w", Vec3::zeros(), Vec3::z(), 0).unwrap()];
+        let controls = [WallControl::Stress(StressControl {
+            pressure: Pressure::Constant(2.0),
+            mass: 4.0,
+            damping: 0.0,
+            area: WallArea::Constant(3.0),
+        })];
+        let mut drive = WallDrive::new(&walls, &controls);
+        let f = [Vec3::zeros()];
+        let dt = 0.01;
+        for n in 0..100 {
+            let t = n as f64 * dt;
+            drive.kick_drift(&mut walls, &controls, &f, t, dt);
+            drive.kick(&mut walls, &controls, &f, t + dt, dt);
+        }
+        // a = 1.5, t = 1: s = 0.75, v = 1.5.
+        assert!((walls[0].point.z - 0.75).abs() < 1e-12);
+        assert!((walls[0].velocity.z - 1.5).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,155 @@
+//! What the engine records in a biaxial case beyond the shared columns: the contact stress
+//! tensor, energies, particle rotations, the coordination number, and packing snapshots at
+//! chosen axial strains for the report's pictures.
+//!
+//! The engine keeps no orientation, so the recorder integrates each particle's rotation about
+//! the out-of-plane axis y itself, θ_i += ω_i,y·Δt after every step (exact for the discs of 2D,
+//! the in-plane rotation for a plane-strain 3D box).
+
+use crate::measure::biaxial::BiaxialBox;
+use engine::observe::{stress, Body, StepView};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// One packing snapshot: what the report draws.
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct Snapshot {
+    pub axial_strain: f64,
+    pub time: f64,
+    pub dimension: u8,
+    /// The box: x and z extents [m] (lower corner, upper corner).
+    pub box_min: [f64; 2],
+    pub box_max: [f64; 2],
+    /// [x, z, r, θ_y (rad), kinetic energy (J)] per particle.
+    pub particles: Vec<[f64; 5]>,
+    /// [x_a, z_a, x_b, z_b, f_n (N)] per contact with f_n > 0: centre to centre, or centre to
+    /// the wall plane.
+    pub contacts: Vec<[f64; 5]>,
+}
+
+/// The per-run state of a biaxial recording.
+pub struct BiaxialRecorder {
+    pub geometry: BiaxialBox,
+    spans0: [f64; 3],
+    rotation: Vec<f64>,
+    /// Axial strains still to snapshot, ascending.
+    pending: Vec<f64>,
+    dir: PathBuf,
+    pub written: Vec<PathBuf>,
+}
+
+impl BiaxialRecorder {
+    pub fn new(geometry: BiaxialBox, snapshots: &[f64], dir: &Path) -> Self {
+        let mut pending = snapshots.to_vec();
+        pending.sort_by(f64::total_cmp);
+        BiaxialRecorder {
+            geometry,
+            spans0: [1.0; 3],
+            rotation: Vec::new(),
+            pending,
+            dir: dir.join("snapshots"),
+            written: Vec::new(),
+        }
+    }
+
+    /// Called after every step: integrates the rotations, and writes a snapshot when the axial
+    /// strain passes the next chosen value.
+    pub fn observe(&mut self, view: &StepView<'_>) -> std::io::Result<()> {
+        let s = view.state;
+        if view.step == 0 {
+            self.spans0 = self.geometry.spans(view.walls);
+            self.rotation = vec![0.0; s.len()];
+        } else {
+            for (th, w) in self.rotation.iter_mut().zip(&s.angular_velocity) {
+                *th += w.y * view.dt;
+            }
+        }
+        let spans = self.geometry.spans(view.walls);
+        let a = self.geometry.axial_axis;
+        let strain = (self.spans0[a] - spans[a]) / self.spans0[a];
+        while let Some(&next) = self.pending.first() {
+            if strain + 1e-12 < next {
+                break;
+            }
+            self.pending.remove(0);
+            let snap = self.snapshot(view, strain);
+            std::fs::create_dir_all(&self.dir)?;
+            let path = self.dir.join(format!("strain-{next:.3}.json"));
+            std::fs::write(&path, serde_json::to_string(&snap)? + "\n")?;
+            self.written.push(path);
+        }
+        Ok(())
+    }
+
+    /// A full row: the shared columns and the engine's further ones.
+    pub fn row(&self, view: &StepView<'_>) -> Vec<f64> {
+        let mut row = self
+            .geometry
+            .row(view.time, view.walls, view.wall_forces, &self.spans0);
+        row.extend(self.extra_columns(view));
+        row
+    }
+
+    /// The engine's further columns (see [`crate::measure::biaxial::ENGINE_COLUMNS`]).
+    pub fn extra_columns(&self, view: &StepView<'_>) -> Vec<f64> {
+        let spans = self.geometry.spans(view.walls);
+        let volume: f64 = spans.iter().product();
+        let sigma = stress::contact_stress(view, volume);
+        let s = view.state;
+        let n = s.len().max(1) as f64;
+        let mean = self.rotation.iter().sum::<f64>() / n;
+        let mean_abs = self.rotation.iter().map(|t| t.abs()).sum::<f64>() / n;
+        vec![
+            sigma[(0, 0)],
+            sigma[(1, 1)],
+            sigma[(2, 2)],
+            0.5 * (sigma[(0, 2)] + sigma[(2, 0)]),
+            s.translational_energy(),
+            s.rotational_energy(),
+            (view.elastic_energy)(),
+            mean,
+            mean_abs,
+            stress::coordination(view),
+        ]
+    }
+
+    fn snapshot(&self, view: &StepView<'_>, strain: f64) -> Snapshot {
+        let s = view.state;
+        let x = &s.position;
+        let particles = (0..s.len())
+            .map(|i| {
+                [
+                    x[i].x,
+                    x[i].z,
+                    s.radius[i],
+                    self.rotation.get(i).copied().unwrap_or(0.0),
+                    0.5 * s.mass[i] * s.velocity[i].norm_squared(),
+                ]
+            })
+            .collect();
+        let contacts = view
+            .contacts()
+            .filter(|c| c.normal_force > 0.0)
+            .map(|c| {
+                let a = x[c.a];
+                let b = match c.b {
+                    Body::Particle(b) => x[b],
+                    Body::Wall(w) => a - view.walls[w].normal * (s.radius[c.a] - c.overlap),
+                };
+                [a.x, a.z, b.x, b.z, c.normal_force]
+            })
+            .collect();
+        let bound = |axis: usize, k: usize| {
+            self.geometry.pairs[axis].map_or(0.0, |p| view.walls[p[k]].point[axis])
+        };
+        Snapshot {
+            axial_strain: strain,
+            time: view.time,
+            dimension: if self.geometry.two_d { 2 } else { 3 },
+            box_min: [bound(0, 0), bound(2, 0)],
+            box_max: [bound(0, 1), bound(2, 1)],
+            particles,
+            contacts,
+        }
+    }
+}

@@ -1,0 +1,346 @@
+//! The LIGGGHTS deck of a biaxial case: the saved packing between primitive walls (the fixed
+//! ones) and two mesh plates (the moving ones).
+//!
+//! - contact law as in [`super::liggghts`] (`hooke/stiffness`, `absolute_damping on`,
+//!   `limitForce on`); a frictionless wall's atom type gets `coefficientFriction` 0;
+//! - the strain-controlled wall is a `fix mesh/surface/stress` plate moved by `fix move/mesh
+//!   linear/variable` at ṡ((step − ½)·Δt), the mid-step speed of the engine's s(t);
+//! - the stress-controlled wall is a `fix mesh/surface/stress/servo` plate. LIGGGHTS has no wall
+//!   with mass: its servo is a PID controller on the force (src/mesh_module_stress_servo.cpp),
+//!   v = v_max·(k_p·e + k_i·∫e dt)/F_target along the wall normal, e = F − F_target, capped at
+//!   `vel_max`. The target F_target = p·A(t) is an equal-style variable (the servo evaluates
+//!   `target_val v_…` every step), A from the prescribed axial motion. This is the one place
+//!   where the codes differ by design: the lateral stress is held by a controller, not by
+//!   Newton's law for a wall of mass M; the gains are in [`servo_gains`];
+//! - `fix print` writes `[t, axial coordinate, lateral coordinate, F_axial, F_lateral]` every
+//!   `every` steps to `walls.txt`: F_ID[1..3] is a plate's force, F_ID[7..9] its reference point,
+//!   which moves with the plate (mesh module stress) and is the servo's centre of mass.
+
+use super::biaxial_walls::MovingWalls;
+use super::data_file;
+use crate::case::build::BuiltCase;
+use engine::simulation::{LinearDamping, NormalSpec};
+use std::fmt::Write;
+use std::path::Path;
+
+/// The servo's `vel_max` [m/s].
+const VEL_MAX: f64 = 1.0;
+
+/// The servo's k_p and k_i for a target force F. The servo sets the wall's velocity from the
+/// force error, v = G·e (G = v_max·k_p/F), and the wall's velocity feeds straight back into the
+/// force through the contacts' dashpots (Γ = n_c·γ for n_c contacts on the wall) and, within a
+/// step, through their springs (n_c·k·Δt): the loop is stable and smooth only for
+/// G·n_c·max(γ, k·Δt) ≪ 1. Measured here: G = 1 m/(s·N) (loop gain 1.4) made the wall chatter at
+/// ~0.5 m/s, and the clamped dashpots then pushed 77 % more than p·A. So G = 0.05/(n_c·max(γ,
+/// k·Δt)); an integral time of 10⁻³ s (≈ 3 % of the run) removes the steady error a moving wall
+/// needs under a proportional controller alone.
+fn servo_gains(force: f64, contacts: usize, stiffness: f64, gamma: f64, dt: f64) -> (f64, f64) {
+    let g = 0.5 / (contacts.max(1) as f64 * gamma.max(stiffness * dt));
+    let kp = g * force / VEL_MAX;
+    (kp, kp / 2.0e-4)
+}
+
+/// An ASCII STL rectangle in the plane `axis = c`, spanning [lo, hi] on the two other axes.
+fn plate(name: &str, axis: usize, c: f64, lo: [f64; 3], hi: [f64; 3]) -> String {
+    let (u, v) = match axis {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    let corner = |a: f64, b: f64| {
+        let mut p = [0.0; 3];
+        p[axis] = c;
+        p[u] = a;
+        p[v] = b;
+        format!("      vertex {:?} {:?} {:?}\n", p[0], p[1], p[2])
+    };
+    let mut n = [0.0; 3];
+    n[axis] = 1.0;
+    let facet = |a: [(f64, f64); 3]| {
+        let mut f = format!(
+            "  facet normal {:?} {:?} {:?}\n    outer loop\n",
+            n[0], n[1], n[2]
+        );
+        for (x, y) in a {
+            f += &corner(x, y);
+        }
+        f + "    endloop\n  endfacet\n"
+    };
+    format!(
+        "solid {name}\n{}{}endsolid {name}\n",
+        facet([(lo[u], lo[v]), (hi[u], lo[v]), (hi[u], hi[v])]),
+        facet([(lo[u], lo[v]), (hi[u], hi[v]), (lo[u], hi[v])])
+    )
+}
+
+/// Writes `in.deck`, `particles.data`, `axial.stl` and `lateral.stl` into `dir`.
+pub fn prepare(built: &BuiltCase, every: u64, dir: &Path) -> Result<(), String> {
+    let deck = deck(built, every, dir)?;
+    let write = |name: &str, text: String| {
+        std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
+    };
+    write("in.deck", deck)
+}
+
+/// Checks that the case maps; the same checks `prepare` makes.
+pub fn supports(built: &BuiltCase) -> Result<(), String> {
+    MovingWalls::of(built)?;
+    match built.scene.law.normal {
+        NormalSpec::Linear {
+            damping: LinearDamping::Absolute(_) | LinearDamping::None,
+            ..
+        } => Ok(()),
+        _ => Err(
+            "the LIGGGHTS biaxial deck maps the linear law with an absolute damping (a \
+             per-pair calibrated γ differs between the pairs of a polydisperse packing)"
+                .into(),
+        ),
+    }
+}
+
+fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
+    supports(built)?;
+    let scene = &built.scene;
+    let walls = MovingWalls::of(built)?;
+    let (stiffness, gamma) = match scene.law.normal {
+        NormalSpec::Linear {
+            stiffness,
+            damping: LinearDamping::Absolute(g),
+        } => (stiffness, g),
+        NormalSpec::Linear { stiffness, .. } => (stiffness, 0.0),
+        _ => unreachable!("checked by supports"),
+    };
+    let (kt, mu) = scene
+        .law
+        .sliding
+        .map_or((0.0, 0.0), |t| (t.stiffness, t.mu_static));
+    let s = &scene.particles;
+    let r_max = s.radius.iter().copied().fold(0.0, f64::max);
+    let g = &walls.geometry;
+    // Plates reach 40 % of the box beyond it on each side; the data box is made larger still.
+    let spans = g.spans(&scene.walls);
+    let margin = 0.4 * spans.iter().copied().fold(0.0, f64::max);
+    std::fs::write(
+        dir.join("particles.data"),
+        data_file::write_with_margin(scene, (margin / r_max).ceil() + 4.0),
+    )
+    .map_err(|e| format!("particles.data: {e}"))?;
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for w in &scene.walls {
+        for k in 0..3 {
+            lo[k] = lo[k].min(w.point[k]);
+            hi[k] = hi[k].max(w.point[k]);
+        }
+    }
+    for k in 0..3 {
+        lo[k] -= margin;
+        hi[k] += margin;
+    }
+    let (aw, lw) = (&scene.walls[g.axial_wall], &scene.walls[g.lateral_wall]);
+    let (ac, lc) = (aw.point[g.axial_axis], lw.point[g.lateral_axis]);
+    std::fs::write(
+        dir.join("axial.stl"),
+        plate("axial", g.axial_axis, ac, lo, hi),
+    )
+    .map_err(|e| format!("axial.stl: {e}"))?;
+    std::fs::write(
+        dir.join("lateral.stl"),
+        plate("lateral", g.lateral_axis, lc, lo, hi),
+    )
+    .map_err(|e| format!("lateral.stl: {e}"))?;
+
+    let n = data_file::atom_types(scene);
+    let mut d = String::from("# generated by dembench for LIGGGHTS-PUBLIC 3.8.0 (biaxial box)\n");
+    d.push_str(
+        "atom_style      granular\natom_modify     map array\nboundary        f f f\n\
+         newton          off\ncommunicate     single vel yes\nunits           si\n\
+         read_data       particles.data\n",
+    );
+    let _ = writeln!(
+        d,
+        "neighbor        {:?} bin\nneigh_modify    delay 0 every 1 check yes",
+        scene.skin.unwrap_or(0.4 * r_max)
+    );
+    let n_mat = scene.compliances.len() - scene.walls.len();
+    let rough = |t: usize| t < n_mat || !scene.walls[t - n_mat].frictionless;
+    let pair = |name: &str, prop: &str, f: &dyn Fn(usize, usize) -> f64| {
+        let mut line =
+            format!("fix             {name} all property/global {prop} peratomtypepair {n}");
+        for a in 0..n {
+            for b in 0..n {
+                let _ = write!(line, " {:?}", f(a, b));
+            }
+        }
+        line + "\n"
+    };
+    d += &pair("p1", "kn", &|_, _| stiffness);
+    d += &pair("p2", "kt", &|_, _| kt);
+    d += &pair("p3", "gamman_abs", &|_, _| gamma);
+    d += &pair("p4", "gammat_abs", &|_, _| 0.0);
+    d += &pair("p9", "coefficientFriction", &|a, b| {
+        if rough(a) && rough(b) {
+            mu
+        } else {
+            0.0
+        }
+    });
+    let tangential = if scene.law.sliding.is_some() {
+        "history"
+    } else {
+        "no_history"
+    };
+    let mut options = String::from(" absolute_damping on tangential_damping off");
+    if scene.law.non_negative {
+        options.push_str(" limitForce on");
+    }
+    let model = format!("model hooke/stiffness tangential {tangential}");
+    let _ = writeln!(
+        d,
+        "pair_style      gran {model}{options}\npair_coeff      * *"
+    );
+    for (k, w) in scene.walls.iter().enumerate() {
+        if k == g.axial_wall || k == g.lateral_wall {
+            continue;
+        }
+        let (axis, c, _) = super::lammps_family::axis_plane(&w.normal, &w.point)
+            .ok_or_else(|| format!("wall '{}' is not axis-aligned", w.name))?;
+        let _ = writeln!(
+            d,
+            "fix             w{k} all wall/gran {model} primitive type {} {}plane {c:?}{options}",
+            w.partner + 1,
+            ["x", "y", "z"][axis]
+        );
+    }
+    let dt = scene.dt;
+    let area_at = |t: f64| -> f64 {
+        let mut ws = scene.walls.clone();
+        ws[g.axial_wall].point[g.axial_axis] = walls.axial_coordinate(built, t);
+        let sp = g.spans(&ws);
+        g.face_area(&ws, g.lateral_wall, &sp)
+    };
+    // The servo pushes along the wall normal; LIGGGHTS' target is signed along `axis`.
+    let axis_vec = {
+        let mut a = [0.0; 3];
+        a[g.lateral_axis] = walls.lateral_sign;
+        a
+    };
+    let mut com = [0.0; 3];
+    for k in 0..3 {
+        com[k] = 0.5 * (lo[k] + hi[k]);
+    }
+    com[g.lateral_axis] = lc;
+    let on_wall = (0..s.len())
+        .filter(|&i| s.radius[i] > lw.distance(&s.position[i]))
+        .count();
+    let (kp, ki) = servo_gains(walls.pressure * area_at(0.0), on_wall, stiffness, gamma, dt);
+    let (disp, duration) = match walls.axial_motion {
+        engine::wall_control::WallMotion::Cosine {
+            displacement,
+            duration,
+        } => (displacement, duration),
+        engine::wall_control::WallMotion::Ramp { velocity, duration } => {
+            (velocity * duration, duration)
+        }
+    };
+    // A(t) = Π spans, the axial span shrinking by s(t).
+    let s_of_t = match walls.axial_motion {
+        engine::wall_control::WallMotion::Cosine { .. } => format!(
+            "(0.5*{disp:?}*(1.0-cos(PI*(step*{dt:?}<{duration:?})*step*{dt:?}/{duration:?}+PI*(step*{dt:?}>={duration:?}))))"
+        ),
+        engine::wall_control::WallMotion::Ramp { velocity, duration } => format!(
+            "({velocity:?}*((step*{dt:?}<{duration:?})*step*{dt:?}+(step*{dt:?}>={duration:?})*{duration:?}))"
+        ),
+    };
+    let area: Vec<String> = walls
+        .area_pairs
+        .iter()
+        .map(|[a, b]| {
+            let axis = (0..3)
+                .find(|&k| scene.walls[*a].normal[k].abs() > 0.5)
+                .unwrap_or(0);
+            let span = scene.walls[*b].point[axis] - scene.walls[*a].point[axis];
+            if axis == g.axial_axis {
+                format!("({span:?}-{s_of_t})")
+            } else {
+                format!("{span:?}")
+            }
+        })
+        .collect();
+    let _ = writeln!(
+        d,
+        "variable        PI equal 3.141592653589793\n\
+         variable        target equal {:?}*{}",
+        walls.pressure,
+        area.join("*")
+    );
+    let _ = writeln!(
+        d,
+        "fix             axial all mesh/surface/stress file axial.stl type {}\n\
+         fix             lateral all mesh/surface/stress/servo file lateral.stl type {} com {:?} {:?} {:?} ctrlPV force axis {:?} {:?} {:?} target_val v_target vel_max {VEL_MAX:?} kp {kp:?} ki {ki:?}\n\
+         fix             moving all wall/gran {model} mesh n_meshes 2 meshes axial lateral{options}",
+        aw.partner + 1,
+        lw.partner + 1,
+        com[0],
+        com[1],
+        com[2],
+        axis_vec[0],
+        axis_vec[1],
+        axis_vec[2],
+    );
+    let speed = match walls.axial_motion {
+        engine::wall_control::WallMotion::Cosine { .. } => format!(
+            "{:?}*0.5*{disp:?}*(PI/{duration:?})*sin((PI/{duration:?})*(step-0.5)*{dt:?})*((step-0.5)*{dt:?}<={duration:?})",
+            walls.axial_sign
+        ),
+        engine::wall_control::WallMotion::Ramp { velocity, duration } => format!(
+            "{:?}*{velocity:?}*((step-0.5)*{dt:?}<{duration:?})",
+            walls.axial_sign
+        ),
+    };
+    let comp = |k: usize| {
+        if k == g.axial_axis {
+            "v_va".to_string()
+        } else {
+            "v_zero".to_string()
+        }
+    };
+    let _ = writeln!(
+        d,
+        "variable        zero equal 0.0\n\
+         variable        va equal {speed}\n\
+         fix             drive all move/mesh mesh axial linear/variable {} {} {}\n\
+         fix             integr all nve/sphere\n\
+         timestep        {dt:?}\n\
+         variable        t equal step*{dt:?}\n\
+         variable        ca equal {ac:?}+f_axial[{}]\n\
+         variable        cl equal f_lateral[{}]\n\
+         variable        fa1 equal f_axial[1]\nvariable        fa2 equal f_axial[2]\nvariable        fa3 equal f_axial[3]\n\
+         variable        fl1 equal f_lateral[1]\nvariable        fl2 equal f_lateral[2]\nvariable        fl3 equal f_lateral[3]\n\
+         fix             rows all print {every} \"${{t}} ${{ca}} ${{cl}} ${{fa1}} ${{fa2}} ${{fa3}} ${{fl1}} ${{fl2}} ${{fl3}}\" file walls.txt screen no title none\n\
+         thermo          {every}",
+        comp(0),
+        comp(1),
+        comp(2),
+        7 + g.axial_axis,
+        7 + g.lateral_axis,
+    );
+    let _ = writeln!(d, "run             {}", scene.steps);
+    Ok(d)
+}
+
+/// Reads `walls.txt`.
+pub fn rows(dir: &Path) -> Result<Vec<Vec<f64>>, String> {
+    let path = dir.join("walls.txt");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let row = line
+            .split_whitespace()
+            .map(|w| w.parse::<f64>())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("{}: `{line}`: {e}", path.display()))?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
