@@ -3,6 +3,7 @@
 
 use crate::backend::{engine as engine_backend, external, ExternalCode, RunStatus};
 use crate::case::build::{self, BuiltCase};
+use crate::case::schema::Integrator;
 use crate::case::{self, Case, CaseKind};
 use crate::reference::luding::LudingLaw;
 use crate::reference::{self, Reference};
@@ -382,18 +383,33 @@ fn sweep_checks(
 ) -> Result<Vec<Check>, String> {
     let mut checks = Vec::new();
     if !spec.divisions.is_empty() {
+        // Every integrator, the case's own first: the report's cheapest settings compare them;
+        // the predicted orders are those of the case's integrator.
+        let own = case.file.time.integrator;
+        let integrators: Vec<Integrator> = std::iter::once(own)
+            .chain(
+                [
+                    Integrator::VelocityVerlet,
+                    Integrator::SymplecticEuler,
+                    Integrator::Gear,
+                ]
+                .into_iter()
+                .filter(|i| *i != own),
+            )
+            .collect();
         let report = crate::sweep::dt_sweep(
             &case.path,
             &spec.divisions,
             &[],
-            &[],
+            &integrators,
             &out_dir.join("sweep-dt"),
         )?;
+        let label = format!("engine/{}", crate::sweep::integrator_name(own));
         for (q, expected) in &spec.orders {
             let fitted = report
                 .orders
                 .iter()
-                .find(|o| o.code == "engine" && &o.quantity == q)
+                .find(|o| o.code == label && &o.quantity == q)
                 .map(|o| o.order)
                 .ok_or(format!("no fitted order for `{q}`"))?;
             let error = (fitted - expected).abs();
@@ -628,7 +644,7 @@ pub fn table(verdicts: &[CaseVerdict]) -> String {
                 format!("{:.6e}", c.reference),
                 format!("{:.6e}", c.measured),
                 format!("{:.2e}", c.error),
-                format!("{:.0e}", c.tolerance),
+                format!("{:e}", c.tolerance),
                 if c.pass { "pass" } else { "FAIL" }.into(),
             ]);
         }

@@ -20,7 +20,8 @@ pub struct Snapshot {
     /// The box: x and z extents [m] (lower corner, upper corner).
     pub box_min: [f64; 2],
     pub box_max: [f64; 2],
-    /// [x, z, r, θ_y (rad), kinetic energy (J)] per particle.
+    /// [x, z, r, θ_y (rad), fluctuating kinetic energy ½m|v − v_affine|² (J)] per particle,
+    /// v_affine the homogeneous deformation of the box at the walls' velocities.
     pub particles: Vec<[f64; 5]>,
     /// [x_a, z_a, x_b, z_b, f_n (N)] per contact with f_n > 0: centre to centre, or centre to
     /// the wall plane.
@@ -116,6 +117,18 @@ impl BiaxialRecorder {
     fn snapshot(&self, view: &StepView<'_>, strain: f64) -> Snapshot {
         let s = view.state;
         let x = &s.position;
+        let pairs = self.geometry.pairs;
+        let affine = |p: &engine::Vec3| {
+            let mut v = engine::Vec3::zeros();
+            for (a, pair) in pairs.iter().enumerate() {
+                if let Some([lo, hi]) = pair {
+                    let (wl, wh) = (&view.walls[*lo], &view.walls[*hi]);
+                    let f = (p[a] - wl.point[a]) / (wh.point[a] - wl.point[a]);
+                    v[a] = wl.velocity[a] + f * (wh.velocity[a] - wl.velocity[a]);
+                }
+            }
+            v
+        };
         let particles = (0..s.len())
             .map(|i| {
                 [
@@ -123,7 +136,7 @@ impl BiaxialRecorder {
                     x[i].z,
                     s.radius[i],
                     self.rotation.get(i).copied().unwrap_or(0.0),
-                    0.5 * s.mass[i] * s.velocity[i].norm_squared(),
+                    0.5 * s.mass[i] * (s.velocity[i] - affine(&x[i])).norm_squared(),
                 ]
             })
             .collect();

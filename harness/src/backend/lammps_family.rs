@@ -28,6 +28,9 @@ pub fn axis_plane(normal: &Vec3, point: &Vec3) -> Option<(usize, f64, f64)> {
 pub fn supports(case: &Case, built: &BuiltCase) -> Result<(), String> {
     let f = &case.file;
     let law = &built.scene.law;
+    if built.scene.dimension == engine::dimension::Dimension::Two {
+        return Err("2D discs are engine-only here (not mapped to a 2D deck)".into());
+    }
     match f.case.kind {
         CaseKind::Collision | CaseKind::Bulk | CaseKind::Biaxial => {}
         CaseKind::Loop => return Err("prescribed-overlap loops are engine-only".into()),

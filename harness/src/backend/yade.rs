@@ -219,6 +219,9 @@ impl ExternalCode for Yade {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
         let scene = &built.scene;
         let law = &scene.law;
+        if scene.dimension == engine::dimension::Dimension::Two {
+            return Err("YADE has no discs: 2D cases are engine-only".into());
+        }
         match case.file.case.kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Biaxial => {}
             CaseKind::Loop => return Err("prescribed-overlap loops are engine-only".into()),

@@ -1,5 +1,9 @@
 //! Closed forms for a sphere on a plane wall with Coulomb friction and rolling and torsion
-//! resistance (rigid-body mechanics of a solid sphere, I = (2/5)·m·r²).
+//! resistance (rigid-body mechanics of a solid sphere, I = (2/5)·m·r²). The formulas below are
+//! for the sphere; for a disc (2D, I = (1/2)·m·r²) the same derivation with β = I/(m·r²) in place
+//! of 2/5 gives t* = v0/(μ_d·g_n·(1 + 1/β)), v = v0/(1 + β), a = g_t/(1 + β) on an incline up to
+//! g_t/g_n = μ_s·(1 + β)/β, sliding α = μ_d·g_n/(β·r), and a rolling-resistance deceleration
+//! μ_r·g_n·(a/r)/(1 + β): a disc ends at 2/3 of v0 instead of 5/7.
 //!
 //! With g_n the component of gravity into the wall and g_t its component along it:
 //! - **sliding to rolling** (thrown at v0 without spin): the contact slides, so friction μ_d·m·g_n
@@ -45,6 +49,13 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
     let g_t = (g + g_n * n).norm();
     let r = p.radius;
     let a = r; // R* against a wall.
+               // β = I/(m r²): solid sphere or disc.
+    let beta = if file.scene.dimension == 2 { 0.5 } else { 0.4 };
+    let shape = if file.scene.dimension == 2 {
+        "disc"
+    } else {
+        "sphere"
+    };
     let v0 = Vec3::from(p.velocity);
     let v0_t = (v0 - v0.dot(&n) * n).norm();
     let tangential = file.contact.tangential.as_ref();
@@ -53,27 +64,44 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
     match kind {
         MotionKind::SlidingToRolling => {
             let mu = tangential.ok_or(need("tangential"))?.spring().mu_dynamic();
-            let src =
-                "rigid sphere sliding then rolling: a = μ_d·g_n, t* = 2v0/(7μ_d·g_n), v = 5v0/7";
+            let src = &format!(
+                "rigid {shape} sliding then rolling (β = I/mr² = {beta}): a = μ_d·g_n, \
+                 t* = v0/(μ_d·g_n·(1 + 1/β)), v = v0/(1 + β)"
+            );
             refs.push(reference("slip_deceleration", mu * g_n, src));
             refs.push(reference(
                 "slip_duration",
-                2.0 * v0_t / (7.0 * mu * g_n),
+                v0_t / (mu * g_n * (1.0 + 1.0 / beta)),
                 src,
             ));
-            refs.push(reference("rolling_speed", 5.0 / 7.0 * v0_t, src));
+            refs.push(reference("rolling_speed", v0_t / (1.0 + beta), src));
         }
         MotionKind::Incline => {
             let spring = tangential.ok_or(need("tangential"))?.spring();
-            if g_t / g_n <= 3.5 * spring.mu_static {
-                let src = "rolling without slip down an incline (tanθ ≤ 3.5μ_s): a = (5/7)·g_t";
-                refs.push(reference("acceleration", 5.0 / 7.0 * g_t, src));
-                refs.push(reference("angular_acceleration", 5.0 / 7.0 * g_t / r, src));
+            let limit = (1.0 + beta) / beta;
+            if g_t / g_n <= limit * spring.mu_static {
+                let src = &format!(
+                    "{shape} rolling without slip down an incline (tanθ ≤ {limit}μ_s): \
+                     a = g_t/(1 + β), β = {beta}"
+                );
+                refs.push(reference("acceleration", g_t / (1.0 + beta), src));
+                refs.push(reference(
+                    "angular_acceleration",
+                    g_t / ((1.0 + beta) * r),
+                    src,
+                ));
             } else {
                 let mu = spring.mu_dynamic();
-                let src = "sliding down an incline (tanθ > 3.5μ_s): a = g_t − μ_d·g_n";
+                let src = &format!(
+                    "{shape} sliding down an incline (tanθ > {limit}μ_s): a = g_t − μ_d·g_n, \
+                     α = μ_d·g_n/(β·r)"
+                );
                 refs.push(reference("acceleration", g_t - mu * g_n, src));
-                refs.push(reference("angular_acceleration", 2.5 * mu * g_n / r, src));
+                refs.push(reference(
+                    "angular_acceleration",
+                    mu * g_n / (beta * r),
+                    src,
+                ));
             }
         }
         MotionKind::RollingResistance => {
@@ -83,8 +111,14 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
                 .as_ref()
                 .ok_or(need("rolling"))?
                 .mu_dynamic();
-            let src = "rolling sphere slowed by the rolling torque a·μ_r·m·g_n: (5/7)·μ_r·g_n·a/r";
-            refs.push(reference("deceleration", 5.0 / 7.0 * mu * g_n * a / r, src));
+            let src = &format!(
+                "rolling {shape} slowed by the rolling torque a·μ_r·m·g_n: μ_r·g_n·(a/r)/(1 + β)"
+            );
+            refs.push(reference(
+                "deceleration",
+                mu * g_n * a / (r * (1.0 + beta)),
+                src,
+            ));
         }
         MotionKind::TorsionResistance => {
             let mu = file
@@ -93,10 +127,13 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
                 .as_ref()
                 .ok_or(need("torsion"))?
                 .mu_dynamic();
+            if file.scene.dimension == 2 {
+                return Err("a disc in the x–z plane cannot spin about the wall normal".into());
+            }
             let src = "spin about the normal slowed by the torque a·μ_o·m·g_n: (5/2)·μ_o·g_n·a/r²";
             refs.push(reference(
                 "angular_deceleration",
-                2.5 * mu * g_n * a / (r * r),
+                mu * g_n * a / (beta * r * r),
                 src,
             ));
         }

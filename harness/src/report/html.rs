@@ -22,7 +22,7 @@ fn check_rows(out: &mut String, who: &str, checks: &[Check]) {
     for c in checks {
         let _ = writeln!(
             out,
-            "<tr><td style=\"color:{}\">{}</td><td>{}</td><td>{:.6e}</td><td>{:.6e}</td><td>{:.2e}</td><td>{:.0e}</td><td class=\"{}\">{}</td></tr>",
+            "<tr><td style=\"color:{}\">{}</td><td>{}</td><td>{:.6e}</td><td>{:.6e}</td><td>{:.2e}</td><td>{:e}</td><td class=\"{}\">{}</td></tr>",
             colour(who),
             esc(who),
             esc(&c.quantity),
@@ -138,6 +138,35 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
                 f(r.engine_ratio_cpu, 2),
                 esc(&r.status)
             );
+        }
+        h.push_str("</table>\n");
+    }
+    // The speed–accuracy trade: the cheapest setting of each case's regression dt sweep.
+    let trades: Vec<_> = run
+        .cases
+        .iter()
+        .filter_map(|c| super::input::cheapest(c).map(|t| (c, t)))
+        .collect();
+    if !trades.is_empty() {
+        h.push_str(
+            "<h2>Speed and accuracy: the cheapest setting</h2>\n<p>From each case's regression dt \
+             sweep over every engine integrator: the run with the fewest CPU-seconds whose every \
+             measured quantity is within the error level.</p>\n<table><tr><th>case</th>\
+             <th>error level</th><th>integrator</th><th>Δt</th><th>CPU-s</th></tr>\n",
+        );
+        for (case, levels) in trades {
+            for c in levels {
+                let _ = writeln!(
+                    h,
+                    "<tr><td><a href=\"#{}\">{}</a></td><td>{:.0e}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                    super::plot::stem(&case.name),
+                    esc(&case.name),
+                    c.error,
+                    esc(c.code.as_deref().unwrap_or("none reaches it")),
+                    c.divisions.map_or("-".into(), |n| format!("t_c/{n}")),
+                    c.cpu_seconds.map_or("-".into(), |s| format!("{s:.3e}"))
+                );
+            }
         }
         h.push_str("</table>\n");
     }

@@ -100,6 +100,29 @@ pub fn read(dir: &Path) -> Result<Run, String> {
     Ok(run)
 }
 
+/// The cheapest settings of a case's regression dt sweep (`sweep-dt/sweep.json`), when verify
+/// ran one.
+#[derive(Clone, Debug, Deserialize)]
+pub struct Cheapest {
+    pub error: f64,
+    pub code: Option<String>,
+    pub divisions: Option<f64>,
+    pub cpu_seconds: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct SweepFile {
+    cheapest: Vec<Cheapest>,
+}
+
+/// The cheapest settings of a case, from its sweep.
+pub fn cheapest(case: &Case) -> Option<Vec<Cheapest>> {
+    let text = std::fs::read_to_string(case.out_dir.join("sweep-dt/sweep.json")).ok()?;
+    serde_json::from_str::<SweepFile>(&text)
+        .ok()
+        .map(|f| f.cheapest)
+}
+
 /// The series of one code for one case, when it was written.
 pub fn series(case: &Case, code: &str) -> Option<crate::series::Series> {
     crate::series::Series::read_csv(&case.out_dir.join(code).join("series.csv")).ok()

@@ -6,7 +6,7 @@ use std::fmt::Write;
 fn row(out: &mut String, who: &str, c: &Check) {
     let _ = writeln!(
         out,
-        "| {who} | {} | {:.6e} | {:.6e} | {:.2e} | {:.0e} | {} |",
+        "| {who} | {} | {:.6e} | {:.6e} | {:.2e} | {:e} | {} |",
         c.quantity,
         c.reference,
         c.measured,

@@ -4,6 +4,7 @@
 //! - [`input`]: what a report reads back from a run directory.
 //! - [`plot`]: the SVG plots (plotters' SVG backend: text is drawn by the browser, so no font
 //!   library is needed on the machine that writes the report).
+//! - [`packing`]: pictures of 2D packings (discs by rotation or kinetic energy, force chains).
 //! - [`html`], [`markdown`]: the two documents.
 //!
 //! Every code keeps one colour throughout ([`plot::code_colour`]).
@@ -11,6 +12,7 @@
 pub mod html;
 pub mod input;
 pub mod markdown;
+pub mod packing;
 pub mod plot;
 
 use std::path::{Path, PathBuf};

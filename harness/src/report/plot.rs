@@ -38,6 +38,8 @@ pub fn code_colour(code: &str) -> RGBColor {
         "liggghts" => RGBColor(31, 119, 180),
         "lammps" => RGBColor(214, 39, 40),
         "yade" => RGBColor(44, 160, 44),
+        "engine kinetic" => RGBColor(0, 0, 0),
+        "engine elastic" => RGBColor(255, 127, 14),
         _ => RGBColor(148, 103, 189),
     }
 }
@@ -223,6 +225,86 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
                     ))
                 }),
             ));
+        }
+        "biaxial" => {
+            let on = |y: &'static str| move |s: &Series| columns(s, "axial_strain", y);
+            plots.push((
+                "deviatoric",
+                "Deviatoric stress q = (σ_a − σ_l)/2 against axial strain".into(),
+                "axial strain ε_a",
+                "q [Pa]",
+                curves(&on("deviatoric_stress")),
+            ));
+            plots.push((
+                "volumetric",
+                "Volumetric strain against axial strain (dilatancy: ε_v < 0)".into(),
+                "axial strain ε_a",
+                "ε_v",
+                curves(&on("volumetric_strain")),
+            ));
+            plots.push((
+                "friction",
+                "Mobilised friction sin φ = q/p against axial strain".into(),
+                "axial strain ε_a",
+                "q/p",
+                curves(&|s| {
+                    let (e, q, p) = (
+                        s.column("axial_strain")?,
+                        s.column("deviatoric_stress")?,
+                        s.column("mean_stress")?,
+                    );
+                    Some(thin((0..e.len()).map(|k| (e[k], q[k] / p[k])).collect()))
+                }),
+            ));
+            plots.push((
+                "lateral",
+                "Lateral (stress-controlled) wall stress".into(),
+                "axial strain ε_a",
+                "σ_l [Pa]",
+                curves(&on("lateral_stress")),
+            ));
+            plots.push((
+                "coordination",
+                "Coordination number (engine)".into(),
+                "axial strain ε_a",
+                "Z = 2C/N",
+                curves(&on("coordination")),
+            ));
+            plots.push((
+                "energies",
+                "Kinetic (translation + rotation) and elastic energy (engine)".into(),
+                "axial strain ε_a",
+                "E [J]",
+                [
+                    ("kinetic", vec!["kinetic_energy", "rotational_energy"]),
+                    ("elastic", vec!["elastic_energy"]),
+                ]
+                .iter()
+                .filter_map(|(label, cols)| {
+                    let s = &series.iter().find(|(c, _)| c == "engine")?.1;
+                    let e = s.column("axial_strain")?;
+                    let parts: Vec<Vec<f64>> =
+                        cols.iter().map(|c| s.column(c)).collect::<Option<_>>()?;
+                    Some(Curve {
+                        code: format!("engine {label}"),
+                        points: thin(
+                            (0..e.len())
+                                .map(|k| (e[k], parts.iter().map(|p| p[k]).sum()))
+                                .collect(),
+                        ),
+                    })
+                })
+                .collect(),
+            ));
+            plots.push((
+                "rotation",
+                "Mean absolute particle rotation about y (engine)".into(),
+                "axial strain ε_a",
+                "⟨|θ_y|⟩ [rad]",
+                curves(&on("mean_abs_rotation")),
+            ));
+            out.figures
+                .extend(super::packing::snapshots(case, plots_dir)?);
         }
         _ => {
             plots.push((

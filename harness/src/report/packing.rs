@@ -1,0 +1,173 @@
+//! Pictures of a 2D packing at chosen axial strains, from the engine's snapshots
+//! (`engine/snapshots/strain-*.json`), as hand-written SVG (one `<circle>` per disc, one `<line>`
+//! per contact):
+//! - discs coloured by their rotation θ_y since the start (blue clockwise, red anticlockwise,
+//!   white none; the scale is the 95th percentile of |θ|, so a few spinning rattlers do not wash
+//!   out the rest) with the contact-force chains on top: a black line between the centres (or to
+//!   the wall) whose width is 3 px × f_n/max f_n;
+//! - discs coloured by their fluctuating kinetic energy ½m|v − v_affine|² (the motion beyond the
+//!   box's homogeneous deformation) on a log scale over four decades below the largest.
+//!
+//! The box walls are drawn as a grey frame. z points up.
+
+use super::input::Case;
+use super::plot::{stem, Figure};
+use crate::backend::engine_biaxial::Snapshot;
+use std::fmt::Write;
+use std::path::Path;
+
+/// Picture width in pixels; the height follows the box's aspect ratio.
+const WIDTH: f64 = 560.0;
+
+fn mix(a: (f64, f64, f64), b: (f64, f64, f64), t: f64) -> String {
+    let t = t.clamp(0.0, 1.0);
+    let c = |x: f64, y: f64| (x + (y - x) * t).round() as u8;
+    format!("rgb({},{},{})", c(a.0, b.0), c(a.1, b.1), c(a.2, b.2))
+}
+
+/// Blue–white–red for s in [−1, 1].
+fn diverging(s: f64) -> String {
+    let white = (255.0, 255.0, 255.0);
+    if s < 0.0 {
+        mix(white, (33.0, 102.0, 172.0), -s)
+    } else {
+        mix(white, (178.0, 24.0, 43.0), s)
+    }
+}
+
+/// Light yellow to dark red for t in [0, 1].
+fn sequential(t: f64) -> String {
+    if t < 0.5 {
+        mix((255.0, 255.0, 204.0), (253.0, 141.0, 60.0), 2.0 * t)
+    } else {
+        mix((253.0, 141.0, 60.0), (128.0, 0.0, 38.0), 2.0 * t - 1.0)
+    }
+}
+
+/// The SVG text of one picture; `by_rotation` picks the colouring (and the force chains).
+pub fn svg(s: &Snapshot, title: &str, by_rotation: bool) -> String {
+    let (x0, z0) = (s.box_min[0], s.box_min[1]);
+    let (w, h) = (s.box_max[0] - x0, s.box_max[1] - z0);
+    let margin = 30.0;
+    let scale = (WIDTH - 2.0 * margin) / w.max(1e-300);
+    let height = h * scale + 2.0 * margin + 20.0;
+    let px = |x: f64| margin + (x - x0) * scale;
+    let pz = |z: f64| height - margin - (z - z0) * scale;
+    let mut out = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH}\" height=\"{height:.0}\" viewBox=\"0 0 {WIDTH} {height:.0}\">\n\
+         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
+         <text x=\"{margin}\" y=\"18\" font-family=\"sans-serif\" font-size=\"13\">{title}</text>\n"
+    );
+    let _ = writeln!(
+        out,
+        "<rect x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"none\" stroke=\"#888\" stroke-width=\"2\"/>",
+        px(x0),
+        pz(z0 + h),
+        w * scale,
+        h * scale
+    );
+    let mut thetas: Vec<f64> = s.particles.iter().map(|p| p[3].abs()).collect();
+    thetas.sort_by(f64::total_cmp);
+    let theta_max = thetas
+        .get((thetas.len() * 95 / 100).min(thetas.len().saturating_sub(1)))
+        .copied()
+        .unwrap_or(0.0)
+        .max(1e-300);
+    let ke_max = s.particles.iter().map(|p| p[4]).fold(0.0, f64::max);
+    for p in &s.particles {
+        let fill = if by_rotation {
+            diverging((p[3] / theta_max).clamp(-1.0, 1.0))
+        } else if ke_max > 0.0 && p[4] > 0.0 {
+            sequential(1.0 + (p[4] / ke_max).log10() / 4.0)
+        } else {
+            sequential(0.0)
+        };
+        let _ = writeln!(
+            out,
+            "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{:.2}\" fill=\"{fill}\" stroke=\"#999\" stroke-width=\"0.4\"/>",
+            px(p[0]),
+            pz(p[1]),
+            p[2] * scale
+        );
+    }
+    if by_rotation {
+        let f_max = s.contacts.iter().map(|c| c[4]).fold(0.0, f64::max);
+        if f_max > 0.0 {
+            for c in &s.contacts {
+                let width = 3.0 * c[4] / f_max;
+                if width < 0.05 {
+                    continue;
+                }
+                let _ = writeln!(
+                    out,
+                    "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"black\" stroke-width=\"{width:.2}\" stroke-linecap=\"round\"/>",
+                    px(c[0]),
+                    pz(c[1]),
+                    px(c[2]),
+                    pz(c[3])
+                );
+            }
+        }
+    }
+    let legend = if by_rotation {
+        format!(
+            "colour: rotation θ_y, blue ≤ −{theta_max:.3} … red ≥ +{theta_max:.3} rad (95th percentile); lines: normal force, width ∝ f_n (max 3 px)"
+        )
+    } else {
+        format!("colour: fluctuating kinetic energy ½m|v − v_affine|², log scale, 1e-4 … 1 × {ke_max:.3e} J")
+    };
+    let _ = writeln!(
+        out,
+        "<text x=\"{margin}\" y=\"{:.0}\" font-family=\"sans-serif\" font-size=\"11\">{legend}</text>\n</svg>",
+        height - 8.0
+    );
+    out
+}
+
+/// Draws the pictures of every snapshot of a 2D case's engine run.
+pub fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
+    let dir = case.out_dir.join("engine").join("snapshots");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return Ok(Vec::new());
+    };
+    let mut files: Vec<_> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    let mut out = Vec::new();
+    for path in files {
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let snap: Snapshot =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if snap.dimension != 2 {
+            continue;
+        }
+        let tag = path
+            .file_stem()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
+        for (by_rotation, what) in [(true, "rotation"), (false, "kinetic")] {
+            let name = format!("{}-{tag}-{what}.svg", stem(&case.name));
+            let caption = format!(
+                "{} at ε_a = {:.3}: {}",
+                case.name,
+                snap.axial_strain,
+                if by_rotation {
+                    "rotations and force chains"
+                } else {
+                    "fluctuating kinetic energy"
+                }
+            );
+            std::fs::write(plots_dir.join(&name), svg(&snap, &caption, by_rotation))
+                .map_err(|e| format!("{name}: {e}"))?;
+            out.push(Figure {
+                file: format!("plots/{name}"),
+                caption,
+            });
+        }
+    }
+    Ok(out)
+}
