@@ -13,6 +13,7 @@
 //! - [`neighbor`]: the cell list and the Verlet neighbour list.
 //! - [`contact`]: contact geometry and the contact laws (one file per law).
 //! - [`integrate`]: the time integrator (velocity Verlet).
+//! - [`real`]: the floating-point type of the contact laws (f64 or f32).
 //! - [`timestep`]: the critical and recommended time step of a scene.
 //! - [`stability`]: detection of runs that go unstable.
 //! - [`observe`]: energies and the per-step view handed to observers.
@@ -31,6 +32,7 @@ pub mod material;
 pub mod neighbor;
 pub mod observe;
 pub mod prescribed;
+pub mod real;
 pub mod simulation;
 pub mod stability;
 pub mod state;

@@ -22,6 +22,7 @@ use crate::integrate::{symplectic_euler, verlet, IntegratorKind};
 use crate::material::ModulusTable;
 use crate::neighbor::NeighborList;
 use crate::observe::{energy, Observer, PairResult, StepView};
+use crate::real::{Precision, Real};
 use crate::stability::{Instability, Partner};
 use crate::state::ParticleState;
 use crate::wall::PlaneWall;
@@ -112,6 +113,8 @@ pub struct Scene {
     pub max_overlap_fraction: f64,
     /// The time integrator.
     pub integrator: IntegratorKind,
+    /// The floating-point type of the contact laws.
+    pub precision: Precision,
 }
 
 /// Counters of a finished run.
@@ -162,14 +165,22 @@ pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, R
             scene.walls.len()
         )));
     }
+    match scene.precision {
+        Precision::F64 => with_normal::<f64, R>(scene, f),
+        Precision::F32 => with_normal::<f32, R>(scene, f),
+    }
+}
+
+/// The normal part, in the laws' type S.
+fn with_normal<S: Real, R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, RunError> {
     let spec = &scene.law;
     match spec.normal {
         NormalSpec::Linear { stiffness, damping } => {
             let normal = match damping {
-                LinearDamping::None => LinearSpringDashpot::with_damping(stiffness, 0.0),
-                LinearDamping::Absolute(g) => LinearSpringDashpot::with_damping(stiffness, g),
+                LinearDamping::None => LinearSpringDashpot::<S>::with_damping(stiffness, 0.0),
+                LinearDamping::Absolute(g) => LinearSpringDashpot::<S>::with_damping(stiffness, g),
                 LinearDamping::Restitution(e) => {
-                    LinearSpringDashpot::with_restitution(stiffness, e)
+                    LinearSpringDashpot::<S>::with_restitution(stiffness, e)
                 }
             };
             Ok(with_sliding(scene, normal, f))
@@ -190,8 +201,8 @@ pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, R
                 .collect::<Result<Vec<_>, _>>()?;
             let moduli = ModulusTable::from_compliances(&compliances);
             let normal = match restitution {
-                Some(e) => Hertz::with_restitution(moduli, e),
-                None => Hertz::elastic(moduli),
+                Some(e) => Hertz::<S>::with_restitution(moduli, e),
+                None => Hertz::<S>::elastic(moduli),
             };
             Ok(with_sliding(scene, normal, f))
         }
@@ -208,7 +219,7 @@ pub fn with_law<R>(scene: &Scene, f: impl LawVisitor<Output = R>) -> Result<R, R
                     "Luding's law needs k1 < k2_max, got k1 = {k1}, k2_max = {k2_max}"
                 )));
             }
-            let normal = LudingHysteretic::new(k1, k2_max, kc, phi_f, damping, constant_k2);
+            let normal = LudingHysteretic::<S>::new(k1, k2_max, kc, phi_f, damping, constant_k2);
             Ok(with_sliding(scene, normal, f))
         }
     }
@@ -219,23 +230,29 @@ fn with_sliding<N: NormalForce + 'static, R>(
     normal: N,
     f: impl LawVisitor<Output = R>,
 ) -> R {
-    let dt = scene.dt;
+    let dt = N::Real::of(scene.dt);
     match scene.law.sliding {
         None => with_rolling(scene, normal, Off, f),
-        Some(spring) => with_rolling(scene, normal, SlidingFriction { spring, dt }, f),
+        Some(spring) => {
+            let spring = spring.cast::<N::Real>();
+            with_rolling(scene, normal, SlidingFriction { spring, dt }, f)
+        }
     }
 }
 
-fn with_rolling<N: NormalForce + 'static, T: FrictionPart + 'static, R>(
+fn with_rolling<N: NormalForce + 'static, T: FrictionPart<N::Real> + 'static, R>(
     scene: &Scene,
     normal: N,
     sliding: T,
     f: impl LawVisitor<Output = R>,
 ) -> R {
-    let dt = scene.dt;
+    let dt = N::Real::of(scene.dt);
     match scene.law.rolling {
         None => with_torsion(scene, normal, sliding, Off, f),
-        Some(spring) => with_torsion(scene, normal, sliding, RollingResistance { spring, dt }, f),
+        Some(spring) => {
+            let spring = spring.cast::<N::Real>();
+            with_torsion(scene, normal, sliding, RollingResistance { spring, dt }, f)
+        }
     }
 }
 
@@ -248,10 +265,10 @@ fn with_torsion<N, T, Ro, R>(
 ) -> R
 where
     N: NormalForce + 'static,
-    T: FrictionPart + 'static,
-    Ro: FrictionPart + 'static,
+    T: FrictionPart<N::Real> + 'static,
+    Ro: FrictionPart<N::Real> + 'static,
 {
-    let dt = scene.dt;
+    let dt = N::Real::of(scene.dt);
     match scene.law.torsion {
         None => with_clamp(scene, normal, sliding, rolling, Off, f),
         Some(spring) => with_clamp(
@@ -259,7 +276,10 @@ where
             normal,
             sliding,
             rolling,
-            TorsionResistance { spring, dt },
+            TorsionResistance {
+                spring: spring.cast::<N::Real>(),
+                dt,
+            },
             f,
         ),
     }
@@ -275,9 +295,9 @@ fn with_clamp<N, T, Ro, O, R>(
 ) -> R
 where
     N: NormalForce + 'static,
-    T: FrictionPart + 'static,
-    Ro: FrictionPart + 'static,
-    O: FrictionPart + 'static,
+    T: FrictionPart<N::Real> + 'static,
+    Ro: FrictionPart<N::Real> + 'static,
+    O: FrictionPart<N::Real> + 'static,
 {
     if scene.law.non_negative {
         f.visit(ContactLaw::<N, T, Ro, O, true> {

@@ -58,21 +58,16 @@ impl ParticleState {
     /// Appends a solid sphere. Mass and inertia follow from its radius and density.
     pub fn push_sphere(&mut self, p: ParticleInit) {
         let mass = p.density * 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3);
-        self.id.push(self.position.len() as u32);
-        self.position.push(p.position);
-        self.velocity.push(p.velocity);
-        self.angular_velocity.push(p.angular_velocity);
-        self.force.push(Vec3::zeros());
-        self.torque.push(Vec3::zeros());
-        self.radius.push(p.radius);
-        self.mass.push(mass);
-        self.inertia.push(0.4 * mass * p.radius * p.radius);
-        self.material.push(p.material);
+        self.push(p, mass, 0.4 * mass * p.radius * p.radius);
     }
 
     /// Appends a disc of unit thickness (2D): m = ρ·π·r², I = m·r²/2.
     pub fn push_disc(&mut self, p: ParticleInit) {
         let mass = p.density * std::f64::consts::PI * p.radius * p.radius;
+        self.push(p, mass, 0.5 * mass * p.radius * p.radius);
+    }
+
+    fn push(&mut self, p: ParticleInit, mass: f64, inertia: f64) {
         self.id.push(self.position.len() as u32);
         self.position.push(p.position);
         self.velocity.push(p.velocity);
@@ -81,7 +76,7 @@ impl ParticleState {
         self.torque.push(Vec3::zeros());
         self.radius.push(p.radius);
         self.mass.push(mass);
-        self.inertia.push(0.5 * mass * p.radius * p.radius);
+        self.inertia.push(inertia);
         self.material.push(p.material);
     }
 

@@ -166,10 +166,18 @@ impl WallDrive {
         self.displacement[k]
     }
 
-    /// The net normal load on stress-controlled wall k: p·A + F·n [N], F the particles' force on
-    /// the wall, at time t.
-    fn load(walls: &[PlaneWall], k: usize, c: &StressControl, force: &Vec3, t: f64) -> f64 {
-        c.pressure.at(t) * c.area.of(walls) + force.dot(&walls[k].normal)
+    /// s̈ of stress-controlled wall k at time t: (p·A + F·n − γ·ṡ)/M, F the particles' force on
+    /// the wall.
+    fn acceleration(
+        &self,
+        walls: &[PlaneWall],
+        k: usize,
+        c: &StressControl,
+        force: &Vec3,
+        t: f64,
+    ) -> f64 {
+        let load = c.pressure.at(t) * c.area.of(walls) + force.dot(&walls[k].normal);
+        (load - c.damping * self.speed[k]) / c.mass
     }
 
     /// Step 1, from t to t + Δt: prescribed walls go to s(t + Δt) with the mid-step speed;
@@ -194,8 +202,7 @@ impl WallDrive {
                     self.speed[k] = m.speed(t + 0.5 * dt);
                 }
                 WallControl::Stress(c) => {
-                    let a = (Self::load(walls, k, c, &forces[k], t) - c.damping * self.speed[k])
-                        / c.mass;
+                    let a = self.acceleration(walls, k, c, &forces[k], t);
                     self.speed[k] += 0.5 * dt * a;
                     self.displacement[k] += dt * self.speed[k];
                 }
@@ -221,8 +228,7 @@ impl WallDrive {
         }
         for k in 0..walls.len() {
             if let WallControl::Stress(c) = &controls[k] {
-                let a = (Self::load(walls, k, c, &forces[k], t_next) - c.damping * self.speed[k])
-                    / c.mass;
+                let a = self.acceleration(walls, k, c, &forces[k], t_next);
                 self.speed[k] += 0.5 * dt * a;
                 walls[k].velocity = self.speed[k] * walls[k].normal;
             }

@@ -70,6 +70,7 @@ fn scene(steps: u64) -> Scene {
         wall_controls: Vec::new(),
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
+        precision: Default::default(),
     }
 }
 

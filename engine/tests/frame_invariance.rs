@@ -101,6 +101,7 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
         wall_controls: Vec::new(),
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
+        precision: Default::default(),
     }
 }
 

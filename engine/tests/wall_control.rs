@@ -50,6 +50,7 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
         skin: None,
         max_overlap_fraction: 0.5,
         integrator: Default::default(),
+        precision: Default::default(),
     }
 }
 

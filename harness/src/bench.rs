@@ -3,7 +3,9 @@
 //!
 //! For each code: particle-steps per second of wall time (the code's own main-loop time where
 //! it reports one), particle-steps per CPU-second (the OS accounting of the child process, or
-//! of this process for the engine), and the ratio engine/code of both.
+//! of this process for the engine), and the ratio engine/code of both. The engine runs twice:
+//! with its contact laws in f64 (the reference row) and in f32 (`engine/f32`), so the table
+//! shows what single precision buys.
 
 use crate::backend::{engine, external, ExternalCode, RunStatus};
 use crate::case::{self, build};
@@ -89,6 +91,15 @@ pub fn run(
         log: out.join("engine"),
     });
     results.push(record("engine", status));
+    eprintln!("bench: engine with f32 contact laws ...");
+    let mut single = built.clone();
+    single.scene.precision = ::engine::real::Precision::F32;
+    let status =
+        engine::run(&case, &single, &out.join("f32")).unwrap_or_else(|e| RunStatus::Failed {
+            message: e,
+            log: out.join("f32/engine"),
+        });
+    results.push(record("engine/f32", status));
     for code in codes {
         eprintln!("bench: {} ...", code.name());
         let status = external::run(*code, &case, &built, out, external::DEFAULT_TIMEOUT);

@@ -108,6 +108,9 @@ enum SweepKind {
         /// Engine integrators to compare: velocity_verlet, symplectic_euler, gear.
         #[arg(long, value_delimiter = ',')]
         integrators: Option<Vec<String>>,
+        /// Precisions of the contact laws to compare: f64, f32.
+        #[arg(long, value_delimiter = ',')]
+        precisions: Option<Vec<String>>,
         #[arg(long, value_delimiter = ',')]
         codes: Option<Vec<String>>,
         #[arg(long)]
@@ -577,6 +580,7 @@ fn main() -> ExitCode {
                     case,
                     divisions,
                     integrators,
+                    precisions,
                     codes,
                     out,
                 },
@@ -594,6 +598,32 @@ fn main() -> ExitCode {
                     }
                 }
             }
+            let mut types = Vec::new();
+            for name in precisions.unwrap_or_default() {
+                match name.as_str() {
+                    "f64" => types.push(harness::case::schema::PrecisionSpec::F64),
+                    "f32" => types.push(harness::case::schema::PrecisionSpec::F32),
+                    other => {
+                        return bad_input(format!(
+                            "--precisions: unknown `{other}`, expected f64 or f32"
+                        ))
+                    }
+                }
+            }
+            let case_time = harness::case::load(&case).map(|c| c.file.time);
+            let Ok(case_time) = case_time else {
+                return bad_input(case_time.err().map(|e| e.to_string()).unwrap_or_default());
+            };
+            if chosen.is_empty() {
+                chosen.push(case_time.integrator);
+            }
+            if types.is_empty() {
+                types.push(case_time.precision);
+            }
+            let settings: Vec<harness::sweep::Setting> = chosen
+                .iter()
+                .flat_map(|i| types.iter().map(move |p| (*i, *p)))
+                .collect();
             let codes = match select_codes(codes.or(Some(vec!["engine".into()]))) {
                 Ok(c) => c,
                 Err(e) => return bad_input(e),
@@ -601,7 +631,7 @@ fn main() -> ExitCode {
             let divisions = divisions.unwrap_or_else(|| harness::sweep::DEFAULT_DIVISIONS.to_vec());
             let out =
                 out.unwrap_or_else(|| PathBuf::from("reports").join(format!("sweep-{}", run_id())));
-            match harness::sweep::dt_sweep(&case, &divisions, &codes, &chosen, &out) {
+            match harness::sweep::dt_sweep(&case, &divisions, &codes, &settings, &out) {
                 Ok(r) => {
                     print!("{}", harness::sweep::table(&r));
                     println!("wrote {}", out.join("index.html").display());

@@ -16,7 +16,7 @@
 //! | with forces clamped at zero | 1, scattered | the contact ends between two steps at a phase that changes with Δt |
 
 use crate::backend::ExternalCode;
-use crate::case::schema::Integrator;
+use crate::case::schema::{Integrator, PrecisionSpec};
 use crate::case::{self, build, CaseKind};
 use crate::report::plot::{self, Curve};
 use crate::verify::{self, CaseVerdict};
@@ -127,13 +127,24 @@ fn runs_of(verdict: &CaseVerdict, divisions: f64) -> Vec<SweepRun> {
     out
 }
 
+/// An engine setting of a sweep: the integrator and the precision of the contact laws.
+pub type Setting = (Integrator, PrecisionSpec);
+
+/// The label of an engine setting: `engine/<integrator>`, with `/f32` for single precision.
+pub fn setting_label(s: &Setting) -> String {
+    match s.1 {
+        PrecisionSpec::F64 => format!("engine/{}", integrator_name(s.0)),
+        PrecisionSpec::F32 => format!("engine/{}/f32", integrator_name(s.0)),
+    }
+}
+
 /// Runs the sweep and writes `sweep.json`, the plots and `index.html` into `out`. With more than
-/// one integrator the engine runs with each, labelled `engine/<integrator>`.
+/// one setting the engine runs with each, labelled by [`setting_label`].
 pub fn dt_sweep(
     path: &Path,
     divisions: &[f64],
     codes: &[&dyn ExternalCode],
-    integrators: &[Integrator],
+    settings: &[Setting],
     out: &Path,
 ) -> Result<SweepReport, String> {
     let base = case::load(path).map_err(|e| e.to_string())?;
@@ -163,29 +174,31 @@ pub fn dt_sweep(
         .ok_or("the case has no contact time to take fractions of")?;
     std::fs::create_dir_all(out.join("plots")).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut runs = Vec::new();
-    let integrators = if integrators.is_empty() {
-        vec![base.file.time.integrator]
+    let settings = if settings.is_empty() {
+        vec![(base.file.time.integrator, base.file.time.precision)]
     } else {
-        integrators.to_vec()
+        settings.to_vec()
     };
-    let labelled = integrators.len() > 1;
-    for (k, integrator) in integrators.iter().enumerate() {
+    let labelled = settings.len() > 1;
+    for (k, setting) in settings.iter().enumerate() {
         for &n in divisions {
             let mut c = base.clone();
             // The runs of a sweep are plain runs: no sweep inside a sweep.
             c.file.sweep = None;
             c.file.time.dt = tc / n;
-            c.file.time.integrator = *integrator;
+            c.file.time.integrator = setting.0;
+            c.file.time.precision = setting.1;
             let built = build::build(&c).map_err(|e| e.to_string())?;
-            let name = integrator_name(*integrator);
+            let label = setting_label(setting);
+            let name = label.trim_start_matches("engine/").replace('/', "-");
             let dir = out.join(format!("{name}/dt-tc-over-{n}"));
             eprintln!("sweep: {name}, dt = t_c/{n} = {:.4e} s", c.file.time.dt);
-            // The external codes run once, with the first integrator's sweep.
+            // The external codes run once, with the first setting's sweep.
             let verdict = verify::verify_built(&c, &built, &dir, if k == 0 { codes } else { &[] });
             let mut these = runs_of(&verdict, n);
             if labelled {
                 for r in these.iter_mut().filter(|r| r.code == "engine") {
-                    r.code = format!("engine/{name}");
+                    r.code = label.clone();
                 }
             }
             runs.extend(these);

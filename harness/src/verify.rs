@@ -3,7 +3,7 @@
 
 use crate::backend::{engine as engine_backend, external, ExternalCode, RunStatus};
 use crate::case::build::{self, BuiltCase};
-use crate::case::schema::Integrator;
+use crate::case::schema::{Integrator, PrecisionSpec};
 use crate::case::{self, Case, CaseKind};
 use crate::reference::luding::LudingLaw;
 use crate::reference::{self, Reference};
@@ -383,28 +383,33 @@ fn sweep_checks(
 ) -> Result<Vec<Check>, String> {
     let mut checks = Vec::new();
     if !spec.divisions.is_empty() {
-        // Every integrator, the case's own first: the report's cheapest settings compare them;
-        // the predicted orders are those of the case's integrator.
-        let own = case.file.time.integrator;
-        let integrators: Vec<Integrator> = std::iter::once(own)
-            .chain(
-                [
-                    Integrator::VelocityVerlet,
-                    Integrator::SymplecticEuler,
-                    Integrator::Gear,
-                ]
-                .into_iter()
-                .filter(|i| *i != own),
-            )
-            .collect();
+        // Every integrator in f64, the case's own first, and the case's integrator in f32: the
+        // report's cheapest settings compare them; the predicted orders are those of the case's
+        // own setting.
+        let own = (case.file.time.integrator, case.file.time.precision);
+        let mut settings = vec![own];
+        for i in [
+            Integrator::VelocityVerlet,
+            Integrator::SymplecticEuler,
+            Integrator::Gear,
+        ] {
+            if i != own.0 {
+                settings.push((i, PrecisionSpec::F64));
+            }
+        }
+        let other = match own.1 {
+            PrecisionSpec::F64 => PrecisionSpec::F32,
+            PrecisionSpec::F32 => PrecisionSpec::F64,
+        };
+        settings.push((own.0, other));
         let report = crate::sweep::dt_sweep(
             &case.path,
             &spec.divisions,
             &[],
-            &integrators,
+            &settings,
             &out_dir.join("sweep-dt"),
         )?;
-        let label = format!("engine/{}", crate::sweep::integrator_name(own));
+        let label = crate::sweep::setting_label(&own);
         for (q, expected) in &spec.orders {
             let fitted = report
                 .orders

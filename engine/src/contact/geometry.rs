@@ -15,29 +15,32 @@
 //! v_t = v_rel − (v_rel·n)·n. These are computed on demand, so a law without friction never pays
 //! for them.
 
+use crate::real::{cast3, Real};
 use crate::wall::PlaneWall;
 use crate::Vec3;
+use nalgebra::Vector3;
 
-/// The kinematics of one contact at the current positions and velocities.
+/// The kinematics of one contact at the current positions and velocities, in the laws'
+/// floating-point type S (computed in f64, see [`crate::real`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactKinematics {
+pub struct ContactKinematics<S: Real = f64> {
     /// Unit normal from body a to body b.
-    pub normal: Vec3,
+    pub normal: Vector3<S>,
     /// Overlap δ > 0 [m].
-    pub overlap: f64,
+    pub overlap: S,
     /// Approach speed δ̇ = dδ/dt [m/s], positive while approaching.
-    pub approach_speed: f64,
+    pub approach_speed: S,
     /// Velocities and angular velocities of both bodies (zero for a wall).
-    pub velocity_a: Vec3,
-    pub velocity_b: Vec3,
-    pub spin_a: Vec3,
-    pub spin_b: Vec3,
+    pub velocity_a: Vector3<S>,
+    pub velocity_b: Vector3<S>,
+    pub spin_a: Vector3<S>,
+    pub spin_b: Vector3<S>,
     /// Distances from the centres to the contact point, r − δ/2 [m].
-    pub arm_a: f64,
-    pub arm_b: f64,
+    pub arm_a: S,
+    pub arm_b: S,
 }
 
-impl ContactKinematics {
+impl ContactKinematics<f64> {
     /// Kinematics of a purely normal contact with the bodies at rest but for the approach.
     pub fn normal_only(normal: Vec3, overlap: f64, approach_speed: f64) -> Self {
         ContactKinematics {
@@ -53,9 +56,27 @@ impl ContactKinematics {
         }
     }
 
+    /// The same kinematics rounded to the laws' type S.
+    #[inline(always)]
+    pub fn cast<S: Real>(&self) -> ContactKinematics<S> {
+        ContactKinematics {
+            normal: cast3(&self.normal),
+            overlap: S::of(self.overlap),
+            approach_speed: S::of(self.approach_speed),
+            velocity_a: cast3(&self.velocity_a),
+            velocity_b: cast3(&self.velocity_b),
+            spin_a: cast3(&self.spin_a),
+            spin_b: cast3(&self.spin_b),
+            arm_a: S::of(self.arm_a),
+            arm_b: S::of(self.arm_b),
+        }
+    }
+}
+
+impl<S: Real> ContactKinematics<S> {
     /// v_rel: the velocity of a's contact point relative to b's.
     #[inline(always)]
-    pub fn contact_velocity(&self) -> Vec3 {
+    pub fn contact_velocity(&self) -> Vector3<S> {
         let n = self.normal;
         (self.velocity_a + self.spin_a.cross(&n) * self.arm_a)
             - (self.velocity_b - self.spin_b.cross(&n) * self.arm_b)
@@ -63,25 +84,25 @@ impl ContactKinematics {
 
     /// v_t = v_rel − (v_rel·n)·n.
     #[inline(always)]
-    pub fn tangential_velocity(&self) -> Vec3 {
+    pub fn tangential_velocity(&self) -> Vector3<S> {
         let v = self.contact_velocity();
-        v - v.dot(&self.normal) * self.normal
+        v - self.normal * v.dot(&self.normal)
     }
 
     /// ω_a − ω_b.
     #[inline(always)]
-    pub fn relative_spin(&self) -> Vec3 {
+    pub fn relative_spin(&self) -> Vector3<S> {
         self.spin_a - self.spin_b
     }
 }
 
 /// The properties of the pair that the laws need, resolved once per contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PairProperties {
+pub struct PairProperties<S: Real = f64> {
     /// m* [kg]; m for a wall contact.
-    pub reduced_mass: f64,
+    pub reduced_mass: S,
     /// R* [m]; r for a wall contact.
-    pub reduced_radius: f64,
+    pub reduced_radius: S,
     /// Partner indices into the E* table: materials, then walls.
     pub partner_a: usize,
     pub partner_b: usize,
@@ -89,7 +110,19 @@ pub struct PairProperties {
     pub frictionless: bool,
 }
 
-impl PairProperties {
+impl PairProperties<f64> {
+    /// The same properties in the laws' type S.
+    #[inline(always)]
+    pub fn cast<S: Real>(&self) -> PairProperties<S> {
+        PairProperties {
+            reduced_mass: S::of(self.reduced_mass),
+            reduced_radius: S::of(self.reduced_radius),
+            partner_a: self.partner_a,
+            partner_b: self.partner_b,
+            frictionless: self.frictionless,
+        }
+    }
+
     /// The properties of particles a and b: m* = m_a·m_b/(m_a + m_b), R* = r_a·r_b/(r_a + r_b).
     #[inline(always)]
     pub fn of_particles(s: &crate::state::ParticleState, a: usize, b: usize) -> Self {

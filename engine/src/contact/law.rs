@@ -13,21 +13,35 @@
 use super::geometry::{ContactKinematics, PairProperties};
 use super::normal::NormalForce;
 use super::tangential::{FrictionPart, Off};
-use crate::Vec3;
+use crate::real::{cast3, Real};
+use nalgebra::Vector3;
 
-/// The result of one contact evaluation.
+/// The result of one contact evaluation, in the laws' type S.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactForce {
+pub struct ContactForce<S: Real = f64> {
     /// The force on body a [N]; body b gets its negative.
-    pub force_on_a: Vec3,
+    pub force_on_a: Vector3<S>,
     /// The torques on a and on b [N·m].
-    pub torque_on_a: Vec3,
-    pub torque_on_b: Vec3,
+    pub torque_on_a: Vector3<S>,
+    pub torque_on_b: Vector3<S>,
     /// The scalar normal force f_n [N], positive when repulsive.
-    pub normal_force: f64,
+    pub normal_force: S,
 }
 
-/// A complete contact law, as the time step sees it.
+impl<S: Real> ContactForce<S> {
+    /// The same result widened to f64.
+    #[inline(always)]
+    pub fn wide(&self) -> ContactForce<f64> {
+        ContactForce {
+            force_on_a: cast3(&self.force_on_a),
+            torque_on_a: cast3(&self.torque_on_a),
+            torque_on_b: cast3(&self.torque_on_b),
+            normal_force: self.normal_force.wide(),
+        }
+    }
+}
+
+/// A complete contact law, as the time step sees it: in f64, whatever type the law computes in.
 pub trait Law: Send + Sync {
     /// Per-contact history, created at first touch and dropped when the contact ends.
     type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
@@ -80,9 +94,9 @@ impl<N> ContactLaw<N> {
 impl<N, T, R, O, const NON_NEGATIVE: bool> Law for ContactLaw<N, T, R, O, NON_NEGATIVE>
 where
     N: NormalForce,
-    T: FrictionPart,
-    R: FrictionPart,
-    O: FrictionPart,
+    T: FrictionPart<N::Real>,
+    R: FrictionPart<N::Real>,
+    O: FrictionPart<N::Real>,
 {
     type History = ContactHistory<N::History, T::History, R::History, O::History>;
 
@@ -93,29 +107,33 @@ where
         pair: &PairProperties,
         history: &mut Self::History,
     ) -> ContactForce {
-        let mut f_n = self
-            .normal
-            .force(pair, kin.overlap, kin.approach_speed, &mut history.normal);
-        if NON_NEGATIVE {
-            f_n = f_n.max(0.0);
+        // In f64 the casts are the identity; in f32 the law runs on rounded kinematics.
+        let kin = kin.cast::<N::Real>();
+        let pair = pair.cast::<N::Real>();
+        let zero = N::Real::of(0.0);
+        let mut f_n =
+            self.normal
+                .force(&pair, kin.overlap, kin.approach_speed, &mut history.normal);
+        if NON_NEGATIVE && f_n < zero {
+            f_n = zero;
         }
         let mut out = ContactForce {
-            force_on_a: -f_n * kin.normal,
-            torque_on_a: Vec3::zeros(),
-            torque_on_b: Vec3::zeros(),
+            force_on_a: kin.normal * (-f_n),
+            torque_on_a: Vector3::zeros(),
+            torque_on_b: Vector3::zeros(),
             normal_force: f_n,
         };
         if pair.frictionless {
-            return out;
+            return out.wide();
         }
         let load = self.normal.friction_load(f_n, kin.overlap);
         self.sliding
-            .apply(kin, pair, load, &mut history.sliding, &mut out);
+            .apply(&kin, &pair, load, &mut history.sliding, &mut out);
         self.rolling
-            .apply(kin, pair, load, &mut history.rolling, &mut out);
+            .apply(&kin, &pair, load, &mut history.rolling, &mut out);
         self.torsion
-            .apply(kin, pair, load, &mut history.torsion, &mut out);
-        out
+            .apply(&kin, &pair, load, &mut history.torsion, &mut out);
+        out.wide()
     }
 
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64 {
@@ -131,10 +149,11 @@ where
 mod tests {
     use super::*;
     use crate::contact::normal::LinearSpringDashpot;
+    use crate::Vec3;
 
     #[test]
     fn clamping_removes_only_attractive_forces() {
-        let normal = LinearSpringDashpot::with_damping(1000.0, 1.0);
+        let normal = LinearSpringDashpot::<f64>::with_damping(1000.0, 1.0);
         let kin = ContactKinematics::normal_only(Vec3::new(1.0, 0.0, 0.0), 1.0e-5, -1.0);
         let pair = PairProperties {
             reduced_mass: 1.0,

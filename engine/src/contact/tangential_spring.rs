@@ -16,45 +16,67 @@
 //! a sticking contact can hold up to μ_s. Without this memory a contact with μ_s > μ_d would
 //! reload to μ_s after every slip step and drag at a force between the two limits.
 
-use crate::Vec3;
+use crate::real::Real;
+use nalgebra::Vector3;
 
 /// The per-contact state of one Coulomb spring.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SpringState {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpringState<S: Real = f64> {
     /// The spring's elongation ξ [m] (for rolling and torsion, the arc length a·θ).
-    pub elongation: Vec3,
+    pub elongation: Vector3<S>,
     /// Whether the contact slid at the last step.
     pub sliding: bool,
 }
 
-/// The parameters of one Coulomb spring.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CoulombSpring {
-    /// k [N/m].
-    pub stiffness: f64,
-    /// γ [kg/s].
-    pub damping: f64,
-    /// μ_s [-].
-    pub mu_static: f64,
-    /// μ_d [-].
-    pub mu_dynamic: f64,
+impl<S: Real> Default for SpringState<S> {
+    fn default() -> Self {
+        SpringState {
+            elongation: Vector3::zeros(),
+            sliding: false,
+        }
+    }
 }
 
-impl CoulombSpring {
+/// The parameters of one Coulomb spring.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoulombSpring<S: Real = f64> {
+    /// k [N/m].
+    pub stiffness: S,
+    /// γ [kg/s].
+    pub damping: S,
+    /// μ_s [-].
+    pub mu_static: S,
+    /// μ_d [-].
+    pub mu_dynamic: S,
+}
+
+impl CoulombSpring<f64> {
+    /// The same spring in the laws' type S.
+    pub fn cast<S: Real>(&self) -> CoulombSpring<S> {
+        CoulombSpring {
+            stiffness: S::of(self.stiffness),
+            damping: S::of(self.damping),
+            mu_static: S::of(self.mu_static),
+            mu_dynamic: S::of(self.mu_dynamic),
+        }
+    }
+}
+
+impl<S: Real> CoulombSpring<S> {
     /// Advances the spring by one step of length `dt` with relative velocity `velocity`, from the
     /// elongation already projected into the current plane or axis, under the normal load
     /// `load` ≥ 0. Returns the force.
     #[inline(always)]
     pub fn update(
         &self,
-        state: &mut SpringState,
-        projected: Vec3,
-        velocity: Vec3,
-        load: f64,
-        dt: f64,
-    ) -> Vec3 {
+        state: &mut SpringState<S>,
+        projected: Vector3<S>,
+        velocity: Vector3<S>,
+        load: S,
+        dt: S,
+    ) -> Vector3<S> {
         let xi = projected + velocity * dt;
-        let trial = -self.stiffness * xi - self.damping * velocity;
+        let trial = xi * (-self.stiffness) - velocity * self.damping;
         let mu = if state.sliding {
             self.mu_dynamic
         } else {
@@ -68,7 +90,7 @@ impl CoulombSpring {
             trial
         } else {
             let f = trial * (self.mu_dynamic * load / t2.sqrt());
-            state.elongation = -(f + self.damping * velocity) / self.stiffness;
+            state.elongation = -(f + velocity * self.damping) / self.stiffness;
             state.sliding = true;
             f
         }
@@ -78,6 +100,7 @@ impl CoulombSpring {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Vec3;
 
     const SPRING: CoulombSpring = CoulombSpring {
         stiffness: 100.0,

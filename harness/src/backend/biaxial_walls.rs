@@ -70,6 +70,20 @@ impl MovingWalls {
         })
     }
 
+    /// The pairs of walls whose spans make the lateral face area, with the axis of each:
+    /// `(lower wall, upper wall, axis)`.
+    pub fn area_spans(&self, built: &BuiltCase) -> Vec<(usize, usize, usize)> {
+        self.area_pairs
+            .iter()
+            .map(|[a, b]| {
+                let axis = (0..3)
+                    .find(|&k| built.scene.walls[*a].normal[k].abs() > 0.5)
+                    .unwrap_or(0);
+                (*a, *b, axis)
+            })
+            .collect()
+    }
+
     /// The axial wall's coordinate at t: its initial one plus s(t) along its normal.
     pub fn axial_coordinate(&self, built: &BuiltCase, t: f64) -> f64 {
         let w = &built.scene.walls[self.geometry.axial_wall];

@@ -253,13 +253,10 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
         ),
     };
     let area: Vec<String> = walls
-        .area_pairs
-        .iter()
-        .map(|[a, b]| {
-            let axis = (0..3)
-                .find(|&k| scene.walls[*a].normal[k].abs() > 0.5)
-                .unwrap_or(0);
-            let span = scene.walls[*b].point[axis] - scene.walls[*a].point[axis];
+        .area_spans(built)
+        .into_iter()
+        .map(|(a, b, axis)| {
+            let span = scene.walls[b].point[axis] - scene.walls[a].point[axis];
             if axis == g.axial_axis {
                 format!("({span:?}-{s_of_t})")
             } else {

@@ -115,12 +115,9 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
     };
     py.push_str(&motion);
     let area: Vec<String> = walls
-        .area_pairs
-        .iter()
-        .map(|[a, b]| {
-            let axis = (0..3)
-                .find(|&k| scene.walls[*a].normal[k].abs() > 0.5)
-                .unwrap_or(0);
+        .area_spans(built)
+        .into_iter()
+        .map(|(a, b, axis)| {
             format!(
                 "(O.bodies[wall_ids[{b}]].state.pos[{axis}] - O.bodies[wall_ids[{a}]].state.pos[{axis}])"
             )

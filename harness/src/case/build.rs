@@ -715,6 +715,10 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
             Integrator::SymplecticEuler => IntegratorKind::SymplecticEuler,
             Integrator::Gear => IntegratorKind::Gear,
         },
+        precision: match f.time.precision {
+            super::schema::PrecisionSpec::F64 => engine::real::Precision::F64,
+            super::schema::PrecisionSpec::F32 => engine::real::Precision::F32,
+        },
     };
     let advice =
         timestep::advise(&scene).map_err(|e| CaseError::new(path, "contact", e.to_string()))?;

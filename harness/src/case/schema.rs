@@ -2,7 +2,7 @@
 //!
 //! ```toml
 //! [case]            name, description, kind = "collision" | "bulk"
-//! [time]            dt [s], duration [s], integrator, unstable_dt
+//! [time]            dt [s], duration [s], integrator, precision = "f64" | "f32", unstable_dt
 //! [scene]           dimension = 3 | 2 (discs in the x–z plane), gravity [m/s²], skin [m],
 //!                   max_overlap_fraction, initial_overlap_tolerance
 //! [[material]]      name, density [kg/m³], youngs_modulus [Pa], poisson_ratio
@@ -171,6 +171,18 @@ pub struct TimeSpec {
     /// The time integrator: "velocity_verlet" (default), "symplectic_euler" or "gear".
     #[serde(default)]
     pub integrator: Integrator,
+    /// The floating-point type of the contact laws: "f64" (default) or "f32".
+    #[serde(default)]
+    pub precision: PrecisionSpec,
+}
+
+/// The precisions a case can select for its contact laws.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PrecisionSpec {
+    #[default]
+    F64,
+    F32,
 }
 
 /// The integrators a case can select.

@@ -111,7 +111,7 @@ pub fn svg(s: &Snapshot, title: &str, by_rotation: bool) -> String {
     }
     let legend = if by_rotation {
         format!(
-            "colour: rotation θ_y, blue ≤ −{theta_max:.3} … red ≥ +{theta_max:.3} rad (95th percentile); lines: normal force, width ∝ f_n (max 3 px)"
+            "θ_y: blue ≤ −{theta_max:.3}, red ≥ +{theta_max:.3} rad (95th pct.); line width ∝ f_n"
         )
     } else {
         format!("colour: fluctuating kinetic energy ½m|v − v_affine|², log scale, 1e-4 … 1 × {ke_max:.3e} J")

@@ -15,22 +15,23 @@
 use super::NormalForce;
 use crate::contact::PairProperties;
 use crate::material::ModulusTable;
+use crate::real::Real;
 
-/// The Hertz law.
+/// The Hertz law, in the floating-point type S.
 #[derive(Clone, Debug)]
-pub struct Hertz {
+pub struct Hertz<S: Real = f64> {
     /// E* for each pair of partners (materials, then walls).
     pub moduli: ModulusTable,
     /// c in γ = c·√(S_n·m*): −2·√(5/6)·β(e), or 0 for the elastic law.
-    pub damping_factor: f64,
+    pub damping_factor: S,
 }
 
-impl Hertz {
+impl<S: Real> Hertz<S> {
     /// The elastic Hertz law.
     pub fn elastic(moduli: ModulusTable) -> Self {
         Hertz {
             moduli,
-            damping_factor: 0.0,
+            damping_factor: S::of(0.0),
         }
     }
 
@@ -40,20 +41,21 @@ impl Hertz {
         let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
         Hertz {
             moduli,
-            damping_factor: -2.0 * (5.0f64 / 6.0).sqrt() * beta,
+            damping_factor: S::of(-2.0 * (5.0f64 / 6.0).sqrt() * beta),
         }
     }
 }
 
-impl NormalForce for Hertz {
+impl<S: Real> NormalForce for Hertz<S> {
+    type Real = S;
     type History = ();
 
     #[inline(always)]
-    fn force(&self, pair: &PairProperties, overlap: f64, approach_speed: f64, _: &mut ()) -> f64 {
-        let e_star = self.moduli.get(pair.partner_a, pair.partner_b);
+    fn force(&self, pair: &PairProperties<S>, overlap: S, approach_speed: S, _: &mut ()) -> S {
+        let e_star = S::of(self.moduli.get(pair.partner_a, pair.partner_b));
         let root = (pair.reduced_radius * overlap).sqrt();
-        let elastic = 4.0 / 3.0 * e_star * root * overlap;
-        let tangent_stiffness = 2.0 * e_star * root;
+        let elastic = S::of(4.0 / 3.0) * e_star * root * overlap;
+        let tangent_stiffness = S::of(2.0) * e_star * root;
         let damping = self.damping_factor * (tangent_stiffness * pair.reduced_mass).sqrt();
         elastic + damping * approach_speed
     }
@@ -77,7 +79,7 @@ mod tests {
     #[test]
     fn elastic_force_and_tangent_stiffness() {
         let moduli = ModulusTable::from_compliances(&[0.91 / 5.0e7, 0.91 / 5.0e7]);
-        let law = Hertz::elastic(moduli);
+        let law = Hertz::<f64>::elastic(moduli);
         let pair = PairProperties {
             reduced_mass: 5.2e-7,
             reduced_radius: 2.5e-4,
@@ -95,12 +97,12 @@ mod tests {
 
     #[test]
     fn damping_factor_matches_the_liggghts_form() {
-        let law = Hertz::with_restitution(ModulusTable::from_compliances(&[1.0]), 0.5);
+        let law = Hertz::<f64>::with_restitution(ModulusTable::from_compliances(&[1.0]), 0.5);
         let l = 0.5f64.ln();
         let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
         assert!((law.damping_factor + 2.0 * (5.0f64 / 6.0).sqrt() * beta).abs() < 1e-15);
         assert!(law.damping_factor > 0.0);
-        let el = Hertz::with_restitution(ModulusTable::from_compliances(&[1.0]), 1.0);
+        let el = Hertz::<f64>::with_restitution(ModulusTable::from_compliances(&[1.0]), 1.0);
         assert_eq!(el.damping_factor, 0.0);
     }
 }

@@ -14,40 +14,41 @@
 
 use super::NormalForce;
 use crate::contact::PairProperties;
+use crate::real::Real;
 
-/// The linear spring-dashpot law.
+/// The linear spring-dashpot law, in the floating-point type S.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LinearSpringDashpot {
+pub struct LinearSpringDashpot<S: Real = f64> {
     /// k [N/m].
-    pub stiffness: f64,
+    pub stiffness: S,
     /// A damping γ [kg/s] applied to every pair as given.
-    pub absolute_damping: f64,
+    pub absolute_damping: S,
     /// c in γ = c·√(m*·k), from a target restitution (0 when none is given).
-    pub restitution_factor: f64,
+    pub restitution_factor: S,
 }
 
-impl LinearSpringDashpot {
+impl<S: Real> LinearSpringDashpot<S> {
     /// A law with a fixed damping γ [kg/s] for every pair.
     pub fn with_damping(stiffness: f64, damping: f64) -> Self {
         LinearSpringDashpot {
-            stiffness,
-            absolute_damping: damping,
-            restitution_factor: 0.0,
+            stiffness: S::of(stiffness),
+            absolute_damping: S::of(damping),
+            restitution_factor: S::of(0.0),
         }
     }
 
     /// A law whose damping is calibrated per pair to the restitution e ∈ (0, 1].
     pub fn with_restitution(stiffness: f64, restitution: f64) -> Self {
         LinearSpringDashpot {
-            stiffness,
-            absolute_damping: 0.0,
-            restitution_factor: restitution_damping_factor(restitution),
+            stiffness: S::of(stiffness),
+            absolute_damping: S::of(0.0),
+            restitution_factor: S::of(restitution_damping_factor(restitution)),
         }
     }
 
     /// The damping γ [kg/s] this law applies to a pair of reduced mass m*.
     #[inline(always)]
-    pub fn damping(&self, reduced_mass: f64) -> f64 {
+    pub fn damping(&self, reduced_mass: S) -> S {
         self.absolute_damping + self.restitution_factor * (reduced_mass * self.stiffness).sqrt()
     }
 }
@@ -58,21 +59,22 @@ pub fn restitution_damping_factor(restitution: f64) -> f64 {
     -2.0 * l / (std::f64::consts::PI.powi(2) + l * l).sqrt()
 }
 
-impl NormalForce for LinearSpringDashpot {
+impl<S: Real> NormalForce for LinearSpringDashpot<S> {
+    type Real = S;
     type History = ();
 
     #[inline(always)]
-    fn force(&self, pair: &PairProperties, overlap: f64, approach_speed: f64, _: &mut ()) -> f64 {
+    fn force(&self, pair: &PairProperties<S>, overlap: S, approach_speed: S, _: &mut ()) -> S {
         self.stiffness * overlap + self.damping(pair.reduced_mass) * approach_speed
     }
 
     fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
-        self.stiffness
+        self.stiffness.wide()
     }
 
     /// ½·k·δ².
     fn elastic_energy(&self, _: &PairProperties, overlap: f64) -> f64 {
-        0.5 * self.stiffness * overlap * overlap
+        0.5 * self.stiffness.wide() * overlap * overlap
     }
 }
 
@@ -95,19 +97,19 @@ mod tests {
         // liggghts-lammps.md §4.1: k = 1000 N/m, m* = m/2 of a 1 mm glass bead:
         // e = 0.5 → γ = 9.86015e-3 kg/s, e = 0.9 → γ = 1.53396e-3 kg/s.
         let m = 1.0471975511965976e-6 / 2.0;
-        let g05 = LinearSpringDashpot::with_restitution(1000.0, 0.5).damping(m);
-        let g09 = LinearSpringDashpot::with_restitution(1000.0, 0.9).damping(m);
+        let g05 = LinearSpringDashpot::<f64>::with_restitution(1000.0, 0.5).damping(m);
+        let g09 = LinearSpringDashpot::<f64>::with_restitution(1000.0, 0.9).damping(m);
         assert!((g05 / 9.86015e-3 - 1.0).abs() < 1e-6, "{g05}");
         assert!((g09 / 1.53396e-3 - 1.0).abs() < 1e-5, "{g09}");
         assert_eq!(
-            LinearSpringDashpot::with_restitution(1000.0, 1.0).damping(m),
+            LinearSpringDashpot::<f64>::with_restitution(1000.0, 1.0).damping(m),
             0.0
         );
     }
 
     #[test]
     fn force_is_spring_plus_dashpot() {
-        let law = LinearSpringDashpot::with_damping(1000.0, 0.01);
+        let law = LinearSpringDashpot::<f64>::with_damping(1000.0, 0.01);
         assert_eq!(law.force(&pair(1.0), 1.0e-5, 0.0, &mut ()), 1.0e-2);
         assert!((law.force(&pair(1.0), 1.0e-5, -2.0, &mut ()) - (1.0e-2 - 0.02)).abs() < 1e-15);
     }

@@ -23,48 +23,49 @@
 
 use super::NormalForce;
 use crate::contact::PairProperties;
+use crate::real::Real;
 
-/// The adhesive elasto-plastic law.
+/// The adhesive elasto-plastic law, in the floating-point type S.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LudingHysteretic {
+pub struct LudingHysteretic<S: Real = f64> {
     /// k1 [N/m], loading.
-    pub k1: f64,
+    pub k1: S,
     /// k̂2 [N/m], the largest un/re-loading stiffness.
-    pub k2_max: f64,
+    pub k2_max: S,
     /// kc [N/m], adhesion.
-    pub kc: f64,
+    pub kc: S,
     /// γ0 [kg/s], normal viscous damping.
-    pub damping: f64,
+    pub damping: S,
     /// k̂2/(k̂2 − k1)·φ_f, so that δ*_max = this·a12; zero keeps k2 = k̂2.
-    plastic_limit_factor: f64,
+    plastic_limit_factor: S,
 }
 
 /// The state of one Luding contact.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct LudingHistory {
+pub struct LudingHistory<S: Real = f64> {
     /// δ_max [m].
-    pub max_overlap: f64,
+    pub max_overlap: S,
 }
 
-impl LudingHysteretic {
+impl<S: Real> LudingHysteretic<S> {
     /// A law with k2 growing with δ_max (φ_f > 0), or constant k2 = k̂2 when `constant_k2`.
     pub fn new(k1: f64, k2_max: f64, kc: f64, phi_f: f64, damping: f64, constant_k2: bool) -> Self {
         LudingHysteretic {
-            k1,
-            k2_max,
-            kc,
-            damping,
-            plastic_limit_factor: if constant_k2 {
+            k1: S::of(k1),
+            k2_max: S::of(k2_max),
+            kc: S::of(kc),
+            damping: S::of(damping),
+            plastic_limit_factor: S::of(if constant_k2 {
                 0.0
             } else {
                 k2_max / (k2_max - k1) * phi_f
-            },
+            }),
         }
     }
 
     /// k2(δ_max) for a contact with a12 = 2R*.
     #[inline(always)]
-    pub fn unloading_stiffness(&self, max_overlap: f64, a12: f64) -> f64 {
+    pub fn unloading_stiffness(&self, max_overlap: S, a12: S) -> S {
         let limit = self.plastic_limit_factor * a12;
         if max_overlap >= limit {
             self.k2_max
@@ -74,22 +75,23 @@ impl LudingHysteretic {
     }
 }
 
-impl NormalForce for LudingHysteretic {
-    type History = LudingHistory;
+impl<S: Real> NormalForce for LudingHysteretic<S> {
+    type Real = S;
+    type History = LudingHistory<S>;
 
     #[inline(always)]
     fn force(
         &self,
-        pair: &PairProperties,
-        overlap: f64,
-        approach_speed: f64,
-        h: &mut LudingHistory,
-    ) -> f64 {
+        pair: &PairProperties<S>,
+        overlap: S,
+        approach_speed: S,
+        h: &mut LudingHistory<S>,
+    ) -> S {
         if overlap > h.max_overlap {
             h.max_overlap = overlap;
         }
-        let k2 = self.unloading_stiffness(h.max_overlap, 2.0 * pair.reduced_radius);
-        let delta0 = (1.0 - self.k1 / k2) * h.max_overlap;
+        let k2 = self.unloading_stiffness(h.max_overlap, S::of(2.0) * pair.reduced_radius);
+        let delta0 = (S::of(1.0) - self.k1 / k2) * h.max_overlap;
         let mut f = k2 * (overlap - delta0);
         let loading = self.k1 * overlap;
         let tension = -self.kc * overlap;
@@ -103,17 +105,17 @@ impl NormalForce for LudingHysteretic {
     }
 
     #[inline(always)]
-    fn friction_load(&self, normal_force: f64, overlap: f64) -> f64 {
+    fn friction_load(&self, normal_force: S, overlap: S) -> S {
         (normal_force + self.kc * overlap).abs()
     }
 
     fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
-        self.k2_max.max(self.k1).max(self.kc)
+        self.k2_max.wide().max(self.k1.wide()).max(self.kc.wide())
     }
 
     /// ½·k1·δ², the loading branch (the energy recoverable on unloading is less).
     fn elastic_energy(&self, _: &PairProperties, overlap: f64) -> f64 {
-        0.5 * self.k1 * overlap * overlap
+        0.5 * self.k1.wide() * overlap * overlap
     }
 }
 
@@ -134,7 +136,7 @@ mod tests {
     /// Load to 1, unload into tension, reload beyond: the textbook loop with constant k2.
     #[test]
     fn branches_with_constant_k2() {
-        let law = LudingHysteretic::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
+        let law = LudingHysteretic::<f64>::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
         let mut h = LudingHistory::default();
         let f = |d: f64, h: &mut LudingHistory| law.force(&pair(), d, 0.0, h);
         assert_eq!(f(0.5, &mut h), 0.5);
@@ -155,7 +157,7 @@ mod tests {
 
     #[test]
     fn k2_grows_with_the_largest_overlap_up_to_k2_max() {
-        let law = LudingHysteretic::new(1.0, 3.0, 0.0, 0.1, 0.0, false);
+        let law = LudingHysteretic::<f64>::new(1.0, 3.0, 0.0, 0.1, 0.0, false);
         let a12 = 1.0;
         // δ*_max = 3/2 · 0.1 · 1 = 0.15.
         assert_eq!(law.unloading_stiffness(0.0, a12), 1.0);
@@ -166,7 +168,7 @@ mod tests {
 
     #[test]
     fn friction_load_is_measured_from_the_adhesive_branch() {
-        let law = LudingHysteretic::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
+        let law = LudingHysteretic::<f64>::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
         assert_eq!(law.friction_load(-0.1, 0.2), 0.0);
         assert_eq!(law.friction_load(0.3, 0.2), 0.4);
     }

@@ -12,25 +12,29 @@ pub use linear::LinearSpringDashpot;
 pub use luding::LudingHysteretic;
 
 use super::PairProperties;
+use crate::real::Real;
+use nalgebra::ComplexField;
 
-/// A normal force law.
+/// A normal force law, evaluated in the floating-point type `Real` (f64 or f32).
 pub trait NormalForce: Send + Sync {
+    /// The type the law computes in.
+    type Real: Real;
     /// Per-contact state the law keeps while a contact lasts (`()` for a memoryless law).
     type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
 
     /// The normal force f_n [N] for overlap δ > 0 and approach speed δ̇.
     fn force(
         &self,
-        pair: &PairProperties,
-        overlap: f64,
-        approach_speed: f64,
+        pair: &PairProperties<Self::Real>,
+        overlap: Self::Real,
+        approach_speed: Self::Real,
         history: &mut Self::History,
-    ) -> f64;
+    ) -> Self::Real;
 
     /// The normal load of the Coulomb limits of the friction parts [N]: |f_n| unless the law
     /// measures it otherwise (Luding's adhesive law measures it from the adhesive branch).
     #[inline(always)]
-    fn friction_load(&self, normal_force: f64, _overlap: f64) -> f64 {
+    fn friction_load(&self, normal_force: Self::Real, _overlap: Self::Real) -> Self::Real {
         normal_force.abs()
     }
 

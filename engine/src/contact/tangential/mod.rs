@@ -14,9 +14,10 @@ pub use torsion::TorsionResistance;
 
 use super::geometry::{ContactKinematics, PairProperties};
 use super::law::ContactForce;
+use crate::real::Real;
 
-/// One friction part of a contact law.
-pub trait FrictionPart: Send + Sync {
+/// One friction part of a contact law, evaluated in the floating-point type S.
+pub trait FrictionPart<S: Real>: Send + Sync {
     /// Per-contact state (`()` when the part is off).
     type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
 
@@ -24,11 +25,11 @@ pub trait FrictionPart: Send + Sync {
     /// limits [N].
     fn apply(
         &self,
-        kin: &ContactKinematics,
-        pair: &PairProperties,
-        load: f64,
+        kin: &ContactKinematics<S>,
+        pair: &PairProperties<S>,
+        load: S,
         history: &mut Self::History,
-        out: &mut ContactForce,
+        out: &mut ContactForce<S>,
     );
 }
 
@@ -36,17 +37,17 @@ pub trait FrictionPart: Send + Sync {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Off;
 
-impl FrictionPart for Off {
+impl<S: Real> FrictionPart<S> for Off {
     type History = ();
 
     #[inline(always)]
     fn apply(
         &self,
-        _: &ContactKinematics,
-        _: &PairProperties,
-        _: f64,
+        _: &ContactKinematics<S>,
+        _: &PairProperties<S>,
+        _: S,
         _: &mut (),
-        _: &mut ContactForce,
+        _: &mut ContactForce<S>,
     ) {
     }
 }

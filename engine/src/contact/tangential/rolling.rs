@@ -11,32 +11,33 @@ use super::FrictionPart;
 use crate::contact::geometry::{ContactKinematics, PairProperties};
 use crate::contact::law::ContactForce;
 use crate::contact::tangential_spring::{CoulombSpring, SpringState};
+use crate::real::Real;
 
 /// Rolling resistance.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RollingResistance {
-    pub spring: CoulombSpring,
-    pub dt: f64,
+pub struct RollingResistance<S: Real = f64> {
+    pub spring: CoulombSpring<S>,
+    pub dt: S,
 }
 
-impl FrictionPart for RollingResistance {
-    type History = SpringState;
+impl<S: Real> FrictionPart<S> for RollingResistance<S> {
+    type History = SpringState<S>;
 
     #[inline(always)]
     fn apply(
         &self,
-        kin: &ContactKinematics,
-        pair: &PairProperties,
-        load: f64,
-        h: &mut SpringState,
-        out: &mut ContactForce,
+        kin: &ContactKinematics<S>,
+        pair: &PairProperties<S>,
+        load: S,
+        h: &mut SpringState<S>,
+        out: &mut ContactForce<S>,
     ) {
         let n = kin.normal;
         let a = pair.reduced_radius;
-        let v = -a * n.cross(&kin.relative_spin());
-        let projected = h.elongation - h.elongation.dot(&n) * n;
+        let v = -(n.cross(&kin.relative_spin()) * a);
+        let projected = h.elongation - n * h.elongation.dot(&n);
         let f = self.spring.update(h, projected, v, load, self.dt);
-        let torque = a * n.cross(&f);
+        let torque = n.cross(&f) * a;
         out.torque_on_a += torque;
         out.torque_on_b -= torque;
     }

@@ -14,35 +14,36 @@ use super::FrictionPart;
 use crate::contact::geometry::{ContactKinematics, PairProperties};
 use crate::contact::law::ContactForce;
 use crate::contact::tangential_spring::{CoulombSpring, SpringState};
+use crate::real::Real;
 
 /// Sliding friction.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SlidingFriction {
-    pub spring: CoulombSpring,
+pub struct SlidingFriction<S: Real = f64> {
+    pub spring: CoulombSpring<S>,
     /// The run's time step Δt [s].
-    pub dt: f64,
+    pub dt: S,
 }
 
-impl FrictionPart for SlidingFriction {
-    type History = SpringState;
+impl<S: Real> FrictionPart<S> for SlidingFriction<S> {
+    type History = SpringState<S>;
 
     #[inline(always)]
     fn apply(
         &self,
-        kin: &ContactKinematics,
-        _: &PairProperties,
-        load: f64,
-        h: &mut SpringState,
-        out: &mut ContactForce,
+        kin: &ContactKinematics<S>,
+        _: &PairProperties<S>,
+        load: S,
+        h: &mut SpringState<S>,
+        out: &mut ContactForce<S>,
     ) {
         let n = kin.normal;
-        let projected = h.elongation - h.elongation.dot(&n) * n;
+        let projected = h.elongation - n * h.elongation.dot(&n);
         let f = self
             .spring
             .update(h, projected, kin.tangential_velocity(), load, self.dt);
         let arm_cross = n.cross(&f);
         out.force_on_a += f;
-        out.torque_on_a += kin.arm_a * arm_cross;
-        out.torque_on_b += kin.arm_b * arm_cross;
+        out.torque_on_a += arm_cross * kin.arm_a;
+        out.torque_on_b += arm_cross * kin.arm_b;
     }
 }

@@ -11,32 +11,33 @@ use super::FrictionPart;
 use crate::contact::geometry::{ContactKinematics, PairProperties};
 use crate::contact::law::ContactForce;
 use crate::contact::tangential_spring::{CoulombSpring, SpringState};
+use crate::real::Real;
 
 /// Torsion resistance.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TorsionResistance {
-    pub spring: CoulombSpring,
-    pub dt: f64,
+pub struct TorsionResistance<S: Real = f64> {
+    pub spring: CoulombSpring<S>,
+    pub dt: S,
 }
 
-impl FrictionPart for TorsionResistance {
-    type History = SpringState;
+impl<S: Real> FrictionPart<S> for TorsionResistance<S> {
+    type History = SpringState<S>;
 
     #[inline(always)]
     fn apply(
         &self,
-        kin: &ContactKinematics,
-        pair: &PairProperties,
-        load: f64,
-        h: &mut SpringState,
-        out: &mut ContactForce,
+        kin: &ContactKinematics<S>,
+        pair: &PairProperties<S>,
+        load: S,
+        h: &mut SpringState<S>,
+        out: &mut ContactForce<S>,
     ) {
         let n = kin.normal;
         let a = pair.reduced_radius;
-        let v = a * kin.relative_spin().dot(&n) * n;
-        let projected = h.elongation.dot(&n) * n;
+        let v = n * (a * kin.relative_spin().dot(&n));
+        let projected = n * h.elongation.dot(&n);
         let f = self.spring.update(h, projected, v, load, self.dt);
-        out.torque_on_a += a * f;
-        out.torque_on_b -= a * f;
+        out.torque_on_a += f * a;
+        out.torque_on_b -= f * a;
     }
 }
