@@ -81,7 +81,7 @@ fn bench_law<L: Law>(c: &mut Criterion, name: &str, law: L) {
 }
 
 fn laws(c: &mut Criterion) {
-    let linear = LinearSpringDashpot::with_restitution(1000.0, 0.5);
+    let linear = LinearSpringDashpot::<f64>::with_restitution(1000.0, 0.5);
     bench_law(c, "linear", ContactLaw::normal_only(linear));
     bench_law(
         c,
@@ -112,6 +112,39 @@ fn laws(c: &mut Criterion) {
             torsion: TorsionResistance {
                 spring: spring(100.0, 0.1),
                 dt: DT,
+            },
+        },
+    );
+    // The same laws in f32 (the kinematics rounded in, the forces widened out, as in a run).
+    bench_law(
+        c,
+        "linear+sliding/f32",
+        ContactLaw::<_, _, Off, Off, false> {
+            normal: LinearSpringDashpot::<f32>::with_restitution(1000.0, 0.5),
+            sliding: SlidingFriction {
+                spring: spring(285.7, 0.5).cast::<f32>(),
+                dt: DT as f32,
+            },
+            rolling: Off,
+            torsion: Off,
+        },
+    );
+    bench_law(
+        c,
+        "luding+sliding+rolling+torsion/f32",
+        ContactLaw::<_, _, _, _, false> {
+            normal: LudingHysteretic::<f32>::new(1000.0, 3000.0, 300.0, 0.05, 1.0e-3, false),
+            sliding: SlidingFriction {
+                spring: spring(285.7, 0.5).cast::<f32>(),
+                dt: DT as f32,
+            },
+            rolling: RollingResistance {
+                spring: spring(100.0, 0.1).cast::<f32>(),
+                dt: DT as f32,
+            },
+            torsion: TorsionResistance {
+                spring: spring(100.0, 0.1).cast::<f32>(),
+                dt: DT as f32,
             },
         },
     );

@@ -7,6 +7,8 @@
 //! sums over particles. So f32 costs accuracy only in the force law (relative round-off ~6e-8
 //! per evaluation), never in the positions, and halves the memory of the per-contact history.
 
+use crate::contact::law::ContactForce;
+use crate::contact::{ContactKinematics, PairProperties};
 use nalgebra::{RealField, Vector3};
 
 /// A floating-point type the contact laws can run in.
@@ -15,6 +17,11 @@ pub trait Real: RealField + Copy + Default + Send + Sync + std::fmt::Debug + 'st
     fn of(x: f64) -> Self;
     /// The number, widened to f64.
     fn wide(self) -> f64;
+    /// A contact's kinematics and pair in this type, and a force back in f64: plain copies for
+    /// f64 (so the default path costs nothing), roundings for f32.
+    fn kinematics(k: &ContactKinematics<f64>) -> ContactKinematics<Self>;
+    fn pair(p: &PairProperties<f64>) -> PairProperties<Self>;
+    fn widen(f: ContactForce<Self>) -> ContactForce<f64>;
 }
 
 impl Real for f64 {
@@ -26,6 +33,18 @@ impl Real for f64 {
     fn wide(self) -> f64 {
         self
     }
+    #[inline(always)]
+    fn kinematics(k: &ContactKinematics<f64>) -> ContactKinematics<f64> {
+        *k
+    }
+    #[inline(always)]
+    fn pair(p: &PairProperties<f64>) -> PairProperties<f64> {
+        *p
+    }
+    #[inline(always)]
+    fn widen(f: ContactForce<f64>) -> ContactForce<f64> {
+        f
+    }
 }
 
 impl Real for f32 {
@@ -36,6 +55,18 @@ impl Real for f32 {
     #[inline(always)]
     fn wide(self) -> f64 {
         self as f64
+    }
+    #[inline(always)]
+    fn kinematics(k: &ContactKinematics<f64>) -> ContactKinematics<f32> {
+        k.cast()
+    }
+    #[inline(always)]
+    fn pair(p: &PairProperties<f64>) -> PairProperties<f32> {
+        p.cast()
+    }
+    #[inline(always)]
+    fn widen(f: ContactForce<f32>) -> ContactForce<f64> {
+        f.wide()
     }
 }
 

@@ -382,6 +382,9 @@ impl WallTotals {
     }
 }
 
+/// Particles per chunk of the particle pass.
+const PARTICLE_CHUNK: usize = 256;
+
 /// Energy checks run every this many steps.
 const ENERGY_CHECK_EVERY: u64 = 64;
 
@@ -398,6 +401,8 @@ pub struct Simulation<'a, L: Law> {
     wall_forces: Vec<Vec3>,
     /// The work the walls have done on the particles, ∫ F·v_w dt [J].
     wall_work: f64,
+    /// Per-chunk sums of the particle pass.
+    partials: Vec<WallTotals>,
     neighbors: NeighborList,
     pair_history: Vec<L::History>,
     pair_results: Vec<PairResult>,
@@ -438,6 +443,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             controls,
             drive,
             wall_work: 0.0,
+            partials: Vec::new(),
             neighbors: NeighborList::new(skin),
             pair_history: Vec::new(),
             pair_results: Vec::new(),
@@ -677,69 +683,83 @@ impl<'a, L: Law> Simulation<'a, L> {
             &s.mass,
             &s.material,
         );
-        let walls_total = s
-            .force
-            .par_iter_mut()
-            .zip(s.torque.par_iter_mut())
-            .zip(self.wall_results.par_chunks_mut(stride))
-            .zip(self.wall_history.par_chunks_mut(stride))
+        // Fixed chunks of particles, each summing its wall forces in particle order, and the
+        // chunks summed in chunk order: the wall forces (which move stress-controlled walls) do
+        // not depend on the number of threads.
+        let n = s.len();
+        self.partials
+            .resize(n.div_ceil(PARTICLE_CHUNK).max(1), WallTotals::default());
+        s.force
+            .par_chunks_mut(PARTICLE_CHUNK)
+            .zip(s.torque.par_chunks_mut(PARTICLE_CHUNK))
+            .zip(self.wall_results.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .zip(self.wall_history.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .zip(self.partials.par_iter_mut())
             .enumerate()
-            .with_min_len(256)
-            .map(|(i, (((f, t), wres), whist))| {
-                let mut total = WallTotals::default();
-                let mut fi = m[i] * gravity;
-                let mut ti = Vec3::zeros();
-                for &e in neighbors.incident(i) {
-                    let res = &pair_results[(e / 2) as usize];
-                    if e % 2 == 0 {
-                        fi += res.force_on_a;
-                        ti += res.torque_on_a;
-                    } else {
-                        fi -= res.force_on_a;
-                        ti += res.torque_on_b;
-                    }
-                }
-                let me = BodyState {
-                    position: &x[i],
-                    velocity: &v[i],
-                    spin: &w[i],
-                    radius: r[i],
-                };
-                for (k, wall) in walls.iter().enumerate() {
-                    match sphere_wall(me, wall) {
-                        Some(kin) => {
-                            let pair = PairProperties {
-                                reduced_mass: m[i],
-                                reduced_radius: r[i],
-                                partner_a: mat[i],
-                                partner_b: wall.partner,
-                                frictionless: wall.frictionless,
-                            };
-                            let c = law.evaluate(&kin, &pair, &mut whist[k]);
-                            fi += c.force_on_a;
-                            ti += c.torque_on_a;
-                            total.forces[k] += c.force_on_a;
-                            total.contacts += 1;
-                            total.max_fraction = max_nan(total.max_fraction, kin.overlap / r[i]);
-                            wres[k] = PairResult {
-                                force_on_a: c.force_on_a,
-                                torque_on_a: c.torque_on_a,
-                                torque_on_b: Vec3::zeros(),
-                                normal_force: c.normal_force,
-                                overlap: kin.overlap,
-                            };
-                        }
-                        None => {
-                            whist[k] = L::History::default();
-                            wres[k] = PairResult::default();
+            .for_each(|(c, ((((fs, ts), wress), whists), total))| {
+                *total = WallTotals::default();
+                for j in 0..fs.len() {
+                    let i = c * PARTICLE_CHUNK + j;
+                    let (f, t) = (&mut fs[j], &mut ts[j]);
+                    let wres = &mut wress[j * stride..(j + 1) * stride];
+                    let whist = &mut whists[j * stride..(j + 1) * stride];
+                    let mut fi = m[i] * gravity;
+                    let mut ti = Vec3::zeros();
+                    for &e in neighbors.incident(i) {
+                        let res = &pair_results[(e / 2) as usize];
+                        if e % 2 == 0 {
+                            fi += res.force_on_a;
+                            ti += res.torque_on_a;
+                        } else {
+                            fi -= res.force_on_a;
+                            ti += res.torque_on_b;
                         }
                     }
+                    let me = BodyState {
+                        position: &x[i],
+                        velocity: &v[i],
+                        spin: &w[i],
+                        radius: r[i],
+                    };
+                    for (k, wall) in walls.iter().enumerate() {
+                        match sphere_wall(me, wall) {
+                            Some(kin) => {
+                                let pair = PairProperties {
+                                    reduced_mass: m[i],
+                                    reduced_radius: r[i],
+                                    partner_a: mat[i],
+                                    partner_b: wall.partner,
+                                    frictionless: wall.frictionless,
+                                };
+                                let c = law.evaluate(&kin, &pair, &mut whist[k]);
+                                fi += c.force_on_a;
+                                ti += c.torque_on_a;
+                                total.forces[k] += c.force_on_a;
+                                total.contacts += 1;
+                                total.max_fraction =
+                                    max_nan(total.max_fraction, kin.overlap / r[i]);
+                                wres[k] = PairResult {
+                                    force_on_a: c.force_on_a,
+                                    torque_on_a: c.torque_on_a,
+                                    torque_on_b: Vec3::zeros(),
+                                    normal_force: c.normal_force,
+                                    overlap: kin.overlap,
+                                };
+                            }
+                            None => {
+                                whist[k] = L::History::default();
+                                wres[k] = PairResult::default();
+                            }
+                        }
+                    }
+                    *f = dimension.project_force(fi);
+                    *t = dimension.project_torque(ti);
                 }
-                *f = dimension.project_force(fi);
-                *t = dimension.project_torque(ti);
-                total
-            })
-            .reduce(WallTotals::default, WallTotals::merge);
+            });
+        let walls_total = self
+            .partials
+            .iter()
+            .fold(WallTotals::default(), |a, b| WallTotals::merge(a, *b));
         self.wall_force = walls_total.forces.iter().sum();
         for (out, f) in self.wall_forces.iter_mut().zip(&walls_total.forces) {
             *out = -f;

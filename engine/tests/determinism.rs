@@ -1,10 +1,13 @@
 //! Results do not depend on the number of threads, and pair forces obey Newton's third law.
+//! One side wall is stress-controlled, so the wall forces, summed over particles, move it: their
+//! summation order must not depend on the threads either.
 
 use engine::contact::tangential_spring::CoulombSpring;
 use engine::observe::{NoObserver, Observer, StepView};
 use engine::simulation::{run, LawSpec, LinearDamping, NormalSpec, Scene};
 use engine::state::{ParticleInit, ParticleState};
 use engine::wall::PlaneWall;
+use engine::wall_control::{Pressure, StressControl, WallArea, WallControl};
 use engine::Vec3;
 
 /// A dense, polydisperse column of spheres falling into a box.
@@ -67,20 +70,30 @@ fn scene(steps: u64) -> Scene {
         },
         skin: None,
         max_overlap_fraction: 0.5,
-        wall_controls: Vec::new(),
+        wall_controls: vec![
+            WallControl::Fixed,
+            WallControl::Fixed,
+            WallControl::Stress(StressControl {
+                pressure: Pressure::Constant(100.0),
+                mass: 1.0e-3,
+                damping: 0.1,
+                area: WallArea::Constant(1.0e-4),
+            }),
+        ],
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
         precision: Default::default(),
     }
 }
 
-struct Final(Vec<Vec3>, Vec<Vec3>);
+struct Final(Vec<Vec3>, Vec<Vec3>, Vec3);
 
 impl Observer for Final {
     fn observe(&mut self, view: &StepView<'_>) {
         if view.step == view.total_steps {
             self.0 = view.state.position.clone();
             self.1 = view.state.velocity.clone();
+            self.2 = view.walls[2].point;
         }
     }
 }
@@ -92,7 +105,7 @@ fn final_state(threads: usize) -> Final {
         .unwrap();
     let scene = scene(3000);
     pool.install(|| {
-        let mut f = Final(Vec::new(), Vec::new());
+        let mut f = Final(Vec::new(), Vec::new(), Vec3::zeros());
         let stats = run(&scene, &mut f).unwrap();
         assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
         assert!(
@@ -108,6 +121,12 @@ fn trajectories_are_bitwise_identical_on_one_and_two_threads() {
     let (one, two) = (final_state(1), final_state(2));
     assert_eq!(one.0, two.0);
     assert_eq!(one.1, two.1);
+    assert_eq!(one.2, two.2);
+    assert!(
+        one.2.x < 0.0132,
+        "the stress-controlled wall moved in: {}",
+        one.2.x
+    );
 }
 
 /// Without walls and gravity, the total momentum is conserved to round-off: every pair force,
@@ -116,6 +135,7 @@ fn trajectories_are_bitwise_identical_on_one_and_two_threads() {
 fn pair_forces_conserve_momentum() {
     let mut s = scene(2000);
     s.walls.clear();
+    s.wall_controls.clear();
     s.compliances.truncate(1);
     s.gravity = Vec3::zeros();
     struct Momentum(Vec<Vec3>, f64);
@@ -150,7 +170,7 @@ fn friction_history_survives_neighbor_rebuilds() {
     let run_with = |skin: Option<f64>| {
         let mut s = scene(3000);
         s.skin = skin;
-        let mut f = Final(Vec::new(), Vec::new());
+        let mut f = Final(Vec::new(), Vec::new(), Vec3::zeros());
         let stats = run(&s, &mut f).unwrap();
         (f, stats.neighbor_rebuilds)
     };

@@ -108,8 +108,8 @@ where
         history: &mut Self::History,
     ) -> ContactForce {
         // In f64 the casts are the identity; in f32 the law runs on rounded kinematics.
-        let kin = kin.cast::<N::Real>();
-        let pair = pair.cast::<N::Real>();
+        let kin = N::Real::kinematics(kin);
+        let pair = N::Real::pair(pair);
         let zero = N::Real::of(0.0);
         let mut f_n =
             self.normal
@@ -124,7 +124,7 @@ where
             normal_force: f_n,
         };
         if pair.frictionless {
-            return out.wide();
+            return N::Real::widen(out);
         }
         let load = self.normal.friction_load(f_n, kin.overlap);
         self.sliding
@@ -133,7 +133,7 @@ where
             .apply(&kin, &pair, load, &mut history.rolling, &mut out);
         self.torsion
             .apply(&kin, &pair, load, &mut history.torsion, &mut out);
-        out.wide()
+        N::Real::widen(out)
     }
 
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64 {
