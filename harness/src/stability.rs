@@ -16,6 +16,7 @@
 
 use crate::backend::ExternalCode;
 use crate::case::schema::{CaseFile, NormalSpec, UnstableDt};
+use crate::case::CaseKind;
 use crate::case::{self, build, Case};
 use crate::report::plot::{self, Curve};
 use crate::verify::{self, CodeResult};
@@ -235,7 +236,13 @@ pub fn sweep(
                 message: Some(e.to_string()),
             }),
             Ok(built) => {
-                let v = verify::verify_built(&c, &built, &dir, codes);
+                let mut v = verify::verify_built(&c, &built, &dir, codes);
+                // verify leaves bulk cases to the engine (their trajectories diverge across
+                // codes); a stability sweep still asks each code whether it stays stable.
+                if c.file.case.kind == CaseKind::Bulk && !codes.is_empty() {
+                    let refs = verify::references(&c).unwrap_or_default();
+                    v.codes = verify::run_codes(&c, &built, &dir, codes, &refs, v.summary.as_ref());
+                }
                 let pass = v.checks.iter().all(|k| k.pass);
                 let status = if v.summary.is_some() {
                     "finished"

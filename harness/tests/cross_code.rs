@@ -129,3 +129,35 @@ fn oblique_impact_with_friction() {
         assert!(relative(c.spin_after, e.spin_after) < spin_tol);
     }
 }
+
+/// The stability sweep in the external codes that share the engine's velocity Verlet: the
+/// resting sphere on an undamped linear floor goes unstable between Δt·ω = 1.98 and 2.02 in
+/// LIGGGHTS and LAMMPS too.
+#[test]
+fn stability_boundary_in_liggghts_and_lammps() {
+    let codes: Vec<&dyn ExternalCode> = ["liggghts", "lammps"]
+        .iter()
+        .filter_map(|n| code(n))
+        .collect();
+    if codes.is_empty() {
+        return;
+    }
+    let path = common::root().join("cases/stability/resting-linear.toml");
+    let out = tempfile::tempdir().unwrap();
+    let r = harness::stability::sweep(
+        &path,
+        "dt_omega",
+        &[1.9, 1.98, 2.02, 2.1],
+        &codes,
+        out.path(),
+    )
+    .unwrap();
+    for c in &codes {
+        let b = r
+            .boundaries
+            .iter()
+            .find(|(n, _)| n == c.name())
+            .and_then(|(_, b)| *b);
+        assert_eq!(b, Some(2.02), "{}: {:?}", c.name(), r.boundaries);
+    }
+}

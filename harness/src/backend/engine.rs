@@ -401,14 +401,18 @@ pub fn summarize(
 }
 
 /// The largest gain of kinetic plus gravitational energy over the run, relative to the initial
-/// kinetic energy plus M·|g|·r_max. A stable run stays near zero (losing energy, or storing a
+/// kinetic energy plus M·|g|·r_max (kinetic only where the series has no centre of mass). A stable run stays near zero (losing energy, or storing a
 /// little in the springs); an integration that creates energy grows without bound.
 fn energy_gain(series: &Series, scene: &engine::simulation::Scene) -> Option<f64> {
-    let (ke, rot, com) = (
+    let (ke, rot) = (
         series.column("kinetic_energy")?,
         series.column("rotational_energy")?,
-        series.column("center_of_mass_z")?,
     );
+    // A code that writes no centre of mass (the external ones) is measured on its kinetic
+    // energy alone: still a gain of orders of magnitude when the integration goes unstable.
+    let com = series
+        .column("center_of_mass_z")
+        .unwrap_or_else(|| vec![0.0; ke.len()]);
     let mass: f64 = scene.particles.mass.iter().sum();
     let g = scene.gravity;
     let r_max = scene.particles.radius.iter().copied().fold(0.0, f64::max);

@@ -144,8 +144,10 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     match case.file.case.kind {
         CaseKind::Bulk => {
             let every = (scene.steps / 20).max(1);
-            d.push_str("compute         rke all erotate/sphere\n");
-            d.push_str("thermo_style    custom step atoms ke c_rke\n");
+            // `compute ke` is ½Σmv²; the thermo keyword `ke` is the temperature's, which drops
+            // the centre-of-mass degrees of freedom (zero for a single sphere).
+            d.push_str("compute         tke all ke\ncompute         rke all erotate/sphere\n");
+            d.push_str("thermo_style    custom step atoms c_tke c_rke\n");
             let _ = writeln!(d, "thermo          {every}");
             d.push_str("thermo_modify   norm no\n");
         }
@@ -199,7 +201,7 @@ pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, Strin
     }
 }
 
-/// The thermo table (`step atoms ke c_rke`) of a log as a bulk series.
+/// The thermo table (`step atoms c_tke c_rke`) of a log as a bulk series.
 pub fn thermo_series(log: &Path, dt: f64) -> Result<Series, String> {
     let text = std::fs::read_to_string(log).map_err(|e| format!("{}: {e}", log.display()))?;
     let mut series = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
