@@ -217,3 +217,45 @@ fn list_shows_every_shipped_case() {
         .stdout(predicate::str::contains("bench/settle-10k"))
         .stdout(predicate::str::contains("wall/hertz-elastic"));
 }
+
+/// Bad wall controls and a missing packing name their fields (the example plus a box of walls).
+#[test]
+fn bad_wall_control_and_packing() {
+    let boxed = |control: &str| {
+        format!(
+            "{EXAMPLE}\n[[wall]]\nname = \"floor\"\npoint = [0.0, 0.0, -1.0e-3]\nnormal = [0.0, 0.0, 1.0]\n\
+             [[wall]]\nname = \"lid\"\npoint = [0.0, 0.0, 1.0e-3]\nnormal = [0.0, 0.0, -1.0]\ncontrol = {control}\n"
+        )
+    };
+    let (e, _) = rejected(&boxed(
+        "{ mode = \"strain\", strain = 0.1, displacement = 1.0e-4 }",
+    ));
+    assert!(e.contains("field `wall[1].control`"), "{e}");
+    assert!(
+        e.contains("exactly one of `strain` and `displacement`"),
+        "{e}"
+    );
+    let (e, _) = rejected(&boxed(
+        "{ mode = \"stress\", pressure = 10.0, mass = -1.0 }",
+    ));
+    assert!(e.contains("field `wall[1].control.mass`"), "{e}");
+    assert!(
+        e.contains("expected a positive wall mass in kg, got -1"),
+        "{e}"
+    );
+    let (e, _) = rejected(&boxed("{ mode = \"stress\", pressure = 10.0, mass = 1.0 }"));
+    assert!(e.contains("field `wall[1].control`"), "{e}");
+    assert!(e.contains("opposite axis-aligned walls"), "{e}");
+    let (e, _) = rejected(&EXAMPLE.replacen(
+        "[[particle]]",
+        "[packing]\nfile = \"missing.json\"\nmaterial = \"glass\"\n\n[[particle]]",
+        1,
+    ));
+    assert!(e.contains("field `packing.file`"), "{e}");
+    assert!(e.contains("cannot read packing"), "{e}");
+    let (e, _) = rejected(&EXAMPLE.replace("[time]", "[scene]\ndimension = 4\n\n[time]"));
+    assert!(
+        e.contains("field `scene.dimension`: expected 2 or 3, got 4"),
+        "{e}"
+    );
+}
