@@ -16,7 +16,8 @@
 //! - [`real`]: the floating-point type of the contact laws (f64 or f32).
 //! - [`timestep`]: the critical and recommended time step of a scene.
 //! - [`stability`]: detection of runs that go unstable.
-//! - [`observe`]: energies and the per-step view handed to observers.
+//! - [`observe`]: energies, the contact stress tensor and coordination, and the per-step view
+//!   handed to observers.
 //! - [`simulation`]: the scene description and one time step, composed once per run.
 //! - [`prescribed`]: a contact law driven along a prescribed overlap path (loading loops).
 //!

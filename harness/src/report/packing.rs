@@ -171,3 +171,50 @@ pub fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn snapshot() -> Snapshot {
+        Snapshot {
+            axial_strain: 0.05,
+            time: 0.1,
+            dimension: 2,
+            box_min: [0.0, 0.0],
+            box_max: [4.0e-3, 2.0e-3],
+            particles: vec![
+                [1.0e-3, 1.0e-3, 5.0e-4, 0.3, 1.0e-6],
+                [2.0e-3, 1.0e-3, 5.0e-4, -0.3, 1.0e-9],
+                [3.0e-3, 1.0e-3, 5.0e-4, 0.0, 0.0],
+            ],
+            contacts: vec![
+                [1.0e-3, 1.0e-3, 2.0e-3, 1.0e-3, 2.0],
+                [2.0e-3, 1.0e-3, 3.0e-3, 1.0e-3, 1.0],
+                [3.0e-3, 1.0e-3, 4.0e-3, 1.0e-3, 1.0e-3],
+            ],
+        }
+    }
+
+    /// One circle per disc, coloured by the sign of its rotation; one line per contact that is
+    /// visible, its width proportional to the normal force; the box is 4:2, so is the picture.
+    #[test]
+    fn discs_chains_and_colours() {
+        let s = svg(&snapshot(), "t", true);
+        assert_eq!(s.matches("<circle").count(), 3);
+        // The third contact carries 1/2000 of the largest force: 0.0015 px, not drawn.
+        assert_eq!(s.matches("<line").count(), 2);
+        assert!(s.contains("stroke-width=\"3.00\""), "{s}");
+        assert!(s.contains("stroke-width=\"1.50\""), "{s}");
+        // +θ red, −θ blue, θ = 0 white.
+        assert!(s.contains("fill=\"rgb(178,24,43)\""), "{s}");
+        assert!(s.contains("fill=\"rgb(33,102,172)\""), "{s}");
+        assert!(s.contains("fill=\"rgb(255,255,255)\""), "{s}");
+        let k = svg(&snapshot(), "t", false);
+        assert_eq!(k.matches("<line").count(), 0);
+        // The most energetic disc is darkest; one 1000 times weaker sits 3/4 down the scale.
+        assert!(k.contains("fill=\"rgb(128,0,38)\""), "{k}");
+        // Width 560 px for a 4 mm box, so 1 mm is 125 px: the disc radius 0.5 mm is 62.5 px.
+        assert!(s.contains("r=\"62.50\""), "{s}");
+    }
+}
