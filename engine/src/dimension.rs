@@ -36,6 +36,16 @@ impl Dimension {
         }
     }
 
+    /// The volume of a particle of radius r [m³]: a disc of unit thickness, π·r²·1 m, or a
+    /// sphere, (4/3)·π·r³.
+    #[inline(always)]
+    pub fn particle_volume(self, r: f64) -> f64 {
+        match self {
+            Dimension::Two => std::f64::consts::PI * r * r,
+            Dimension::Three => 4.0 / 3.0 * std::f64::consts::PI * r.powi(3),
+        }
+    }
+
     /// 2 or 3.
     pub fn count(self) -> usize {
         match self {

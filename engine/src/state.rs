@@ -57,6 +57,8 @@ impl ParticleState {
 
     /// Appends a solid sphere. Mass and inertia follow from its radius and density.
     pub fn push_sphere(&mut self, p: ParticleInit) {
+        // Written out rather than through Dimension::particle_volume: this order of operations
+        // keeps every mass, and so every trajectory, bit-identical to before.
         let mass = p.density * 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3);
         self.push(p, mass, 0.4 * mass * p.radius * p.radius);
     }

@@ -43,6 +43,11 @@ impl PlaneWall {
         })
     }
 
+    /// The coordinate axis (0, 1, 2) the normal lies along, or `None` for a tilted wall.
+    pub fn axis(&self) -> Option<usize> {
+        (0..3).find(|&a| (self.normal[a].abs() - 1.0).abs() < 1e-12)
+    }
+
     /// Signed distance of a point from the plane, positive on the particle side [m].
     #[inline(always)]
     pub fn distance(&self, x: &Vec3) -> f64 {

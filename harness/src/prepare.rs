@@ -13,6 +13,7 @@ use crate::case::build::{self, packing_path};
 use crate::case::packing::{self, Packing};
 use crate::case::schema::{CaseKind, ParticleSpec, WallControlSpec, WallSpec};
 use crate::case::Case;
+use engine::dimension::Dimension;
 use engine::observe::{stress, Observer, StepView};
 use std::path::{Path, PathBuf};
 
@@ -33,7 +34,7 @@ struct Final {
     kinetic: f64,
     elastic: f64,
     solid_fraction: f64,
-    two_d: bool,
+    dimension: Dimension,
 }
 
 impl Observer for Final {
@@ -74,13 +75,7 @@ impl Observer for Final {
         let solid: f64 = s
             .radius
             .iter()
-            .map(|r| {
-                if self.two_d {
-                    std::f64::consts::PI * r * r
-                } else {
-                    4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
-                }
-            })
+            .map(|&r| self.dimension.particle_volume(r))
             .sum();
         self.solid_fraction = solid / volume;
     }
@@ -166,7 +161,11 @@ pub fn prepare(case: &Case, out: Option<&Path>) -> Result<Prepared, String> {
         kinetic: 0.0,
         elastic: 0.0,
         solid_fraction: 0.0,
-        two_d: dimension == 2,
+        dimension: if dimension == 2 {
+            Dimension::Two
+        } else {
+            Dimension::Three
+        },
     };
     let stats = engine::simulation::run(&built.scene, &mut last)
         .map_err(|e| format!("preparation of {}: {e}", case.name()))?;

@@ -76,9 +76,7 @@ impl MovingWalls {
         self.area_pairs
             .iter()
             .map(|[a, b]| {
-                let axis = (0..3)
-                    .find(|&k| built.scene.walls[*a].normal[k].abs() > 0.5)
-                    .unwrap_or(0);
+                let axis = built.scene.walls[*a].axis().unwrap_or(0);
                 (*a, *b, axis)
             })
             .collect()

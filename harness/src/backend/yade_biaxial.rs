@@ -47,7 +47,7 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
         .map_or((0.0, 0.0), |t| (t.stiffness, t.mu_static));
     let (kn, cn) = translate::yade_viscel(stiffness, gamma);
     let s = &scene.particles;
-    let density = s.mass[0] / (4.0 / 3.0 * std::f64::consts::PI * s.radius[0].powi(3));
+    let density = s.mass[0] / engine::dimension::Dimension::Three.particle_volume(s.radius[0]);
     let material = |angle: f64| {
         format!(
             "ViscElMat(kn={kn:?}, cn={cn:?}, ks={:?}, cs=0.0, density={density:?}, frictionAngle={angle:?})",

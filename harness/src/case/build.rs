@@ -810,11 +810,6 @@ pub fn opposite_wall(walls: &[PlaneWall], k: usize) -> Option<usize> {
         .position(|w| (w.normal + walls[k].normal).norm() < 1e-9)
 }
 
-/// The box axis (0, 1, 2) of an axis-aligned normal.
-fn axis_of(n: &Vec3) -> Option<usize> {
-    (0..3).find(|&a| (n[a].abs() - 1.0).abs() < 1e-12)
-}
-
 /// The pairs of opposite walls across the box's other in-plane axes: what the area of a face
 /// normal to `axis` spans.
 pub fn face_spans(
@@ -829,10 +824,10 @@ pub fn face_spans(
         }
         let low = walls
             .iter()
-            .position(|w| axis_of(&w.normal) == Some(other) && w.normal[other] > 0.0)?;
+            .position(|w| w.axis() == Some(other) && w.normal[other] > 0.0)?;
         let high = walls
             .iter()
-            .position(|w| axis_of(&w.normal) == Some(other) && w.normal[other] < 0.0)?;
+            .position(|w| w.axis() == Some(other) && w.normal[other] < 0.0)?;
         pairs.push([low, high]);
     }
     Some(pairs)
@@ -941,7 +936,7 @@ fn wall_controls(
                         ))
                     }
                 };
-                let spans = axis_of(&walls[k].normal)
+                let spans = walls[k].axis()
                     .and_then(|a| face_spans(walls, a, dimension))
                     .ok_or_else(|| {
                         CaseError::new(
@@ -976,7 +971,7 @@ fn check_biaxial_box(
 ) -> Result<(), CaseError> {
     let wanted = if dimension == Dimension::Two { 4 } else { 6 };
     let closed = walls.len() == wanted
-        && (0..walls.len()).all(|k| axis_of(&walls[k].normal).is_some())
+        && (0..walls.len()).all(|k| walls[k].axis().is_some())
         && face_spans(walls, 3, dimension).is_some();
     if !closed {
         return Err(CaseError::new(

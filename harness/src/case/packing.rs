@@ -11,6 +11,7 @@
 
 use super::lattice::SplitMix64;
 use super::schema::PreparationSpec;
+use engine::dimension::Dimension;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -105,16 +106,12 @@ pub fn loose(spec: &PreparationSpec, dimension: u8) -> Result<(Vec<[f64; 4]>, [f
     let radii: Vec<f64> = (0..spec.count)
         .map(|_| r_min + (r_max - r_min) * rng.next_f64())
         .collect();
-    let solid: f64 = radii
-        .iter()
-        .map(|r| {
-            if dimension == 2 {
-                std::f64::consts::PI * r * r
-            } else {
-                4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
-            }
-        })
-        .sum();
+    let shape = if dimension == 2 {
+        Dimension::Two
+    } else {
+        Dimension::Three
+    };
+    let solid: f64 = radii.iter().map(|&r| shape.particle_volume(r)).sum();
     let volume = solid / spec.solid_fraction;
     let a = spec.aspect;
     let size = if dimension == 2 {

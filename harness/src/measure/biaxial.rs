@@ -70,10 +70,6 @@ pub struct BiaxialBox {
     pub pressure: f64,
 }
 
-fn axis_of(w: &PlaneWall) -> Option<usize> {
-    (0..3).find(|&a| (w.normal[a].abs() - 1.0).abs() < 1e-12)
-}
-
 impl BiaxialBox {
     /// The box of a scene; fails unless the scene is a closed axis-aligned box with one
     /// strain-controlled and a stress-controlled wall.
@@ -85,7 +81,7 @@ impl BiaxialBox {
                 scene
                     .walls
                     .iter()
-                    .position(|w| axis_of(w) == Some(a) && w.normal[a] * sign > 0.0)
+                    .position(|w| w.axis() == Some(a) && w.normal[a] * sign > 0.0)
             };
             if let (Some(lo), Some(hi)) = (find(1.0), find(-1.0)) {
                 *pair = Some([lo, hi]);
@@ -100,7 +96,11 @@ impl BiaxialBox {
         };
         let axial_wall = control(|c| matches!(c, WallControl::Prescribed(_)))?;
         let lateral_wall = control(|c| matches!(c, WallControl::Stress(_)))?;
-        let axis = |k: usize| axis_of(&scene.walls[k]).ok_or("box walls must be axis-aligned");
+        let axis = |k: usize| {
+            scene.walls[k]
+                .axis()
+                .ok_or("box walls must be axis-aligned")
+        };
         let pressure = match &scene.wall_controls[lateral_wall] {
             WallControl::Stress(s) => s.pressure.at(0.0),
             _ => 0.0,
@@ -132,7 +132,7 @@ impl BiaxialBox {
 
     /// The face area of wall k for these spans.
     pub fn face_area(&self, walls: &[PlaneWall], k: usize, spans: &[f64; 3]) -> f64 {
-        let a = axis_of(&walls[k]).unwrap_or(0);
+        let a = walls[k].axis().unwrap_or(0);
         (0..3).filter(|&b| b != a).map(|b| spans[b]).product()
     }
 
