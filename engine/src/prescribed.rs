@@ -4,10 +4,12 @@
 //! bodies of a scene do not move under their forces; their relative normal position follows a
 //! piecewise-linear path δ(t) instead. At every step t_k = t_0 + k·Δt the law is evaluated with
 //! δ(t_k), the path's slope as δ̇, and the contact's history, exactly as the time step would
-//! (same composed law, same history handling: created at first touch, dropped at δ ≤ 0).
+//! (same composed law, same history handling: created at first touch, dropped once δ falls to
+//! −range, the law's reach, 0 for a contact law).
 
-use crate::contact::{ContactKinematics, Law, PairProperties};
-use crate::simulation::{with_law, LawVisitor, RunError, Scene};
+use crate::contact::StepContext;
+use crate::contact::{ContactContext, ContactKinematics, Law, LawVisitor, PairProperties};
+use crate::simulation::{RunError, Scene};
 use crate::Vec3;
 
 /// One sample of a driven contact.
@@ -53,12 +55,20 @@ pub fn overlap_path(scene: &Scene, path: &[(f64, f64)]) -> Result<Vec<PathSample
             let steps = ((t_end - t0) / dt).round() as u64;
             let mut history = L::History::default();
             let mut out = Vec::with_capacity(steps as usize + 1);
+            let range = law.range();
             for k in 0..=steps {
                 let time = t0 + k as f64 * dt;
                 let (overlap, rate) = path_at(self.path, time);
-                let normal_force = if overlap > 0.0 {
+                let normal_force = if overlap > -range {
                     let kin = ContactKinematics::normal_only(Vec3::x(), overlap, rate);
-                    law.evaluate(&kin, &pair, &mut history).normal_force
+                    let step = StepContext::at(time, dt);
+                    let context = ContactContext {
+                        step: &step,
+                        a: 0,
+                        b: Some(1),
+                    };
+                    law.evaluate(&kin, &pair, &context, &mut history)
+                        .normal_force
                 } else {
                     history = L::History::default();
                     0.0
@@ -73,7 +83,7 @@ pub fn overlap_path(scene: &Scene, path: &[(f64, f64)]) -> Result<Vec<PathSample
             out
         }
     }
-    with_law(scene, Driver { scene, path })
+    scene.with_law(Driver { scene, path })
 }
 
 #[cfg(test)]

@@ -48,6 +48,15 @@ pub enum Instability {
 }
 
 impl Instability {
+    /// The particle the diagnostic names first (by its id).
+    pub fn particle(&self) -> usize {
+        match self {
+            Instability::NonFinite { particle, .. }
+            | Instability::ExcessiveOverlap { particle, .. }
+            | Instability::EnergyGrowth { particle, .. } => *particle,
+        }
+    }
+
     /// The step at which the instability was detected.
     pub fn step(&self) -> u64 {
         match self {

@@ -30,6 +30,15 @@ pub struct ParticleState {
     pub inertia: Vec<f64>,
     /// Index of the particle's material in the scene's material table.
     pub material: Vec<usize>,
+    /// Temperature T [K] per particle, the field the contact laws see through their context;
+    /// empty when the scene has none.
+    pub temperature: Vec<f64>,
+}
+
+/// Reorders `v` so that its new element k is its old element `order[k]`.
+pub fn permute<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
+    let old = std::mem::take(v);
+    v.extend(order.iter().map(|&i| old[i].clone()));
 }
 
 /// One particle as given by a caller, before it is stored in the arrays.
@@ -82,6 +91,25 @@ impl ParticleState {
         self.material.push(p.material);
     }
 
+    /// Reorders the particles: the new particle k is the old particle `order[k]`, ids and all.
+    /// `order` must be a permutation of 0..len.
+    pub fn permute(&mut self, order: &[usize]) {
+        assert_eq!(order.len(), self.len(), "a permutation of every particle");
+        permute(&mut self.id, order);
+        permute(&mut self.position, order);
+        permute(&mut self.velocity, order);
+        permute(&mut self.angular_velocity, order);
+        permute(&mut self.force, order);
+        permute(&mut self.torque, order);
+        permute(&mut self.radius, order);
+        permute(&mut self.mass, order);
+        permute(&mut self.inertia, order);
+        permute(&mut self.material, order);
+        if !self.temperature.is_empty() {
+            permute(&mut self.temperature, order);
+        }
+    }
+
     /// Translational kinetic energy Σ ½ m v² [J].
     pub fn translational_energy(&self) -> f64 {
         self.mass
@@ -129,5 +157,27 @@ mod tests {
         assert!((s.inertia[0] - 0.4 * s.mass[0] * 2.5e-7).abs() < 1e-25);
         assert!((s.translational_energy() - 0.5 * s.mass[0]).abs() < 1e-20);
         assert!((s.rotational_energy() - 2.0 * s.inertia[0]).abs() < 1e-25);
+    }
+
+    #[test]
+    fn a_permutation_moves_every_field_with_the_particle() {
+        let mut s = ParticleState::default();
+        for k in 0..3 {
+            s.push_disc(ParticleInit {
+                position: Vec3::new(k as f64, 0.0, 0.0),
+                velocity: Vec3::zeros(),
+                angular_velocity: Vec3::zeros(),
+                radius: 0.1 * (k + 1) as f64,
+                density: 1000.0,
+                material: k,
+            });
+        }
+        s.temperature = vec![300.0, 400.0, 500.0];
+        s.permute(&[2, 0, 1]);
+        assert_eq!(s.id, vec![2, 0, 1]);
+        assert_eq!(s.material, vec![2, 0, 1]);
+        assert_eq!(s.temperature, vec![500.0, 300.0, 400.0]);
+        assert_eq!(s.position[0].x, 2.0);
+        assert_eq!(s.radius[1], 0.1);
     }
 }

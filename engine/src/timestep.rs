@@ -9,9 +9,10 @@
 //!
 //! The recommendation is t_c/50 (MercuryDPM's rule, physics.md §2.5), with t_c = π/ω.
 
-use crate::contact::{ContactKinematics, Law, PairProperties};
+use crate::contact::StepContext;
+use crate::contact::{ContactContext, ContactKinematics, Law, LawVisitor, PairProperties};
 use crate::material::reduced_mass;
-use crate::simulation::{with_law, LawVisitor, RunError, Scene};
+use crate::simulation::{RunError, Scene};
 use crate::Vec3;
 
 /// Advice on the time step.
@@ -38,7 +39,7 @@ pub fn advise(scene: &Scene) -> Result<Option<TimeStepAdvice>, RunError> {
             advise_with(self.0, &law)
         }
     }
-    with_law(scene, Advisor(scene))
+    scene.with_law(Advisor(scene))
 }
 
 fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
@@ -96,7 +97,7 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
     candidates
         .iter()
         .map(|pair| {
-            let overlap = impact_overlap(law, pair, speed, r_max);
+            let overlap = impact_overlap(law, pair, speed, r_max, scene.dt);
             let stiffness = law.stiffness(pair, overlap);
             let omega = (stiffness / pair.reduced_mass).sqrt();
             TimeStepAdvice {
@@ -130,8 +131,14 @@ pub fn impact_speed(scene: &Scene) -> f64 {
 
 /// The overlap δ at which the elastic work ∫₀^δ f_n equals ½·m*·v², found by bisection; capped
 /// at the radius.
-fn impact_overlap<L: Law>(law: &L, pair: &PairProperties, speed: f64, radius: f64) -> f64 {
+fn impact_overlap<L: Law>(law: &L, pair: &PairProperties, speed: f64, radius: f64, dt: f64) -> f64 {
     let target = 0.5 * pair.reduced_mass * speed * speed;
+    let step = StepContext::at(0.0, dt);
+    let context = ContactContext {
+        step: &step,
+        a: 0,
+        b: Some(1),
+    };
     let work = |delta: f64| {
         // Simpson's rule on the elastic force (zero approach speed, fresh history).
         let n = 64;
@@ -141,7 +148,7 @@ fn impact_overlap<L: Law>(law: &L, pair: &PairProperties, speed: f64, radius: f6
                 return 0.0;
             }
             let kin = ContactKinematics::normal_only(Vec3::x(), s, 0.0);
-            law.evaluate(&kin, pair, &mut L::History::default())
+            law.evaluate(&kin, pair, &context, &mut L::History::default())
                 .normal_force
         };
         let mut sum = f(0.0) + f(delta);

@@ -1,13 +1,16 @@
-//! Results do not depend on the number of threads, and pair forces obey Newton's third law.
-//! One side wall is stress-controlled, so the wall forces, summed over particles, move it: their
-//! summation order must not depend on the threads either.
+//! Results depend neither on the number of threads nor on the order of the particles in
+//! memory, and pair forces obey Newton's third law. One side wall is stress-controlled, so the
+//! wall forces, summed over particles, move it: their summation order must not depend on the
+//! threads or the particles' order either.
 
-use engine::contact::tangential_spring::CoulombSpring;
+use engine::contact::friction::CoulombParams;
+use engine::contact::normal::LinearParams;
+use engine::contact::{Law, LawSpec, LawVisitor, NormalModel, TangentialModel};
 use engine::observe::{NoObserver, Observer, StepView};
-use engine::simulation::{run, LawSpec, LinearDamping, NormalSpec, Scene};
+use engine::simulation::{run, Scene, Simulation};
 use engine::state::{ParticleInit, ParticleState};
 use engine::wall::PlaneWall;
-use engine::wall_control::{Pressure, StressControl, WallArea, WallControl};
+use engine::wall::{Pressure, StressControl, WallArea, WallControl};
 use engine::Vec3;
 
 /// A dense, polydisperse column of spheres falling into a box.
@@ -49,24 +52,25 @@ fn scene(steps: u64) -> Scene {
         steps,
         // Friction parts carry history across neighbour-list rebuilds.
         law: LawSpec {
-            normal: NormalSpec::Linear {
+            normal: NormalModel::Linear(LinearParams {
                 stiffness: 1000.0,
-                damping: LinearDamping::Restitution(0.5),
-            },
-            sliding: Some(CoulombSpring {
+                damping: None,
+                restitution: Some(0.5),
+                limit_force: false,
+            }),
+            tangential: Some(TangentialModel::Sliding(CoulombParams {
                 stiffness: 285.7,
                 damping: 0.0,
                 mu_static: 0.5,
-                mu_dynamic: 0.4,
-            }),
-            rolling: Some(CoulombSpring {
+                mu_dynamic: Some(0.4),
+            })),
+            rolling: Some(CoulombParams {
                 stiffness: 100.0,
                 damping: 0.0,
                 mu_static: 0.1,
-                mu_dynamic: 0.1,
+                mu_dynamic: None,
             }),
             torsion: None,
-            non_negative: false,
         },
         skin: None,
         max_overlap_fraction: 0.5,
@@ -179,4 +183,91 @@ fn friction_history_survives_neighbor_rebuilds() {
     assert!(many > 20 * few, "rebuilds: {many} against {few}");
     assert_eq!(lazy.0, eager.0);
     assert_eq!(lazy.1, eager.1);
+}
+
+/// The final state of a run, by particle id, and the stress-controlled wall's point.
+#[derive(Debug, PartialEq)]
+struct ById {
+    position: Vec<Vec3>,
+    velocity: Vec<Vec3>,
+    spin: Vec<Vec3>,
+    wall: Vec3,
+}
+
+impl ById {
+    fn of<L: Law>(sim: &Simulation<'_, L>) -> Self {
+        let s = sim.state();
+        let n = s.len();
+        let mut out = ById {
+            position: vec![Vec3::zeros(); n],
+            velocity: vec![Vec3::zeros(); n],
+            spin: vec![Vec3::zeros(); n],
+            wall: sim.walls()[2].point,
+        };
+        for i in 0..n {
+            let id = s.id[i] as usize;
+            out.position[id] = s.position[i];
+            out.velocity[id] = s.velocity[i];
+            out.spin[id] = s.angular_velocity[i];
+        }
+        out
+    }
+}
+
+/// Runs the scene's steps, reordering the particles by `order` after `at` steps.
+struct Reordered<'a> {
+    scene: &'a Scene,
+    at: u64,
+    order: Option<Vec<usize>>,
+}
+
+impl LawVisitor for Reordered<'_> {
+    type Output = ById;
+    fn visit<L: Law + 'static>(self, law: L) -> ById {
+        let mut sim = Simulation::new(self.scene, law).unwrap();
+        sim.start().unwrap();
+        for k in 0..self.scene.steps {
+            if k == self.at {
+                if let Some(order) = &self.order {
+                    sim.reorder(order);
+                }
+            }
+            sim.step().unwrap();
+        }
+        ById::of(&sim)
+    }
+}
+
+/// Reordering the particles in the middle of a run (reversed, then shuffled, so that most pairs
+/// change which body comes first) gives the trajectories of the run that keeps its order, bit
+/// for bit. The sliding springs change sign with the pair's order; were they carried unchanged,
+/// the friction forces would turn against the motion they resist.
+#[test]
+fn reordering_the_particles_mid_run_changes_nothing() {
+    let scene = scene(3000);
+    let n = scene.particles.len();
+    let mut order: Vec<usize> = (0..n).rev().collect();
+    let mut seed = 7u64;
+    for k in (1..n).rev() {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        order.swap(k, (seed >> 33) as usize % (k + 1));
+    }
+    let run = |order: Option<Vec<usize>>| {
+        scene
+            .with_law(Reordered {
+                scene: &scene,
+                at: 1500,
+                order,
+            })
+            .unwrap()
+    };
+    let straight = run(None);
+    let reordered = run(Some(order));
+    let moved = (0..n)
+        .filter(|&i| straight.position[i] != reordered.position[i])
+        .count();
+    assert_eq!(moved, 0, "{moved} of {n} particles moved elsewhere");
+    assert_eq!(straight, reordered);
 }

@@ -1,12 +1,14 @@
 //! Frame invariance of the composed contact law, and no spurious friction in rigid rotation.
 
+use engine::contact::friction::{
+    CoulombParams, RollingResistance, SlidingFriction, TorsionResistance,
+};
 use engine::contact::geometry::{sphere_sphere, BodyState};
-use engine::contact::normal::LudingHysteretic;
-use engine::contact::tangential::{RollingResistance, SlidingFriction, TorsionResistance};
-use engine::contact::tangential_spring::CoulombSpring;
-use engine::contact::{ContactHistory, ContactLaw, Law, PairProperties};
+use engine::contact::normal::{LudingHysteretic, LudingParams};
+use engine::contact::{ContactContext, ContactHistory, ContactLaw, Law, PairProperties};
+use engine::contact::{LawSpec, NormalModel, StepContext, TangentialModel};
 use engine::observe::{Observer, StepView};
-use engine::simulation::{run, LawSpec, NormalSpec, Scene};
+use engine::simulation::{run, Scene};
 use engine::state::{ParticleInit, ParticleState};
 use engine::wall::PlaneWall;
 use engine::Vec3;
@@ -14,29 +16,33 @@ use nalgebra::{Rotation3, Unit};
 
 const DT: f64 = 1.0e-7;
 
-fn spring(k: f64, mu: f64) -> CoulombSpring {
-    CoulombSpring {
+fn spring(k: f64, mu: f64) -> CoulombParams {
+    CoulombParams {
         stiffness: k,
         damping: 1.0e-4,
         mu_static: mu,
-        mu_dynamic: 0.8 * mu,
+        mu_dynamic: Some(0.8 * mu),
+    }
+}
+
+fn luding(damping: f64) -> LudingParams {
+    LudingParams {
+        k1: 1000.0,
+        k2_max: 3000.0,
+        kc: 300.0,
+        phi_f: 0.05,
+        damping,
+        constant_k2: false,
+        limit_force: false,
     }
 }
 
 fn full_spec() -> LawSpec {
     LawSpec {
-        normal: NormalSpec::Luding {
-            k1: 1000.0,
-            k2_max: 3000.0,
-            kc: 300.0,
-            phi_f: 0.05,
-            damping: 2.0e-3,
-            constant_k2: false,
-        },
-        sliding: Some(spring(300.0, 0.5)),
+        normal: NormalModel::Luding(luding(2.0e-3)),
+        tangential: Some(TangentialModel::Sliding(spring(300.0, 0.5))),
         rolling: Some(spring(100.0, 0.1)),
         torsion: Some(spring(100.0, 0.1)),
-        non_negative: false,
     }
 }
 
@@ -167,20 +173,24 @@ fn trajectories_rotate_with_the_frame() {
 /// force, whatever the axis of rotation.
 #[test]
 fn rigid_rotation_builds_no_friction() {
-    let law = ContactLaw::<_, _, _, _, false> {
-        normal: LudingHysteretic::new(1000.0, 3000.0, 300.0, 0.05, 0.0, false),
+    let law = ContactLaw {
+        normal: LudingHysteretic::<f64>::new(&luding(0.0)),
         sliding: SlidingFriction {
-            spring: spring(300.0, 0.5),
-            dt: DT,
+            spring: spring(300.0, 0.5).spring(),
         },
         rolling: RollingResistance {
-            spring: spring(100.0, 0.1),
-            dt: DT,
+            spring: spring(100.0, 0.1).spring(),
         },
         torsion: TorsionResistance {
-            spring: spring(100.0, 0.1),
-            dt: DT,
+            spring: spring(100.0, 0.1).spring(),
         },
+        non_negative: false,
+    };
+    let step = StepContext::at(0.0, DT);
+    let context = ContactContext {
+        step: &step,
+        a: 0,
+        b: Some(1),
     };
     let pair = PairProperties {
         reduced_mass: 5.0e-7,
@@ -208,8 +218,8 @@ fn rigid_rotation_builds_no_friction() {
                 spin: &omega,
                 radius: r,
             };
-            let kin = sphere_sphere(body(&xa, &va, 5.0e-4), body(&xb, &vb, 5.0e-4)).unwrap();
-            let f = law.evaluate(&kin, &pair, &mut history);
+            let kin = sphere_sphere(body(&xa, &va, 5.0e-4), body(&xb, &vb, 5.0e-4), 0.0).unwrap();
+            let f = law.evaluate(&kin, &pair, &context, &mut history);
             let tangential = f.force_on_a - f.force_on_a.dot(&kin.normal) * kin.normal;
             worst = worst
                 .max(tangential.norm())

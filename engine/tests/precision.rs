@@ -1,12 +1,12 @@
 //! The contact laws in f32 against the same laws in f64.
 
-use engine::contact::normal::LinearSpringDashpot;
-use engine::contact::tangential::SlidingFriction;
-use engine::contact::tangential_spring::CoulombSpring;
+use engine::contact::friction::{CoulombParams, SlidingFriction};
+use engine::contact::normal::{LinearParams, LinearSpringDashpot};
+use engine::contact::real::Precision;
 use engine::contact::{ContactLaw, Law};
+use engine::contact::{LawSpec, NormalModel, TangentialModel};
 use engine::observe::{Observer, StepView};
-use engine::real::Precision;
-use engine::simulation::{run, LawSpec, LinearDamping, NormalSpec, Scene};
+use engine::simulation::{run, Scene};
 use engine::state::{ParticleInit, ParticleState};
 use engine::Vec3;
 
@@ -36,19 +36,18 @@ fn scene(precision: Precision) -> Scene {
         dt: 1.0e-7,
         steps: 1500,
         law: LawSpec {
-            sliding: Some(CoulombSpring {
+            tangential: Some(TangentialModel::Sliding(CoulombParams {
                 stiffness: 285.7,
                 damping: 0.0,
                 mu_static: 0.3,
-                mu_dynamic: 0.3,
-            }),
-            ..LawSpec::normal(
-                NormalSpec::Linear {
-                    stiffness: 1000.0,
-                    damping: LinearDamping::Restitution(0.5),
-                },
-                true,
-            )
+                mu_dynamic: None,
+            })),
+            ..LawSpec::normal(NormalModel::Linear(LinearParams {
+                stiffness: 1000.0,
+                damping: None,
+                restitution: Some(0.5),
+                limit_force: true,
+            }))
         },
         skin: None,
         max_overlap_fraction: 0.5,

@@ -1,11 +1,13 @@
 //! Wall control modes against closed forms, in 3D and 2D.
 
+use engine::contact::normal::LinearParams;
+use engine::contact::{LawSpec, NormalModel};
 use engine::dimension::Dimension;
 use engine::observe::{stress, Observer, StepView};
-use engine::simulation::{run, LawSpec, LinearDamping, NormalSpec, Scene};
+use engine::simulation::{run, Scene};
 use engine::state::{ParticleInit, ParticleState};
 use engine::wall::PlaneWall;
-use engine::wall_control::{Pressure, StressControl, WallArea, WallControl, WallMotion};
+use engine::wall::{Pressure, StressControl, WallArea, WallControl, WallMotion};
 use engine::Vec3;
 
 const K: f64 = 1.0e4;
@@ -40,13 +42,12 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
         // t_c/100 of the particle against one wall.
         dt: std::f64::consts::PI * (m / K).sqrt() / 100.0,
         steps,
-        law: LawSpec::normal(
-            NormalSpec::Linear {
-                stiffness: K,
-                damping: LinearDamping::Restitution(0.3),
-            },
-            true,
-        ),
+        law: LawSpec::normal(NormalModel::Linear(LinearParams {
+            stiffness: K,
+            damping: None,
+            restitution: Some(0.3),
+            limit_force: true,
+        })),
         skin: None,
         max_overlap_fraction: 0.5,
         integrator: Default::default(),

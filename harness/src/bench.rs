@@ -5,44 +5,54 @@
 //! it reports one), particle-steps per CPU-second (the OS accounting of the child process, or
 //! of this process for the engine), and the ratio engine/code of both. The engine runs twice:
 //! with its contact laws in f64 (the reference row) and in f32 (`engine/f32`), so the table
-//! shows what single precision buys.
+//! shows what single precision buys. Writes `bench.json` and an `index.html` of the table.
 
-use crate::backend::{engine, external, ExternalCode, RunStatus};
-use crate::case::{self, build};
-use serde::Serialize;
+use crate::backend::{engine::Engine, Code, RunStatus};
+use crate::case::build::BuiltCase;
+use crate::case::{self, build, Case};
+use crate::outcome::{BenchReport, BenchResult, CodeStatus};
+use crate::report::{html, page::Page};
 use std::path::Path;
 
-/// One code's benchmark result.
-#[derive(Clone, Debug, Serialize)]
-pub struct BenchResult {
-    pub code: String,
-    pub status: String,
-    pub message: Option<String>,
-    pub particles: usize,
-    pub steps: u64,
-    pub wall_seconds: f64,
-    pub cpu_seconds: f64,
-    pub particle_steps_per_second: f64,
-    pub particle_steps_per_cpu_second: f64,
-    /// Engine throughput over this code's, wall and CPU.
-    pub engine_ratio_wall: Option<f64>,
-    pub engine_ratio_cpu: Option<f64>,
-    pub final_kinetic_energy: Option<f64>,
+fn record(code: &str, built: &BuiltCase, status: RunStatus) -> BenchResult {
+    let mut r = BenchResult {
+        code: code.into(),
+        status: status.status(),
+        message: None,
+        particles: built.scene.particles.len(),
+        steps: built.scene.steps,
+        wall_seconds: None,
+        cpu_seconds: None,
+        particle_steps_per_second: None,
+        particle_steps_per_cpu_second: None,
+        engine_ratio_wall: None,
+        engine_ratio_cpu: None,
+        final_kinetic_energy: None,
+    };
+    match status {
+        RunStatus::Finished(s) => {
+            r.wall_seconds = Some(s.wall_seconds);
+            r.cpu_seconds = Some(s.cpu_seconds);
+            r.particle_steps_per_second = Some(s.particle_steps_per_second);
+            r.particle_steps_per_cpu_second = Some(s.particle_steps_per_cpu_second);
+            r.final_kinetic_energy = s.bulk.map(|b| b.final_kinetic_energy);
+        }
+        RunStatus::Failed { message, log, .. } => {
+            r.message = Some(format!("{message} (log: {})", log.display()))
+        }
+        RunStatus::Unsupported(m) => r.message = Some(format!("unsupported: {m}")),
+        RunStatus::NotInstalled { install } => {
+            r.message = Some(format!("not installed: {install}"))
+        }
+    }
+    r
 }
 
-/// The whole benchmark, as written to `bench.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct BenchReport {
-    pub case: String,
-    pub threads_engine: usize,
-    pub results: Vec<BenchResult>,
-}
-
-/// Runs the benchmark case in the engine and in each code.
+/// Runs the benchmark case in the engine and in each external code.
 pub fn run(
     path: &Path,
     out: &Path,
-    codes: &[&dyn ExternalCode],
+    codes: &[&dyn Code],
     steps: Option<u64>,
 ) -> Result<BenchReport, String> {
     let case = case::load(path).map_err(|e| e.to_string())?;
@@ -52,67 +62,25 @@ pub fn run(
     }
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut results = Vec::new();
-    let record = |code: &str, status: RunStatus| -> BenchResult {
-        let mut r = BenchResult {
-            code: code.into(),
-            status: status.word().into(),
-            message: None,
-            particles: built.scene.particles.len(),
-            steps: built.scene.steps,
-            wall_seconds: f64::NAN,
-            cpu_seconds: f64::NAN,
-            particle_steps_per_second: f64::NAN,
-            particle_steps_per_cpu_second: f64::NAN,
-            engine_ratio_wall: None,
-            engine_ratio_cpu: None,
-            final_kinetic_energy: None,
-        };
-        match status {
-            RunStatus::Finished(s) => {
-                r.wall_seconds = s.wall_seconds;
-                r.cpu_seconds = s.cpu_seconds;
-                r.particle_steps_per_second = s.particle_steps_per_second;
-                r.particle_steps_per_cpu_second = s.particle_steps_per_cpu_second;
-                r.final_kinetic_energy = s.bulk.map(|b| b.final_kinetic_energy);
-            }
-            RunStatus::Failed { message, log } => {
-                r.message = Some(format!("{message} (log: {})", log.display()))
-            }
-            RunStatus::Unsupported(m) => r.message = Some(format!("unsupported: {m}")),
-            RunStatus::NotInstalled { install } => {
-                r.message = Some(format!("not installed: {install}"))
-            }
-        }
-        r
+    let mut bench = |name: &str, code: &dyn Code, case: &Case, built: &BuiltCase, dir: &Path| {
+        eprintln!("bench: {name} ...");
+        results.push(record(name, built, code.run(case, built, dir)));
     };
-    eprintln!("bench: engine ...");
-    let status = engine::run(&case, &built, out).unwrap_or_else(|e| RunStatus::Failed {
-        message: e,
-        log: out.join("engine"),
-    });
-    results.push(record("engine", status));
-    eprintln!("bench: engine with f32 contact laws ...");
+    bench("engine", &Engine, &case, &built, out);
     let mut single = built.clone();
-    single.scene.precision = ::engine::real::Precision::F32;
-    let status =
-        engine::run(&case, &single, &out.join("f32")).unwrap_or_else(|e| RunStatus::Failed {
-            message: e,
-            log: out.join("f32/engine"),
-        });
-    results.push(record("engine/f32", status));
+    single.scene.precision = ::engine::contact::real::Precision::F32;
+    bench("engine/f32", &Engine, &case, &single, &out.join("f32"));
     for code in codes {
-        eprintln!("bench: {} ...", code.name());
-        let status = external::run(*code, &case, &built, out, external::DEFAULT_TIMEOUT);
-        results.push(record(code.name(), status));
+        bench(code.name(), *code, &case, &built, out);
     }
     let (ew, ec) = (
         results[0].particle_steps_per_second,
         results[0].particle_steps_per_cpu_second,
     );
     for r in results.iter_mut().skip(1) {
-        if r.status == "finished" {
-            r.engine_ratio_wall = Some(ew / r.particle_steps_per_second);
-            r.engine_ratio_cpu = Some(ec / r.particle_steps_per_cpu_second);
+        if r.status == CodeStatus::Finished {
+            r.engine_ratio_wall = ew.zip(r.particle_steps_per_second).map(|(e, c)| e / c);
+            r.engine_ratio_cpu = ec.zip(r.particle_steps_per_cpu_second).map(|(e, c)| e / c);
         }
     }
     let report = BenchReport {
@@ -122,6 +90,15 @@ pub fn run(
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
     std::fs::write(out.join("bench.json"), json + "\n").map_err(|e| e.to_string())?;
+    let mut page = Page::new(&format!("dembench bench: {}", report.case));
+    page.paragraph(&format!(
+        "{} particles, {} steps; the engine on {} threads.",
+        report.results.first().map_or(0, |r| r.particles),
+        report.results.first().map_or(0, |r| r.steps),
+        report.threads_engine
+    ));
+    html::bench_table(&mut page, &report);
+    std::fs::write(out.join("index.html"), page.finish()).map_err(|e| e.to_string())?;
     Ok(report)
 }
 
@@ -139,15 +116,15 @@ pub fn table(report: &BenchReport) -> String {
         "engine/CPU"
     );
     for r in &report.results {
-        let ratio = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+        let value = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("-".to_string(), f);
         s.push_str(&format!(
-            "{:<9} {:>14.4e} {:>16.4e} {:>12} {:>12}  {}{}\n",
+            "{:<9} {:>14} {:>16} {:>12} {:>12}  {}{}\n",
             r.code,
-            r.particle_steps_per_second,
-            r.particle_steps_per_cpu_second,
-            ratio(r.engine_ratio_wall),
-            ratio(r.engine_ratio_cpu),
-            r.status,
+            value(r.particle_steps_per_second, &|v| format!("{v:.4e}")),
+            value(r.particle_steps_per_cpu_second, &|v| format!("{v:.4e}")),
+            value(r.engine_ratio_wall, &|v| format!("{v:.3}")),
+            value(r.engine_ratio_cpu, &|v| format!("{v:.3}")),
+            r.status.word(),
             r.message
                 .as_ref()
                 .map(|m| format!(": {m}"))

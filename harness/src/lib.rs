@@ -1,11 +1,18 @@
 //! # dembench harness
 //!
-//! Case loading, the backends that run a case, closed-form references, measurement, comparison
-//! and verdicts. The `dembench` binary (`main.rs`) is a thin CLI over this library.
+//! Case loading, the codes that run a case, closed-form references, measurement, comparison,
+//! verdicts, studies and reports. The `dembench` binary (`main.rs`, `cli/`) is a thin CLI over
+//! this library.
 //!
 //! The flow: `case.toml` → [`case::load`] → [`case::build::build`] (validation, engine scene) →
-//! [`backend::engine::run`] (series.csv, summary.json) → [`verify::compare`] against
-//! [`reference`] → verdicts.
+//! [`runner::run_case`] (the engine and each [`backend::Code`]: series.csv, summary.json) →
+//! [`compare`] against [`reference`] and the engine → [`outcome`] verdicts → [`report`].
+//! [`verify`] runs every case; [`study`] sweeps one; [`bench`] times them.
+//!
+//! Dependencies run one way: `outcome` and `case` are leaves; `measure`, `reference`,
+//! `translate` and `series` sit on them; `backend` runs codes; `compare` judges; `runner` runs a
+//! case; `study` and `verify` run many; `report` writes what they produced and imports none of
+//! them.
 
 // `!(x > 0.0)` is used on purpose: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -16,13 +23,13 @@ pub mod case;
 pub mod compare;
 pub mod cpu;
 pub mod measure;
+pub mod outcome;
 pub mod prepare;
 pub mod reference;
 pub mod report;
+pub mod runner;
 pub mod series;
-pub mod stability;
-pub mod summary;
-pub mod sweep;
+pub mod study;
 pub mod translate;
 pub mod verify;
 pub mod vtk;

@@ -57,6 +57,15 @@ impl Series {
         }
         Ok(Series { columns, rows })
     }
+
+    /// Writes the whole series as CSV.
+    pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {
+        let mut w = SeriesWriter::create(path, &self.columns)?;
+        for r in &self.rows {
+            w.write(r)?;
+        }
+        w.flush()
+    }
 }
 
 /// Writes series rows to a CSV file as they come, so that a run that stops early keeps what it
@@ -101,11 +110,7 @@ mod tests {
         let mut s = Series::new(&["t", "overlap"]);
         s.rows.push(vec![0.0, -2.0e-6]);
         s.rows.push(vec![1.0e-7, 0.1 + 0.2]);
-        let mut w = SeriesWriter::create(&path, &s.columns).unwrap();
-        for r in &s.rows {
-            w.write(r).unwrap();
-        }
-        w.flush().unwrap();
+        s.write_csv(&path).unwrap();
         assert_eq!(Series::read_csv(&path).unwrap(), s);
         assert_eq!(s.column("overlap").unwrap()[1], 0.1 + 0.2);
     }

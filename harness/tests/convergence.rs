@@ -7,7 +7,6 @@
 mod common;
 
 use harness::reference::collision::references;
-use harness::verify::measured;
 
 /// Errors of `quantity` against its closed-form reference at t_c/n for each n.
 fn errors(case: &str, quantity: &str, divisions: &[f64]) -> (Vec<f64>, Vec<f64>) {
@@ -24,7 +23,7 @@ fn errors(case: &str, quantity: &str, divisions: &[f64]) -> (Vec<f64>, Vec<f64>)
     for n in divisions {
         let dt = tc / n;
         let s = common::run(&common::with_dt(&base, dt));
-        let err = (measured(&s, quantity).unwrap() - reference).abs() / reference;
+        let err = (s.get(quantity).unwrap() - reference).abs() / reference;
         println!("{case} {quantity} dt = t_c/{n}: error {err:.3e}");
         dts.push(dt);
         errs.push(err);

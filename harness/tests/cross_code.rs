@@ -5,20 +5,17 @@
 
 mod common;
 
-use harness::backend::{external, external_codes, on_path, ExternalCode, RunStatus};
+use harness::backend::{external_codes, Code, RunStatus};
 use harness::case::build;
-use harness::summary::Summary;
-use harness::verify::in_ci;
+use harness::case::schema::Parameter;
+use harness::outcome::{in_ci, Summary};
 
-fn code(name: &str) -> Option<&'static dyn ExternalCode> {
+fn code(name: &str) -> Option<&'static dyn Code> {
     let c = external_codes().into_iter().find(|c| c.name() == name)?;
-    if on_path(c.binary()) {
+    let Err(install) = c.installed() else {
         return Some(c);
-    }
-    let line = format!(
-        "{name} is not installed; install it with: {}",
-        external::install_command(c)
-    );
+    };
+    let line = format!("{name} is not installed; install it with: {install}");
     assert!(!in_ci(), "{line}");
     eprintln!("NOT INSTALLED: {line}: skipping its cross-code checks");
     None
@@ -30,7 +27,7 @@ fn run(name: &str, case: &str) -> Option<(Summary, Summary)> {
     let engine = common::run(&case);
     let built = build::build(&case).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    match external::run(c, &case, &built, dir.path(), external::DEFAULT_TIMEOUT) {
+    match c.run(&case, &built, dir.path()) {
         RunStatus::Finished(s) => Some((engine, *s)),
         other => panic!("{name} on {}: {other:?}", case.name()),
     }
@@ -135,7 +132,7 @@ fn oblique_impact_with_friction() {
 /// LIGGGHTS and LAMMPS too.
 #[test]
 fn stability_boundary_in_liggghts_and_lammps() {
-    let codes: Vec<&dyn ExternalCode> = ["liggghts", "lammps"]
+    let codes: Vec<&dyn Code> = ["liggghts", "lammps"]
         .iter()
         .filter_map(|n| code(n))
         .collect();
@@ -144,9 +141,9 @@ fn stability_boundary_in_liggghts_and_lammps() {
     }
     let path = common::root().join("cases/stability/resting-linear.toml");
     let out = tempfile::tempdir().unwrap();
-    let r = harness::stability::sweep(
+    let r = harness::study::stability::sweep(
         &path,
-        "dt_omega",
+        Parameter::DtOmega,
         &[1.9, 1.98, 2.02, 2.1],
         &codes,
         out.path(),

@@ -5,7 +5,6 @@
 
 mod common;
 
-use harness::verify::measured;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -38,7 +37,7 @@ fn engine_reproduces_liggghts_and_lammps_to_the_printed_digits() {
         let case = common::with_dt(&common::shipped(&run.case), run.dt);
         let summary = common::run(&case);
         for (quantity, expected) in &run.values {
-            let got = measured(&summary, quantity).expect("known quantity");
+            let got = summary.get(quantity).expect("known quantity");
             let line = format!(
                 "{} dt={:e} {quantity}: engine {got:.7e}, {} {expected:e}",
                 run.case, run.dt, run.codes

@@ -3,8 +3,9 @@
 
 mod common;
 
+use harness::outcome::in_ci;
 use harness::report;
-use harness::verify::{in_ci, verify_path, VerifyReport};
+use harness::verify::{self, verify_path};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -22,7 +23,7 @@ fn engine_report(dir: &Path) -> PathBuf {
         .iter()
         .map(|c| verify_path(&common::root().join(format!("cases/{c}.toml")), dir, &[]))
         .collect();
-    let report = VerifyReport::from_verdicts(verdicts);
+    let report = verify::report(verdicts, &[]);
     std::fs::write(
         dir.join("verify.json"),
         serde_json::to_string_pretty(&report).unwrap(),

@@ -4,7 +4,9 @@
 mod common;
 
 use harness::case::load::discover;
-use harness::verify::{table, verify_path};
+use harness::outcome::CaseStatus;
+use harness::report::text::table;
+use harness::verify::verify_path;
 
 #[test]
 fn verify_table_of_the_collision_cases() {
@@ -15,7 +17,7 @@ fn verify_table_of_the_collision_cases() {
             verdicts.push(verify_path(&path, out.path(), &[]));
         }
     }
-    assert!(verdicts.iter().all(|v| v.status == "pass"));
+    assert!(verdicts.iter().all(|v| v.status == CaseStatus::Pass));
     insta::assert_snapshot!(table(&verdicts));
 }
 
@@ -26,7 +28,7 @@ fn luding_loop_series_at_fixed_points() {
     let out = tempfile::tempdir().unwrap();
     let path = common::root().join("cases/luding/loop.toml");
     let verdict = verify_path(&path, out.path(), &[]);
-    assert_eq!(verdict.status, "pass", "{:?}", verdict.message);
+    assert_eq!(verdict.status, CaseStatus::Pass, "{:?}", verdict.message);
     let series =
         harness::series::Series::read_csv(&verdict.out_dir.join("engine/series.csv")).unwrap();
     let (t, d, f) = (

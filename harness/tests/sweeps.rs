@@ -2,8 +2,9 @@
 
 mod common;
 
-use harness::stability;
-use harness::sweep;
+use harness::case::schema::Parameter;
+use harness::outcome::SweepReport;
+use harness::study::{dt_sweep as sweep, stability};
 
 /// The linear law at fixed stiffness becomes unstable where Δt·ω crosses 2, as velocity
 /// Verlet's amplification factor predicts.
@@ -11,8 +12,15 @@ use harness::sweep;
 fn linear_stability_boundary_sits_at_dt_omega_2() {
     let out = tempfile::tempdir().unwrap();
     let case = common::root().join("cases/stability/resting-linear.toml");
-    let r = stability::sweep(&case, "dt_omega", &[1.9, 1.98, 2.02, 2.1], &[], out.path()).unwrap();
-    let classes: Vec<&str> = r.runs.iter().map(|x| x.class.as_str()).collect();
+    let r = stability::sweep(
+        &case,
+        Parameter::DtOmega,
+        &[1.9, 1.98, 2.02, 2.1],
+        &[],
+        out.path(),
+    )
+    .unwrap();
+    let classes: Vec<&str> = r.runs.iter().map(|x| x.class.word()).collect();
     assert_eq!(
         classes,
         ["stable", "stable", "unstable", "unstable"],
@@ -37,7 +45,7 @@ fn dt_sweep_orders_match_the_scheme() {
         &out.path().join("linear"),
     )
     .unwrap();
-    let order = |r: &sweep::SweepReport, q: &str| {
+    let order = |r: &SweepReport, q: &str| {
         r.orders
             .iter()
             .find(|o| o.code == "engine" && o.quantity == q)

@@ -8,6 +8,11 @@
 //! the sphere into the wall is n = −n_w, the overlap is δ = r_a − (x_a − p)·n_w and
 //! δ̇ = (v_a − v_w)·n, with v_w the wall's velocity.
 //!
+//! **Range.** A law may act before the bodies touch, up to a gap of `range` [m] (see
+//! [`crate::contact::normal::NormalForce::range`]): the kinematics exist while δ > −range, so
+//! the overlap of a contact can be negative. For the laws that act only in contact, range = 0
+//! and a contact is δ > 0.
+//!
 //! **Contact point.** The contact point lies in the middle of the overlap, at the distance
 //! r − δ/2 from each centre along ±n (LIGGGHTS's convention, for walls too; LAMMPS uses r). The
 //! relative velocity of a's contact point against b's is
@@ -15,18 +20,18 @@
 //! v_t = v_rel − (v_rel·n)·n. These are computed on demand, so a law without friction never pays
 //! for them.
 
-use crate::real::{cast3, Real};
+use super::real::{cast3, Real};
 use crate::wall::PlaneWall;
 use crate::Vec3;
 use nalgebra::Vector3;
 
 /// The kinematics of one contact at the current positions and velocities, in the laws'
-/// floating-point type S (computed in f64, see [`crate::real`]).
+/// floating-point type S (computed in f64, see [`crate::contact::real`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactKinematics<S: Real = f64> {
     /// Unit normal from body a to body b.
     pub normal: Vector3<S>,
-    /// Overlap δ > 0 [m].
+    /// Overlap δ [m]: positive in contact, above −range for a law that acts at a distance.
     pub overlap: S,
     /// Approach speed δ̇ = dδ/dt [m/s], positive while approaching.
     pub approach_speed: S,
@@ -157,19 +162,19 @@ pub struct BodyState<'a> {
     pub radius: f64,
 }
 
-/// Sphere–sphere kinematics, or `None` when the spheres do not overlap.
+/// Sphere–sphere kinematics, or `None` when the spheres are farther apart than r_a + r_b + range.
 #[inline(always)]
-pub fn sphere_sphere(a: BodyState<'_>, b: BodyState<'_>) -> Option<ContactKinematics> {
+pub fn sphere_sphere(a: BodyState<'_>, b: BodyState<'_>, range: f64) -> Option<ContactKinematics> {
     let (xa, xb, ra, rb) = (a.position, b.position, a.radius, b.radius);
     let d = xb - xa;
     let dist2 = d.norm_squared();
-    let reach = ra + rb;
+    let reach = ra + rb + range;
     if dist2 >= reach * reach {
         return None;
     }
     let dist = dist2.sqrt();
     let normal = d / dist;
-    let overlap = reach - dist;
+    let overlap = (ra + rb) - dist;
     Some(ContactKinematics {
         normal,
         overlap,
@@ -183,11 +188,11 @@ pub fn sphere_sphere(a: BodyState<'_>, b: BodyState<'_>) -> Option<ContactKinema
     })
 }
 
-/// Sphere–wall kinematics, or `None` when the sphere does not touch the wall.
+/// Sphere–wall kinematics, or `None` when the sphere is farther from the wall than r + range.
 #[inline(always)]
-pub fn sphere_wall(a: BodyState<'_>, wall: &PlaneWall) -> Option<ContactKinematics> {
+pub fn sphere_wall(a: BodyState<'_>, wall: &PlaneWall, range: f64) -> Option<ContactKinematics> {
     let overlap = a.radius - wall.distance(a.position);
-    if overlap <= 0.0 {
+    if overlap <= -range {
         return None;
     }
     let normal = -wall.normal;
@@ -224,6 +229,7 @@ mod tests {
                 &w,
                 5.0e-4,
             ),
+            0.0,
         )
         .unwrap();
         assert_eq!(k.normal, Vec3::new(1.0, 0.0, 0.0));
@@ -233,7 +239,12 @@ mod tests {
         assert!((k.arm_a - 4.0e-4).abs() < 1e-18);
         let z = Vec3::zeros();
         let far = Vec3::new(1.0, 0.0, 0.0);
-        assert!(sphere_sphere(body(&z, &z, &z, 0.5), body(&far, &z, &z, 0.5)).is_none());
+        assert!(sphere_sphere(body(&z, &z, &z, 0.5), body(&far, &z, &z, 0.5), 0.0).is_none());
+        // Within a law's range the pair interacts at a negative overlap.
+        let near = Vec3::new(1.1, 0.0, 0.0);
+        let gap = sphere_sphere(body(&z, &z, &z, 0.5), body(&near, &z, &z, 0.5), 0.2).unwrap();
+        assert!((gap.overlap + 0.1).abs() < 1e-15);
+        assert!(sphere_sphere(body(&z, &z, &z, 0.5), body(&near, &z, &z, 0.5), 0.05).is_none());
     }
 
     #[test]
@@ -248,6 +259,7 @@ mod tests {
                 5.0e-4,
             ),
             &floor,
+            0.0,
         )
         .unwrap();
         assert_eq!(k.normal, Vec3::new(0.0, 0.0, -1.0));
@@ -259,6 +271,12 @@ mod tests {
             (vt - Vec3::new(-100.0 * 4.5e-4, 0.0, 0.0)).norm() < 1e-15,
             "{vt}"
         );
+        let above = Vec3::new(0.0, 0.0, 6.0e-4);
+        let still = Vec3::zeros();
+        let body_above = body(&above, &still, &spin, 5.0e-4);
+        assert!(sphere_wall(body_above, &floor, 0.0).is_none());
+        let k = sphere_wall(body_above, &floor, 2.0e-4).unwrap();
+        assert!((k.overlap + 1.0e-4).abs() < 1e-18);
     }
 
     fn body<'a>(x: &'a Vec3, v: &'a Vec3, w: &'a Vec3, r: f64) -> BodyState<'a> {

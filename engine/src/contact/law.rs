@@ -1,19 +1,21 @@
 //! The composition of a contact law from its parts.
 //!
 //! A law is a normal part `N` and three friction parts, sliding `T`, rolling `R` and torsion
-//! `O`, each either a real part or [`Off`], plus an option that forbids attractive normal
-//! forces. The parts are generic parameters and the option is a const generic, so a run picks
-//! its whole law once (see [`crate::simulation::with_law`]) and the compiler removes what is
-//! off: a part that is off has no history, no code and no branch per contact.
+//! `O`, plus an option that forbids attractive normal forces. The parts are generic
+//! parameters, so a run picks its whole law once ([`crate::contact::select::with_law`]) and the
+//! compiler removes a part that is [`Off`]: no history, no code and no branch per contact.
 //!
 //! The force-clamping option mirrors LIGGGHTS `limitForce on` and LAMMPS `limit_damping`: the
 //! total normal force is max(f_n, 0), so a damped contact ends when the force reaches zero
-//! (Schwager & Pöschel 2007; physics.md §4.2), not when the overlap does.
+//! (Schwager & Pöschel 2007; physics.md §4.2), not when the overlap does. It is a flag read
+//! once per contact: the branch always goes the same way in a run, and criterion measures it
+//! at the cost of the const generic it replaced (README, "The contact model").
 
+use super::context::ContactContext;
+use super::friction::{FrictionPart, Off};
 use super::geometry::{ContactKinematics, PairProperties};
 use super::normal::NormalForce;
-use super::tangential::{FrictionPart, Off};
-use crate::real::{cast3, Real};
+use super::real::{cast3, Real};
 use nalgebra::Vector3;
 
 /// The result of one contact evaluation, in the laws' type S.
@@ -46,13 +48,21 @@ pub trait Law: Send + Sync {
     /// Per-contact history, created at first touch and dropped when the contact ends.
     type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
 
-    /// Evaluates the contact; only called while the bodies overlap.
+    /// Evaluates the contact; only called while the bodies interact (δ > −range).
     fn evaluate(
         &self,
         kin: &ContactKinematics,
         pair: &PairProperties,
+        context: &ContactContext<'_>,
         history: &mut Self::History,
     ) -> ContactForce;
+
+    /// The gap [m] up to which the law acts before the bodies touch; 0 for a contact law.
+    fn range(&self) -> f64;
+
+    /// The history as seen with the pair's bodies swapped: the neighbour list orders a pair by
+    /// its current indices, which change when particles are reordered.
+    fn swap_bodies(history: &mut Self::History);
 
     /// The normal contact stiffness dF/dδ [N/m] at overlap δ, for time-step advice.
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64;
@@ -72,11 +82,13 @@ pub struct ContactHistory<HN, HT, HR, HO> {
 
 /// A law composed of a normal part, three friction parts and the attractive-force option.
 #[derive(Clone, Debug)]
-pub struct ContactLaw<N, T = Off, R = Off, O = Off, const NON_NEGATIVE: bool = false> {
+pub struct ContactLaw<N, T = Off, R = Off, O = Off> {
     pub normal: N,
     pub sliding: T,
     pub rolling: R,
     pub torsion: O,
+    /// Clamp the total normal force at zero.
+    pub non_negative: bool,
 }
 
 impl<N> ContactLaw<N> {
@@ -87,11 +99,12 @@ impl<N> ContactLaw<N> {
             sliding: Off,
             rolling: Off,
             torsion: Off,
+            non_negative: false,
         }
     }
 }
 
-impl<N, T, R, O, const NON_NEGATIVE: bool> Law for ContactLaw<N, T, R, O, NON_NEGATIVE>
+impl<N, T, R, O> Law for ContactLaw<N, T, R, O>
 where
     N: NormalForce,
     T: FrictionPart<N::Real>,
@@ -105,16 +118,21 @@ where
         &self,
         kin: &ContactKinematics,
         pair: &PairProperties,
+        context: &ContactContext<'_>,
         history: &mut Self::History,
     ) -> ContactForce {
         // In f64 the casts are the identity; in f32 the law runs on rounded kinematics.
         let kin = N::Real::kinematics(kin);
         let pair = N::Real::pair(pair);
         let zero = N::Real::of(0.0);
-        let mut f_n =
-            self.normal
-                .force(&pair, kin.overlap, kin.approach_speed, &mut history.normal);
-        if NON_NEGATIVE && f_n < zero {
+        let mut f_n = self.normal.force(
+            &pair,
+            kin.overlap,
+            kin.approach_speed,
+            context,
+            &mut history.normal,
+        );
+        if self.non_negative && f_n < zero {
             f_n = zero;
         }
         let mut out = ContactForce {
@@ -127,13 +145,25 @@ where
             return N::Real::widen(out);
         }
         let load = self.normal.friction_load(f_n, kin.overlap);
+        let h = history;
         self.sliding
-            .apply(&kin, &pair, load, &mut history.sliding, &mut out);
+            .apply(&kin, &pair, load, context, &mut h.sliding, &mut out);
         self.rolling
-            .apply(&kin, &pair, load, &mut history.rolling, &mut out);
+            .apply(&kin, &pair, load, context, &mut h.rolling, &mut out);
         self.torsion
-            .apply(&kin, &pair, load, &mut history.torsion, &mut out);
+            .apply(&kin, &pair, load, context, &mut h.torsion, &mut out);
         N::Real::widen(out)
+    }
+
+    fn range(&self) -> f64 {
+        self.normal.range()
+    }
+
+    fn swap_bodies(h: &mut Self::History) {
+        N::swap_bodies(&mut h.normal);
+        T::swap_bodies(&mut h.sliding);
+        R::swap_bodies(&mut h.rolling);
+        O::swap_bodies(&mut h.torsion);
     }
 
     fn stiffness(&self, pair: &PairProperties, overlap: f64) -> f64 {
@@ -148,37 +178,122 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::context::StepContext;
+    use crate::contact::friction::TorsionResistance;
+    use crate::contact::friction::{CoulombParams, RollingResistance, SlidingFriction};
+    use crate::contact::geometry::{sphere_sphere, BodyState};
     use crate::contact::normal::LinearSpringDashpot;
     use crate::Vec3;
 
-    #[test]
-    fn clamping_removes_only_attractive_forces() {
-        let normal = LinearSpringDashpot::<f64>::with_damping(1000.0, 1.0);
-        let kin = ContactKinematics::normal_only(Vec3::new(1.0, 0.0, 0.0), 1.0e-5, -1.0);
-        let pair = PairProperties {
+    fn pair() -> PairProperties {
+        PairProperties {
             reduced_mass: 1.0,
             reduced_radius: 1.0,
             partner_a: 0,
             partner_b: 0,
             frictionless: false,
+        }
+    }
+
+    #[test]
+    fn clamping_removes_only_attractive_forces() {
+        let normal = LinearSpringDashpot::<f64>::with_damping(1000.0, 1.0);
+        let kin = ContactKinematics::normal_only(Vec3::new(1.0, 0.0, 0.0), 1.0e-5, -1.0);
+        let step = StepContext::at(0.0, 1e-6);
+        let ctx = ContactContext {
+            step: &step,
+            a: 0,
+            b: Some(1),
         };
         let mut h = ContactHistory::default();
-        let free = ContactLaw::normal_only(normal).evaluate(&kin, &pair, &mut h);
-        let clamped = ContactLaw::<_, Off, Off, Off, true> {
-            normal,
-            sliding: Off,
-            rolling: Off,
-            torsion: Off,
+        let free = ContactLaw::normal_only(normal).evaluate(&kin, &pair(), &ctx, &mut h);
+        let clamped = ContactLaw {
+            non_negative: true,
+            ..ContactLaw::normal_only(normal)
         };
-        let c = clamped.evaluate(&kin, &pair, &mut h);
+        let c = clamped.evaluate(&kin, &pair(), &ctx, &mut h);
         assert!((free.normal_force - (0.01 - 1.0)).abs() < 1e-15);
         // Attractive force acts on a towards b, i.e. along +n.
         assert!(free.force_on_a.x > 0.0);
         assert_eq!(c.normal_force, 0.0);
         assert_eq!(c.force_on_a, Vec3::zeros());
         let pushing = ContactKinematics::normal_only(Vec3::new(1.0, 0.0, 0.0), 1.0e-5, 0.0);
-        let r = clamped.evaluate(&pushing, &pair, &mut h);
+        let r = clamped.evaluate(&pushing, &pair(), &ctx, &mut h);
         assert_eq!(r.normal_force, 0.01);
         assert_eq!(r.force_on_a, Vec3::new(-0.01, 0.0, 0.0));
+    }
+
+    /// Evaluating a pair as (b, a) with the history swapped gives the force on a negated and
+    /// the torques exchanged, bit for bit, step after step: what lets the neighbour list order a
+    /// pair either way.
+    #[test]
+    fn a_swapped_pair_with_swapped_history_is_the_mirror_image() {
+        let spring = |k: f64, mu: f64| {
+            CoulombParams {
+                stiffness: k,
+                damping: 1.0e-4,
+                mu_static: mu,
+                mu_dynamic: Some(0.8 * mu),
+            }
+            .spring()
+        };
+        let law = ContactLaw {
+            normal: LinearSpringDashpot::<f64>::with_damping(1000.0, 1e-3),
+            sliding: SlidingFriction {
+                spring: spring(285.7, 0.5),
+            },
+            rolling: RollingResistance {
+                spring: spring(100.0, 0.1),
+            },
+            torsion: TorsionResistance {
+                spring: spring(100.0, 0.1),
+            },
+            non_negative: false,
+        };
+        let step = StepContext::at(0.0, 1e-5);
+        let ab = ContactContext {
+            step: &step,
+            a: 0,
+            b: Some(1),
+        };
+        let ba = ContactContext {
+            step: &step,
+            a: 1,
+            b: Some(0),
+        };
+        let (mut h, mut g) = (ContactHistory::default(), ContactHistory::default());
+        fn body<'a>(x: &'a Vec3, v: &'a Vec3, w: &'a Vec3, r: f64) -> BodyState<'a> {
+            BodyState {
+                position: x,
+                velocity: v,
+                spin: w,
+                radius: r,
+            }
+        }
+        for k in 0..50 {
+            let s = k as f64;
+            let xa = Vec3::new(0.0, 1e-6 * s, 0.0);
+            let xb = Vec3::new(9.99e-4, 2e-5, 1e-5 * s.sin());
+            let va = Vec3::new(0.1, 0.3 * s.cos(), -0.2);
+            let vb = Vec3::new(-0.1, 0.05, 0.1 * s.sin());
+            let wa = Vec3::new(300.0, -200.0 * s.cos(), 50.0);
+            let wb = Vec3::new(-100.0, 40.0, 500.0 * s.sin());
+            let (ra, rb) = (5.0e-4, 5.1e-4);
+            let kab = sphere_sphere(body(&xa, &va, &wa, ra), body(&xb, &vb, &wb, rb), 0.0).unwrap();
+            let kba = sphere_sphere(body(&xb, &vb, &wb, rb), body(&xa, &va, &wa, ra), 0.0).unwrap();
+            let f = law.evaluate(&kab, &pair(), &ab, &mut h);
+            let m = law.evaluate(&kba, &pair(), &ba, &mut g);
+            assert_eq!(m.force_on_a, -f.force_on_a, "step {k}");
+            assert_eq!(m.torque_on_a, f.torque_on_b, "step {k}");
+            assert_eq!(m.torque_on_b, f.torque_on_a, "step {k}");
+            let mut swapped = h;
+            swap(&law, &mut swapped);
+            assert_eq!(swapped, g, "step {k}");
+        }
+        assert!(h.sliding.sliding || h.rolling.sliding, "the test must slip");
+    }
+
+    fn swap<L: Law>(_: &L, h: &mut L::History) {
+        L::swap_bodies(h);
     }
 }

@@ -10,7 +10,8 @@
 //! Fourth order for smooth forces; a contact's force is not smooth at its start and end, so a
 //! DEM collision does not reach that order (Kruggel-Emden et al. 2008; physics.md §5).
 
-use crate::state::ParticleState;
+use super::{symplectic_euler, Integrator, KickReport};
+use crate::state::{permute, ParticleState};
 use crate::Vec3;
 
 const ALPHA: [f64; 5] = [19.0 / 120.0, 0.75, 1.0, 0.5, 1.0 / 12.0];
@@ -81,6 +82,25 @@ impl GearState {
             self.w[0][i] += ALPHA[2] * e;
             self.w[1][i] += ALPHA[3] * e;
             self.w[2][i] += ALPHA[4] * e;
+        }
+    }
+}
+
+impl Integrator for GearState {
+    fn before_forces(&mut self, s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {
+        self.predict(s, dt, reference)
+    }
+
+    fn after_forces(&mut self, s: &mut ParticleState, dt: f64) -> KickReport {
+        self.correct(s, dt);
+        symplectic_euler::report(s)
+    }
+
+    fn permute(&mut self, order: &[usize]) {
+        if self.initialised {
+            for v in self.x.iter_mut().chain(self.w.iter_mut()) {
+                permute(v, order);
+            }
         }
     }
 }

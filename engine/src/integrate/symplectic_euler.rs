@@ -2,12 +2,26 @@
 //! same for ω. One pass over the particles per step instead of velocity Verlet's two, first
 //! order in Δt. The forces at x_{n+1} see v_{n+1}.
 
-use super::verlet::KickReport;
+use super::{Integrator, KickReport};
 use crate::state::ParticleState;
 use crate::Vec3;
 use rayon::prelude::*;
 
 const MIN_CHUNK: usize = 1024;
+
+/// Symplectic Euler as an [`Integrator`]: everything happens before the forces.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SymplecticEuler;
+
+impl Integrator for SymplecticEuler {
+    fn before_forces(&mut self, s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {
+        kick_drift(s, dt, reference)
+    }
+
+    fn after_forces(&mut self, s: &mut ParticleState, _dt: f64) -> KickReport {
+        report(s)
+    }
+}
 
 /// The kick and drift; returns the largest squared displacement since `reference`.
 pub fn kick_drift(s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {

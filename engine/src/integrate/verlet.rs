@@ -15,6 +15,7 @@
 //! in Δt: the measured restitution converges as O(η·Δt), while an undamped contact converges as
 //! O(Δt²).
 
+use super::{Integrator, KickReport};
 use crate::state::ParticleState;
 use crate::Vec3;
 use rayon::prelude::*;
@@ -22,46 +23,17 @@ use rayon::prelude::*;
 /// Arrays shorter than this are not split across threads.
 const MIN_CHUNK: usize = 1024;
 
-/// What the second half kick saw.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KickReport {
-    /// Whether every position, velocity and angular velocity is finite.
-    pub finite: bool,
-    /// Total linear momentum Σ m·v after the kick [kg·m/s].
-    pub momentum: Vec3,
-}
+/// Velocity Verlet as an [`Integrator`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct VelocityVerlet;
 
-/// Whether nine components are finite: their sum is, unless one is NaN or infinite (or the
-/// numbers are near f64::MAX, which is unstable anyway). One branch instead of nine.
-#[inline(always)]
-pub fn all_finite(x: &Vec3, v: &Vec3, w: &Vec3) -> bool {
-    (x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z).is_finite()
-}
-
-impl KickReport {
-    /// The report of one particle at x with velocities v, ω and mass m.
-    #[inline(always)]
-    pub fn of(x: &Vec3, v: &Vec3, w: &Vec3, m: f64) -> Self {
-        KickReport {
-            finite: all_finite(x, v, w),
-            momentum: m * *v,
-        }
+impl Integrator for VelocityVerlet {
+    fn before_forces(&mut self, s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {
+        kick_drift(s, dt, reference)
     }
 
-    /// The report of no particles.
-    pub fn identity() -> Self {
-        KickReport {
-            finite: true,
-            momentum: Vec3::zeros(),
-        }
-    }
-
-    /// Two reports combined.
-    pub fn merge(a: Self, b: Self) -> Self {
-        KickReport {
-            finite: a.finite && b.finite,
-            momentum: a.momentum + b.momentum,
-        }
+    fn after_forces(&mut self, s: &mut ParticleState, dt: f64) -> KickReport {
+        kick(s, dt)
     }
 }
 

@@ -1,8 +1,10 @@
-//! The Verlet list: candidate pairs within r_i + r_j + skin, found through the cell list.
+//! The Verlet list: candidate pairs within r_i + r_j + range + skin, found through the cell list
+//! (range is the contact law's reach beyond touching, 0 for a contact law).
 //!
 //! Besides the pairs (i < j, sorted by i then j) it keeps, for each particle, the list of the
-//! pair slots it takes part in (`incidence`), so that per-particle force sums can run in parallel
-//! and in a fixed order: results do not depend on the number of threads.
+//! pair slots it takes part in (`incidence`), ordered by the partner's id, so that per-particle
+//! force sums run in parallel and in a fixed order: results depend neither on the number of
+//! threads nor on the order of the particles in memory.
 
 use super::CellList;
 use crate::Vec3;
@@ -13,10 +15,13 @@ use rayon::prelude::*;
 pub struct NeighborList {
     /// The skin distance [m] added to the contact reach.
     pub skin: f64,
+    /// The contact law's range [m]: how far beyond touching a pair interacts.
+    pub range: f64,
     /// Candidate pairs (i, j), i < j, sorted.
     pub pairs: Vec<[u32; 2]>,
     /// `incidence[incidence_start[i]..incidence_start[i+1]]` are entries 2·pair + side, where side
-    /// is 0 when particle i is the pair's first body and 1 when it is the second.
+    /// is 0 when particle i is the pair's first body and 1 when it is the second, ordered by the
+    /// partner's id.
     pub incidence_start: Vec<u32>,
     pub incidence: Vec<u32>,
     /// Number of rebuilds so far.
@@ -26,10 +31,16 @@ pub struct NeighborList {
 }
 
 impl NeighborList {
-    /// An empty list with the given skin [m].
+    /// An empty list with the given skin [m], for a contact law (range 0).
     pub fn new(skin: f64) -> Self {
+        Self::with_range(skin, 0.0)
+    }
+
+    /// An empty list with the given skin and law range [m].
+    pub fn with_range(skin: f64, range: f64) -> Self {
         NeighborList {
             skin,
+            range,
             ..Default::default()
         }
     }
@@ -57,12 +68,13 @@ impl NeighborList {
         &self.reference
     }
 
-    /// Rebuilds the pair list for the given positions and radii.
-    pub fn build(&mut self, positions: &[Vec3], radii: &[f64]) {
+    /// Rebuilds the pair list for the given positions, radii and particle ids.
+    pub fn build(&mut self, positions: &[Vec3], radii: &[f64], ids: &[u32]) {
         let r_max = radii.iter().copied().fold(0.0, f64::max);
-        self.cells.build(positions, 2.0 * r_max + self.skin);
+        // With range 0 the sums below are the exact contact-law reach, r_i + r_j + skin.
+        let skin = self.range + self.skin;
+        self.cells.build(positions, 2.0 * r_max + skin);
         let cells = &self.cells;
-        let skin = self.skin;
         let per_particle: Vec<Vec<u32>> = positions
             .par_iter()
             .enumerate()
@@ -87,13 +99,13 @@ impl NeighborList {
         for (i, near) in per_particle.iter().enumerate() {
             self.pairs.extend(near.iter().map(|&j| [i as u32, j]));
         }
-        self.build_incidence(positions.len());
+        self.build_incidence(positions.len(), ids);
         self.reference.clear();
         self.reference.extend_from_slice(positions);
         self.rebuilds += 1;
     }
 
-    fn build_incidence(&mut self, n: usize) {
+    fn build_incidence(&mut self, n: usize, ids: &[u32]) {
         self.incidence_start.clear();
         self.incidence_start.resize(n + 1, 0);
         for [i, j] in &self.pairs {
@@ -112,6 +124,14 @@ impl NeighborList {
                 self.incidence[*slot as usize] = 2 * p as u32 + side;
                 *slot += 1;
             }
+        }
+        // In pair order, a particle's entries are by partner index; by id they are the same order
+        // until particles are reordered (then the sort does the work).
+        let pairs = &self.pairs;
+        let partner = |e: &u32| ids[pairs[(e / 2) as usize][(1 - e % 2) as usize] as usize];
+        for i in 0..n {
+            let (a, b) = (self.incidence_start[i], self.incidence_start[i + 1]);
+            self.incidence[a as usize..b as usize].sort_unstable_by_key(partner);
         }
     }
 
@@ -142,7 +162,8 @@ mod tests {
             .collect();
         let radii: Vec<f64> = (0..n).map(|_| 4.0e-4 + 6.0e-4 * rnd()).collect();
         let mut list = NeighborList::new(2.0e-4);
-        list.build(&positions, &radii);
+        let ids: Vec<u32> = (0..n as u32).collect();
+        list.build(&positions, &radii, &ids);
         let mut brute = Vec::new();
         for i in 0..n {
             for j in i + 1..n {
@@ -160,6 +181,22 @@ mod tests {
             }
         }
         assert!(!list.needs_rebuild(&positions));
+        // A law's range widens the reach as the skin does.
+        let mut ranged = NeighborList::with_range(1.0e-4, 1.0e-4);
+        ranged.build(&positions, &radii, &ids);
+        assert_eq!(ranged.pairs, brute);
+        // With other ids, each particle's entries follow its partners' ids.
+        let reversed: Vec<u32> = (0..n as u32).rev().collect();
+        let mut by_id = NeighborList::new(2.0e-4);
+        by_id.build(&positions, &radii, &reversed);
+        for i in 0..n {
+            let partners: Vec<u32> = by_id
+                .incident(i)
+                .iter()
+                .map(|e| reversed[by_id.pairs[(e / 2) as usize][(1 - e % 2) as usize] as usize])
+                .collect();
+            assert!(partners.windows(2).all(|w| w[0] < w[1]), "particle {i}");
+        }
         let mut moved = positions.clone();
         moved[7].x += 1.01e-4;
         assert!(list.needs_rebuild(&moved));

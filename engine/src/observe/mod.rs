@@ -2,6 +2,10 @@
 //!
 //! The engine calls [`Observer::observe`] once after the initial force evaluation (step 0) and
 //! once after every step. The view borrows the engine's arrays; nothing is copied.
+//!
+//! Arrays are indexed by the particles' current order; `state.id` gives each particle's stable
+//! id. The order is the scene's own unless the simulation was reordered
+//! (`Simulation::reorder` in the simulation module).
 
 pub mod energy;
 pub mod stress;
@@ -10,7 +14,7 @@ use crate::state::ParticleState;
 use crate::wall::PlaneWall;
 use crate::Vec3;
 
-/// The outcome of a sphere–sphere candidate pair at the last force evaluation.
+/// The outcome of a candidate pair (or a particle–wall pair) at the last force evaluation.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PairResult {
     /// Force on the pair's first body [N]; the second body gets its negative.
@@ -20,8 +24,22 @@ pub struct PairResult {
     pub torque_on_b: Vec3,
     /// f_n [N], positive when repulsive.
     pub normal_force: f64,
-    /// δ [m]; zero when the pair does not touch.
+    /// δ [m]; zero when the pair does not interact.
     pub overlap: f64,
+    /// Whether the pair interacts: it touches, or is within the law's range.
+    pub active: bool,
+}
+
+impl PairResult {
+    /// The same result seen with the two bodies swapped.
+    pub fn swapped(self) -> Self {
+        PairResult {
+            force_on_a: -self.force_on_a,
+            torque_on_a: self.torque_on_b,
+            torque_on_b: self.torque_on_a,
+            ..self
+        }
+    }
 }
 
 /// The second body of a contact.
@@ -71,13 +89,14 @@ pub struct StepView<'a> {
 }
 
 impl StepView<'_> {
-    /// Every contact that touches now: sphere–sphere first, then sphere–wall.
+    /// Every contact that interacts now (touches, or is within the law's range):
+    /// sphere–sphere first, then sphere–wall.
     pub fn contacts(&self) -> impl Iterator<Item = ContactRecord> + '_ {
         let pairs = self
             .pairs
             .iter()
             .zip(self.pair_results)
-            .filter(|(_, r)| r.overlap > 0.0)
+            .filter(|(_, r)| r.active)
             .map(|([a, b], r)| ContactRecord {
                 a: *a as usize,
                 b: Body::Particle(*b as usize),
@@ -88,7 +107,7 @@ impl StepView<'_> {
         let walls = (0..self.state.len()).flat_map(move |i| {
             (0..self.walls.len()).filter_map(move |w| {
                 let r = &self.wall_results[i * self.wall_stride + w];
-                (r.overlap > 0.0).then_some(ContactRecord {
+                r.active.then_some(ContactRecord {
                     a: i,
                     b: Body::Wall(w),
                     overlap: r.overlap,

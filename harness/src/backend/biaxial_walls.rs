@@ -9,7 +9,8 @@
 use crate::case::build::BuiltCase;
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::series::Series;
-use engine::wall_control::{WallControl, WallMotion};
+use engine::contact::{LawSpec, NormalModel};
+use engine::wall::{WallControl, WallMotion};
 use engine::Vec3;
 
 /// The moving walls of a biaxial scene.
@@ -39,11 +40,11 @@ impl MovingWalls {
         let (pressure, mass, damping, area_pairs) =
             match &scene.wall_controls[geometry.lateral_wall] {
                 WallControl::Stress(s) => {
-                    if !matches!(s.pressure, engine::wall_control::Pressure::Constant(_)) {
+                    if !matches!(s.pressure, engine::wall::Pressure::Constant(_)) {
                         return Err("the scripts take a constant pressure only".into());
                     }
                     let pairs = match &s.area {
-                        engine::wall_control::WallArea::Spans { pairs, .. } => pairs.clone(),
+                        engine::wall::WallArea::Spans { pairs, .. } => pairs.clone(),
                         _ => return Err("the scripts take a box-face area only".into()),
                     };
                     (s.pressure.at(0.0), s.mass, s.damping, pairs)
@@ -114,5 +115,19 @@ impl MovingWalls {
             return Err("no wall rows".into());
         }
         Ok(series)
+    }
+}
+
+/// k [N/m] and γ [kg/s] of a linear law with an absolute damping (or none): what the biaxial
+/// decks map; a per-pair calibrated γ differs between the pairs of a polydisperse packing.
+pub fn absolute_linear(law: &LawSpec, deck: &str) -> Result<(f64, f64), String> {
+    match law.normal {
+        NormalModel::Linear(p) if p.restitution.is_none() => {
+            Ok((p.stiffness, p.damping.unwrap_or(0.0)))
+        }
+        _ => Err(format!(
+            "{deck} maps the linear law with an absolute damping (a per-pair calibrated γ \
+             differs between the pairs of a polydisperse packing)"
+        )),
     }
 }

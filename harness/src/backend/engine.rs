@@ -1,14 +1,14 @@
 //! The built-in engine as a backend: runs a case in-process and writes its series and summary.
 
 use super::engine_biaxial::BiaxialRecorder;
-use super::RunStatus;
+use super::{Code, RunStatus};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::measure::collision::{self, TwoBodies};
 use crate::measure::motion;
+use crate::outcome::{BulkSummary, Failure, Summary};
 use crate::series::{Series, SeriesWriter};
-use crate::summary::{BulkSummary, Summary};
 use engine::observe::{Body, Observer, StepView};
 use engine::simulation::{self, RunError};
 use engine::Vec3;
@@ -166,6 +166,39 @@ impl Observer for Recorder {
     }
 }
 
+/// The engine as a [`Code`]: every kind of case, in-process.
+pub struct Engine;
+
+impl Code for Engine {
+    fn name(&self) -> &'static str {
+        "engine"
+    }
+
+    fn installed(&self) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn version(&self) -> Option<String> {
+        Some(format!("dembench {}", env!("CARGO_PKG_VERSION")))
+    }
+
+    fn runs_kind(&self, _kind: CaseKind) -> Result<(), &'static str> {
+        Ok(())
+    }
+
+    fn supports(&self, _case: &Case, _built: &BuiltCase) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn run(&self, case: &Case, built: &BuiltCase, out: &Path) -> RunStatus {
+        run(case, built, out).unwrap_or_else(|message| RunStatus::Failed {
+            failure: Failure::Io,
+            message,
+            log: out.join("engine"),
+        })
+    }
+}
+
 /// Runs a built case in the engine, writing `out/engine/series.csv` and `summary.json`.
 pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, String> {
     let dir = out.join("engine");
@@ -187,11 +220,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     let series_path = dir.join("series.csv");
     let writer = SeriesWriter::create(&series_path, &columns)
         .map_err(|e| format!("{}: {e}", series_path.display()))?;
-    let every = case.file.output.every.unwrap_or(match kind {
-        CaseKind::Bulk | CaseKind::Biaxial => (scene.steps / 400).max(1),
-        CaseKind::Motion => (scene.steps / 4000).max(1),
-        _ => 1,
-    });
+    let every = super::series_every(case, scene.steps);
     let progress = (std::io::stderr().is_terminal() && scene.steps >= 20_000).then(|| {
         let p = ProgressBar::new(scene.steps);
         p.set_style(
@@ -204,7 +233,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     });
     let mut recorder = Recorder {
         kind,
-        every: every.max(1),
+        every,
         series: Series {
             columns,
             rows: Vec::new(),
@@ -246,11 +275,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         Ok(stats) => stats,
         Err(RunError::Unstable(i)) => {
             let log = dir.join("error.txt");
-            let origin = built
-                .origins
-                .get(i_particle(&i))
-                .cloned()
-                .unwrap_or_default();
+            let origin = built.origins.get(i.particle()).cloned().unwrap_or_default();
             let message = format!(
                 "{i} [{origin}; dt = {:e} s{}]; the series up to the failure is in {}",
                 scene.dt,
@@ -261,7 +286,11 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
                 series_path.display()
             );
             std::fs::write(&log, format!("{message}\n")).map_err(|e| e.to_string())?;
-            return Ok(RunStatus::Failed { message, log });
+            return Ok(RunStatus::Failed {
+                failure: Failure::Unstable,
+                message,
+                log,
+            });
         }
         Err(e @ RunError::InvalidScene(_)) => return Err(e.to_string()),
     };
@@ -292,6 +321,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             Ok(RunStatus::Finished(Box::new(summary)))
         }
         Err(message) => Ok(RunStatus::Failed {
+            failure: Failure::Unreadable,
             message: format!("cannot measure the run: {message}"),
             log: series_path,
         }),
@@ -382,7 +412,7 @@ pub fn summarize(
         case: case.name().to_string(),
         code: code.into(),
         kind,
-        model: case.file.contact.normal.model().into(),
+        model: case.file.contact.normal.name().into(),
         limit_force: case.file.contact.normal.limit_force(),
         dt: scene.dt,
         steps: scene.steps,
@@ -473,13 +503,9 @@ fn run_loop(case: &Case, built: &BuiltCase, dir: &Path) -> Result<RunStatus, Str
             .collect(),
     };
     let series_path = dir.join("series.csv");
-    let written = SeriesWriter::create(&series_path, &series.columns).and_then(|mut w| {
-        for r in &series.rows {
-            w.write(r)?;
-        }
-        w.flush()
-    });
-    written.map_err(|e| format!("{}: {e}", series_path.display()))?;
+    series
+        .write_csv(&series_path)
+        .map_err(|e| format!("{}: {e}", series_path.display()))?;
     let timing = Timing {
         wall_seconds: wall,
         cpu_seconds: cpu,
@@ -494,15 +520,6 @@ fn run_loop(case: &Case, built: &BuiltCase, dir: &Path) -> Result<RunStatus, Str
 
 /// Column names of a loop series.
 pub const LOOP_COLUMNS: [&str; 4] = ["t", "overlap", "overlap_rate", "normal_force"];
-
-fn i_particle(i: &engine::stability::Instability) -> usize {
-    use engine::stability::Instability::*;
-    match i {
-        NonFinite { particle, .. }
-        | ExcessiveOverlap { particle, .. }
-        | EnergyGrowth { particle, .. } => *particle,
-    }
-}
 
 /// Writes `summary.json` into a code's directory.
 pub fn write_summary(dir: &Path, summary: &Summary) -> Result<PathBuf, String> {

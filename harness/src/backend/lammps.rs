@@ -12,12 +12,14 @@
 //! LAMMPS puts the contact point at r, not r − δ/2 (liggghts-lammps.md §6.3): spins after an
 //! oblique impact differ from the engine's by about δ/(2r).
 
-use super::{lammps_family as family, ExternalCode};
+use super::{lammps_family as family, CaseWriter, ExternalCode};
 use crate::case::build::BuiltCase;
-use crate::case::Case;
+use crate::case::{Case, CaseKind};
 use crate::series::Series;
 use crate::translate;
-use engine::simulation::{LinearDamping, NormalSpec, Scene};
+use engine::contact::normal::{HertzParams, LinearDamping};
+use engine::contact::NormalModel;
+use engine::simulation::Scene;
 use std::fmt::Write;
 use std::path::Path;
 use std::process::Command;
@@ -29,7 +31,8 @@ pub struct Lammps;
 fn model(scene: &Scene, a: usize, b: usize) -> String {
     let law = &scene.law;
     let mut m = match law.normal {
-        NormalSpec::Linear { stiffness, damping } => {
+        NormalModel::Linear(p) => {
+            let (stiffness, damping) = (p.stiffness, p.damping_kind());
             let kind = if matches!(damping, LinearDamping::Absolute(_)) {
                 "velocity"
             } else {
@@ -38,7 +41,7 @@ fn model(scene: &Scene, a: usize, b: usize) -> String {
             let g = family::linear_damping(scene, stiffness, damping, a, b);
             format!("hooke {stiffness:?} {g:?} damping {kind}")
         }
-        NormalSpec::Hertz { restitution } => {
+        NormalModel::Hertz(HertzParams { restitution, .. }) => {
             // Wall–wall type pairs have no atoms; they only need a finite number.
             let kn = Some(4.0 / 3.0 * family::type_modulus(scene, a, b))
                 .filter(|k| k.is_finite())
@@ -51,9 +54,10 @@ fn model(scene: &Scene, a: usize, b: usize) -> String {
                 _ => format!("hertz {kn:?} 0.0 damping viscoelastic"),
             }
         }
-        NormalSpec::Luding { .. } => "unsupported".into(),
+        // Rejected by `Deck::supports`.
+        _ => "unsupported".into(),
     };
-    match law.sliding {
+    match law.sliding() {
         Some(t) => {
             let _ = write!(
                 m,
@@ -63,7 +67,7 @@ fn model(scene: &Scene, a: usize, b: usize) -> String {
         }
         None => m.push_str(" tangential linear_nohistory 0.0 0.0"),
     }
-    if law.non_negative {
+    if law.normal.limit_force() {
         m.push_str(" limit_damping");
     }
     m
@@ -114,6 +118,38 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
     d + &family::tail(case, scene, false)
 }
 
+/// The deck of a collision or bulk case: `pair_style granular` and `fix wall/gran` planes.
+pub struct Deck;
+
+impl CaseWriter for Deck {
+    fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
+        family::supports(case, built)?;
+        let scene = &built.scene;
+        match scene.law.normal {
+            NormalModel::Linear(_) | NormalModel::Hertz(_) => {}
+            NormalModel::Luding(_) => return Err("LAMMPS has no Luding plastic law".into()),
+            other => return Err(format!("the {} law is not mapped to LAMMPS", other.name())),
+        }
+        let materials: std::collections::BTreeSet<_> = scene.particles.material.iter().collect();
+        if !scene.walls.is_empty() && materials.len() > 1 {
+            return Err(
+                "a LAMMPS wall takes one set of coefficients; the case has several \
+                        particle materials"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+
+    fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
+        family::prepare(&built.scene, deck(case, &built.scene), dir)
+    }
+
+    fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+        family::parse(case, built, dir)
+    }
+}
+
 impl ExternalCode for Lammps {
     fn name(&self) -> &'static str {
         "lammps"
@@ -132,36 +168,20 @@ impl ExternalCode for Lammps {
             .or_else(|| family::version_line("lmp", &["-h"], "LAMMPS"))
     }
 
-    fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
-        family::supports(case, built)?;
-        if case.file.case.kind == crate::case::CaseKind::Biaxial {
-            return Err(
+    fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
+        match kind {
+            CaseKind::Collision | CaseKind::Bulk => Ok(&Deck),
+            CaseKind::Biaxial => Err(
                 "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
-                 or shear)"
-                    .into(),
-            );
+                 or shear)",
+            ),
+            CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
+            CaseKind::Motion => Err(family::MOTION_NOT_MAPPED),
         }
-        let scene = &built.scene;
-        if let NormalSpec::Luding { .. } = scene.law.normal {
-            return Err("LAMMPS has no Luding plastic law".into());
-        }
-        let materials: std::collections::BTreeSet<_> = scene.particles.material.iter().collect();
-        if !scene.walls.is_empty() && materials.len() > 1 {
-            return Err("a LAMMPS wall takes one set of coefficients; the case has several particle materials".into());
-        }
-        Ok(())
     }
 
-    fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        family::prepare(&built.scene, deck(case, &built.scene), dir)
-    }
-
-    fn command(&self, _dir: &Path) -> Command {
+    fn command(&self) -> Command {
         family::command("lmp")
-    }
-
-    fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
-        family::parse(case, built, dir)
     }
 
     fn loop_seconds(&self, dir: &Path) -> Option<f64> {

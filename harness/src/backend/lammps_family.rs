@@ -10,7 +10,9 @@ use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
 use crate::translate;
-use engine::simulation::{LinearDamping, NormalSpec, Scene};
+use engine::contact::normal::LinearDamping;
+use engine::contact::NormalModel;
+use engine::simulation::Scene;
 use engine::Vec3;
 use std::fmt::Write;
 use std::path::Path;
@@ -24,23 +26,23 @@ pub fn axis_plane(normal: &Vec3, point: &Vec3) -> Option<(usize, f64, f64)> {
     })
 }
 
-/// The representability checks LIGGGHTS and LAMMPS share.
-pub fn supports(case: &Case, built: &BuiltCase) -> Result<(), String> {
-    let f = &case.file;
+/// Why a code runs no loop case: the overlap path is prescribed, not integrated.
+pub const LOOPS_ENGINE_ONLY: &str = "prescribed-overlap loops are engine-only";
+
+/// Why a code runs no motion case yet.
+pub const MOTION_NOT_MAPPED: &str = "motion cases are not mapped to this code yet";
+
+/// The representability checks LIGGGHTS and LAMMPS share (YADE too, but for its friction).
+pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
     let law = &built.scene.law;
     if built.scene.dimension == engine::dimension::Dimension::Two {
         return Err("2D discs are engine-only here (not mapped to a 2D deck)".into());
     }
-    match f.case.kind {
-        CaseKind::Collision | CaseKind::Bulk | CaseKind::Biaxial => {}
-        CaseKind::Loop => return Err("prescribed-overlap loops are engine-only".into()),
-        CaseKind::Motion => return Err("motion cases are not mapped to this code yet".into()),
-    }
     if law.rolling.is_some() || law.torsion.is_some() {
         return Err("Luding's rolling and torsion springs are not mapped to this code".into());
     }
-    if let Some(t) = law.sliding {
-        if t.mu_static != t.mu_dynamic {
+    if let Some(t) = law.sliding() {
+        if t.mu_static != t.mu_dynamic() {
             return Err("the code has one friction coefficient; μ_s ≠ μ_d".into());
         }
         if t.damping != 0.0 {
@@ -50,7 +52,7 @@ pub fn supports(case: &Case, built: &BuiltCase) -> Result<(), String> {
                     .into(),
             );
         }
-        if !matches!(law.normal, NormalSpec::Linear { .. }) {
+        if !matches!(law.normal, NormalModel::Linear(_)) {
             return Err("sliding friction is mapped with the linear normal law only".into());
         }
     }
@@ -59,12 +61,10 @@ pub fn supports(case: &Case, built: &BuiltCase) -> Result<(), String> {
             return Err(format!("wall '{}' is not axis-aligned", w.name));
         }
     }
-    if let NormalSpec::Linear {
-        damping: LinearDamping::Restitution(_),
-        ..
-    } = law.normal
-    {
-        one_mass_per_type(&built.scene)?;
+    if let NormalModel::Linear(p) = law.normal {
+        if let LinearDamping::Restitution(_) = p.damping_kind() {
+            one_mass_per_type(&built.scene)?;
+        }
     }
     Ok(())
 }
@@ -152,7 +152,7 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             d.push_str("thermo_modify   norm no\n");
         }
         _ => {
-            let every = case.file.output.every.unwrap_or(1);
+            let every = super::series_every(case, scene.steps);
             let _ = writeln!(
                 d,
                 "dump            d1 all custom {every} dump.txt {}",

@@ -9,11 +9,13 @@
 //!
 //! LIGGGHTS uses the contact point at r − δ/2, like the engine (liggghts-lammps.md §6.3).
 
-use super::{lammps_family as family, ExternalCode};
+use super::{lammps_family as family, liggghts_biaxial, CaseWriter, ExternalCode};
 use crate::case::build::BuiltCase;
-use crate::case::Case;
+use crate::case::{Case, CaseKind};
 use crate::series::Series;
-use engine::simulation::{LinearDamping, NormalSpec, Scene};
+use engine::contact::normal::{HertzParams, LinearDamping};
+use engine::contact::NormalModel;
+use engine::simulation::Scene;
 use std::fmt::Write;
 use std::path::Path;
 use std::process::Command;
@@ -58,11 +60,12 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
     );
     d.push_str("neigh_modify    delay 0 every 1 check yes\n");
     let (kt, mu) = law
-        .sliding
+        .sliding()
         .map_or((0.0, 0.0), |t| (t.stiffness, t.mu_static));
     let mut options = String::new();
     let model = match law.normal {
-        NormalSpec::Linear { stiffness, damping } => {
+        NormalModel::Linear(p) => {
+            let (stiffness, damping) = (p.stiffness, p.damping_kind());
             let absolute = matches!(damping, LinearDamping::Absolute(_));
             d += &per_pair("p1", "kn", n, |_, _| stiffness);
             d += &per_pair("p2", "kt", n, |_, _| kt);
@@ -80,7 +83,7 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
             }
             "hooke/stiffness"
         }
-        NormalSpec::Hertz { restitution } => {
+        NormalModel::Hertz(HertzParams { restitution, .. }) => {
             let e: Vec<f64> = (0..n)
                 .map(|k| match scene.compliances[k] {
                     Some(c) if c > 0.0 => (1.0 - 0.09) / c,
@@ -99,16 +102,17 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
             });
             "hertz"
         }
-        NormalSpec::Luding { .. } => "unsupported",
+        // Rejected by `Deck::supports`.
+        _ => "unsupported",
     };
     d += &per_pair("p9", "coefficientFriction", n, |_, _| mu);
-    let tangential = if law.sliding.is_some() {
+    let tangential = if law.sliding().is_some() {
         "history"
     } else {
         "no_history"
     };
     options.push_str(" tangential_damping off");
-    if law.non_negative {
+    if law.normal.limit_force() {
         options.push_str(" limitForce on");
     }
     let _ = writeln!(
@@ -128,6 +132,36 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
     d + &family::tail(case, scene, true)
 }
 
+/// The deck of a collision or bulk case: primitive walls, one `pair_style gran`.
+pub struct Deck;
+
+impl CaseWriter for Deck {
+    fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
+        family::supports(case, built)?;
+        match built.scene.law.normal {
+            NormalModel::Luding(_) => Err(
+                "Luding's law is not mapped to LIGGGHTS (its hooke/hysteresis model has another \
+                 parametrisation)"
+                    .into(),
+            ),
+            // The deck writes ν = 0.3 and E = 0.91/compliance, which keeps each compliance.
+            NormalModel::Hertz(_) | NormalModel::Linear(_) => Ok(()),
+            other => Err(format!(
+                "the {} law is not mapped to LIGGGHTS",
+                other.name()
+            )),
+        }
+    }
+
+    fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
+        family::prepare(&built.scene, deck(case, &built.scene), dir)
+    }
+
+    fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+        family::parse(case, built, dir)
+    }
+}
+
 impl ExternalCode for Liggghts {
     fn name(&self) -> &'static str {
         "liggghts"
@@ -145,47 +179,21 @@ impl ExternalCode for Liggghts {
         family::version_line("liggghts", &["-h"], "LIGGGHTS")
     }
 
-    fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
-        family::supports(case, built)?;
-        if case.file.case.kind == crate::case::CaseKind::Biaxial {
-            return super::liggghts_biaxial::supports(built);
-        }
-        match built.scene.law.normal {
-            NormalSpec::Luding { .. } => Err(
-                "Luding's law is not mapped to LIGGGHTS (its hooke/hysteresis model has another \
-                 parametrisation)"
-                    .into(),
-            ),
-            NormalSpec::Hertz { .. } => {
-                // The deck writes ν = 0.3 and E = 0.91/compliance, which keeps each compliance.
-                Ok(())
-            }
-            NormalSpec::Linear { .. } => Ok(()),
+    fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
+        match kind {
+            CaseKind::Collision | CaseKind::Bulk => Ok(&Deck),
+            CaseKind::Biaxial => Ok(&liggghts_biaxial::Deck),
+            CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
+            CaseKind::Motion => Err(family::MOTION_NOT_MAPPED),
         }
     }
 
-    fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        if case.file.case.kind == crate::case::CaseKind::Biaxial {
-            let every = super::yade::biaxial_every(case, built);
-            return super::liggghts_biaxial::prepare(built, every, dir);
-        }
-        family::prepare(&built.scene, deck(case, &built.scene), dir)
-    }
-
-    fn command(&self, _dir: &Path) -> Command {
+    fn command(&self) -> Command {
         // `-screen none` crashes the servo wall module (it prints to a null screen): keep the
         // screen output in a file.
         let mut c = Command::new("liggghts");
         c.args(["-in", "in.deck", "-log", "log.txt", "-screen", "screen.txt"]);
         c
-    }
-
-    fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
-        if case.file.case.kind == crate::case::CaseKind::Biaxial {
-            let rows = super::liggghts_biaxial::rows(dir)?;
-            return super::biaxial_walls::MovingWalls::of(built)?.series(built, &rows);
-        }
-        family::parse(case, built, dir)
     }
 
     fn loop_seconds(&self, dir: &Path) -> Option<f64> {

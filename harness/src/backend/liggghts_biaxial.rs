@@ -16,10 +16,13 @@
 //!   `every` steps to `walls.txt`: F_ID[1..3] is a plate's force, F_ID[7..9] its reference point,
 //!   which moves with the plate (mesh module stress) and is the servo's centre of mass.
 
+use super::biaxial_walls::absolute_linear;
 use super::biaxial_walls::MovingWalls;
 use super::data_file;
+use super::CaseWriter;
 use crate::case::build::BuiltCase;
-use engine::simulation::{LinearDamping, NormalSpec};
+use crate::case::Case;
+use crate::series::Series;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -73,6 +76,24 @@ fn plate(name: &str, axis: usize, c: f64, lo: [f64; 3], hi: [f64; 3]) -> String 
     )
 }
 
+/// The LIGGGHTS writer of a biaxial case.
+pub struct Deck;
+
+impl CaseWriter for Deck {
+    fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
+        super::lammps_family::supports(case, built)?;
+        supports(built)
+    }
+
+    fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
+        prepare(built, super::series_every(case, built.scene.steps), dir)
+    }
+
+    fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+        MovingWalls::of(built)?.series(built, &rows(dir)?)
+    }
+}
+
 /// Writes `in.deck`, `particles.data`, `axial.stl` and `lateral.stl` into `dir`.
 pub fn prepare(built: &BuiltCase, every: u64, dir: &Path) -> Result<(), String> {
     let deck = deck(built, every, dir)?;
@@ -85,34 +106,17 @@ pub fn prepare(built: &BuiltCase, every: u64, dir: &Path) -> Result<(), String> 
 /// Checks that the case maps; the same checks `prepare` makes.
 pub fn supports(built: &BuiltCase) -> Result<(), String> {
     MovingWalls::of(built)?;
-    match built.scene.law.normal {
-        NormalSpec::Linear {
-            damping: LinearDamping::Absolute(_) | LinearDamping::None,
-            ..
-        } => Ok(()),
-        _ => Err(
-            "the LIGGGHTS biaxial deck maps the linear law with an absolute damping (a \
-             per-pair calibrated γ differs between the pairs of a polydisperse packing)"
-                .into(),
-        ),
-    }
+    absolute_linear(&built.scene.law, "the LIGGGHTS biaxial deck").map(|_| ())
 }
 
 fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
     supports(built)?;
     let scene = &built.scene;
     let walls = MovingWalls::of(built)?;
-    let (stiffness, gamma) = match scene.law.normal {
-        NormalSpec::Linear {
-            stiffness,
-            damping: LinearDamping::Absolute(g),
-        } => (stiffness, g),
-        NormalSpec::Linear { stiffness, .. } => (stiffness, 0.0),
-        _ => unreachable!("checked by supports"),
-    };
+    let (stiffness, gamma) = absolute_linear(&scene.law, "the LIGGGHTS biaxial deck")?;
     let (kt, mu) = scene
         .law
-        .sliding
+        .sliding()
         .map_or((0.0, 0.0), |t| (t.stiffness, t.mu_static));
     let s = &scene.particles;
     let r_max = s.radius.iter().copied().fold(0.0, f64::max);
@@ -185,13 +189,13 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
             0.0
         }
     });
-    let tangential = if scene.law.sliding.is_some() {
+    let tangential = if scene.law.sliding().is_some() {
         "history"
     } else {
         "no_history"
     };
     let mut options = String::from(" absolute_damping on tangential_damping off");
-    if scene.law.non_negative {
+    if scene.law.normal.limit_force() {
         options.push_str(" limitForce on");
     }
     let model = format!("model hooke/stiffness tangential {tangential}");
@@ -235,20 +239,18 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
         .count();
     let (kp, ki) = servo_gains(walls.pressure * area_at(0.0), on_wall, stiffness, gamma, dt);
     let (disp, duration) = match walls.axial_motion {
-        engine::wall_control::WallMotion::Cosine {
+        engine::wall::WallMotion::Cosine {
             displacement,
             duration,
         } => (displacement, duration),
-        engine::wall_control::WallMotion::Ramp { velocity, duration } => {
-            (velocity * duration, duration)
-        }
+        engine::wall::WallMotion::Ramp { velocity, duration } => (velocity * duration, duration),
     };
     // A(t) = Π spans, the axial span shrinking by s(t).
     let s_of_t = match walls.axial_motion {
-        engine::wall_control::WallMotion::Cosine { .. } => format!(
+        engine::wall::WallMotion::Cosine { .. } => format!(
             "(0.5*{disp:?}*(1.0-cos(PI*(step*{dt:?}<{duration:?})*step*{dt:?}/{duration:?}+PI*(step*{dt:?}>={duration:?}))))"
         ),
-        engine::wall_control::WallMotion::Ramp { velocity, duration } => format!(
+        engine::wall::WallMotion::Ramp { velocity, duration } => format!(
             "({velocity:?}*((step*{dt:?}<{duration:?})*step*{dt:?}+(step*{dt:?}>={duration:?})*{duration:?}))"
         ),
     };
@@ -286,11 +288,11 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
         axis_vec[2],
     );
     let speed = match walls.axial_motion {
-        engine::wall_control::WallMotion::Cosine { .. } => format!(
+        engine::wall::WallMotion::Cosine { .. } => format!(
             "{:?}*0.5*{disp:?}*(PI/{duration:?})*sin((PI/{duration:?})*(step-0.5)*{dt:?})*((step-0.5)*{dt:?}<={duration:?})",
             walls.axial_sign
         ),
-        engine::wall_control::WallMotion::Ramp { velocity, duration } => format!(
+        engine::wall::WallMotion::Ramp { velocity, duration } => format!(
             "{:?}*{velocity:?}*((step-0.5)*{dt:?}<{duration:?})",
             walls.axial_sign
         ),

@@ -1,10 +1,19 @@
-//! Backends run a case in one code and leave `series.csv` and `summary.json` under
-//! `DIR/<code>/`, beside the generated inputs and the logs, so a run can be repeated by hand.
+//! The codes a case runs in, behind one trait: [`Code`]. The engine runs in-process
+//! ([`engine`]); LIGGGHTS, LAMMPS and YADE run as subprocesses ([`external`]) from inputs their
+//! writers generate, and are parsed back into the same series. Every code leaves `series.csv`
+//! and `summary.json` under `DIR/<code>/`, beside its generated inputs and logs, so that a run
+//! can be repeated by hand.
 //!
-//! - [`engine`]: the built-in engine, in-process.
-//! - [`liggghts`], [`lammps`], [`yade`]: the external codes, as subprocesses
-//!   ([`external`] runs them), from decks written by [`data_file`] and the backends themselves,
-//!   parsed back through [`dump`].
+//! - [`engine`]: the built-in engine; [`engine_biaxial`] its biaxial recorder.
+//! - [`external`]: the subprocess runner, and [`ExternalCode`] / [`CaseWriter`], what an external
+//!   code declares: per case kind, the writer of its input, or why it has none.
+//! - [`liggghts`], [`lammps`], [`yade`]: the external codes; [`lammps_family`] what LIGGGHTS and
+//!   LAMMPS share, [`data_file`] their data file, [`dump`] their output.
+//! - [`liggghts_biaxial`], [`yade_biaxial`], [`biaxial_walls`]: the biaxial box in the external
+//!   codes.
+//!
+//! Adding a fifth code is one file here (an [`ExternalCode`] and its writers), its mappings in
+//! `translate/`, and a line in [`codes`].
 
 pub mod biaxial_walls;
 pub mod data_file;
@@ -19,20 +28,24 @@ pub mod liggghts_biaxial;
 pub mod yade;
 pub mod yade_biaxial;
 
+pub use external::{CaseWriter, ExternalCode};
+
 use crate::case::build::BuiltCase;
-use crate::case::Case;
-use crate::series::Series;
-use crate::summary::Summary;
+use crate::case::{Case, CaseKind};
+use crate::outcome::{CodeStatus, Failure, Summary};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// The outcome of running a case in one code.
 #[derive(Debug)]
 pub enum RunStatus {
     /// The run finished; its summary is here.
     Finished(Box<Summary>),
-    /// The run stopped: unstable, crashed, timed out or unparsable. `log` is where to look.
-    Failed { message: String, log: PathBuf },
+    /// The run stopped: unstable, crashed, timed out or unreadable. `log` is where to look.
+    Failed {
+        failure: Failure,
+        message: String,
+        log: PathBuf,
+    },
     /// The code cannot represent the case.
     Unsupported(String),
     /// The code is not installed here.
@@ -40,57 +53,50 @@ pub enum RunStatus {
 }
 
 impl RunStatus {
-    /// A one-word status: finished, failed, unsupported, not-installed.
-    pub fn word(&self) -> &'static str {
+    pub fn status(&self) -> CodeStatus {
         match self {
-            RunStatus::Finished(_) => "finished",
-            RunStatus::Failed { .. } => "failed",
-            RunStatus::Unsupported(_) => "unsupported",
-            RunStatus::NotInstalled { .. } => "not-installed",
+            RunStatus::Finished(_) => CodeStatus::Finished,
+            RunStatus::Failed { .. } => CodeStatus::Failed,
+            RunStatus::Unsupported(_) => CodeStatus::Unsupported,
+            RunStatus::NotInstalled { .. } => CodeStatus::NotInstalled,
         }
     }
 }
 
-/// An external code: how to detect it, what it can represent, how to write its input, run it
-/// and read its output.
-pub trait ExternalCode: Sync {
-    /// The code's name, also its output directory: `liggghts`, `lammps`, `yade`.
+/// A code that runs cases: the engine, or an external code.
+pub trait Code: Sync {
+    /// The code's name, also its output directory: `engine`, `liggghts`, `lammps`, `yade`.
     fn name(&self) -> &'static str;
-    /// The Debian package that provides it.
-    fn package(&self) -> &'static str;
-    /// The binary looked up on PATH.
-    fn binary(&self) -> &'static str;
+    /// `Err` with the install command when the code is not on this machine.
+    fn installed(&self) -> Result<(), String>;
     /// The version line, when the code runs.
     fn version(&self) -> Option<String>;
+    /// Whether the code runs this kind of case at all, or why not.
+    fn runs_kind(&self, kind: CaseKind) -> Result<(), &'static str>;
     /// `Ok` when the code can represent the case, or the reason it cannot.
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String>;
-    /// Writes the code's input files into `dir`.
-    fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String>;
-    /// The command that runs the prepared input in `dir` (the working directory is set by the
-    /// caller).
-    fn command(&self, dir: &Path) -> Command;
-    /// Reads the code's output in `dir` into a series in the common schema.
-    fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String>;
-    /// The log file a user should read when something goes wrong.
-    fn log(&self, dir: &Path) -> PathBuf {
-        dir.join("log.txt")
-    }
-    /// Seconds of the code's own main loop, from its log, when it reports one.
-    fn loop_seconds(&self, _dir: &Path) -> Option<f64> {
-        None
-    }
+    /// Runs the case, writing into `out/<name>/`.
+    fn run(&self, case: &Case, built: &BuiltCase, out: &Path) -> RunStatus;
 }
 
-/// Every external code dembench knows.
-pub fn external_codes() -> Vec<&'static dyn ExternalCode> {
-    vec![&liggghts::Liggghts, &lammps::Lammps, &yade::Yade]
+/// Every code dembench knows, the engine first.
+pub fn codes() -> Vec<&'static dyn Code> {
+    vec![
+        &engine::Engine,
+        &liggghts::Liggghts,
+        &lammps::Lammps,
+        &yade::Yade,
+    ]
+}
+
+/// Every code but the engine.
+pub fn external_codes() -> Vec<&'static dyn Code> {
+    codes().into_iter().skip(1).collect()
 }
 
 /// The names of every code, the engine first.
 pub fn all_code_names() -> Vec<&'static str> {
-    let mut v = vec!["engine"];
-    v.extend(external_codes().iter().map(|c| c.name()));
-    v
+    codes().iter().map(|c| c.name()).collect()
 }
 
 /// Whether a binary is on PATH.
@@ -101,4 +107,18 @@ pub fn on_path(binary: &str) -> bool {
             p.is_file()
         })
     })
+}
+
+/// Steps between the rows of a case's series: `[output] every`, else every step for a
+/// two-body case, 1/400 of the run for bulk and biaxial cases, 1/4000 for a motion case.
+pub fn series_every(case: &Case, steps: u64) -> u64 {
+    case.file
+        .output
+        .every
+        .unwrap_or(match case.file.case.kind {
+            CaseKind::Bulk | CaseKind::Biaxial => (steps / 400).max(1),
+            CaseKind::Motion => (steps / 4000).max(1),
+            _ => 1,
+        })
+        .max(1)
 }

@@ -17,13 +17,15 @@
 //! dashpot used; the trajectory is the engine's velocity Verlet trajectory.
 
 use super::dump::{self, Atom, Frame};
-use super::{lammps_family as family, ExternalCode};
+use super::{lammps_family as family, CaseWriter, ExternalCode};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
 use crate::translate;
+use engine::contact::normal::{HertzParams, LinearDamping, LudingParams};
+use engine::contact::NormalModel;
 use engine::material::reduced_mass;
-use engine::simulation::{LinearDamping, NormalSpec, Scene};
+use engine::simulation::Scene;
 use engine::Vec3;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -51,34 +53,37 @@ fn pair_damping(scene: &Scene, stiffness: f64, damping: LinearDamping) -> f64 {
 fn material(scene: &Scene, k: usize, density: f64) -> String {
     let law = &scene.law;
     let (kt, mu) = law
-        .sliding
+        .sliding()
         .map_or((0.0, 0.0), |t| (t.stiffness, t.mu_static));
     let angle = translate::yade_friction_angle(mu);
     match law.normal {
-        NormalSpec::Linear { stiffness, damping } => {
+        NormalModel::Linear(p) => {
+            let (stiffness, damping) = (p.stiffness, p.damping_kind());
             let (kn, cn) = translate::yade_viscel(stiffness, pair_damping(scene, stiffness, damping));
             format!(
                 "ViscElMat(kn={kn:?}, cn={cn:?}, ks={:?}, cs=0.0, density={density:?}, frictionAngle={angle:?})",
                 2.0 * kt
             )
         }
-        NormalSpec::Hertz { .. } => {
+        NormalModel::Hertz(_) => {
             let young = match scene.compliances[k] {
                 Some(c) if c > 0.0 => 0.91 / c,
                 _ => 1.0e30,
             };
             format!("FrictMat(young={young:?}, poisson=0.3, density={density:?}, frictionAngle=0.0)")
         }
-        NormalSpec::Luding {
+        NormalModel::Luding(LudingParams {
             k1,
             k2_max,
             kc,
             phi_f,
             damping,
             ..
-        } => format!(
+        }) => format!(
             "LudingMat(k1={k1:?}, kp={k2_max:?}, kc={kc:?}, PhiF={phi_f:?}, G0={damping:?}, ks=0.0, density={density:?}, frictionAngle=0.0)"
         ),
+        // Rejected by `Script::supports`.
+        _ => "unsupported".into(),
     }
 }
 
@@ -124,11 +129,11 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         );
     }
     let (ip2, law2) = match law.normal {
-        NormalSpec::Linear { .. } => (
+        NormalModel::Linear(_) => (
             "Ip2_ViscElMat_ViscElMat_ViscElPhys()".to_string(),
             "Law2_ScGeom_ViscElPhys_Basic()",
         ),
-        NormalSpec::Hertz { restitution } => (
+        NormalModel::Hertz(HertzParams { restitution, .. }) => (
             match restitution {
                 Some(e) if e < 1.0 => format!(
                     "Ip2_FrictMat_FrictMat_MindlinPhys(en=MatchMaker(algo='val', val={e:?}))"
@@ -137,16 +142,18 @@ pub fn script(case: &Case, scene: &Scene) -> String {
             },
             "Law2_ScGeom_MindlinPhys_Mindlin()",
         ),
-        NormalSpec::Luding { .. } => (
+        NormalModel::Luding(_) => (
             "Ip2_LudingMat_LudingMat_LudingPhys()".to_string(),
             "Law2_ScGeom_LudingPhys_Basic()",
         ),
+        // Rejected by `Script::supports`.
+        _ => ("unsupported".to_string(), "unsupported"),
     };
     let g = scene.gravity;
     let r_max = s.radius.iter().copied().fold(0.0, f64::max);
     let (every, record) = match case.file.case.kind {
         CaseKind::Bulk => ((scene.steps / 20).max(1), "bulk"),
-        _ => (case.file.output.every.unwrap_or(1), "bodies"),
+        _ => (super::series_every(case, scene.steps), "bodies"),
     };
     let _ = write!(
         py,
@@ -181,74 +188,61 @@ pub fn script(case: &Case, scene: &Scene) -> String {
     py
 }
 
+/// What a YADE script writes: its rows and the seconds of its main loop.
 #[derive(serde::Deserialize)]
-struct Rows {
-    kind: String,
-    rows: Vec<Vec<f64>>,
-    loop_seconds: f64,
+pub struct Rows {
+    pub kind: String,
+    pub rows: Vec<Vec<f64>>,
+    pub loop_seconds: f64,
 }
 
-fn read_rows(dir: &Path) -> Result<Rows, String> {
+/// Reads `rows.json`.
+pub fn read_rows(dir: &Path) -> Result<Rows, String> {
     let path = dir.join("rows.json");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-impl ExternalCode for Yade {
-    fn name(&self) -> &'static str {
-        "yade"
+/// What every YADE script needs of the case: spheres, one friction coefficient, axis-aligned
+/// walls.
+pub fn supports_friction(built: &BuiltCase) -> Result<(), String> {
+    let scene = &built.scene;
+    let law = &scene.law;
+    if scene.dimension == engine::dimension::Dimension::Two {
+        return Err("YADE has no discs: 2D cases are engine-only".into());
     }
-
-    fn package(&self) -> &'static str {
-        "yade"
+    if law.rolling.is_some() || law.torsion.is_some() {
+        return Err("YADE's Luding law has no rolling or torsion resistance".into());
     }
-
-    fn binary(&self) -> &'static str {
-        "yade"
+    if let Some(t) = law.sliding() {
+        if t.mu_static != t.mu_dynamic() || t.damping != 0.0 {
+            return Err("YADE friction has one coefficient and no tangential dashpot here".into());
+        }
     }
-
-    fn version(&self) -> Option<String> {
-        let out = Command::new("yade").arg("--version").output().ok()?;
-        let text = String::from_utf8_lossy(&out.stdout).into_owned();
-        text.lines()
-            .map(str::trim)
-            .find(|l| l.starts_with("Yade"))
-            .map(str::to_string)
+    for w in &scene.walls {
+        if family::axis_plane(&w.normal, &w.point).is_none() {
+            return Err(format!("wall '{}' is not axis-aligned", w.name));
+        }
     }
+    Ok(())
+}
 
+/// The script of a collision or bulk case.
+pub struct Script;
+
+impl CaseWriter for Script {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
+        supports_friction(built)?;
         let scene = &built.scene;
         let law = &scene.law;
-        if scene.dimension == engine::dimension::Dimension::Two {
-            return Err("YADE has no discs: 2D cases are engine-only".into());
-        }
-        match case.file.case.kind {
-            CaseKind::Collision | CaseKind::Bulk | CaseKind::Biaxial => {}
-            CaseKind::Loop => return Err("prescribed-overlap loops are engine-only".into()),
-            CaseKind::Motion => return Err("motion cases are not mapped to YADE yet".into()),
-        }
-        if law.rolling.is_some() || law.torsion.is_some() {
-            return Err("YADE's Luding law has no rolling or torsion resistance".into());
-        }
-        if let Some(t) = law.sliding {
-            if t.mu_static != t.mu_dynamic || t.damping != 0.0 {
-                return Err(
-                    "YADE friction has one coefficient and no tangential dashpot here".into(),
-                );
-            }
-        }
-        for w in &scene.walls {
-            if family::axis_plane(&w.normal, &w.point).is_none() {
-                return Err(format!("wall '{}' is not axis-aligned", w.name));
-            }
-        }
-        if case.file.case.kind == CaseKind::Biaxial {
-            return super::yade_biaxial::script(built, 1).map(|_| ());
-        }
         let bulk = case.file.case.kind == CaseKind::Bulk;
         match law.normal {
-            NormalSpec::Linear { stiffness, damping } => {
-                if pair_damping(scene, stiffness, damping) != 0.0 && !law.non_negative && !bulk {
+            NormalModel::Linear(p) => {
+                let (stiffness, damping) = (p.stiffness, p.damping_kind());
+                if pair_damping(scene, stiffness, damping) != 0.0
+                    && !law.normal.limit_force()
+                    && !bulk
+                {
                     return Err(
                         "YADE's ViscElPhys clips the normal force at zero; the case allows \
                          attractive forces (set limit_force = true)"
@@ -256,59 +250,47 @@ impl ExternalCode for Yade {
                     );
                 }
             }
-            NormalSpec::Hertz { restitution } => {
-                if restitution.is_some_and(|e| e < 1.0) && !law.non_negative {
+            NormalModel::Hertz(HertzParams { restitution, .. }) => {
+                if restitution.is_some_and(|e| e < 1.0) && !law.normal.limit_force() {
                     return Err(
                         "YADE's Mindlin law clips the damped normal force at zero; the case \
                          allows attractive forces (set limit_force = true)"
                             .into(),
                     );
                 }
-                if law.sliding.is_some() {
+                if law.sliding().is_some() {
                     return Err("YADE's Mindlin tangential stiffness is not a constant k_t".into());
                 }
                 if !scene.walls.is_empty() {
                     // Measured: a sphere on a YADE wall gives exactly the sphere–sphere δ_max,
                     // F_max and t_c, i.e. R* = r/2 with E* of a rigid wall.
                     return Err(
-                        "YADE's Mindlin law takes R* = r/2 against a wall (the engine, LIGGGHTS and \
-                         LAMMPS take r)"
+                        "YADE's Mindlin law takes R* = r/2 against a wall (the engine, LIGGGHTS \
+                         and LAMMPS take r)"
                             .into(),
                     );
                 }
             }
-            NormalSpec::Luding { constant_k2, .. } => {
+            NormalModel::Luding(LudingParams { constant_k2, .. }) => {
                 if constant_k2 {
                     return Err("YADE's Luding law always grows k2 with δ_max".into());
                 }
-                if law.sliding.is_some() {
+                if law.sliding().is_some() {
                     return Err("friction with YADE's Luding law is not mapped".into());
                 }
             }
+            other => return Err(format!("the {} law is not mapped to YADE", other.name())),
         }
         Ok(())
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        let text = if case.file.case.kind == CaseKind::Biaxial {
-            super::yade_biaxial::script(built, biaxial_every(case, built))?
-        } else {
-            script(case, &built.scene)
-        };
-        std::fs::write(dir.join("script.py"), text).map_err(|e| format!("script.py: {e}"))
-    }
-
-    fn command(&self, _dir: &Path) -> Command {
-        let mut c = Command::new("yade");
-        c.args(["-n", "-x", "script.py"]);
-        c
+        std::fs::write(dir.join("script.py"), script(case, &built.scene))
+            .map_err(|e| format!("script.py: {e}"))
     }
 
     fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
         let rows = read_rows(dir)?;
-        if rows.kind == "biaxial" {
-            return super::biaxial_walls::MovingWalls::of(built)?.series(built, &rows.rows);
-        }
         let dt = built.scene.dt;
         if rows.kind == "bulk" {
             let mut s = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
@@ -339,6 +321,44 @@ impl ExternalCode for Yade {
         }
         dump::two_body_series(&frames, &built.scene)
     }
+}
+
+impl ExternalCode for Yade {
+    fn name(&self) -> &'static str {
+        "yade"
+    }
+
+    fn package(&self) -> &'static str {
+        "yade"
+    }
+
+    fn binary(&self) -> &'static str {
+        "yade"
+    }
+
+    fn version(&self) -> Option<String> {
+        let out = Command::new("yade").arg("--version").output().ok()?;
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        text.lines()
+            .map(str::trim)
+            .find(|l| l.starts_with("Yade"))
+            .map(str::to_string)
+    }
+
+    fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
+        match kind {
+            CaseKind::Collision | CaseKind::Bulk => Ok(&Script),
+            CaseKind::Biaxial => Ok(&super::yade_biaxial::Script),
+            CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
+            CaseKind::Motion => Err("motion cases are not mapped to YADE yet"),
+        }
+    }
+
+    fn command(&self) -> Command {
+        let mut c = Command::new("yade");
+        c.args(["-n", "-x", "script.py"]);
+        c
+    }
 
     fn log(&self, dir: &Path) -> PathBuf {
         dir.join("stderr.txt")
@@ -347,13 +367,4 @@ impl ExternalCode for Yade {
     fn loop_seconds(&self, dir: &Path) -> Option<f64> {
         read_rows(dir).ok().map(|r| r.loop_seconds)
     }
-}
-
-/// Steps between the rows of a biaxial case: the engine's default.
-pub fn biaxial_every(case: &Case, built: &BuiltCase) -> u64 {
-    case.file
-        .output
-        .every
-        .unwrap_or((built.scene.steps / 400).max(1))
-        .max(1)
 }

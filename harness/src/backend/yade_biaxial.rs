@@ -14,36 +14,43 @@
 //!   `every` steps before it adds the load, so F is the particles' force only; the run takes one
 //!   step more than the case so that the runner sees the state at the last step.
 
+use super::biaxial_walls::absolute_linear;
 use super::biaxial_walls::MovingWalls;
+use super::CaseWriter;
 use crate::case::build::BuiltCase;
+use crate::case::Case;
+use crate::series::Series;
 use crate::translate;
-use engine::simulation::{LinearDamping, NormalSpec};
 use std::fmt::Write;
+use std::path::Path;
+
+/// The YADE writer of a biaxial case.
+pub struct Script;
+
+impl CaseWriter for Script {
+    fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
+        super::yade::supports_friction(built)?;
+        script(built, super::series_every(case, built.scene.steps)).map(|_| ())
+    }
+
+    fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
+        let text = script(built, super::series_every(case, built.scene.steps))?;
+        std::fs::write(dir.join("script.py"), text).map_err(|e| format!("script.py: {e}"))
+    }
+
+    fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+        MovingWalls::of(built)?.series(built, &super::yade::read_rows(dir)?.rows)
+    }
+}
 
 /// The script text, or why the case cannot be written for YADE.
 pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
     let scene = &built.scene;
     let walls = MovingWalls::of(built)?;
     let law = &scene.law;
-    let (stiffness, gamma) = match law.normal {
-        NormalSpec::Linear {
-            stiffness,
-            damping: LinearDamping::Absolute(g),
-        } => (stiffness, g),
-        NormalSpec::Linear {
-            stiffness,
-            damping: LinearDamping::None,
-        } => (stiffness, 0.0),
-        _ => {
-            return Err(
-                "the YADE biaxial script maps the linear law with an absolute damping (a \
-                 per-pair calibrated γ differs between the pairs of a polydisperse packing)"
-                    .into(),
-            )
-        }
-    };
+    let (stiffness, gamma) = absolute_linear(law, "the YADE biaxial script")?;
     let (kt, mu) = law
-        .sliding
+        .sliding()
         .map_or((0.0, 0.0), |t| (t.stiffness, t.mu_static));
     let (kn, cn) = translate::yade_viscel(stiffness, gamma);
     let s = &scene.particles;
@@ -100,7 +107,7 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
         .collect::<String>()
         + "XYZ";
     let motion = match walls.axial_motion {
-        engine::wall_control::WallMotion::Cosine {
+        engine::wall::WallMotion::Cosine {
             displacement,
             duration,
         } => format!(
@@ -108,7 +115,7 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
              w = math.pi / {duration:?}\n    return {:?} * 0.5 * {displacement:?} * w * math.sin(w * t)\n",
             walls.axial_sign
         ),
-        engine::wall_control::WallMotion::Ramp { velocity, duration } => format!(
+        engine::wall::WallMotion::Ramp { velocity, duration } => format!(
             "def axial_speed(t):\n    return {:?} * {velocity:?} if 0.0 <= t < {duration:?} else 0.0\n",
             walls.axial_sign
         ),

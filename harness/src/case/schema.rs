@@ -6,13 +6,11 @@
 //! [scene]           dimension = 3 | 2 (discs in the x–z plane), gravity [m/s²], skin [m],
 //!                   max_overlap_fraction, initial_overlap_tolerance
 //! [[material]]      name, density [kg/m³], youngs_modulus [Pa], poisson_ratio
-//! [contact.normal]  model = "linear": stiffness [N/m], damping [kg/s] | restitution
-//!                   model = "hertz":  restitution (optional)
-//!                   model = "luding": k1, k2_max, kc, phi_f [N/m, -], damping [kg/s], constant_k2
-//!                   limit_force = false (true clamps attractive normal forces to zero)
-//! [contact.tangential] model = "sliding": stiffness, damping, mu_static, mu_dynamic
-//! [contact.rolling]    stiffness, damping, mu_static, mu_dynamic
-//! [contact.torsion]    stiffness, damping, mu_static, mu_dynamic
+//! [contact]         the engine's `LawSpec`: each table is the parameter struct of its part
+//!   [contact.normal]     model = "linear" | "hertz" | "luding", and that law's parameters
+//!                        (engine::contact::normal::{LinearParams, HertzParams, LudingParams})
+//!   [contact.tangential] model = "sliding", and a Coulomb spring (CoulombParams)
+//!   [contact.rolling], [contact.torsion]: Coulomb springs
 //! [loop]            path = [[t, δ], ...]: a prescribed overlap path (kind = "loop")
 //! [motion]          expect = "sliding_to_rolling" | "incline" | "rolling_resistance" |
 //!                   "torsion_resistance" (kind = "motion")
@@ -27,6 +25,7 @@
 //! [verify]          per-quantity relative tolerances, e.g. restitution = 1e-3
 //! ```
 
+use engine::contact::LawSpec;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -40,7 +39,9 @@ pub struct CaseFile {
     pub scene: SceneSpec,
     #[serde(rename = "material")]
     pub materials: Vec<MaterialSpec>,
-    pub contact: ContactSpec,
+    /// `[contact]`: the engine's own law specification; each part's table is its law's
+    /// parameter struct (`engine::contact::normal::LinearParams`, …).
+    pub contact: LawSpec,
     #[serde(rename = "particle", default)]
     pub particles: Vec<ParticleSpec>,
     #[serde(rename = "lattice", default)]
@@ -128,10 +129,49 @@ pub struct SweepSpec {
     #[serde(default)]
     pub orders: BTreeMap<String, f64>,
     /// The parameter of a stability sweep, its values, and the value the boundary should be at.
-    pub parameter: Option<String>,
+    pub parameter: Option<Parameter>,
     #[serde(default)]
     pub values: Vec<f64>,
     pub boundary: Option<f64>,
+}
+
+/// The parameters a stability sweep can vary (`[sweep] parameter`, `--parameter`).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
+pub enum Parameter {
+    /// Δt = value/ω of the stiffest contact (velocity Verlet is stable below 2).
+    DtOmega,
+    /// Every stiffness (linear k, Hertz E, Luding k1, k̂2, kc) × value, Δt fixed.
+    Stiffness,
+    /// Every velocity × value.
+    Speed,
+    /// e = value (linear and Hertz).
+    Restitution,
+    /// μ_s = μ_d = value.
+    Friction,
+    /// The second particle's radius = the first's / value, same gap.
+    SizeRatio,
+    /// Luding k1 = value × k̂2.
+    K1Ratio,
+    /// Luding kc = value × k1.
+    Adhesion,
+}
+
+impl Parameter {
+    /// The name, as a case file and the command line spell it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Parameter::DtOmega => "dt_omega",
+            Parameter::Stiffness => "stiffness",
+            Parameter::Speed => "speed",
+            Parameter::Restitution => "restitution",
+            Parameter::Friction => "friction",
+            Parameter::SizeRatio => "size_ratio",
+            Parameter::K1Ratio => "k1_ratio",
+            Parameter::Adhesion => "adhesion",
+        }
+    }
 }
 
 /// `[motion]`: which closed form the motion of the sphere is measured against.
@@ -177,7 +217,9 @@ pub struct TimeSpec {
 }
 
 /// The precisions a case can select for its contact laws.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[derive(
+    Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum PrecisionSpec {
     #[default]
@@ -186,8 +228,11 @@ pub enum PrecisionSpec {
 }
 
 /// The integrators a case can select.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[derive(
+    Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
 pub enum Integrator {
     /// Velocity Verlet, as LIGGGHTS and LAMMPS: second order, the dashpot on v(n+½).
     #[default]
@@ -196,6 +241,36 @@ pub enum Integrator {
     SymplecticEuler,
     /// Gear's fifth-value predictor–corrector.
     Gear,
+}
+
+impl Integrator {
+    /// The name, as a case file and the command line spell it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Integrator::VelocityVerlet => "velocity_verlet",
+            Integrator::SymplecticEuler => "symplectic_euler",
+            Integrator::Gear => "gear",
+        }
+    }
+}
+
+impl From<PrecisionSpec> for engine::contact::real::Precision {
+    fn from(p: PrecisionSpec) -> Self {
+        match p {
+            PrecisionSpec::F64 => Self::F64,
+            PrecisionSpec::F32 => Self::F32,
+        }
+    }
+}
+
+impl From<Integrator> for engine::integrate::IntegratorKind {
+    fn from(i: Integrator) -> Self {
+        match i {
+            Integrator::VelocityVerlet => Self::VelocityVerlet,
+            Integrator::SymplecticEuler => Self::SymplecticEuler,
+            Integrator::Gear => Self::Gear,
+        }
+    }
 }
 
 /// The policy for a Δt above the stability limit.
@@ -262,134 +337,6 @@ pub struct MaterialSpec {
     pub youngs_modulus: Option<f64>,
     /// ν [-].
     pub poisson_ratio: Option<f64>,
-}
-
-/// `[contact]`: the parts of the contact law; a part left out is off.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ContactSpec {
-    pub normal: NormalSpec,
-    pub tangential: Option<TangentialSpec>,
-    pub rolling: Option<SpringSpec>,
-    pub torsion: Option<SpringSpec>,
-}
-
-/// `[contact.tangential]`
-#[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TangentialSpec {
-    pub model: TangentialModel,
-    /// k_t [N/m].
-    pub stiffness: f64,
-    /// γ_t [kg/s].
-    #[serde(default)]
-    pub damping: f64,
-    /// μ_s [-].
-    pub mu_static: f64,
-    /// μ_d [-]; μ_s when absent.
-    pub mu_dynamic: Option<f64>,
-}
-
-impl SpringSpec {
-    /// μ_d, defaulting to μ_s.
-    pub fn mu_dynamic(&self) -> f64 {
-        self.mu_dynamic.unwrap_or(self.mu_static)
-    }
-}
-
-/// The tangential models.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum TangentialModel {
-    /// A tangential spring with static and dynamic Coulomb limits.
-    Sliding,
-}
-
-impl TangentialSpec {
-    pub fn spring(&self) -> SpringSpec {
-        SpringSpec {
-            stiffness: self.stiffness,
-            damping: self.damping,
-            mu_static: self.mu_static,
-            mu_dynamic: self.mu_dynamic,
-        }
-    }
-}
-
-/// A Coulomb spring: the parameters of sliding, rolling and torsion resistance.
-#[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SpringSpec {
-    /// k [N/m].
-    pub stiffness: f64,
-    /// γ [kg/s].
-    #[serde(default)]
-    pub damping: f64,
-    /// μ_s [-].
-    pub mu_static: f64,
-    /// μ_d [-]; μ_s when absent.
-    pub mu_dynamic: Option<f64>,
-}
-
-/// `[contact.normal]`
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "model", rename_all = "lowercase", deny_unknown_fields)]
-pub enum NormalSpec {
-    /// f_n = k·δ + γ·δ̇.
-    Linear {
-        /// k [N/m].
-        stiffness: f64,
-        /// γ [kg/s]; give this or `restitution`, not both.
-        damping: Option<f64>,
-        /// A target restitution e ∈ (0, 1]; γ is calibrated per pair.
-        restitution: Option<f64>,
-        #[serde(default)]
-        limit_force: bool,
-    },
-    /// f_n = (4/3)·E*·√(R*δ)·δ + γ·δ̇, γ calibrated to `restitution` when given.
-    Hertz {
-        restitution: Option<f64>,
-        #[serde(default)]
-        limit_force: bool,
-    },
-    /// Luding's adhesive elasto-plastic hysteretic law.
-    Luding {
-        /// k1 [N/m], loading.
-        k1: f64,
-        /// k̂2 [N/m], the largest un/re-loading stiffness.
-        k2_max: f64,
-        /// kc [N/m], adhesion.
-        #[serde(default)]
-        kc: f64,
-        /// φ_f [-], the plastic-flow overlap fraction.
-        phi_f: f64,
-        /// γ0 [kg/s].
-        #[serde(default)]
-        damping: f64,
-        /// Keep k2 = k̂2 instead of growing it with δ_max.
-        #[serde(default)]
-        constant_k2: bool,
-        #[serde(default)]
-        limit_force: bool,
-    },
-}
-
-impl NormalSpec {
-    pub fn model(&self) -> &'static str {
-        match self {
-            NormalSpec::Linear { .. } => "linear",
-            NormalSpec::Hertz { .. } => "hertz",
-            NormalSpec::Luding { .. } => "luding",
-        }
-    }
-
-    pub fn limit_force(&self) -> bool {
-        match self {
-            NormalSpec::Linear { limit_force, .. }
-            | NormalSpec::Hertz { limit_force, .. }
-            | NormalSpec::Luding { limit_force, .. } => *limit_force,
-        }
-    }
 }
 
 /// `[[particle]]`

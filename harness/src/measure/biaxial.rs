@@ -17,7 +17,7 @@
 use crate::series::Series;
 use engine::simulation::Scene;
 use engine::wall::PlaneWall;
-use engine::wall_control::WallControl;
+use engine::wall::WallControl;
 use std::collections::BTreeMap;
 
 /// The columns every code writes for a biaxial case.

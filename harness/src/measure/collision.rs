@@ -13,9 +13,9 @@
 //!   outside the contact.
 //! - Kinetic energy (translational and rotational) at those two rows.
 
+pub use crate::outcome::CollisionSummary;
 use crate::series::Series;
 use engine::Vec3;
-use serde::Serialize;
 
 /// The bodies of a two-body case, as the measurement needs them.
 #[derive(Clone, Debug)]
@@ -25,29 +25,6 @@ pub struct TwoBodies {
     pub inertia: Vec<f64>,
     /// For a sphere–wall case, the wall normal pointing at the sphere.
     pub wall_normal: Option<Vec3>,
-}
-
-/// The summary of one collision.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct CollisionSummary {
-    pub restitution: f64,
-    pub contact_duration: f64,
-    pub force_duration: f64,
-    pub max_overlap: f64,
-    pub max_normal_force: f64,
-    pub kinetic_energy_before: f64,
-    pub kinetic_energy_after: f64,
-    /// Time of first touch [s].
-    pub contact_start: f64,
-    /// Approach and separation normal speeds [m/s].
-    pub approach_speed: f64,
-    pub separation_speed: f64,
-    /// Whether the bodies were still in contact at the end of the run: they stuck, and the
-    /// restitution is 0 and the durations are lower bounds.
-    pub stuck: bool,
-    /// The tangential speed of the centre and the spin magnitude after the contact.
-    pub tangential_speed_after: f64,
-    pub spin_after: f64,
 }
 
 fn vec_at(series: &Series, row: usize, names: [&str; 3]) -> Result<Vec3, String> {

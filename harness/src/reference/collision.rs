@@ -13,10 +13,12 @@
 
 use super::hertz::HertzImpact;
 use super::linear_dashpot::{damping_for_restitution, LinearImpact};
-use super::luding::{self, LudingLaw};
+use super::luding;
 use super::ode;
 use super::Reference;
-use crate::case::schema::{CaseFile, NormalSpec};
+use crate::case::schema::CaseFile;
+use engine::contact::normal::{HertzParams, LinearParams};
+use engine::contact::NormalModel;
 use engine::Vec3;
 
 /// The two bodies' reduced quantities and approach speed, from the case file.
@@ -131,12 +133,12 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
     let p = *p;
     let mut refs = Vec::new();
     match &file.contact.normal {
-        NormalSpec::Linear {
+        NormalModel::Linear(LinearParams {
             stiffness,
             damping,
             restitution,
             limit_force,
-        } => {
+        }) => {
             let gamma = match (damping, restitution) {
                 (Some(g), _) => *g,
                 (None, Some(e)) => damping_for_restitution(*stiffness, p.reduced_mass, *e),
@@ -187,12 +189,11 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
                 "e² (central impact)",
             ));
         }
-        NormalSpec::Luding { .. } => {
-            let law = LudingLaw::of(&file.contact.normal).expect("matched Luding");
+        NormalModel::Luding(law) => {
             if law.damping != 0.0 {
                 return Err("no closed form for a damped Luding collision".into());
             }
-            let i = luding::impact(&law, p.reduced_mass, p.reduced_radius, p.speed);
+            let i = luding::impact(law, p.reduced_mass, p.reduced_radius, p.speed);
             let src = "closed form, Luding's law without viscosity (loading, unloading, tension)";
             refs.push(reference("restitution", i.restitution, src));
             refs.push(reference("max_overlap", i.max_overlap, src));
@@ -209,10 +210,10 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
                 refs.push(reference("contact_duration", tc, src));
             }
         }
-        NormalSpec::Hertz {
+        NormalModel::Hertz(HertzParams {
             restitution,
             limit_force,
-        } => {
+        }) => {
             let e_star = p
                 .effective_modulus
                 .ok_or("the Hertz law needs Young's modulus and Poisson ratio")?;
@@ -259,6 +260,7 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
                 }
             }
         }
+        other => return Err(format!("no closed form for the {} law", other.name())),
     }
     Ok(refs)
 }

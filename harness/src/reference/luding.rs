@@ -1,6 +1,6 @@
 //! References for Luding's adhesive elasto-plastic law, written independently of the engine.
 //!
-//! **The piecewise law** ([`LudingLaw::force`]) in clamp form:
+//! **The piecewise law** ([`forces`]) in clamp form:
 //! f_hys = max(−kc·δ, min(k1·δ, k2·(δ − δ0))), δ0 = (1 − k1/k2)·δ_max, with δ_max raised to δ on
 //! the loading line and reset to (k2 + kc)/(k2 − k1)·δ on the tensile line; f_n = f_hys + γ0·δ̇.
 //!
@@ -17,73 +17,61 @@
 //! With k2 growing with δ_max, the same holds with k2 = k2(δ_max) of the impact, since δ_max is
 //! reached in phase 1 and only reset on the tensile line.
 
-/// The parameters of the law.
-#[derive(Clone, Copy, Debug)]
-pub struct LudingLaw {
-    pub k1: f64,
-    pub k2_max: f64,
-    pub kc: f64,
-    pub phi_f: f64,
-    pub damping: f64,
-    pub constant_k2: bool,
+use engine::contact::normal::LudingParams;
+
+/// k2(δ_max) for a12 = 2R*: k1 + (k̂2 − k1)·δ_max/δ*_max, capped at k̂2,
+/// δ*_max = k̂2/(k̂2 − k1)·φ_f·a12.
+pub fn k2(law: &LudingParams, max_overlap: f64, a12: f64) -> f64 {
+    if law.constant_k2 {
+        return law.k2_max;
+    }
+    let star = law.k2_max / (law.k2_max - law.k1) * law.phi_f * a12;
+    (law.k1 + (law.k2_max - law.k1) * max_overlap / star).min(law.k2_max)
 }
 
-impl LudingLaw {
-    /// The law of a case's `[contact.normal]`, when it is Luding's.
-    pub fn of(spec: &crate::case::schema::NormalSpec) -> Option<LudingLaw> {
-        match *spec {
-            crate::case::schema::NormalSpec::Luding {
-                k1,
-                k2_max,
-                kc,
-                phi_f,
-                damping,
-                constant_k2,
-                ..
-            } => Some(LudingLaw {
-                k1,
-                k2_max,
-                kc,
-                phi_f,
-                damping,
-                constant_k2,
-            }),
-            _ => None,
-        }
-    }
+/// The normal force along a sequence of (δ, δ̇), from a fresh contact.
+pub fn forces(law: &LudingParams, reduced_radius: f64, path: &[(f64, f64)]) -> Vec<f64> {
+    let a12 = 2.0 * reduced_radius;
+    let mut max_overlap = 0.0f64;
+    path.iter()
+        .map(|&(d, rate)| {
+            if d <= 0.0 {
+                max_overlap = 0.0;
+                return 0.0;
+            }
+            max_overlap = max_overlap.max(d);
+            let k2 = k2(law, max_overlap, a12);
+            let d0 = (1.0 - law.k1 / k2) * max_overlap;
+            let unloading = k2 * (d - d0);
+            let f = (-law.kc * d).max((law.k1 * d).min(unloading));
+            if unloading < -law.kc * d {
+                max_overlap = (k2 + law.kc) / (k2 - law.k1) * d;
+            }
+            f + law.damping * rate
+        })
+        .collect()
+}
 
-    /// k2(δ_max) for a12 = 2R*: k1 + (k̂2 − k1)·δ_max/δ*_max, capped at k̂2,
-    /// δ*_max = k̂2/(k̂2 − k1)·φ_f·a12.
-    pub fn k2(&self, max_overlap: f64, a12: f64) -> f64 {
-        if self.constant_k2 {
-            return self.k2_max;
-        }
-        let star = self.k2_max / (self.k2_max - self.k1) * self.phi_f * a12;
-        (self.k1 + (self.k2_max - self.k1) * max_overlap / star).min(self.k2_max)
-    }
-
-    /// The normal force along a sequence of (δ, δ̇), from a fresh contact.
-    pub fn forces(&self, reduced_radius: f64, path: &[(f64, f64)]) -> Vec<f64> {
-        let a12 = 2.0 * reduced_radius;
-        let mut max_overlap = 0.0f64;
-        path.iter()
-            .map(|&(d, rate)| {
-                if d <= 0.0 {
-                    max_overlap = 0.0;
-                    return 0.0;
-                }
-                max_overlap = max_overlap.max(d);
-                let k2 = self.k2(max_overlap, a12);
-                let d0 = (1.0 - self.k1 / k2) * max_overlap;
-                let unloading = k2 * (d - d0);
-                let f = (-self.kc * d).max((self.k1 * d).min(unloading));
-                if unloading < -self.kc * d {
-                    max_overlap = (k2 + self.kc) / (k2 - self.k1) * d;
-                }
-                f + self.damping * rate
-            })
-            .collect()
-    }
+/// The largest deviation of a loop case's force from the piecewise law along the same path,
+/// relative to the largest force: max_k |f_k − f_ref,k| / max_k |f_ref,k|.
+pub fn loop_force_error(
+    case: &crate::case::Case,
+    series: &crate::series::Series,
+) -> Result<f64, String> {
+    let engine::contact::NormalModel::Luding(law) = &case.file.contact.normal else {
+        return Err("a loop reference needs Luding's law".into());
+    };
+    let pair = super::collision::pair(&case.file)?;
+    let col = |name: &str| series.column(name).ok_or(format!("no column `{name}`"));
+    let (d, rate, f) = (col("overlap")?, col("overlap_rate")?, col("normal_force")?);
+    let path: Vec<(f64, f64)> = d.iter().copied().zip(rate).collect();
+    let expected = forces(law, pair.reduced_radius, &path);
+    let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = f
+        .iter()
+        .zip(&expected)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    Ok(worst / scale)
 }
 
 /// An undamped plastic collision.
@@ -101,11 +89,16 @@ pub struct LudingImpact {
 }
 
 /// The collision of two bodies of reduced mass m* at speed V (no damping).
-pub fn impact(law: &LudingLaw, reduced_mass: f64, reduced_radius: f64, speed: f64) -> LudingImpact {
+pub fn impact(
+    law: &LudingParams,
+    reduced_mass: f64,
+    reduced_radius: f64,
+    speed: f64,
+) -> LudingImpact {
     let (k1, kc, m) = (law.k1, law.kc, reduced_mass);
     let w1 = (k1 / m).sqrt();
     let d_max = speed / w1;
-    let k2 = law.k2(d_max, 2.0 * reduced_radius);
+    let k2 = k2(law, d_max, 2.0 * reduced_radius);
     let w2 = (k2 / m).sqrt();
     let d0 = (1.0 - k1 / k2) * d_max;
     let amp = d_max - d0;
@@ -149,14 +142,15 @@ pub fn adhesive_restitution(k1: f64, k2: f64, kc: f64) -> f64 {
 mod tests {
     use super::*;
 
-    fn law(k2: f64, kc: f64) -> LudingLaw {
-        LudingLaw {
+    fn law(k2: f64, kc: f64) -> LudingParams {
+        LudingParams {
             k1: 1.0,
             k2_max: k2,
             kc,
             phi_f: 0.05,
             damping: 0.0,
             constant_k2: true,
+            limit_force: false,
         }
     }
 
@@ -199,7 +193,7 @@ mod tests {
             .iter()
             .map(|&d| (d, 0.0))
             .collect();
-        let f = l.forces(0.5, &path);
+        let f = forces(&l, 0.5, &path);
         let expect = [0.5, 1.0, 0.5, 0.0, -0.2, -0.1, 0.3, 1.2];
         for (a, b) in f.iter().zip(expect) {
             assert!((a - b).abs() < 1e-15, "{f:?}");

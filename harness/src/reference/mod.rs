@@ -1,7 +1,7 @@
 //! Closed-form and high-accuracy references for the measured quantities.
 //!
-//! These are written independently of the engine: they share no code with it, so a mistake in
-//! a law shows up as a disagreement.
+//! These are written independently of the engine: they share no law code with it (only the
+//! parameter structs a case file gives), so a mistake in a law shows up as a disagreement.
 //!
 //! - [`linear_dashpot`]: the damped linear oscillator, with the contact ending at δ = 0 or at
 //!   f_n = 0 (Schwager & Pöschel 2007).
@@ -11,6 +11,8 @@
 //! - [`luding`]: Luding's piecewise law and its plastic and adhesive collisions.
 //! - [`motion`]: a sphere sliding, rolling and spinning on a wall.
 //! - [`collision`]: the references of a collision case, chosen from its law.
+//!
+//! [`of_case`] gives the references of any case, by its kind.
 
 pub mod collision;
 pub mod gamma;
@@ -26,4 +28,47 @@ pub struct Reference {
     pub quantity: String,
     pub value: f64,
     pub source: String,
+}
+
+/// The references of a case, by kind.
+pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
+    use crate::case::CaseKind;
+    let reference = |quantity: &str, source: &str| Reference {
+        quantity: quantity.into(),
+        value: 0.0,
+        source: source.into(),
+    };
+    match case.file.case.kind {
+        CaseKind::Collision => collision::references(&case.file),
+        CaseKind::Bulk => {
+            let mut refs = vec![reference(
+                "momentum_balance",
+                "ΔP = ∫(M·g + F_walls) dt: pair forces cancel (Newton's third law)",
+            )];
+            // Only a conservative case asks for energy conservation, by naming its tolerance.
+            if case.file.verify.contains_key("energy_drift_per_step") {
+                refs.push(reference(
+                    "energy_drift_per_step",
+                    "energy conservation of an elastic, frictionless scene",
+                ));
+            }
+            Ok(refs)
+        }
+        CaseKind::Loop => Ok(vec![reference(
+            "loop_force_error",
+            "Luding's piecewise law along the same path (clamp form)",
+        )]),
+        CaseKind::Motion => motion::references(&case.file),
+        CaseKind::Biaxial => Ok(vec![
+            reference(
+                "lateral_pressure",
+                "the stress-controlled wall's mean force balance: ⟨σ_l⟩ = p, as |⟨σ_l⟩/p − 1|",
+            ),
+            reference(
+                "wall_stress_balance",
+                "quasi-static equilibrium: the contact stress (1/V)Σf⊗l equals the wall \
+                 stresses F/A, as max |σ_c − σ_wall|/p",
+            ),
+        ]),
+    }
 }

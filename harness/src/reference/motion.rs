@@ -58,12 +58,12 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
     };
     let v0 = Vec3::from(p.velocity);
     let v0_t = (v0 - v0.dot(&n) * n).norm();
-    let tangential = file.contact.tangential.as_ref();
+    let tangential = file.contact.sliding();
     let need = |what: &str| format!("a {what} motion needs [contact.{what}]");
     let mut refs = Vec::new();
     match kind {
         MotionKind::SlidingToRolling => {
-            let mu = tangential.ok_or(need("tangential"))?.spring().mu_dynamic();
+            let mu = tangential.ok_or(need("tangential"))?.mu_dynamic();
             let src = &format!(
                 "rigid {shape} sliding then rolling (β = I/mr² = {beta}): a = μ_d·g_n, \
                  t* = v0/(μ_d·g_n·(1 + 1/β)), v = v0/(1 + β)"
@@ -77,7 +77,7 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
             refs.push(reference("rolling_speed", v0_t / (1.0 + beta), src));
         }
         MotionKind::Incline => {
-            let spring = tangential.ok_or(need("tangential"))?.spring();
+            let spring = tangential.ok_or(need("tangential"))?;
             let limit = (1.0 + beta) / beta;
             if g_t / g_n <= limit * spring.mu_static {
                 let src = &format!(

@@ -1,6 +1,7 @@
 //! `summary.md`: the verdicts as Markdown tables, for a pull request or a lab notebook.
 
-use super::input::{Check, Run};
+use super::input::Run;
+use crate::outcome::{Check, CodeStatus};
 use std::fmt::Write;
 
 fn row(out: &mut String, who: &str, c: &Check) {
@@ -18,6 +19,7 @@ fn row(out: &mut String, who: &str, c: &Check) {
 
 /// The Markdown summary of a run.
 pub fn summary(run: &Run) -> String {
+    let run = &run.verify;
     let mut out = String::from("# dembench verification\n\n");
     let _ = writeln!(
         out,
@@ -32,9 +34,15 @@ pub fn summary(run: &Run) -> String {
         let codes: Vec<String> = c
             .codes
             .iter()
-            .map(|r| format!("{} {}", r.code, r.status))
+            .map(|r| format!("{} {}", r.code, r.status.word()))
             .collect();
-        let _ = writeln!(out, "| {} | {} | {} |", c.name, c.status, codes.join(", "));
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} |",
+            c.name,
+            c.status.word(),
+            codes.join(", ")
+        );
     }
     for c in &run.cases {
         let _ = writeln!(out, "\n## {}\n", c.name);
@@ -55,12 +63,12 @@ pub fn summary(run: &Run) -> String {
             for k in &r.cross {
                 row(&mut out, &format!("{} vs engine", r.code), k);
             }
-            if r.status != "finished" {
+            if r.status != CodeStatus::Finished {
                 let _ = writeln!(
                     out,
                     "| {} | – | – | – | – | – | {}: {} |",
                     r.code,
-                    r.status,
+                    r.status.word(),
                     r.message.as_deref().unwrap_or("")
                 );
             }

@@ -5,7 +5,8 @@
 //! - [`plot`]: the SVG plots (plotters' SVG backend: text is drawn by the browser, so no font
 //!   library is needed on the machine that writes the report).
 //! - [`packing`]: pictures of 2D packings (discs by rotation or kinetic energy, force chains).
-//! - [`html`], [`markdown`]: the two documents.
+//! - [`page`]: the one HTML writer every page uses (verify, sweeps, bench).
+//! - [`html`], [`markdown`]: the two documents of a verify run; [`text`] the terminal table.
 //!
 //! Every code keeps one colour throughout ([`plot::code_colour`]).
 
@@ -13,7 +14,9 @@ pub mod html;
 pub mod input;
 pub mod markdown;
 pub mod packing;
+pub mod page;
 pub mod plot;
+pub mod text;
 
 use std::path::{Path, PathBuf};
 
@@ -24,7 +27,7 @@ pub fn write(run_dir: &Path) -> Result<PathBuf, String> {
     let plots_dir = run_dir.join("plots");
     std::fs::create_dir_all(&plots_dir).map_err(|e| format!("{}: {e}", plots_dir.display()))?;
     let mut figures = Vec::new();
-    for case in &run.cases {
+    for case in &run.verify.cases {
         figures.push(plot::case_figures(case, &plots_dir)?);
     }
     let index = run_dir.join("index.html");

@@ -10,9 +10,9 @@
 //!
 //! The box walls are drawn as a grey frame. z points up.
 
-use super::input::Case;
 use super::plot::{stem, Figure};
 use crate::backend::engine_biaxial::Snapshot;
+use crate::outcome::CaseVerdict as Case;
 use std::fmt::Write;
 use std::path::Path;
 

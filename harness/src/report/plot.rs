@@ -4,7 +4,8 @@
 //! font library is needed where the report is written (rust-crates.md). Every code keeps one
 //! colour in every plot, and every plot has axis labels with units and a legend by code.
 
-use super::input::{self, Case};
+use super::input;
+use crate::outcome::CaseVerdict as Case;
 use crate::series::Series;
 use plotters::prelude::*;
 use std::path::Path;
@@ -162,7 +163,7 @@ fn all_series(case: &Case) -> Vec<(String, Series)> {
         .chain(
             case.codes
                 .iter()
-                .filter(|c| c.status == "finished")
+                .filter(|c| c.status == crate::outcome::CodeStatus::Finished)
                 .map(|c| c.code.clone()),
         )
         .filter_map(|code| input::series(case, &code).map(|s| (code, s)))
@@ -186,7 +187,7 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
     if series.is_empty() {
         return Ok(out);
     }
-    let kind = case.kind.as_deref().unwrap_or("");
+    let kind = case.kind.map_or("", |k| k.as_str());
     let mut plots: Vec<(&str, String, &str, &str, Vec<Curve>)> = Vec::new();
     let curves = |f: &Extract| -> Vec<Curve> {
         series
@@ -362,7 +363,7 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
     ] {
         let path = case.out_dir.join(sub).join("plots").join(file);
         if path.exists() {
-            let rel = crate::verify::case_dir(Path::new(""), &case.name)
+            let rel = crate::outcome::case_dir(Path::new(""), &case.name)
                 .join(sub)
                 .join("plots")
                 .join(file);

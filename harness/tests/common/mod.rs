@@ -4,7 +4,7 @@
 
 use harness::backend::{engine, RunStatus};
 use harness::case::{self, build, Case};
-use harness::summary::Summary;
+use harness::outcome::Summary;
 use std::path::{Path, PathBuf};
 
 /// The workspace root.
@@ -24,7 +24,7 @@ pub fn run(case: &Case) -> Summary {
     match engine::run(case, &built, dir.path()).expect("engine runs") {
         RunStatus::Finished(s) => *s,
         RunStatus::Failed { message, .. } => panic!("{}: {message}", case.name()),
-        other => panic!("{}: {}", case.name(), other.word()),
+        other => panic!("{}: {}", case.name(), other.status().word()),
     }
 }
 

@@ -12,10 +12,71 @@
 //! elastic law; LIGGGHTS `normal_model_hertz.h` and Tsuji et al. (1992) for the damping;
 //! physics.md §1 and §4.3–4.4, liggghts-lammps.md §4.2.
 
-use super::NormalForce;
+use super::{NormalForce, NormalParams};
+use crate::contact::context::ContactContext;
+use crate::contact::param::{self, ParamError};
+use crate::contact::real::Real;
 use crate::contact::PairProperties;
+use crate::dimension::Dimension;
 use crate::material::ModulusTable;
-use crate::real::Real;
+use serde::Deserialize;
+
+/// `[contact.normal] model = "hertz"`; E and ν come from the materials.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HertzParams {
+    /// A target restitution e ∈ (0, 1]; elastic without one.
+    pub restitution: Option<f64>,
+    /// Clamp the normal force at zero.
+    #[serde(default)]
+    pub limit_force: bool,
+}
+
+impl NormalParams for HertzParams {
+    const NAME: &'static str = "hertz";
+    type Law<S: Real> = Hertz<S>;
+
+    fn validate(&self) -> Result<(), ParamError> {
+        param::restitution("restitution", self.restitution)
+    }
+
+    fn limit_force(&self) -> bool {
+        self.limit_force
+    }
+
+    fn needs_moduli(&self) -> bool {
+        true
+    }
+
+    fn check_dimension(&self, dimension: Dimension) -> Result<(), String> {
+        match dimension {
+            Dimension::Three => Ok(()),
+            Dimension::Two => {
+                Err("the Hertz law is for spheres; in 2D use `linear` or `luding`".into())
+            }
+        }
+    }
+
+    fn build<S: Real>(&self, compliances: &[Option<f64>]) -> Result<Hertz<S>, String> {
+        let known = compliances
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                c.ok_or_else(|| {
+                    format!(
+                        "the Hertz law needs Young's modulus and Poisson ratio for contact \
+                         partner {k}"
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let moduli = ModulusTable::from_compliances(&known);
+        Ok(match self.restitution {
+            Some(e) => Hertz::with_restitution(moduli, e),
+            None => Hertz::elastic(moduli),
+        })
+    }
+}
 
 /// The Hertz law, in the floating-point type S.
 #[derive(Clone, Debug)]
@@ -51,7 +112,14 @@ impl<S: Real> NormalForce for Hertz<S> {
     type History = ();
 
     #[inline(always)]
-    fn force(&self, pair: &PairProperties<S>, overlap: S, approach_speed: S, _: &mut ()) -> S {
+    fn force(
+        &self,
+        pair: &PairProperties<S>,
+        overlap: S,
+        approach_speed: S,
+        _: &ContactContext<'_>,
+        _: &mut (),
+    ) -> S {
         let e_star = S::of(self.moduli.get(pair.partner_a, pair.partner_b));
         let root = (pair.reduced_radius * overlap).sqrt();
         let elastic = S::of(4.0 / 3.0) * e_star * root * overlap;
@@ -59,6 +127,8 @@ impl<S: Real> NormalForce for Hertz<S> {
         let damping = self.damping_factor * (tangent_stiffness * pair.reduced_mass).sqrt();
         elastic + damping * approach_speed
     }
+
+    fn swap_bodies(_: &mut ()) {}
 
     /// (8/15)·E*·√R*·δ^{5/2} = (2/5)·f_el·δ.
     fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64 {
@@ -90,7 +160,13 @@ mod tests {
         let d: f64 = 1.0e-5;
         let e_star = 5.0e7 / 1.82;
         let expect = 4.0 / 3.0 * e_star * (2.5e-4f64).sqrt() * d.powf(1.5);
-        assert!((law.force(&pair, d, 3.0, &mut ()) / expect - 1.0).abs() < 1e-12);
+        let step = crate::contact::context::StepContext::at(0.0, 1e-7);
+        let ctx = ContactContext {
+            step: &step,
+            a: 0,
+            b: Some(1),
+        };
+        assert!((law.force(&pair, d, 3.0, &ctx, &mut ()) / expect - 1.0).abs() < 1e-12);
         // dF/dδ = (3/2)·F/δ for F ∝ δ^{3/2}.
         assert!((law.stiffness(&pair, d) / (1.5 * expect / d) - 1.0).abs() < 1e-12);
     }
@@ -104,5 +180,18 @@ mod tests {
         assert!(law.damping_factor > 0.0);
         let el = Hertz::<f64>::with_restitution(ModulusTable::from_compliances(&[1.0]), 1.0);
         assert_eq!(el.damping_factor, 0.0);
+    }
+
+    #[test]
+    fn the_law_needs_every_partners_modulus_and_three_dimensions() {
+        let p = HertzParams {
+            restitution: None,
+            limit_force: false,
+        };
+        assert!(p.build::<f64>(&[Some(1e-8), Some(0.0)]).is_ok());
+        let e = p.build::<f64>(&[Some(1e-8), None]).err().unwrap();
+        assert!(e.contains("partner 1"), "{e}");
+        assert!(p.check_dimension(Dimension::Two).is_err());
+        assert!(p.check_dimension(Dimension::Three).is_ok());
     }
 }

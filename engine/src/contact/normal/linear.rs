@@ -12,9 +12,81 @@
 //! forces allowed). Source: Luding, EJECE 12 (2008) 785, §2; MercuryDPM
 //! `LinearViscoelasticNormalSpecies`; physics.md §2.2 and §4.1.
 
-use super::NormalForce;
+use super::{NormalForce, NormalParams};
+use crate::contact::context::ContactContext;
+use crate::contact::param::{self, ParamError};
+use crate::contact::real::Real;
 use crate::contact::PairProperties;
-use crate::real::Real;
+use serde::Deserialize;
+
+/// `[contact.normal] model = "linear"`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LinearParams {
+    /// k [N/m].
+    pub stiffness: f64,
+    /// γ [kg/s] for every pair; give this or `restitution`, not both.
+    pub damping: Option<f64>,
+    /// A target restitution e ∈ (0, 1]; γ is calibrated per pair from m*.
+    pub restitution: Option<f64>,
+    /// Clamp the normal force at zero.
+    #[serde(default)]
+    pub limit_force: bool,
+}
+
+/// How the linear law's dashpot is given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinearDamping {
+    /// No dashpot.
+    None,
+    /// γ [kg/s] for every pair.
+    Absolute(f64),
+    /// γ calibrated per pair to this restitution.
+    Restitution(f64),
+}
+
+impl LinearParams {
+    /// The dashpot as given.
+    pub fn damping_kind(&self) -> LinearDamping {
+        match (self.damping, self.restitution) {
+            (Some(g), _) => LinearDamping::Absolute(g),
+            (None, Some(e)) => LinearDamping::Restitution(e),
+            (None, None) => LinearDamping::None,
+        }
+    }
+}
+
+impl NormalParams for LinearParams {
+    const NAME: &'static str = "linear";
+    type Law<S: Real> = LinearSpringDashpot<S>;
+
+    fn validate(&self) -> Result<(), ParamError> {
+        param::positive("stiffness", self.stiffness, "stiffness in N/m")?;
+        param::restitution("restitution", self.restitution)?;
+        match (self.damping, self.restitution) {
+            (Some(_), Some(_)) => Err(ParamError::new(
+                "damping",
+                "expected either `damping` or `restitution`, not both",
+            )),
+            (Some(g), None) => param::non_negative("damping", g, "damping in kg/s"),
+            _ => Ok(()),
+        }
+    }
+
+    fn limit_force(&self) -> bool {
+        self.limit_force
+    }
+
+    fn build<S: Real>(&self, _: &[Option<f64>]) -> Result<LinearSpringDashpot<S>, String> {
+        Ok(match self.damping_kind() {
+            LinearDamping::None => LinearSpringDashpot::with_damping(self.stiffness, 0.0),
+            LinearDamping::Absolute(g) => LinearSpringDashpot::with_damping(self.stiffness, g),
+            LinearDamping::Restitution(e) => {
+                LinearSpringDashpot::with_restitution(self.stiffness, e)
+            }
+        })
+    }
+}
 
 /// The linear spring-dashpot law, in the floating-point type S.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,9 +136,18 @@ impl<S: Real> NormalForce for LinearSpringDashpot<S> {
     type History = ();
 
     #[inline(always)]
-    fn force(&self, pair: &PairProperties<S>, overlap: S, approach_speed: S, _: &mut ()) -> S {
+    fn force(
+        &self,
+        pair: &PairProperties<S>,
+        overlap: S,
+        approach_speed: S,
+        _: &ContactContext<'_>,
+        _: &mut (),
+    ) -> S {
         self.stiffness * overlap + self.damping(pair.reduced_mass) * approach_speed
     }
+
+    fn swap_bodies(_: &mut ()) {}
 
     fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
         self.stiffness.wide()
@@ -81,6 +162,7 @@ impl<S: Real> NormalForce for LinearSpringDashpot<S> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::context::StepContext;
 
     fn pair(m: f64) -> PairProperties {
         PairProperties {
@@ -110,7 +192,41 @@ mod tests {
     #[test]
     fn force_is_spring_plus_dashpot() {
         let law = LinearSpringDashpot::<f64>::with_damping(1000.0, 0.01);
-        assert_eq!(law.force(&pair(1.0), 1.0e-5, 0.0, &mut ()), 1.0e-2);
-        assert!((law.force(&pair(1.0), 1.0e-5, -2.0, &mut ()) - (1.0e-2 - 0.02)).abs() < 1e-15);
+        let step = StepContext::at(0.0, 1e-6);
+        let ctx = ContactContext {
+            step: &step,
+            a: 0,
+            b: Some(1),
+        };
+        assert_eq!(law.force(&pair(1.0), 1.0e-5, 0.0, &ctx, &mut ()), 1.0e-2);
+        let f = law.force(&pair(1.0), 1.0e-5, -2.0, &ctx, &mut ());
+        assert!((f - (1.0e-2 - 0.02)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn parameters_are_checked_field_by_field() {
+        let ok = LinearParams {
+            stiffness: 1000.0,
+            damping: None,
+            restitution: Some(0.5),
+            limit_force: false,
+        };
+        assert!(ok.validate().is_ok());
+        assert_eq!(ok.damping_kind(), LinearDamping::Restitution(0.5));
+        let both = LinearParams {
+            damping: Some(0.1),
+            ..ok
+        };
+        assert_eq!(both.validate().unwrap_err().field, "damping");
+        let soft = LinearParams {
+            stiffness: 0.0,
+            ..ok
+        };
+        assert_eq!(soft.validate().unwrap_err().field, "stiffness");
+        let e = LinearParams {
+            restitution: Some(1.5),
+            ..ok
+        };
+        assert_eq!(e.validate().unwrap_err().field, "restitution");
     }
 }

@@ -21,9 +21,71 @@
 //!
 //! Requires k1 < k̂2. physics.md §2.1.
 
-use super::NormalForce;
+use super::{NormalForce, NormalParams};
+use crate::contact::context::ContactContext;
+use crate::contact::param::{self, ParamError};
+use crate::contact::real::Real;
 use crate::contact::PairProperties;
-use crate::real::Real;
+use serde::Deserialize;
+
+/// `[contact.normal] model = "luding"`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LudingParams {
+    /// k1 [N/m], loading.
+    pub k1: f64,
+    /// k̂2 [N/m], the largest un/re-loading stiffness; above k1.
+    pub k2_max: f64,
+    /// kc [N/m], adhesion.
+    #[serde(default)]
+    pub kc: f64,
+    /// φ_f [-], the plastic-flow overlap fraction, in (0, 1].
+    pub phi_f: f64,
+    /// γ0 [kg/s], normal viscous damping.
+    #[serde(default)]
+    pub damping: f64,
+    /// Keep k2 = k̂2 instead of growing it with δ_max.
+    #[serde(default)]
+    pub constant_k2: bool,
+    /// Clamp the normal force at zero.
+    #[serde(default)]
+    pub limit_force: bool,
+}
+
+impl NormalParams for LudingParams {
+    const NAME: &'static str = "luding";
+    type Law<S: Real> = LudingHysteretic<S>;
+
+    fn validate(&self) -> Result<(), ParamError> {
+        let (k1, k2_max) = (self.k1, self.k2_max);
+        param::positive("k1", k1, "stiffness in N/m")?;
+        if !(k2_max > k1) || !k2_max.is_finite() {
+            return Err(ParamError::new(
+                "k2_max",
+                format!("expected a stiffness above k1 = {k1} N/m, got {k2_max}"),
+            ));
+        }
+        param::non_negative("kc", self.kc, "stiffness in N/m")?;
+        if !(self.phi_f > 0.0 && self.phi_f <= 1.0) {
+            return Err(ParamError::new(
+                "phi_f",
+                format!(
+                    "expected a plastic-flow fraction in (0, 1], got {}",
+                    self.phi_f
+                ),
+            ));
+        }
+        param::non_negative("damping", self.damping, "damping in kg/s")
+    }
+
+    fn limit_force(&self) -> bool {
+        self.limit_force
+    }
+
+    fn build<S: Real>(&self, _: &[Option<f64>]) -> Result<LudingHysteretic<S>, String> {
+        Ok(LudingHysteretic::new(self))
+    }
+}
 
 /// The adhesive elasto-plastic law, in the floating-point type S.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,17 +110,18 @@ pub struct LudingHistory<S: Real = f64> {
 }
 
 impl<S: Real> LudingHysteretic<S> {
-    /// A law with k2 growing with δ_max (φ_f > 0), or constant k2 = k̂2 when `constant_k2`.
-    pub fn new(k1: f64, k2_max: f64, kc: f64, phi_f: f64, damping: f64, constant_k2: bool) -> Self {
+    /// A law with k2 growing with δ_max (φ_f > 0), or constant k2 = k̂2 when `constant_k2`;
+    /// the parameters are taken as valid ([`LudingParams::validate`]).
+    pub fn new(p: &LudingParams) -> Self {
         LudingHysteretic {
-            k1: S::of(k1),
-            k2_max: S::of(k2_max),
-            kc: S::of(kc),
-            damping: S::of(damping),
-            plastic_limit_factor: S::of(if constant_k2 {
+            k1: S::of(p.k1),
+            k2_max: S::of(p.k2_max),
+            kc: S::of(p.kc),
+            damping: S::of(p.damping),
+            plastic_limit_factor: S::of(if p.constant_k2 {
                 0.0
             } else {
-                k2_max / (k2_max - k1) * phi_f
+                p.k2_max / (p.k2_max - p.k1) * p.phi_f
             }),
         }
     }
@@ -85,6 +148,7 @@ impl<S: Real> NormalForce for LudingHysteretic<S> {
         pair: &PairProperties<S>,
         overlap: S,
         approach_speed: S,
+        _: &ContactContext<'_>,
         h: &mut LudingHistory<S>,
     ) -> S {
         if overlap > h.max_overlap {
@@ -103,6 +167,9 @@ impl<S: Real> NormalForce for LudingHysteretic<S> {
         }
         f + self.damping * approach_speed
     }
+
+    /// δ_max is a scalar: the same seen from either body.
+    fn swap_bodies(_: &mut LudingHistory<S>) {}
 
     #[inline(always)]
     fn friction_load(&self, normal_force: S, overlap: S) -> S {
@@ -133,12 +200,30 @@ mod tests {
         }
     }
 
+    fn params(k1: f64, k2_max: f64, kc: f64, phi_f: f64, constant_k2: bool) -> LudingParams {
+        LudingParams {
+            k1,
+            k2_max,
+            kc,
+            phi_f,
+            damping: 0.0,
+            constant_k2,
+            limit_force: false,
+        }
+    }
+
     /// Load to 1, unload into tension, reload beyond: the textbook loop with constant k2.
     #[test]
     fn branches_with_constant_k2() {
-        let law = LudingHysteretic::<f64>::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
+        let law = LudingHysteretic::<f64>::new(&params(1.0, 2.0, 0.5, 0.05, true));
         let mut h = LudingHistory::default();
-        let f = |d: f64, h: &mut LudingHistory| law.force(&pair(), d, 0.0, h);
+        let step = crate::contact::context::StepContext::at(0.0, 1e-6);
+        let ctx = ContactContext {
+            step: &step,
+            a: 0,
+            b: Some(1),
+        };
+        let f = |d: f64, h: &mut LudingHistory| law.force(&pair(), d, 0.0, &ctx, h);
         assert_eq!(f(0.5, &mut h), 0.5);
         assert_eq!(f(1.0, &mut h), 1.0);
         // Unloading on k2 = 2 from δ0 = 0.5.
@@ -157,7 +242,7 @@ mod tests {
 
     #[test]
     fn k2_grows_with_the_largest_overlap_up_to_k2_max() {
-        let law = LudingHysteretic::<f64>::new(1.0, 3.0, 0.0, 0.1, 0.0, false);
+        let law = LudingHysteretic::<f64>::new(&params(1.0, 3.0, 0.0, 0.1, false));
         let a12 = 1.0;
         // δ*_max = 3/2 · 0.1 · 1 = 0.15.
         assert_eq!(law.unloading_stiffness(0.0, a12), 1.0);
@@ -168,8 +253,18 @@ mod tests {
 
     #[test]
     fn friction_load_is_measured_from_the_adhesive_branch() {
-        let law = LudingHysteretic::<f64>::new(1.0, 2.0, 0.5, 0.05, 0.0, true);
+        let law = LudingHysteretic::<f64>::new(&params(1.0, 2.0, 0.5, 0.05, true));
         assert_eq!(law.friction_load(-0.1, 0.2), 0.0);
         assert_eq!(law.friction_load(0.3, 0.2), 0.4);
+    }
+
+    #[test]
+    fn parameters_are_checked_field_by_field() {
+        assert!(params(1.0, 2.0, 0.5, 0.05, false).validate().is_ok());
+        let field = |p: LudingParams| p.validate().unwrap_err().field;
+        assert_eq!(field(params(1.0, 1.0, 0.0, 0.05, false)), "k2_max");
+        assert_eq!(field(params(-1.0, 2.0, 0.0, 0.05, false)), "k1");
+        assert_eq!(field(params(1.0, 2.0, -0.1, 0.05, false)), "kc");
+        assert_eq!(field(params(1.0, 2.0, 0.0, 0.0, false)), "phi_f");
     }
 }

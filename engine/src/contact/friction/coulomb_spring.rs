@@ -16,8 +16,62 @@
 //! a sticking contact can hold up to μ_s. Without this memory a contact with μ_s > μ_d would
 //! reload to μ_s after every slip step and drag at a force between the two limits.
 
-use crate::real::Real;
+use crate::contact::param::{self, ParamError};
+use crate::contact::real::Real;
 use nalgebra::Vector3;
+use serde::Deserialize;
+
+/// The parameters of one Coulomb spring, as a case file gives them (`[contact.tangential]`,
+/// `[contact.rolling]`, `[contact.torsion]`).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CoulombParams {
+    /// k [N/m].
+    pub stiffness: f64,
+    /// γ [kg/s].
+    #[serde(default)]
+    pub damping: f64,
+    /// μ_s [-].
+    pub mu_static: f64,
+    /// μ_d [-]; μ_s when absent.
+    pub mu_dynamic: Option<f64>,
+}
+
+impl CoulombParams {
+    /// μ_d, defaulting to μ_s.
+    pub fn mu_dynamic(&self) -> f64 {
+        self.mu_dynamic.unwrap_or(self.mu_static)
+    }
+
+    /// Checks every parameter: k > 0, γ ≥ 0, 0 ≤ μ_d ≤ μ_s.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        param::positive("stiffness", self.stiffness, "stiffness in N/m")?;
+        param::non_negative("damping", self.damping, "damping in kg/s")?;
+        param::non_negative("mu_static", self.mu_static, "friction coefficient")?;
+        let mu_d = self.mu_dynamic();
+        param::non_negative("mu_dynamic", mu_d, "friction coefficient")?;
+        if mu_d > self.mu_static {
+            return Err(ParamError::new(
+                "mu_dynamic",
+                format!(
+                    "expected mu_dynamic ≤ mu_static = {}, got {mu_d}",
+                    self.mu_static
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The spring in the laws' type S.
+    pub fn spring<S: Real>(&self) -> CoulombSpring<S> {
+        CoulombSpring {
+            stiffness: S::of(self.stiffness),
+            damping: S::of(self.damping),
+            mu_static: S::of(self.mu_static),
+            mu_dynamic: S::of(self.mu_dynamic()),
+        }
+    }
+}
 
 /// The per-contact state of one Coulomb spring.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,18 +102,6 @@ pub struct CoulombSpring<S: Real = f64> {
     pub mu_static: S,
     /// μ_d [-].
     pub mu_dynamic: S,
-}
-
-impl CoulombSpring<f64> {
-    /// The same spring in the laws' type S.
-    pub fn cast<S: Real>(&self) -> CoulombSpring<S> {
-        CoulombSpring {
-            stiffness: S::of(self.stiffness),
-            damping: S::of(self.damping),
-            mu_static: S::of(self.mu_static),
-            mu_dynamic: S::of(self.mu_dynamic),
-        }
-    }
 }
 
 impl<S: Real> CoulombSpring<S> {
@@ -144,6 +186,30 @@ mod tests {
         };
         assert!(!s.sliding);
         assert!((f.x + 0.3).abs() < 1e-12, "{f}");
+    }
+
+    #[test]
+    fn parameters_resolve_mu_dynamic_and_are_checked() {
+        let p = CoulombParams {
+            stiffness: 100.0,
+            damping: 0.0,
+            mu_static: 0.5,
+            mu_dynamic: None,
+        };
+        assert!(p.validate().is_ok());
+        assert_eq!(p.spring::<f64>().mu_dynamic, 0.5);
+        let above = CoulombParams {
+            mu_dynamic: Some(0.6),
+            ..p
+        };
+        let e = above.validate().unwrap_err();
+        assert_eq!(e.field, "mu_dynamic");
+        assert!(e.message.contains("mu_static = 0.5"), "{}", e.message);
+        let soft = CoulombParams {
+            stiffness: -1.0,
+            ..p
+        };
+        assert_eq!(soft.validate().unwrap_err().field, "stiffness");
     }
 
     #[test]

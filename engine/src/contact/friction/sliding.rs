@@ -2,7 +2,7 @@
 //!
 //! With v_t the tangential relative velocity of the contact point (see
 //! [`crate::contact::geometry`]), the spring ξ is projected into the current tangent plane,
-//! ξ ← ξ − (ξ·n)·n, advanced by v_t·Δt, and limited as in [`crate::contact::tangential_spring`]:
+//! ξ ← ξ − (ξ·n)·n, advanced by v_t·Δt, and limited as in [`crate::contact::friction::coulomb_spring`]:
 //! f_t = −k_t·ξ − γ_t·v_t while |f_t| ≤ μ_s·f, else μ_d·f along the trial force.
 //!
 //! The force f_t acts on a at the contact point and −f_t on b, so the torques are
@@ -11,17 +11,16 @@
 //! `SlidingFrictionInteraction`; physics.md §2.3.
 
 use super::FrictionPart;
+use crate::contact::context::ContactContext;
+use crate::contact::friction::coulomb_spring::{CoulombSpring, SpringState};
 use crate::contact::geometry::{ContactKinematics, PairProperties};
 use crate::contact::law::ContactForce;
-use crate::contact::tangential_spring::{CoulombSpring, SpringState};
-use crate::real::Real;
+use crate::contact::real::Real;
 
 /// Sliding friction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SlidingFriction<S: Real = f64> {
     pub spring: CoulombSpring<S>,
-    /// The run's time step Δt [s].
-    pub dt: S,
 }
 
 impl<S: Real> FrictionPart<S> for SlidingFriction<S> {
@@ -33,17 +32,24 @@ impl<S: Real> FrictionPart<S> for SlidingFriction<S> {
         kin: &ContactKinematics<S>,
         _: &PairProperties<S>,
         load: S,
+        context: &ContactContext<'_>,
         h: &mut SpringState<S>,
         out: &mut ContactForce<S>,
     ) {
+        let dt = S::of(context.dt());
         let n = kin.normal;
         let projected = h.elongation - n * h.elongation.dot(&n);
         let f = self
             .spring
-            .update(h, projected, kin.tangential_velocity(), load, self.dt);
+            .update(h, projected, kin.tangential_velocity(), load, dt);
         let arm_cross = n.cross(&f);
         out.force_on_a += f;
         out.torque_on_a += arm_cross * kin.arm_a;
         out.torque_on_b += arm_cross * kin.arm_b;
+    }
+
+    /// v_t is the velocity of a's contact point relative to b's: it changes sign with the swap, and so does ξ.
+    fn swap_bodies(h: &mut SpringState<S>) {
+        h.elongation = -h.elongation;
     }
 }

@@ -2,22 +2,22 @@
 //!
 //! v_r = −a·n × (ω_a − ω_b), with a = R* = a_i·a_j/(a_i + a_j) the reduced radius (R* = r
 //! against a wall). The spring is projected into the tangent plane and limited like the sliding
-//! spring ([`crate::contact::tangential_spring`]), with its own k_r, γ_r, μ_r,s and μ_r,d. Its
+//! spring ([`crate::contact::friction::coulomb_spring`]), with its own k_r, γ_r, μ_r,s and μ_r,d. Its
 //! force is a pseudo-force: it only yields the torques a·n × f_r on a and −a·n × f_r on b.
 //! Source: Luding, EJECE 12 (2008) 785, objective rolling velocity; MercuryDPM
 //! `FrictionInteraction` (which uses 2R* where this uses R*); physics.md §2.4.
 
 use super::FrictionPart;
+use crate::contact::context::ContactContext;
+use crate::contact::friction::coulomb_spring::{CoulombSpring, SpringState};
 use crate::contact::geometry::{ContactKinematics, PairProperties};
 use crate::contact::law::ContactForce;
-use crate::contact::tangential_spring::{CoulombSpring, SpringState};
-use crate::real::Real;
+use crate::contact::real::Real;
 
 /// Rolling resistance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RollingResistance<S: Real = f64> {
     pub spring: CoulombSpring<S>,
-    pub dt: S,
 }
 
 impl<S: Real> FrictionPart<S> for RollingResistance<S> {
@@ -29,16 +29,21 @@ impl<S: Real> FrictionPart<S> for RollingResistance<S> {
         kin: &ContactKinematics<S>,
         pair: &PairProperties<S>,
         load: S,
+        context: &ContactContext<'_>,
         h: &mut SpringState<S>,
         out: &mut ContactForce<S>,
     ) {
+        let dt = S::of(context.dt());
         let n = kin.normal;
         let a = pair.reduced_radius;
         let v = -(n.cross(&kin.relative_spin()) * a);
         let projected = h.elongation - n * h.elongation.dot(&n);
-        let f = self.spring.update(h, projected, v, load, self.dt);
+        let f = self.spring.update(h, projected, v, load, dt);
         let torque = n.cross(&f) * a;
         out.torque_on_a += torque;
         out.torque_on_b -= torque;
     }
+
+    /// v_r = −a·n × (ω_a − ω_b) is the same with a ↔ b and n → −n, and so is ξ.
+    fn swap_bodies(_: &mut SpringState<S>) {}
 }

@@ -15,12 +15,14 @@
 //! | restitution and energy of an undamped contact | ≥ 2, erratic | the O(Δt²) energy error of Verlet oscillates and largely cancels over a symmetric contact |
 //! | with forces clamped at zero | 1, scattered | the contact ends between two steps at a phase that changes with Δt |
 
-use crate::backend::ExternalCode;
+use crate::backend::Code;
 use crate::case::schema::{Integrator, PrecisionSpec};
 use crate::case::{self, build, CaseKind};
+use crate::outcome::{CaseVerdict, Cheapest, Check, Order, Summary, SweepReport, SweepRun};
+use crate::reference;
+use crate::report::page::{Cell, Page};
 use crate::report::plot::{self, Curve};
-use crate::verify::{self, CaseVerdict};
-use serde::Serialize;
+use crate::runner;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -29,54 +31,6 @@ pub const DEFAULT_DIVISIONS: [f64; 8] = [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 
 
 /// Errors below this are round-off and are not fitted.
 const ROUND_OFF: f64 = 1e-13;
-
-/// One run of the sweep, for one code.
-#[derive(Clone, Debug, Serialize)]
-pub struct SweepRun {
-    pub code: String,
-    /// n in Δt = t_c/n.
-    pub divisions: f64,
-    pub dt: f64,
-    pub steps: u64,
-    pub cpu_seconds: f64,
-    pub contact_steps: u64,
-    /// Measured values and their errors, by quantity.
-    pub values: BTreeMap<String, f64>,
-    pub errors: BTreeMap<String, f64>,
-}
-
-/// A fitted order.
-#[derive(Clone, Debug, Serialize)]
-pub struct Order {
-    pub code: String,
-    pub quantity: String,
-    pub order: f64,
-    pub points: usize,
-}
-
-/// The cheapest run that reaches an error level.
-#[derive(Clone, Debug, Serialize)]
-pub struct Cheapest {
-    /// The largest relative error allowed over every quantity.
-    pub error: f64,
-    /// The setting: code (and integrator) and n of Δt = t_c/n, or None if no run reaches it.
-    pub code: Option<String>,
-    pub divisions: Option<f64>,
-    pub cpu_seconds: Option<f64>,
-}
-
-/// The whole sweep, as written to `sweep.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct SweepReport {
-    pub case: String,
-    /// "closed form" or "finest run".
-    pub reference: String,
-    pub contact_time: f64,
-    pub runs: Vec<SweepRun>,
-    pub orders: Vec<Order>,
-    /// The cheapest setting (by CPU-seconds) that reaches 1 % and 0.1 % on every quantity.
-    pub cheapest: Vec<Cheapest>,
-}
 
 /// Least-squares slope of log(y) against log(x).
 pub fn fitted_order(points: &[(f64, f64)]) -> Option<f64> {
@@ -100,26 +54,25 @@ pub fn fitted_order(points: &[(f64, f64)]) -> Option<f64> {
 
 fn runs_of(verdict: &CaseVerdict, divisions: f64) -> Vec<SweepRun> {
     let mut out = Vec::new();
-    let mut push =
-        |code: &str, summary: Option<&crate::summary::Summary>, checks: &[verify::Check]| {
-            let Some(s) = summary else { return };
-            let mut values: BTreeMap<String, f64> = verify::comparable(s).into_iter().collect();
-            values.retain(|_, v| v.is_finite());
-            let errors = checks
-                .iter()
-                .map(|c| (c.quantity.clone(), c.error))
-                .collect();
-            out.push(SweepRun {
-                code: code.into(),
-                divisions,
-                dt: s.dt,
-                steps: s.steps,
-                cpu_seconds: s.cpu_seconds,
-                contact_steps: s.contact_steps,
-                values,
-                errors,
-            });
-        };
+    let mut push = |code: &str, summary: Option<&Summary>, checks: &[Check]| {
+        let Some(s) = summary else { return };
+        let mut values: BTreeMap<String, f64> = s.comparable().into_iter().collect();
+        values.retain(|_, v| v.is_finite());
+        let errors = checks
+            .iter()
+            .map(|c| (c.quantity.clone(), c.error))
+            .collect();
+        out.push(SweepRun {
+            code: code.into(),
+            divisions,
+            dt: s.dt,
+            steps: s.steps,
+            cpu_seconds: s.cpu_seconds,
+            contact_steps: s.contact_steps,
+            values,
+            errors,
+        });
+    };
     push("engine", verdict.summary.as_ref(), &verdict.checks);
     for r in &verdict.codes {
         push(&r.code, r.summary.as_ref(), &r.checks);
@@ -133,8 +86,8 @@ pub type Setting = (Integrator, PrecisionSpec);
 /// The label of an engine setting: `engine/<integrator>`, with `/f32` for single precision.
 pub fn setting_label(s: &Setting) -> String {
     match s.1 {
-        PrecisionSpec::F64 => format!("engine/{}", integrator_name(s.0)),
-        PrecisionSpec::F32 => format!("engine/{}/f32", integrator_name(s.0)),
+        PrecisionSpec::F64 => format!("engine/{}", s.0.as_str()),
+        PrecisionSpec::F32 => format!("engine/{}/f32", s.0.as_str()),
     }
 }
 
@@ -143,7 +96,7 @@ pub fn setting_label(s: &Setting) -> String {
 pub fn dt_sweep(
     path: &Path,
     divisions: &[f64],
-    codes: &[&dyn ExternalCode],
+    codes: &[&dyn Code],
     settings: &[Setting],
     out: &Path,
 ) -> Result<SweepReport, String> {
@@ -154,7 +107,7 @@ pub fn dt_sweep(
             path.display()
         ));
     }
-    let refs = verify::references(&base).unwrap_or_default();
+    let refs = reference::of_case(&base).unwrap_or_default();
     let reference = if refs.is_empty() {
         "finest run"
     } else {
@@ -194,7 +147,7 @@ pub fn dt_sweep(
             let dir = out.join(format!("{name}/dt-tc-over-{n}"));
             eprintln!("sweep: {name}, dt = t_c/{n} = {:.4e} s", c.file.time.dt);
             // The external codes run once, with the first setting's sweep.
-            let verdict = verify::verify_built(&c, &built, &dir, if k == 0 { codes } else { &[] });
+            let verdict = runner::run_case(&c, &built, &dir, if k == 0 { codes } else { &[] });
             let mut these = runs_of(&verdict, n);
             if labelled {
                 for r in these.iter_mut().filter(|r| r.code == "engine") {
@@ -321,36 +274,36 @@ fn write(report: &SweepReport, out: &Path) -> Result<(), String> {
         "relative error [-]",
         &curves(&|r| (r.contact_steps.max(r.steps)) as f64),
     )?;
-    let mut rows = String::new();
-    for o in &report.orders {
-        rows.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{}</td></tr>\n",
-            o.code, o.quantity, o.order, o.points
-        ));
-    }
-    let html = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dt sweep: {case}</title>\
-         <style>body{{font-family:sans-serif;margin:2em}}td,th{{border:1px solid #ccc;padding:2px 8px}}table{{border-collapse:collapse}}</style></head><body>\
-         <h1>Time-step sweep: {case}</h1><p>Errors against the {reference}; t_c = {tc:.4e} s.</p>\
-         <img src=\"plots/sweep-error-dt.svg\" width=\"{w}\" height=\"{h}\" alt=\"error against dt\">\
-         <img src=\"plots/sweep-error-cost.svg\" width=\"{w}\" height=\"{h}\" alt=\"error against cost\">\
-         <h2>Fitted orders</h2><table><tr><th>code</th><th>quantity</th><th>order</th><th>points</th></tr>\n{rows}</table></body></html>\n",
-        case = report.case,
-        reference = report.reference,
-        tc = report.contact_time,
-        w = plot::WIDTH,
-        h = plot::HEIGHT
+    let mut page = Page::new(&format!("Time-step sweep: {}", report.case));
+    page.paragraph(&format!(
+        "Errors against the {}; t_c = {:.4e} s.",
+        report.reference, report.contact_time
+    ))
+    .figure(
+        "plots/sweep-error-dt.svg",
+        plot::WIDTH,
+        plot::HEIGHT,
+        "error against dt",
+    )
+    .figure(
+        "plots/sweep-error-cost.svg",
+        plot::WIDTH,
+        plot::HEIGHT,
+        "error against cost",
+    )
+    .heading("Fitted orders")
+    .table(
+        &["code", "quantity", "order", "points"],
+        report.orders.iter().map(|o| {
+            vec![
+                Cell::text(&o.code),
+                Cell::text(&o.quantity),
+                Cell::text(&format!("{:.3}", o.order)),
+                Cell::text(&o.points.to_string()),
+            ]
+        }),
     );
-    std::fs::write(out.join("index.html"), html).map_err(|e| e.to_string())
-}
-
-/// The name of an integrator, as the case file spells it.
-pub fn integrator_name(i: Integrator) -> &'static str {
-    match i {
-        Integrator::VelocityVerlet => "velocity_verlet",
-        Integrator::SymplecticEuler => "symplectic_euler",
-        Integrator::Gear => "gear",
-    }
+    std::fs::write(out.join("index.html"), page.finish()).map_err(|e| e.to_string())
 }
 
 /// The order table as text.

@@ -17,7 +17,7 @@
 //! particles: half kick and drift before the forces, half kick after them; the damping sees the
 //! half-step velocity.
 
-use crate::wall::PlaneWall;
+use super::PlaneWall;
 use crate::Vec3;
 
 /// A prescribed displacement s(t) along the wall normal.

@@ -5,8 +5,12 @@
 //! d = (x − p)·n is below r; the overlap is δ = r − d. For the contact law the wall has infinite
 //! mass and radius, so the reduced mass is m and the reduced radius is r.
 //!
-//! A wall may move (see [`crate::wall_control`]): `velocity` is its current velocity, which the
-//! contact laws see as the velocity of the second body.
+//! A wall may move (see [`control`]): `velocity` is its current velocity, which the contact laws
+//! see as the velocity of the second body.
+
+pub mod control;
+
+pub use control::{Pressure, StressControl, WallArea, WallControl, WallDrive, WallMotion};
 
 use crate::Vec3;
 

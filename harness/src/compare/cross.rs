@@ -15,8 +15,8 @@
 //! `tolerance`, else a default by normal law.
 
 use crate::case::Case;
+use crate::outcome::Check;
 use crate::series::Series;
-use crate::verify::Check;
 
 /// The scalars a biaxial case compares across codes.
 pub const BIAXIAL_COMPARED: [&str; 3] = [
@@ -44,7 +44,7 @@ pub fn tolerance(case: &Case, code: &str, quantity: &str) -> f64 {
         .and_then(float)
         .or_else(|| c.get(quantity).and_then(float))
         .or_else(|| c.get("tolerance").and_then(float))
-        .unwrap_or_else(|| default_tolerance(case.file.contact.normal.model()))
+        .unwrap_or_else(|| default_tolerance(case.file.contact.normal.name()))
 }
 
 /// Validates a `[compare]` table: known codes, numbers only.
@@ -136,21 +136,7 @@ pub fn checks(
             continue;
         }
         let Some(m) = other(q) else { continue };
-        let error = if *e == 0.0 {
-            m.abs()
-        } else {
-            (m - e).abs() / e.abs()
-        };
-        let tol = tolerance(case, code, q);
-        out.push(Check {
-            quantity: q.clone(),
-            reference: *e,
-            measured: m,
-            error,
-            tolerance: tol,
-            pass: error <= tol,
-            source: "engine".into(),
-        });
+        out.push(Check::new(q, *e, m, tolerance(case, code, q), "engine"));
     }
     if let Some((e, o)) = curves {
         let (x, columns) = if biaxial {
@@ -168,15 +154,7 @@ pub fn checks(
                 for (name, value) in [("max", max), ("rms", rms)] {
                     let q = format!("{short}_curve_{name}");
                     let tol = tolerance(case, code, &q);
-                    out.push(Check {
-                        quantity: q,
-                        reference: 0.0,
-                        measured: value,
-                        error: value,
-                        tolerance: tol,
-                        pass: value <= tol,
-                        source: "engine curve".into(),
-                    });
+                    out.push(Check::new(&q, 0.0, value, tol, "engine curve"));
                 }
             }
         }

@@ -1,0 +1,91 @@
+//! Friction parts: sliding, rolling and torsion resistance, each a [`FrictionPart`], and the
+//! Coulomb spring they share ([`coulomb_spring`]).
+//!
+//! A part adds its force and torques to a contact from the contact kinematics and the normal
+//! load (see [`crate::contact::normal::NormalForce::friction_load`]). [`Off`] is the part that
+//! is not there: zero-sized, with no history and no code. `Option<P>` is a part switched on or
+//! off when the run starts: it keeps P's history and costs one predictable branch per contact
+//! when off (see [`crate::contact::select`] for which parts are chosen which way).
+
+pub mod coulomb_spring;
+pub mod rolling;
+pub mod sliding;
+pub mod torsion;
+
+pub use coulomb_spring::{CoulombParams, CoulombSpring, SpringState};
+pub use rolling::RollingResistance;
+pub use sliding::SlidingFriction;
+pub use torsion::TorsionResistance;
+
+use super::context::ContactContext;
+use super::geometry::{ContactKinematics, PairProperties};
+use super::law::ContactForce;
+use super::real::Real;
+
+/// One friction part of a contact law, evaluated in the floating-point type S.
+pub trait FrictionPart<S: Real>: Send + Sync {
+    /// Per-contact state (`()` when the part is off).
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
+
+    /// Adds the part's force and torques to `out`; `load` is the normal load of the Coulomb
+    /// limits [N].
+    fn apply(
+        &self,
+        kin: &ContactKinematics<S>,
+        pair: &PairProperties<S>,
+        load: S,
+        context: &ContactContext<'_>,
+        history: &mut Self::History,
+        out: &mut ContactForce<S>,
+    );
+
+    /// The history as seen with the pair's two bodies swapped (a ↔ b, n → −n): what the part's
+    /// relative velocity does under the swap, its spring does too.
+    fn swap_bodies(history: &mut Self::History);
+}
+
+/// A part that is switched off: it compiles to nothing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Off;
+
+impl<S: Real> FrictionPart<S> for Off {
+    type History = ();
+
+    #[inline(always)]
+    fn apply(
+        &self,
+        _: &ContactKinematics<S>,
+        _: &PairProperties<S>,
+        _: S,
+        _: &ContactContext<'_>,
+        _: &mut (),
+        _: &mut ContactForce<S>,
+    ) {
+    }
+
+    fn swap_bodies(_: &mut ()) {}
+}
+
+/// A part chosen at the start of the run: `None` skips it.
+impl<S: Real, P: FrictionPart<S>> FrictionPart<S> for Option<P> {
+    type History = P::History;
+
+    #[inline(always)]
+    fn apply(
+        &self,
+        kin: &ContactKinematics<S>,
+        pair: &PairProperties<S>,
+        load: S,
+        context: &ContactContext<'_>,
+        history: &mut P::History,
+        out: &mut ContactForce<S>,
+    ) {
+        if let Some(part) = self {
+            part.apply(kin, pair, load, context, history, out);
+        }
+    }
+
+    fn swap_bodies(history: &mut P::History) {
+        P::swap_bodies(history);
+    }
+}

@@ -1,0 +1,149 @@
+//! The diagnostics of a run that goes unstable, and the energy bound the run is held to.
+
+use super::step::Simulation;
+use crate::contact::{Law, PairProperties};
+use crate::observe::energy;
+use crate::stability::{Instability, Partner};
+use crate::Vec3;
+
+impl<L: Law> Simulation<'_, L> {
+    /// The elastic energy of every interacting contact's normal spring [J].
+    pub(super) fn elastic_energy(&self) -> f64 {
+        let s = &self.state;
+        let pairs: f64 = self
+            .pair_results
+            .iter()
+            .zip(&self.neighbors.pairs)
+            .filter(|(r, _)| r.active)
+            .map(|(r, [a, b])| {
+                let (a, b) = (*a as usize, *b as usize);
+                let pair = PairProperties::of_particles(s, a, b);
+                self.law.elastic_energy(&pair, r.overlap)
+            })
+            .sum();
+        let stride = self.wall_stride;
+        let walls: f64 = self
+            .wall_results
+            .iter()
+            .enumerate()
+            .filter(|(k, r)| r.active && k % stride < self.walls.len())
+            .map(|(k, r)| {
+                let i = k / stride;
+                let pair = PairProperties::of_wall(s, i, &self.walls[k % stride]);
+                self.law.elastic_energy(&pair, r.overlap)
+            })
+            .sum();
+        pairs + walls
+    }
+
+    /// The diagnostic for a non-finite state: the first such particle.
+    pub(super) fn non_finite(&self) -> Instability {
+        let s = &self.state;
+        let particle = (0..s.len())
+            .find(|&i| {
+                let all = s.position[i]
+                    .iter()
+                    .chain(s.velocity[i].iter())
+                    .chain(s.angular_velocity[i].iter());
+                !all.into_iter().all(|c| c.is_finite())
+            })
+            .unwrap_or(0);
+        Instability::NonFinite {
+            step: self.step,
+            particle: self.id_of(particle),
+        }
+    }
+
+    /// The diagnostic for an excessive overlap: the worst contact.
+    pub(super) fn excessive_overlap(&self) -> Instability {
+        let limit = self.scene.max_overlap_fraction;
+        let r = &self.state.radius;
+        let mut worst = (f64::NEG_INFINITY, 0, Partner::Particle(0));
+        for (res, [a, b]) in self.pair_results.iter().zip(&self.neighbors.pairs) {
+            let (a, b) = (*a as usize, *b as usize);
+            let fraction = res.overlap / r[a].min(r[b]);
+            if fraction > worst.0 || fraction.is_nan() {
+                worst = (fraction, self.id_of(a), Partner::Particle(self.id_of(b)));
+            }
+        }
+        let stride = self.wall_stride;
+        for (k, res) in self.wall_results.iter().enumerate() {
+            let fraction = res.overlap / r[k / stride];
+            if fraction > worst.0 && k % stride < self.walls.len() {
+                let wall = self.walls[k % stride].name.clone();
+                worst = (fraction, self.id_of(k / stride), Partner::Wall(wall));
+            }
+        }
+        Instability::ExcessiveOverlap {
+            step: self.step,
+            particle: worst.1,
+            partner: worst.2,
+            fraction: worst.0,
+            limit,
+        }
+    }
+
+    /// The scene's index of the particle now at index i (its id).
+    fn id_of(&self, i: usize) -> usize {
+        self.state.id.get(i).map_or(i, |&id| id as usize)
+    }
+
+    fn mechanical_energy(&self) -> f64 {
+        energy::kinetic(&self.state) + energy::gravitational(&self.state, &self.scene.gravity)
+    }
+
+    /// The energy a run may release at most: the initial kinetic energy, the elastic energy of
+    /// initial overlaps (bounded by Σ f_n·δ), and the work gravity can do across the scene's
+    /// extent (particles and wall points).
+    pub(super) fn init_energy_budget(&mut self) {
+        self.energy0 = self.mechanical_energy();
+        let elastic: f64 = self
+            .pair_results
+            .iter()
+            .chain(&self.wall_results)
+            .map(|r| (r.normal_force * r.overlap).abs())
+            .sum();
+        let points = self
+            .state
+            .position
+            .iter()
+            .chain(self.walls.iter().map(|w| &w.point));
+        let (lo, hi) = points.fold(
+            (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), x| (lo.inf(x), hi.sup(x)),
+        );
+        let extent = if self.state.is_empty() {
+            0.0
+        } else {
+            (hi - lo).norm()
+        };
+        let total_mass: f64 = self.state.mass.iter().sum();
+        self.energy_budget = energy::kinetic(&self.state)
+            + elastic
+            + total_mass * self.scene.gravity.norm() * extent;
+    }
+
+    pub(super) fn check_energy(&self) -> Result<(), Instability> {
+        let e = self.mechanical_energy();
+        let bound = self.energy0
+            + self.wall_work.max(0.0)
+            + 2.0 * self.energy_budget
+            + 1e-12 * self.energy0.abs();
+        if e > bound {
+            let particle = (0..self.state.len())
+                .max_by(|&i, &j| {
+                    let ki = self.state.mass[i] * self.state.velocity[i].norm_squared();
+                    let kj = self.state.mass[j] * self.state.velocity[j].norm_squared();
+                    ki.total_cmp(&kj)
+                })
+                .unwrap_or(0);
+            return Err(Instability::EnergyGrowth {
+                step: self.step,
+                energy: e,
+                bound,
+                particle: self.id_of(particle),
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,168 @@
+//! The scene description and the time loop.
+//!
+//! A [`Scene`] is law-agnostic data. [`run`] picks the concrete contact law once, from the
+//! scene's [`LawSpec`] ([`crate::contact::select`]), and runs a loop that is monomorphised for
+//! that law: no per-contact branch on the choice of model or option. [`run_with`] runs a scene
+//! with a law built by the caller (a law the registry does not know, in a test or an example).
+//!
+//! One step ([`Simulation::step`], velocity Verlet by default): walls and particles move to
+//! t + Δt → neighbour-list rebuild when needed, carrying contact history → pair forces in
+//! parallel over pairs → per-particle sums of pair, wall and gravity forces in parallel over
+//! particles → the integrator's second pass → stability checks. The observer sees the state
+//! after every step.
+//!
+//! - [`step`]: the running simulation and its step.
+//! - `forces`: the two force passes.
+//! - `history`: neighbour-list rebuilds, contact history carried by particle ids, reordering.
+//! - `checks`: the diagnostics of a run that goes unstable, and the energy bound.
+
+mod checks;
+mod forces;
+mod history;
+pub mod step;
+
+pub use step::Simulation;
+
+use crate::contact::real::Precision;
+use crate::contact::{with_law, Law, LawSpec, LawVisitor};
+use crate::dimension::Dimension;
+use crate::integrate::IntegratorKind;
+use crate::observe::Observer;
+use crate::stability::Instability;
+use crate::state::ParticleState;
+use crate::wall::{PlaneWall, WallControl};
+use crate::Vec3;
+use std::fmt;
+
+/// Everything the engine needs to run a scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub particles: ParticleState,
+    pub walls: Vec<PlaneWall>,
+    /// How each wall moves, index by index; missing entries are fixed walls.
+    pub wall_controls: Vec<WallControl>,
+    /// 2D (discs in the x–z plane) or 3D.
+    pub dimension: Dimension,
+    /// Elastic compliance (1 − ν²)/E per contact partner: the materials, then the walls (0 for a
+    /// rigid wall). `None` where a material has no elastic constants.
+    pub compliances: Vec<Option<f64>>,
+    pub gravity: Vec3,
+    /// Δt [s].
+    pub dt: f64,
+    pub steps: u64,
+    pub law: LawSpec,
+    /// Verlet-list skin [m]; `None` picks 0.4 × the largest radius.
+    pub skin: Option<f64>,
+    /// A run stops when an overlap exceeds this fraction of the smaller radius.
+    pub max_overlap_fraction: f64,
+    /// The time integrator.
+    pub integrator: IntegratorKind,
+    /// The floating-point type of the contact laws.
+    pub precision: Precision,
+}
+
+impl Scene {
+    /// A scene of these particles and nothing else: no walls, no gravity, 3D, no elastic
+    /// constants, the default skin, integrator and precision.
+    pub fn new(particles: ParticleState, law: LawSpec, dt: f64, steps: u64) -> Self {
+        let materials = particles.material.iter().max().map_or(0, |m| m + 1);
+        Scene {
+            particles,
+            walls: Vec::new(),
+            wall_controls: Vec::new(),
+            dimension: Dimension::Three,
+            compliances: vec![None; materials],
+            gravity: Vec3::zeros(),
+            dt,
+            steps,
+            law,
+            skin: None,
+            max_overlap_fraction: 0.5,
+            integrator: IntegratorKind::default(),
+            precision: Precision::default(),
+        }
+    }
+
+    /// Calls `f` with the scene's concrete law (see [`crate::contact::with_law`]).
+    pub fn with_law<R>(&self, f: impl LawVisitor<Output = R>) -> Result<R, RunError> {
+        with_law(&self.law, self.precision, &self.compliances, f).map_err(RunError::InvalidScene)
+    }
+
+    /// What the engine cannot run, whatever the law.
+    fn check(&self) -> Result<(), RunError> {
+        if self.wall_controls.len() > self.walls.len() {
+            return Err(RunError::InvalidScene(format!(
+                "{} wall controls for {} walls",
+                self.wall_controls.len(),
+                self.walls.len()
+            )));
+        }
+        let n = self.particles.len();
+        if !self.particles.temperature.is_empty() && self.particles.temperature.len() != n {
+            return Err(RunError::InvalidScene(format!(
+                "{} temperatures for {n} particles",
+                self.particles.temperature.len()
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Counters of a finished run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunStats {
+    pub steps: u64,
+    pub wall_seconds: f64,
+    pub neighbor_rebuilds: u64,
+    /// The most sphere–sphere contacts at any step.
+    pub max_contacts: usize,
+    /// Σ over steps of the number of active contacts (sphere–sphere and sphere–wall).
+    pub contact_steps: u64,
+}
+
+/// Why a run could not finish.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    /// The scene cannot be run as given.
+    InvalidScene(String),
+    /// The run went unstable.
+    Unstable(Instability),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::InvalidScene(m) => write!(f, "{m}"),
+            RunError::Unstable(i) => write!(f, "{i}"),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// Runs a scene to the end with its own law, calling the observer after step 0 and after every
+/// step.
+pub fn run(scene: &Scene, observer: &mut dyn Observer) -> Result<RunStats, RunError> {
+    struct Runner<'a, 'o> {
+        scene: &'a Scene,
+        observer: &'o mut dyn Observer,
+    }
+    impl LawVisitor for Runner<'_, '_> {
+        type Output = Result<RunStats, RunError>;
+        fn visit<L: Law + 'static>(self, law: L) -> Self::Output {
+            run_with(self.scene, law, self.observer)
+        }
+    }
+    scene.with_law(Runner { scene, observer })?
+}
+
+/// Runs a scene with the given law instead of the scene's own.
+pub fn run_with<L: Law>(
+    scene: &Scene,
+    law: L,
+    observer: &mut dyn Observer,
+) -> Result<RunStats, RunError> {
+    Simulation::new(scene, law)?
+        .run(observer)
+        .map_err(RunError::Unstable)
+}

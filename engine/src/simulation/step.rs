@@ -1,0 +1,232 @@
+//! A running simulation and its time step.
+
+use super::forces::ChunkSums;
+use super::{RunError, RunStats, Scene};
+use crate::contact::Law;
+use crate::integrate::Integrator;
+use crate::neighbor::NeighborList;
+use crate::observe::{Observer, PairResult, StepView};
+use crate::stability::Instability;
+use crate::state::ParticleState;
+use crate::wall::{PlaneWall, WallControl, WallDrive};
+use crate::Vec3;
+use std::time::Instant;
+
+/// Energy checks run every this many steps.
+const ENERGY_CHECK_EVERY: u64 = 64;
+
+/// A running simulation, monomorphised for its law.
+///
+/// [`Simulation::run`] runs a scene from start to end; [`start`](Self::start),
+/// [`step`](Self::step) and [`reorder`](Self::reorder) drive it by hand.
+pub struct Simulation<'a, L: Law> {
+    pub(super) scene: &'a Scene,
+    pub(super) law: L,
+    pub(super) state: ParticleState,
+    /// The walls at their current positions and velocities.
+    pub(super) walls: Vec<PlaneWall>,
+    pub(super) controls: Vec<WallControl>,
+    pub(super) drive: WallDrive,
+    /// The force the particles exert on each wall at the last evaluation [N].
+    pub(super) wall_forces: Vec<Vec3>,
+    /// The work the walls have done on the particles, ∫ F·v_w dt [J].
+    pub(super) wall_work: f64,
+    /// Per-chunk sums of the particle pass, and the wall forces it found, merged in id order.
+    pub(super) chunks: Vec<ChunkSums>,
+    pub(super) wall_log: Vec<(u32, u32, Vec3)>,
+    /// One block's partial wall forces (scratch).
+    pub(super) wall_partial: Vec<Vec3>,
+    pub(super) neighbors: NeighborList,
+    pub(super) pair_history: Vec<L::History>,
+    pub(super) pair_results: Vec<PairResult>,
+    /// The previous list's history and results, kept to carry them across a rebuild.
+    pub(super) old_history: Vec<L::History>,
+    pub(super) old_results: Vec<PairResult>,
+    /// Particle-major: particle i against wall w at `i * wall_stride + w`.
+    pub(super) wall_history: Vec<L::History>,
+    pub(super) wall_results: Vec<PairResult>,
+    pub(super) wall_stride: usize,
+    pub(super) step: u64,
+    pub(super) energy0: f64,
+    pub(super) energy_budget: f64,
+    pub(super) stats: RunStats,
+    pub(super) integrator: Box<dyn Integrator>,
+    /// Per-step reductions, computed inside the force and integration passes.
+    pub(super) momentum: Vec3,
+    pub(super) wall_force: Vec3,
+    pub(super) contacts: usize,
+    /// The largest δ / min(r) of any contact at the last force evaluation.
+    pub(super) max_overlap_fraction: f64,
+    started: bool,
+}
+
+impl<'a, L: Law> Simulation<'a, L> {
+    /// Prepares a simulation at t = 0; [`start`](Self::start) evaluates the first forces.
+    pub fn new(scene: &'a Scene, law: L) -> Result<Self, RunError> {
+        scene.check()?;
+        let state = scene.particles.clone();
+        let r_max = state.radius.iter().copied().fold(0.0, f64::max);
+        let skin = scene.skin.unwrap_or(0.4 * r_max);
+        let wall_stride = scene.walls.len().max(1);
+        let n = state.len();
+        let walls = scene.walls.clone();
+        let mut controls = scene.wall_controls.clone();
+        controls.resize(walls.len(), WallControl::Fixed);
+        let drive = WallDrive::new(&walls, &controls);
+        let range = law.range();
+        Ok(Simulation {
+            scene,
+            law,
+            state,
+            wall_forces: vec![Vec3::zeros(); walls.len()],
+            walls,
+            controls,
+            drive,
+            wall_work: 0.0,
+            chunks: Vec::new(),
+            wall_log: Vec::new(),
+            wall_partial: vec![Vec3::zeros(); scene.walls.len()],
+            neighbors: NeighborList::with_range(skin, range),
+            pair_history: Vec::new(),
+            pair_results: Vec::new(),
+            old_history: Vec::new(),
+            old_results: Vec::new(),
+            wall_history: vec![L::History::default(); n * wall_stride],
+            wall_results: vec![PairResult::default(); n * wall_stride],
+            wall_stride,
+            step: 0,
+            energy0: 0.0,
+            energy_budget: 0.0,
+            stats: RunStats::default(),
+            integrator: scene.integrator.make(),
+            momentum: Vec3::zeros(),
+            wall_force: Vec3::zeros(),
+            contacts: 0,
+            max_overlap_fraction: 0.0,
+            started: false,
+        })
+    }
+
+    /// Builds the neighbour list and evaluates the forces at t = 0.
+    pub fn start(&mut self) -> Result<(), Instability> {
+        self.started = true;
+        self.rebuild_neighbors();
+        self.compute_forces();
+        self.momentum = self.state.momentum();
+        if self.max_overlap_fraction > self.scene.max_overlap_fraction {
+            return Err(self.excessive_overlap());
+        }
+        self.init_energy_budget();
+        Ok(())
+    }
+
+    /// Advances the simulation by one time step.
+    pub fn step(&mut self) -> Result<(), Instability> {
+        if !self.started {
+            self.start()?;
+        }
+        self.step += 1;
+        let dt = self.scene.dt;
+        let t = (self.step - 1) as f64 * dt;
+        self.drive
+            .kick_drift(&mut self.walls, &self.controls, &self.wall_forces, t, dt);
+        let reference = self.neighbors.reference();
+        let moved = self
+            .integrator
+            .before_forces(&mut self.state, dt, reference);
+        if self.neighbors.moved_too_far(moved) {
+            self.rebuild_neighbors();
+        }
+        self.compute_forces();
+        self.drive.kick(
+            &mut self.walls,
+            &self.controls,
+            &self.wall_forces,
+            t + dt,
+            dt,
+        );
+        if self.drive.is_active() {
+            // The walls' power on the particles at mid-step: −F_on_wall·v_w.
+            let power: f64 = self
+                .walls
+                .iter()
+                .zip(&self.wall_forces)
+                .map(|(w, f)| -f.dot(&w.velocity))
+                .sum();
+            self.wall_work += power * dt;
+        }
+        let kick = self.integrator.after_forces(&mut self.state, dt);
+        self.momentum = kick.momentum;
+        if !kick.finite {
+            return Err(self.non_finite());
+        }
+        if self.max_overlap_fraction > self.scene.max_overlap_fraction
+            || self.max_overlap_fraction.is_nan()
+        {
+            return Err(self.excessive_overlap());
+        }
+        if self.step.is_multiple_of(ENERGY_CHECK_EVERY) {
+            self.check_energy()?;
+        }
+        Ok(())
+    }
+
+    /// Runs the remaining steps of the scene, calling the observer after the start and after
+    /// every step.
+    pub fn run(&mut self, observer: &mut dyn Observer) -> Result<RunStats, Instability> {
+        let start = Instant::now();
+        if !self.started {
+            self.start()?;
+        }
+        self.observe(observer);
+        while self.step < self.scene.steps {
+            self.step()?;
+            self.observe(observer);
+        }
+        self.stats.steps = self.step;
+        self.stats.wall_seconds = start.elapsed().as_secs_f64();
+        self.stats.neighbor_rebuilds = self.neighbors.rebuilds;
+        Ok(self.stats.clone())
+    }
+
+    /// Shows the observer the state after the last step.
+    pub fn observe(&self, observer: &mut dyn Observer) {
+        observer.observe(&self.view(&|| self.elastic_energy()));
+    }
+
+    /// The particles, in their current order (see [`ParticleState::id`]).
+    pub fn state(&self) -> &ParticleState {
+        &self.state
+    }
+
+    /// The walls at their current positions.
+    pub fn walls(&self) -> &[PlaneWall] {
+        &self.walls
+    }
+
+    /// Steps done so far.
+    pub fn steps_done(&self) -> u64 {
+        self.step
+    }
+
+    fn view<'s>(&'s self, elastic: &'s dyn Fn() -> f64) -> StepView<'s> {
+        StepView {
+            step: self.step,
+            total_steps: self.scene.steps,
+            time: self.step as f64 * self.scene.dt,
+            dt: self.scene.dt,
+            gravity: self.scene.gravity,
+            state: &self.state,
+            walls: &self.walls,
+            wall_forces: &self.wall_forces,
+            pairs: &self.neighbors.pairs,
+            pair_results: &self.pair_results,
+            wall_results: &self.wall_results,
+            wall_stride: self.wall_stride,
+            momentum: self.momentum,
+            wall_force: self.wall_force,
+            contacts: self.contacts,
+            elastic_energy: elastic,
+        }
+    }
+}

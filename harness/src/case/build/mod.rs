@@ -1,0 +1,439 @@
+//! Validation of a case and its translation into an engine scene.
+//!
+//! Every check names the field it rejects, in the same dotted form the parser uses
+//! (`particle[1].radius`), and says what was expected. The contact law checks itself
+//! ([`engine::contact::LawSpec::validate`]); the errors it returns name their field within
+//! `[contact]`.
+//!
+//! - [`particles`]: the packing, the particles and lattices, their initial overlaps.
+//! - [`walls`]: the walls, their controls and the biaxial box.
+
+mod particles;
+mod walls;
+
+pub use particles::packing_path;
+pub use walls::{face_spans, opposite_wall};
+
+use super::load::{Case, CaseError};
+use super::schema::{CaseKind, MotionKind, UnstableDt};
+use engine::dimension::Dimension;
+use engine::simulation::Scene;
+use engine::state::ParticleState;
+use engine::timestep::{self, TimeStepAdvice};
+use engine::wall::PlaneWall;
+use engine::Vec3;
+use std::collections::HashMap;
+
+/// The quantities a `[verify]` table may set tolerances for, by kind.
+pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
+    match kind {
+        CaseKind::Collision => &[
+            "restitution",
+            "contact_duration",
+            "force_duration",
+            "max_overlap",
+            "max_normal_force",
+            "kinetic_energy_ratio",
+        ],
+        CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step"],
+        CaseKind::Loop => &["loop_force_error"],
+        CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
+        CaseKind::Motion => &[
+            "slip_deceleration",
+            "slip_duration",
+            "rolling_speed",
+            "acceleration",
+            "angular_acceleration",
+            "deceleration",
+            "angular_deceleration",
+        ],
+    }
+}
+
+/// The quantities a motion case measures.
+pub fn motion_quantities(kind: MotionKind) -> &'static [&'static str] {
+    match kind {
+        MotionKind::SlidingToRolling => &["slip_deceleration", "slip_duration", "rolling_speed"],
+        MotionKind::Incline => &["acceleration", "angular_acceleration"],
+        MotionKind::RollingResistance => &["deceleration"],
+        MotionKind::TorsionResistance => &["angular_deceleration"],
+    }
+}
+
+/// A validated case, ready to run.
+#[derive(Clone, Debug)]
+pub struct BuiltCase {
+    pub scene: Scene,
+    /// Where each particle came from, for messages: `particle[3]` or `lattice[0] sphere 17`.
+    pub origins: Vec<String>,
+    pub advice: Option<TimeStepAdvice>,
+    /// Also write VTK files of the engine run (`--vtk`).
+    pub vtk: bool,
+}
+
+fn positive(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(CaseError::new(
+            &case.path,
+            field,
+            format!("expected a positive {what}, got {value}"),
+        ))
+    }
+}
+
+fn non_negative(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
+    if value >= 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(CaseError::new(
+            &case.path,
+            field,
+            format!("expected a non-negative {what}, got {value}"),
+        ))
+    }
+}
+
+fn finite3(case: &Case, field: &str, v: &[f64; 3]) -> Result<Vec3, CaseError> {
+    if v.iter().all(|c| c.is_finite()) {
+        Ok(Vec3::from(*v))
+    } else {
+        Err(CaseError::new(
+            &case.path,
+            field,
+            format!("expected three finite numbers, got {v:?}"),
+        ))
+    }
+}
+
+/// The case's materials by name, checked.
+struct Materials<'a> {
+    case: &'a Case,
+    index: HashMap<&'a str, usize>,
+}
+
+impl<'a> Materials<'a> {
+    fn check(case: &'a Case) -> Result<Self, CaseError> {
+        let f = &case.file;
+        let path = &case.path;
+        if f.materials.is_empty() {
+            return Err(CaseError::new(
+                path,
+                "material",
+                "expected at least one [[material]]",
+            ));
+        }
+        let mut material_index = HashMap::new();
+        for (k, m) in f.materials.iter().enumerate() {
+            if material_index.insert(m.name.as_str(), k).is_some() {
+                return Err(CaseError::new(
+                    path,
+                    format!("material[{k}].name"),
+                    format!("expected a unique name, `{}` is defined twice", m.name),
+                ));
+            }
+            positive(
+                case,
+                &format!("material[{k}].density"),
+                m.density,
+                "density in kg/m³",
+            )?;
+            if let Some(e) = m.youngs_modulus {
+                positive(
+                    case,
+                    &format!("material[{k}].youngs_modulus"),
+                    e,
+                    "modulus in Pa",
+                )?;
+            }
+            if let Some(nu) = m.poisson_ratio {
+                if !(nu > -1.0 && nu < 0.5) {
+                    return Err(CaseError::new(
+                        path,
+                        format!("material[{k}].poisson_ratio"),
+                        format!("expected a Poisson ratio in (−1, 0.5), got {nu}"),
+                    ));
+                }
+            }
+        }
+        Ok(Materials {
+            case,
+            index: material_index,
+        })
+    }
+
+    /// The index of the material `name`, or an error at `field` that lists the known ones.
+    fn lookup(&self, field: String, name: &str) -> Result<usize, CaseError> {
+        let f = &self.case.file;
+        self.index.get(name).copied().ok_or_else(|| {
+            CaseError::new(
+                &self.case.path,
+                field,
+                format!(
+                    "unknown material `{name}`, expected one of {}",
+                    f.materials
+                        .iter()
+                        .map(|m| format!("`{}`", m.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })
+    }
+
+    /// The elastic compliance (1 − ν²)/E of each material, where it has E and ν.
+    fn compliances(&self) -> Vec<Option<f64>> {
+        self.case
+            .file
+            .materials
+            .iter()
+            .map(|m| {
+                engine::material::Material {
+                    name: m.name.clone(),
+                    density: m.density,
+                    youngs_modulus: m.youngs_modulus,
+                    poisson_ratio: m.poisson_ratio,
+                }
+                .compliance()
+            })
+            .collect()
+    }
+}
+
+/// Validates a case and builds its scene.
+pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    if f.case.name.trim().is_empty() {
+        return Err(CaseError::new(
+            path,
+            "case.name",
+            "expected a non-empty name",
+        ));
+    }
+    positive(case, "time.dt", f.time.dt, "time step in s")?;
+    positive(case, "time.duration", f.time.duration, "duration in s")?;
+    let gravity = finite3(case, "scene.gravity", &f.scene.gravity)?;
+    let dimension = match f.scene.dimension {
+        2 => Dimension::Two,
+        3 => Dimension::Three,
+        d => {
+            return Err(CaseError::new(
+                path,
+                "scene.dimension",
+                format!("expected 2 or 3, got {d}"),
+            ))
+        }
+    };
+    if dimension == Dimension::Two && gravity.y != 0.0 {
+        return Err(CaseError::new(
+            path,
+            "scene.gravity",
+            "expected no y component in 2D (the discs move in the x–z plane)",
+        ));
+    }
+    if let Some(skin) = f.scene.skin {
+        positive(case, "scene.skin", skin, "skin distance in m")?;
+    }
+    positive(
+        case,
+        "scene.max_overlap_fraction",
+        f.scene.max_overlap_fraction,
+        "fraction of the radius",
+    )?;
+    if !(f.scene.initial_overlap_tolerance >= 0.0) {
+        return Err(CaseError::new(
+            path,
+            "scene.initial_overlap_tolerance",
+            "expected a non-negative fraction of the radius",
+        ));
+    }
+    for key in f.verify.keys() {
+        let known = known_quantities(f.case.kind);
+        if !known.contains(&key.as_str()) {
+            return Err(CaseError::new(
+                path,
+                format!("verify.{key}"),
+                format!(
+                    "unknown quantity for a {} case, expected one of {}",
+                    f.case.kind.as_str(),
+                    known.join(", ")
+                ),
+            ));
+        }
+        positive(case, &format!("verify.{key}"), f.verify[key], "tolerance")?;
+    }
+
+    let materials = Materials::check(case)?;
+    check_law(case, dimension)?;
+    let particles::Particles {
+        state: particles,
+        origins,
+        packing,
+    } = particles::build(case, &materials, dimension)?;
+    let (walls, compliances) = walls::build(case, &materials, packing.as_ref(), dimension)?;
+    let wall_controls = walls::controls(case, &walls, dimension)?;
+    check_kind(case, &particles, &walls)?;
+    particles::check_initial_overlaps(case, &particles, &walls, &origins)?;
+    if f.case.kind == CaseKind::Biaxial {
+        walls::check_biaxial_box(case, &walls, &wall_controls, dimension)?;
+    }
+
+    let steps = (f.time.duration / f.time.dt).round() as u64;
+    let scene = Scene {
+        particles,
+        walls,
+        wall_controls,
+        dimension,
+        compliances,
+        gravity,
+        dt: f.time.dt,
+        steps,
+        law: f.contact,
+        skin: f.scene.skin,
+        max_overlap_fraction: f.scene.max_overlap_fraction,
+        integrator: f.time.integrator.into(),
+        precision: f.time.precision.into(),
+    };
+    let advice =
+        timestep::advise(&scene).map_err(|e| CaseError::new(path, "contact", e.to_string()))?;
+    if let Some(a) = advice {
+        if f.time.dt > a.critical && f.time.unstable_dt == UnstableDt::Error {
+            return Err(CaseError::new(
+                path,
+                "time.dt",
+                format!(
+                    "expected at most the stability limit 2/ω = {:.4e} s of the stiffest contact \
+                     (k = {:.4e} N/m, m* = {:.4e} kg), got {:.4e} s; recommended dt ≤ {:.4e} s \
+                     (set time.unstable_dt = \"allow\" to run it anyway)",
+                    a.critical, a.stiffness, a.reduced_mass, f.time.dt, a.recommended
+                ),
+            ));
+        }
+    }
+    Ok(BuiltCase {
+        scene,
+        origins,
+        advice,
+        vtk: false,
+    })
+}
+
+/// The contact law checks its own parameters; what it needs of the scene is checked here.
+fn check_law(case: &Case, dimension: Dimension) -> Result<(), CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    let law = &f.contact;
+    law.validate()
+        .map_err(|e| CaseError::new(path, format!("contact.{}", e.field), e.message))?;
+    law.normal
+        .check_dimension(dimension)
+        .map_err(|e| CaseError::new(path, "contact.normal.model", e))?;
+    if law.normal.needs_moduli() {
+        for (k, m) in f.materials.iter().enumerate() {
+            for (value, name) in [
+                (m.youngs_modulus, "youngs_modulus"),
+                (m.poisson_ratio, "poisson_ratio"),
+            ] {
+                if value.is_none() {
+                    return Err(CaseError::new(
+                        path,
+                        format!("material[{k}].{name}"),
+                        format!(
+                            "missing: the {} law needs `{name}` for material `{}`",
+                            law.normal.name(),
+                            m.name
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The bodies and tables each kind of case needs.
+fn check_kind(
+    case: &Case,
+    particles: &ParticleState,
+    walls: &[PlaneWall],
+) -> Result<(), CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    let bodies = (particles.len(), walls.len());
+    let bodies_ok = match f.case.kind {
+        CaseKind::Collision => bodies == (2, 0) || bodies == (1, 1),
+        CaseKind::Loop => bodies == (2, 0),
+        CaseKind::Motion => bodies == (1, 1),
+        CaseKind::Bulk | CaseKind::Biaxial => true,
+    };
+    if !bodies_ok {
+        let expected = match f.case.kind {
+            CaseKind::Collision => "two particles, or one particle and one wall",
+            CaseKind::Loop => "two particles and no wall",
+            _ => "one particle and one wall",
+        };
+        return Err(CaseError::new(
+            path,
+            "case.kind",
+            format!(
+                "a {} case needs {expected}; got {} particles and {} walls",
+                f.case.kind.as_str(),
+                bodies.0,
+                bodies.1
+            ),
+        ));
+    }
+    match (f.case.kind, &f.overlap_loop, &f.motion) {
+        (CaseKind::Loop, None, _) => {
+            return Err(CaseError::new(
+                path,
+                "loop",
+                "a loop case needs a [loop] path",
+            ))
+        }
+        (CaseKind::Motion, _, None) => {
+            return Err(CaseError::new(
+                path,
+                "motion",
+                "a motion case needs [motion] expect",
+            ))
+        }
+        (k, Some(_), _) if k != CaseKind::Loop => {
+            return Err(CaseError::new(
+                path,
+                "loop",
+                "only a loop case takes a [loop] path",
+            ))
+        }
+        (k, _, Some(_)) if k != CaseKind::Motion => {
+            return Err(CaseError::new(
+                path,
+                "motion",
+                "only a motion case takes [motion]",
+            ))
+        }
+        _ => {}
+    }
+    if let Some(l) = &f.overlap_loop {
+        if l.path.len() < 2 {
+            return Err(CaseError::new(
+                path,
+                "loop.path",
+                "expected at least two [t, δ] points",
+            ));
+        }
+        for (k, w) in l.path.windows(2).enumerate() {
+            if !(w[1][0] > w[0][0]) || w.iter().any(|p| !p[1].is_finite()) {
+                return Err(CaseError::new(
+                    path,
+                    format!("loop.path[{}]", k + 1),
+                    "expected finite points with strictly increasing times",
+                ));
+            }
+        }
+    }
+
+    Ok(())
+}

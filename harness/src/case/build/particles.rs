@@ -1,0 +1,237 @@
+//! The particles of a case: a packing file, single particles and lattices, and the check of
+//! their initial overlaps.
+
+use super::{finite3, positive, Materials};
+use crate::case::lattice;
+use crate::case::load::{Case, CaseError};
+use crate::case::packing::Packing;
+use engine::dimension::Dimension;
+use engine::neighbor::NeighborList;
+use engine::state::{ParticleInit, ParticleState};
+use engine::wall::PlaneWall;
+use engine::Vec3;
+
+/// The particles of a case, where each came from (`particle[3]`, `lattice[0] sphere 17`), and
+/// the packing they were read from.
+pub(super) struct Particles {
+    pub state: ParticleState,
+    pub origins: Vec<String>,
+    pub packing: Option<Packing>,
+}
+
+/// Reads and checks every particle of the case.
+pub(super) fn build(
+    case: &Case,
+    materials: &Materials<'_>,
+    dimension: Dimension,
+) -> Result<Particles, CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    let lookup = |field: String, name: &str| materials.lookup(field, name);
+    let mut particles = ParticleState::default();
+    let mut origins = Vec::new();
+    let push = |particles: &mut ParticleState, p: ParticleInit| match dimension {
+        Dimension::Two => particles.push_disc(p),
+        Dimension::Three => particles.push_sphere(p),
+    };
+    let packing = match &f.packing {
+        None => None,
+        Some(spec) => {
+            let material = lookup("packing.material".into(), &spec.material)?;
+            let file = packing_path(case, &spec.file);
+            let packing =
+                Packing::read(&file).map_err(|e| CaseError::new(path, "packing.file", e))?;
+            if packing.dimension as usize != dimension.count() {
+                return Err(CaseError::new(
+                    path,
+                    "packing.file",
+                    format!(
+                        "the packing {} is {}D, expected {}D as scene.dimension",
+                        file.display(),
+                        packing.dimension,
+                        dimension.count()
+                    ),
+                ));
+            }
+            for (n, q) in packing.particles.iter().enumerate() {
+                if !q.iter().all(|c| c.is_finite()) || !(q[3] > 0.0) {
+                    return Err(CaseError::new(
+                        path,
+                        "packing.file",
+                        format!("particle {n} of {} is not [x, y, z, r > 0]", file.display()),
+                    ));
+                }
+                push(
+                    &mut particles,
+                    ParticleInit {
+                        position: Vec3::new(q[0], q[1], q[2]),
+                        velocity: Vec3::zeros(),
+                        angular_velocity: Vec3::zeros(),
+                        radius: q[3],
+                        density: f.materials[material].density,
+                        material,
+                    },
+                );
+                origins.push(format!("packing particle {n}"));
+            }
+            Some(packing)
+        }
+    };
+    for (k, p) in f.particles.iter().enumerate() {
+        let material = lookup(format!("particle[{k}].material"), &p.material)?;
+        positive(
+            case,
+            &format!("particle[{k}].radius"),
+            p.radius,
+            "radius in m",
+        )?;
+        push(
+            &mut particles,
+            ParticleInit {
+                position: finite3(case, &format!("particle[{k}].position"), &p.position)?,
+                velocity: finite3(case, &format!("particle[{k}].velocity"), &p.velocity)?,
+                angular_velocity: finite3(
+                    case,
+                    &format!("particle[{k}].angular_velocity"),
+                    &p.angular_velocity,
+                )?,
+                radius: p.radius,
+                density: f.materials[material].density,
+                material,
+            },
+        );
+        origins.push(format!("particle[{k}]"));
+    }
+    for (k, l) in f.lattices.iter().enumerate() {
+        let material = lookup(format!("lattice[{k}].material"), &l.material)?;
+        positive(
+            case,
+            &format!("lattice[{k}].radius"),
+            l.radius,
+            "radius in m",
+        )?;
+        positive(
+            case,
+            &format!("lattice[{k}].spacing"),
+            l.spacing,
+            "spacing in m",
+        )?;
+        if l.count.contains(&0) {
+            return Err(CaseError::new(
+                path,
+                format!("lattice[{k}].count"),
+                format!("expected three positive counts, got {:?}", l.count),
+            ));
+        }
+        finite3(case, &format!("lattice[{k}].origin"), &l.origin)?;
+        if !(l.velocity_jitter >= 0.0 && l.velocity_jitter.is_finite()) {
+            return Err(CaseError::new(
+                path,
+                format!("lattice[{k}].velocity_jitter"),
+                "expected a non-negative speed in m/s",
+            ));
+        }
+        for (n, s) in lattice::generate(l).into_iter().enumerate() {
+            push(
+                &mut particles,
+                ParticleInit {
+                    position: Vec3::from(s.position),
+                    velocity: Vec3::from(s.velocity),
+                    angular_velocity: Vec3::zeros(),
+                    radius: l.radius,
+                    density: f.materials[material].density,
+                    material,
+                },
+            );
+            origins.push(format!("lattice[{k}] sphere {n}"));
+        }
+    }
+    if particles.is_empty() {
+        return Err(CaseError::new(
+            path,
+            "particle",
+            "expected at least one [[particle]] or [[lattice]]",
+        ));
+    }
+
+    if dimension == Dimension::Two {
+        for (i, origin) in origins.iter().enumerate() {
+            let (x, v, w) = (
+                particles.position[i],
+                particles.velocity[i],
+                particles.angular_velocity[i],
+            );
+            if x.y != 0.0 || v.y != 0.0 || w.x != 0.0 || w.z != 0.0 {
+                return Err(CaseError::new(
+                    path,
+                    origin.clone(),
+                    "expected a disc in the x–z plane: y = 0, no y velocity, and spin about y only",
+                ));
+            }
+        }
+    }
+    Ok(Particles {
+        state: particles,
+        origins,
+        packing,
+    })
+}
+
+/// Rejects initial overlaps beyond the tolerance, between particles (through the cell list)
+/// and against walls.
+pub(super) fn check_initial_overlaps(
+    case: &Case,
+    particles: &ParticleState,
+    walls: &[PlaneWall],
+    origins: &[String],
+) -> Result<(), CaseError> {
+    let tol = case.file.scene.initial_overlap_tolerance;
+    let mut list = NeighborList::new(0.0);
+    list.build(&particles.position, &particles.radius, &particles.id);
+    let (x, r) = (&particles.position, &particles.radius);
+    for [a, b] in &list.pairs {
+        let (a, b) = (*a as usize, *b as usize);
+        let overlap = r[a] + r[b] - (x[b] - x[a]).norm();
+        let smaller = r[a].min(r[b]);
+        if overlap > tol * smaller {
+            return Err(CaseError::new(
+                &case.path,
+                origins[b].clone(),
+                format!(
+                    "initial overlap with {} is {:.4e} m = {:.4} of the smaller radius, expected \
+                     at most scene.initial_overlap_tolerance = {tol}",
+                    origins[a],
+                    overlap,
+                    overlap / smaller
+                ),
+            ));
+        }
+    }
+    for (i, xi) in x.iter().enumerate() {
+        for (k, w) in walls.iter().enumerate() {
+            let overlap = r[i] - w.distance(xi);
+            if overlap > tol * r[i] {
+                return Err(CaseError::new(
+                    &case.path,
+                    origins[i].clone(),
+                    format!(
+                        "initial overlap with wall[{k}] `{}` is {:.4e} m = {:.4} of the radius, \
+                         expected at most scene.initial_overlap_tolerance = {tol}",
+                        w.name,
+                        overlap,
+                        overlap / r[i]
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A packing file named by a case, relative to the case file's directory.
+pub fn packing_path(case: &Case, file: &str) -> std::path::PathBuf {
+    case.path
+        .parent()
+        .unwrap_or(std::path::Path::new("."))
+        .join(file)
+}

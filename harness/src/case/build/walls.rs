@@ -1,0 +1,270 @@
+//! The walls of a case: planes, their materials, how they move, and the closed box of a
+//! biaxial case.
+
+use super::{finite3, non_negative, positive, Materials};
+use crate::case::load::{Case, CaseError};
+use crate::case::packing::Packing;
+use crate::case::schema::{StrainProfile, WallControlSpec};
+use engine::dimension::Dimension;
+use engine::wall::{PlaneWall, Pressure, StressControl, WallArea, WallControl, WallMotion};
+use engine::Vec3;
+
+/// The walls, and the elastic compliance of every contact partner: the materials, then one
+/// per wall (0 for a rigid wall).
+pub(super) fn build(
+    case: &Case,
+    materials: &Materials<'_>,
+    packing: Option<&Packing>,
+    dimension: Dimension,
+) -> Result<(Vec<PlaneWall>, Vec<Option<f64>>), CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    let lookup = |field: String, name: &str| materials.lookup(field, name);
+    let mut walls = Vec::new();
+    let mut compliances = materials.compliances();
+    for (k, w) in f.walls.iter().enumerate() {
+        let point = match (&w.point, packing) {
+            (Some(p), _) => finite3(case, &format!("wall[{k}].point"), p)?,
+            (None, Some(packing)) => match packing.walls.iter().find(|p| p.name == w.name) {
+                Some(p) => Vec3::from(p.point),
+                None => {
+                    return Err(CaseError::new(
+                        path,
+                        format!("wall[{k}].point"),
+                        format!("missing, and the packing has no wall named `{}`", w.name),
+                    ))
+                }
+            },
+            (None, None) => {
+                return Err(CaseError::new(
+                    path,
+                    format!("wall[{k}].point"),
+                    "missing: expected a point on the plane in m (or a [packing] that has it)",
+                ))
+            }
+        };
+        let normal = finite3(case, &format!("wall[{k}].normal"), &w.normal)?;
+        let partner = f.materials.len() + k;
+        let mut wall = PlaneWall::new(&w.name, point, normal, partner).ok_or_else(|| {
+            CaseError::new(
+                path,
+                format!("wall[{k}].normal"),
+                "expected a non-zero normal",
+            )
+        })?;
+        compliances.push(match &w.material {
+            None => Some(0.0),
+            Some(name) => compliances[lookup(format!("wall[{k}].material"), name)?],
+        });
+        if dimension == Dimension::Two && wall.normal.y != 0.0 {
+            return Err(CaseError::new(
+                path,
+                format!("wall[{k}].normal"),
+                "expected a normal in the x–z plane in 2D",
+            ));
+        }
+        wall.frictionless = w.frictionless;
+        walls.push(wall);
+    }
+    Ok((walls, compliances))
+}
+
+/// The index of the wall opposite wall k: the one whose normal is antiparallel to k's.
+pub fn opposite_wall(walls: &[PlaneWall], k: usize) -> Option<usize> {
+    walls
+        .iter()
+        .position(|w| (w.normal + walls[k].normal).norm() < 1e-9)
+}
+
+/// The pairs of opposite walls across the box's other in-plane axes: what the area of a face
+/// normal to `axis` spans.
+pub fn face_spans(
+    walls: &[PlaneWall],
+    axis: usize,
+    dimension: Dimension,
+) -> Option<Vec<[usize; 2]>> {
+    let mut pairs = Vec::new();
+    for other in 0..3 {
+        if other == axis || (dimension == Dimension::Two && other == 1) {
+            continue;
+        }
+        let low = walls
+            .iter()
+            .position(|w| w.axis() == Some(other) && w.normal[other] > 0.0)?;
+        let high = walls
+            .iter()
+            .position(|w| w.axis() == Some(other) && w.normal[other] < 0.0)?;
+        pairs.push([low, high]);
+    }
+    Some(pairs)
+}
+
+/// The engine's wall controls from the case's `control` tables.
+pub(super) fn controls(
+    case: &Case,
+    walls: &[PlaneWall],
+    dimension: Dimension,
+) -> Result<Vec<WallControl>, CaseError> {
+    let f = &case.file;
+    let path = &case.path;
+    let mut out = Vec::new();
+    for (k, w) in f.walls.iter().enumerate() {
+        let field = format!("wall[{k}].control");
+        let control = match &w.control {
+            WallControlSpec::Fixed => WallControl::Fixed,
+            WallControlSpec::Strain {
+                profile,
+                strain,
+                displacement,
+                duration,
+            } => {
+                let duration = duration.unwrap_or(f.time.duration);
+                positive(
+                    case,
+                    &format!("{field}.duration"),
+                    duration,
+                    "duration in s",
+                )?;
+                let displacement = match (strain, displacement) {
+                    (Some(e), None) => {
+                        let Some(o) = opposite_wall(walls, k) else {
+                            return Err(CaseError::new(
+                                path,
+                                format!("{field}.strain"),
+                                "a strain needs an opposite wall (antiparallel normal) to measure                                  the distance; give `displacement` in m instead",
+                            ));
+                        };
+                        let span = (walls[o].point - walls[k].point).dot(&walls[k].normal);
+                        e * span
+                    }
+                    (None, Some(d)) => *d,
+                    _ => {
+                        return Err(CaseError::new(
+                            path,
+                            field,
+                            "expected exactly one of `strain` and `displacement`",
+                        ))
+                    }
+                };
+                if !displacement.is_finite() {
+                    return Err(CaseError::new(
+                        path,
+                        field,
+                        "expected a finite displacement",
+                    ));
+                }
+                WallControl::Prescribed(match profile {
+                    StrainProfile::Cosine => WallMotion::Cosine {
+                        displacement,
+                        duration,
+                    },
+                    StrainProfile::Ramp => WallMotion::Ramp {
+                        velocity: displacement / duration,
+                        duration,
+                    },
+                })
+            }
+            WallControlSpec::Stress {
+                pressure,
+                pressure_end,
+                ramp,
+                mass,
+                damping,
+            } => {
+                non_negative(
+                    case,
+                    &format!("{field}.pressure"),
+                    *pressure,
+                    "pressure in Pa",
+                )?;
+                positive(case, &format!("{field}.mass"), *mass, "wall mass in kg")?;
+                non_negative(
+                    case,
+                    &format!("{field}.damping"),
+                    *damping,
+                    "damping in kg/s",
+                )?;
+                let pressure = match (pressure_end, ramp) {
+                    (None, None) => Pressure::Constant(*pressure),
+                    (Some(to), Some(t)) => {
+                        positive(case, &format!("{field}.ramp"), *t, "ramp time in s")?;
+                        Pressure::Ramp {
+                            from: *pressure,
+                            to: *to,
+                            duration: *t,
+                        }
+                    }
+                    _ => {
+                        return Err(CaseError::new(
+                            path,
+                            field,
+                            "expected both `pressure_end` and `ramp`, or neither",
+                        ))
+                    }
+                };
+                let spans = walls[k].axis()
+                    .and_then(|a| face_spans(walls, a, dimension))
+                    .ok_or_else(|| {
+                        CaseError::new(
+                            path,
+                            field.clone(),
+                            "a stress-controlled wall needs an axis-aligned normal and a pair of                              opposite axis-aligned walls across each other box axis, to measure                              the area the pressure acts on",
+                        )
+                    })?;
+                WallControl::Stress(StressControl {
+                    pressure,
+                    mass: *mass,
+                    damping: *damping,
+                    area: WallArea::Spans {
+                        pairs: spans,
+                        depth: 1.0,
+                    },
+                })
+            }
+        };
+        out.push(control);
+    }
+    Ok(out)
+}
+
+/// A biaxial case needs a closed axis-aligned box (4 walls in 2D, 6 in 3D) with one
+/// strain-controlled wall and at least one stress-controlled wall on another axis.
+pub(super) fn check_biaxial_box(
+    case: &Case,
+    walls: &[PlaneWall],
+    controls: &[WallControl],
+    dimension: Dimension,
+) -> Result<(), CaseError> {
+    let wanted = if dimension == Dimension::Two { 4 } else { 6 };
+    let closed = walls.len() == wanted
+        && (0..walls.len()).all(|k| walls[k].axis().is_some())
+        && face_spans(walls, 3, dimension).is_some();
+    if !closed {
+        return Err(CaseError::new(
+            &case.path,
+            "wall",
+            format!(
+                "a biaxial case needs a closed box of {wanted} axis-aligned walls, got {} walls",
+                walls.len()
+            ),
+        ));
+    }
+    let strain = controls
+        .iter()
+        .filter(|c| matches!(c, WallControl::Prescribed(_)))
+        .count();
+    let stress = controls
+        .iter()
+        .filter(|c| matches!(c, WallControl::Stress(_)))
+        .count();
+    if strain != 1 || stress == 0 {
+        return Err(CaseError::new(
+            &case.path,
+            "wall",
+            format!(
+                "a biaxial case needs one strain-controlled wall (the axial one) and at least one                  stress-controlled wall; got {strain} and {stress}"
+            ),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,45 @@
+//! `dembench check CASE...`: validation and time-step advice, without running.
+
+use harness::case::{self, build};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+pub fn run(paths: &[PathBuf]) -> ExitCode {
+    let mut code = ExitCode::SUCCESS;
+    for path in paths {
+        let result = case::load(path).and_then(|c| build::build(&c).map(|b| (c, b)));
+        match result {
+            Err(e) => {
+                eprintln!("error: {e}");
+                code = ExitCode::from(2);
+            }
+            Ok((case, built)) => {
+                let s = &built.scene;
+                println!(
+                    "{}: ok: {} `{}`, {} particles, {} walls, dt = {:e} s, {} steps",
+                    path.display(),
+                    case.file.case.kind.as_str(),
+                    case.name(),
+                    s.particles.len(),
+                    s.walls.len(),
+                    s.dt,
+                    s.steps
+                );
+                if let Some(a) = built.advice {
+                    println!(
+                        "  time step: stability limit 2/ω = {:.4e} s, recommended ≤ {:.4e} s \
+                         (t_c/50; k = {:.4e} N/m, m* = {:.4e} kg, impact speed ≤ {:.3} m/s)",
+                        a.critical, a.recommended, a.stiffness, a.reduced_mass, a.impact_speed
+                    );
+                    if s.dt > a.recommended {
+                        println!(
+                            "  warning: dt = {:e} s is above the recommended {:.4e} s",
+                            s.dt, a.recommended
+                        );
+                    }
+                }
+            }
+        }
+    }
+    code
+}

@@ -1,0 +1,83 @@
+//! `dembench codes`: the installed codes and their versions, what each runs by kind of case,
+//! and which shipped case each can represent (and why not).
+
+use super::{bad_input, case_paths};
+use harness::backend;
+use harness::case::{self, build, CaseKind};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const KINDS: [CaseKind; 5] = [
+    CaseKind::Collision,
+    CaseKind::Bulk,
+    CaseKind::Loop,
+    CaseKind::Motion,
+    CaseKind::Biaxial,
+];
+
+pub fn run(cases: Option<PathBuf>) -> ExitCode {
+    let paths = match case_paths(cases) {
+        Ok(p) => p,
+        Err(e) => return bad_input(e),
+    };
+    let codes = backend::codes();
+    println!("code      installed  version");
+    for c in &codes {
+        let (installed, version) = match c.installed() {
+            Ok(()) => ("yes", c.version().unwrap_or_else(|| "?".into())),
+            Err(install) => ("NO", format!("(install: {install})")),
+        };
+        println!("{:<9} {:<10} {}", c.name(), installed, version);
+    }
+    println!();
+    let header = |first: &str| {
+        let mut h = format!("{first:<34}");
+        for c in &codes {
+            h.push_str(&format!(" {:<10}", c.name()));
+        }
+        h
+    };
+    println!("{}", header("kind"));
+    let mut reasons = Vec::new();
+    for kind in KINDS {
+        let mut line = format!("{:<34}", kind.as_str());
+        for c in &codes {
+            match c.runs_kind(kind) {
+                Ok(()) => line.push_str(&format!(" {:<10}", "yes")),
+                Err(r) => {
+                    line.push_str(&format!(" {:<10}", "-"));
+                    reasons.push(format!("{} cases / {}: {r}", kind.as_str(), c.name()));
+                }
+            }
+        }
+        println!("{line}");
+    }
+    println!();
+    println!("{}", header("case"));
+    for path in paths {
+        let Ok(case) = case::load(&path) else {
+            continue;
+        };
+        let Ok(built) = build::build(&case) else {
+            continue;
+        };
+        let mut line = format!("{:<34}", case.name());
+        for c in &codes {
+            match c.supports(&case, &built) {
+                Ok(()) => line.push_str(&format!(" {:<10}", "yes")),
+                Err(r) => {
+                    line.push_str(&format!(" {:<10}", "-"));
+                    if c.runs_kind(case.file.case.kind).is_ok() {
+                        reasons.push(format!("{} / {}: unsupported: {r}", case.name(), c.name()));
+                    }
+                }
+            }
+        }
+        println!("{line}");
+    }
+    println!();
+    for r in reasons {
+        println!("{r}");
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,265 @@
+//! The command line: one file per command, each a thin layer over the library.
+
+mod bench;
+mod check;
+mod codes;
+mod list;
+mod prepare;
+mod report;
+mod run;
+mod sweep;
+mod verify;
+
+use clap::{Parser, Subcommand};
+use harness::backend::{self, Code};
+use harness::case::schema::{Integrator, Parameter, PrecisionSpec};
+use harness::outcome::in_ci;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "dembench",
+    version,
+    about = "A DEM engine and its verification against closed forms and established codes"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one case in the engine and the installed codes; writes DIR/<code>/series.csv and
+    /// summary.json, and prints each quantity beside its reference.
+    Run {
+        case: PathBuf,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Codes to run, comma-separated: engine, liggghts, lammps, yade. Default: the engine and
+        /// every installed code.
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+        /// Also write VTK files of the engine run (DIR/engine/vtk/*.vtu, *.vtp, *.pvd) for
+        /// ParaView.
+        #[arg(long)]
+        vtk: bool,
+    },
+    /// Make the packing a biaxial case starts from: a seeded loose packing compressed
+    /// isotropically to the case's [preparation] pressure, written to its [packing] file.
+    Prepare {
+        case: PathBuf,
+        /// Write the packing here instead of the case's [packing] file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Validate cases without running them, and print the time-step advice.
+    Check {
+        #[arg(required = true)]
+        cases: Vec<PathBuf>,
+    },
+    /// Run every case and compare each quantity with its reference and tolerance.
+    Verify {
+        /// A directory of cases (searched recursively) or a single case file.
+        #[arg(long)]
+        cases: Option<PathBuf>,
+        /// Output directory; reports/<run-id> by default.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Codes to run, comma-separated: engine, liggghts, lammps, yade. Default: the engine and
+        /// every installed code.
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+    },
+    /// Sweep a case: `dembench sweep dt CASE` (time step) or `dembench sweep stability CASE`.
+    Sweep {
+        #[command(subcommand)]
+        what: SweepKind,
+    },
+    /// Write the HTML report and summary.md of an earlier verify run's directory.
+    Report { dir: PathBuf },
+    /// Print the installed codes, what each runs by kind of case, and which shipped case each
+    /// can represent.
+    Codes {
+        #[arg(long)]
+        cases: Option<PathBuf>,
+    },
+    /// Run cases/bench/settle-10k.toml in each code, one after another, and compare throughput.
+    Bench {
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+        /// Run only this many steps (default: the case's).
+        #[arg(long)]
+        steps: Option<u64>,
+        #[arg(long)]
+        case: Option<PathBuf>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// List the cases with their kind and description.
+    List {
+        #[arg(long)]
+        cases: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum SweepKind {
+    /// Run a case at Δt = t_c/n for each n; report errors, costs and fitted orders.
+    Dt {
+        case: PathBuf,
+        /// The n of Δt = t_c/n, comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        divisions: Option<Vec<f64>>,
+        /// Engine integrators to compare.
+        #[arg(long, value_delimiter = ',')]
+        integrators: Option<Vec<Integrator>>,
+        /// Precisions of the contact laws to compare.
+        #[arg(long, value_delimiter = ',')]
+        precisions: Option<Vec<PrecisionSpec>>,
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Sweep one parameter of a case to its extremes and classify each run.
+    Stability {
+        case: PathBuf,
+        #[arg(long, value_enum, default_value = "dt_omega")]
+        parameter: Parameter,
+        #[arg(long, value_delimiter = ',')]
+        values: Option<Vec<f64>>,
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+pub fn main() -> ExitCode {
+    match Cli::parse().command {
+        Command::Run {
+            case,
+            out,
+            codes,
+            vtk,
+        } => run::run(&case, &out, codes, vtk),
+        Command::Prepare { case, out } => prepare::run(&case, out.as_deref()),
+        Command::Check { cases } => check::run(&cases),
+        Command::Verify { cases, out, codes } => verify::run(cases, out, codes),
+        Command::Codes { cases } => codes::run(cases),
+        Command::Sweep { what } => sweep::run(what),
+        Command::Report { dir } => report::run(&dir),
+        Command::Bench {
+            codes,
+            steps,
+            case,
+            out,
+        } => bench::run(codes, steps, case, out),
+        Command::List { cases } => list::run(cases),
+    }
+}
+
+/// A `--codes` entry: the name of a known code.
+fn code_name(name: &str) -> Result<String, String> {
+    let names = backend::all_code_names();
+    if names.contains(&name) {
+        Ok(name.to_string())
+    } else {
+        Err(format!(
+            "unknown code `{name}`, expected one of {}",
+            names.join(", ")
+        ))
+    }
+}
+
+/// `cases/` in the working directory, or the workspace's own.
+fn default_cases() -> PathBuf {
+    let local = PathBuf::from("cases");
+    if local.is_dir() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../cases")
+    }
+}
+
+/// A run id from the UTC clock: YYYYMMDD-HHMMSS.
+fn run_id() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs() as i64)
+        .unwrap_or(0);
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+/// The output directory: the one given, or reports/<prefix><run id>.
+fn out_dir(out: Option<PathBuf>, prefix: &str) -> PathBuf {
+    out.unwrap_or_else(|| PathBuf::from("reports").join(format!("{prefix}{}", run_id())))
+}
+
+fn case_paths(cases: Option<PathBuf>) -> Result<Vec<PathBuf>, String> {
+    let dir = cases.unwrap_or_else(default_cases);
+    if dir.is_file() {
+        return Ok(vec![dir]);
+    }
+    harness::case::load::discover(&dir).map_err(|e| e.to_string())
+}
+
+fn bad_input(message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(2)
+}
+
+/// The external codes asked for (`engine` in the list only says the engine runs, which it always
+/// does), or every external code by default. Prints a loud line for each code that is not
+/// installed; in CI, or when asked for by name, a missing code is kept and reported as not
+/// installed (a failure in CI).
+fn select_codes(codes: Option<Vec<String>>) -> Vec<&'static dyn Code> {
+    let chosen: Vec<&'static dyn Code> = backend::external_codes()
+        .into_iter()
+        .filter(|c| {
+            codes
+                .as_ref()
+                .is_none_or(|n| n.iter().any(|n| n == c.name()))
+        })
+        .collect();
+    let ci = in_ci();
+    let mut out = Vec::new();
+    for c in chosen {
+        match c.installed() {
+            Ok(()) => out.push(c),
+            Err(install) => {
+                eprintln!(
+                    "{}: {} is not installed; install it with: {install}",
+                    if ci { "error" } else { "NOT INSTALLED" },
+                    c.name(),
+                );
+                if ci || codes.is_some() {
+                    out.push(c);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Engine-only unless codes are asked for: what the sweeps run by default.
+fn engine_unless(codes: Option<Vec<String>>) -> Vec<&'static dyn Code> {
+    select_codes(codes.or(Some(vec!["engine".into()])))
+}

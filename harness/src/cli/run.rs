@@ -1,0 +1,63 @@
+//! `dembench run CASE`: one case in the engine and the chosen codes.
+
+use super::{bad_input, select_codes};
+use harness::case::{self, build};
+use harness::report::text;
+use harness::runner;
+use std::path::Path;
+use std::process::ExitCode;
+
+pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, vtk: bool) -> ExitCode {
+    let codes = select_codes(codes);
+    let case = match case::load(path) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
+    let mut built = match build::build(&case) {
+        Ok(b) => b,
+        Err(e) => return bad_input(e),
+    };
+    built.vtk = vtk;
+    if let Some(a) = built.advice {
+        if built.scene.dt > a.recommended {
+            eprintln!(
+                "warning: {}: dt = {:e} s exceeds the recommended {:.4e} s (t_c/50 of the \
+                 stiffest contact)",
+                path.display(),
+                built.scene.dt,
+                a.recommended
+            );
+        }
+    }
+    let verdict = runner::run_case(&case, &built, out, &codes);
+    let Some(summary) = &verdict.summary else {
+        eprintln!(
+            "error: {}: {}",
+            path.display(),
+            verdict.message.as_deref().unwrap_or("the run failed")
+        );
+        return ExitCode::from(3);
+    };
+    println!(
+        "{}: {} particles, {} steps in {:.3} s wall, {:.3} s CPU on {} threads: {:.4e} \
+         particle-steps/s ({:.4e} per CPU-second)",
+        summary.case,
+        summary.particles,
+        summary.steps,
+        summary.wall_seconds,
+        summary.cpu_seconds,
+        summary.threads,
+        summary.particle_steps_per_second,
+        summary.particle_steps_per_cpu_second
+    );
+    if verdict.checks.is_empty() {
+        println!(
+            "no reference: {}",
+            verdict.message.as_deref().unwrap_or("-")
+        );
+    } else {
+        print!("{}", text::table(std::slice::from_ref(&verdict)));
+    }
+    println!("wrote {}", out.join("engine").display());
+    ExitCode::SUCCESS
+}

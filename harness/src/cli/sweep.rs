@@ -1,0 +1,59 @@
+//! `dembench sweep dt|stability CASE`.
+
+use super::{bad_input, engine_unless, out_dir, SweepKind};
+use harness::study::{dt_sweep, stability};
+use std::process::ExitCode;
+
+pub fn run(what: SweepKind) -> ExitCode {
+    match what {
+        SweepKind::Stability {
+            case,
+            parameter,
+            values,
+            codes,
+            out,
+        } => {
+            let codes = engine_unless(codes);
+            let values = values.unwrap_or_else(|| stability::default_values(parameter));
+            let out = out_dir(out, "stability-");
+            match stability::sweep(&case, parameter, &values, &codes, &out) {
+                Ok(r) => {
+                    print!("{}", stability::table(&r));
+                    println!("wrote {}", out.join("index.html").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(e),
+            }
+        }
+        SweepKind::Dt {
+            case,
+            divisions,
+            integrators,
+            precisions,
+            codes,
+            out,
+        } => {
+            let time = match harness::case::load(&case) {
+                Ok(c) => c.file.time,
+                Err(e) => return bad_input(e),
+            };
+            let integrators = integrators.unwrap_or_else(|| vec![time.integrator]);
+            let precisions = precisions.unwrap_or_else(|| vec![time.precision]);
+            let settings: Vec<dt_sweep::Setting> = integrators
+                .iter()
+                .flat_map(|i| precisions.iter().map(move |p| (*i, *p)))
+                .collect();
+            let codes = engine_unless(codes);
+            let divisions = divisions.unwrap_or_else(|| dt_sweep::DEFAULT_DIVISIONS.to_vec());
+            let out = out_dir(out, "sweep-");
+            match dt_sweep::dt_sweep(&case, &divisions, &codes, &settings, &out) {
+                Ok(r) => {
+                    print!("{}", dt_sweep::table(&r));
+                    println!("wrote {}", out.join("index.html").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => bad_input(e),
+            }
+        }
+    }
+}

@@ -1,0 +1,102 @@
+//! What the studies write: the dt sweep (`sweep.json`) and the stability sweep
+//! (`stability.json`).
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// One run of a dt sweep, for one code.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepRun {
+    pub code: String,
+    /// n in Δt = t_c/n.
+    pub divisions: f64,
+    pub dt: f64,
+    pub steps: u64,
+    pub cpu_seconds: f64,
+    pub contact_steps: u64,
+    /// Measured values and their errors, by quantity.
+    pub values: BTreeMap<String, f64>,
+    pub errors: BTreeMap<String, f64>,
+}
+
+/// A fitted convergence order.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Order {
+    pub code: String,
+    pub quantity: String,
+    pub order: f64,
+    pub points: usize,
+}
+
+/// The cheapest run that reaches an error level.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Cheapest {
+    /// The largest relative error allowed over every quantity.
+    pub error: f64,
+    /// The setting: code (and integrator) and n of Δt = t_c/n, or None if no run reaches it.
+    pub code: Option<String>,
+    pub divisions: Option<f64>,
+    pub cpu_seconds: Option<f64>,
+}
+
+/// A whole dt sweep, as written to `sweep.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepReport {
+    pub case: String,
+    /// "closed form" or "finest run".
+    pub reference: String,
+    pub contact_time: f64,
+    pub runs: Vec<SweepRun>,
+    pub orders: Vec<Order>,
+    /// The cheapest setting (by CPU-seconds) that reaches 1 % and 0.1 % on every quantity.
+    pub cheapest: Vec<Cheapest>,
+}
+
+/// How one run of a stability sweep ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StabilityClass {
+    /// Finished, every check within tolerance.
+    Stable,
+    /// Finished, some check beyond tolerance.
+    Inaccurate,
+    /// Non-finite, an overlap beyond the limit, or energy created.
+    Unstable,
+    Unsupported,
+    NotInstalled,
+    /// The case could not be built or run for another reason.
+    Error,
+}
+
+impl StabilityClass {
+    pub fn word(self) -> &'static str {
+        match self {
+            StabilityClass::Stable => "stable",
+            StabilityClass::Inaccurate => "inaccurate",
+            StabilityClass::Unstable => "unstable",
+            StabilityClass::Unsupported => "unsupported",
+            StabilityClass::NotInstalled => "not-installed",
+            StabilityClass::Error => "error",
+        }
+    }
+}
+
+/// One run of a stability sweep.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StabilityRun {
+    pub code: String,
+    pub value: f64,
+    pub dt: f64,
+    pub class: StabilityClass,
+    pub message: Option<String>,
+}
+
+/// A whole stability sweep, as written to `stability.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StabilityReport {
+    pub case: String,
+    pub parameter: crate::case::schema::Parameter,
+    pub runs: Vec<StabilityRun>,
+    /// Per code, the first value at which a stable run is followed by an unstable one.
+    pub boundaries: Vec<(String, Option<f64>)>,
+}

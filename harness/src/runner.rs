@@ -1,0 +1,142 @@
+//! Running one case: in the engine, then in each external code asked for, each result checked
+//! against the case's references and the external codes against the engine. `dembench run`,
+//! `verify` and the studies all run cases through here.
+
+use crate::backend::{self, Code, RunStatus};
+use crate::case::build::BuiltCase;
+use crate::case::{Case, CaseKind};
+use crate::compare;
+use crate::outcome::{in_ci, CaseStatus, CaseVerdict, CodeResult, Summary};
+use crate::reference::{self, Reference};
+use crate::series::Series;
+use std::path::Path;
+
+/// Runs a built case in the engine and in `codes` (external codes; the engine always runs),
+/// writing under `out_dir`, and checks every result.
+pub fn run_case(
+    case: &Case,
+    built: &BuiltCase,
+    out_dir: &Path,
+    codes: &[&dyn Code],
+) -> CaseVerdict {
+    let mut verdict = CaseVerdict::error(case.name(), &case.path, out_dir, String::new());
+    verdict.kind = Some(case.file.case.kind);
+    verdict.message = None;
+    let refs = match reference::of_case(case) {
+        Ok(r) => r,
+        Err(e) => {
+            verdict.message = Some(format!("no reference: {e}"));
+            Vec::new()
+        }
+    };
+    match backend::engine::Engine.run(case, built, out_dir) {
+        RunStatus::Failed {
+            failure,
+            message,
+            log,
+        } => {
+            verdict.failure = Some(failure);
+            verdict.message = Some(format!("{message} (log: {})", log.display()));
+        }
+        RunStatus::Finished(mut summary) => {
+            if case.file.case.kind == CaseKind::Loop {
+                let path = out_dir.join("engine/series.csv");
+                match Series::read_csv(&path)
+                    .and_then(|s| reference::luding::loop_force_error(case, &s))
+                {
+                    Ok(e) => {
+                        summary.measured.insert("loop_force_error".into(), e);
+                    }
+                    Err(e) => {
+                        verdict.message = Some(e);
+                        return verdict;
+                    }
+                }
+            }
+            verdict.checks = compare::against_references(case, &refs, |q| summary.get(q));
+            let all = verdict.checks.iter().all(|c| c.pass);
+            verdict.status = if refs.is_empty() {
+                CaseStatus::Error
+            } else if all {
+                CaseStatus::Pass
+            } else {
+                CaseStatus::Fail
+            };
+            verdict.summary = Some(*summary);
+        }
+        other => verdict.message = Some(format!("engine: {}", other.status().word())),
+    }
+    // Bulk cases have no cross-code quantity (their trajectories diverge); `dembench bench`
+    // runs them in every code.
+    if !codes.is_empty() && case.file.case.kind != CaseKind::Bulk {
+        verdict.codes = run_codes(case, built, out_dir, codes, &refs, verdict.summary.as_ref());
+        if verdict.status == CaseStatus::Pass && verdict.codes.iter().any(|c| c.fails(in_ci())) {
+            verdict.status = CaseStatus::Fail;
+        }
+    }
+    verdict
+}
+
+/// Runs a case in each external code and compares it with the closed form and the engine.
+pub fn run_codes(
+    case: &Case,
+    built: &BuiltCase,
+    out_dir: &Path,
+    codes: &[&dyn Code],
+    refs: &[Reference],
+    engine: Option<&Summary>,
+) -> Vec<CodeResult> {
+    let engine_series = Series::read_csv(&out_dir.join("engine/series.csv")).ok();
+    codes
+        .iter()
+        .map(|code| {
+            let status = code.run(case, built, out_dir);
+            let mut r = CodeResult {
+                code: code.name().into(),
+                status: status.status(),
+                failure: None,
+                message: None,
+                log: None,
+                checks: Vec::new(),
+                cross: Vec::new(),
+                summary: None,
+            };
+            match status {
+                RunStatus::Finished(summary) => {
+                    r.checks = compare::against_references(case, refs, |q| summary.get(q));
+                    if let Some(e) = engine {
+                        let other = summary.comparable();
+                        let get = |q: &str| other.iter().find(|(k, _)| k == q).map(|(_, v)| *v);
+                        let series =
+                            Series::read_csv(&out_dir.join(code.name()).join("series.csv")).ok();
+                        let curves = match (&engine_series, &series) {
+                            (Some(a), Some(b)) if case.file.case.kind != CaseKind::Bulk => {
+                                Some((a, b))
+                            }
+                            _ => None,
+                        };
+                        r.cross =
+                            compare::cross::checks(case, code.name(), &e.comparable(), get, curves);
+                    }
+                    r.summary = Some(*summary);
+                }
+                RunStatus::Failed {
+                    failure,
+                    message,
+                    log,
+                } => {
+                    r.failure = Some(failure);
+                    r.message = Some(message);
+                    r.log = Some(log);
+                }
+                RunStatus::Unsupported(reason) => {
+                    r.message = Some(format!("unsupported: {reason}"))
+                }
+                RunStatus::NotInstalled { install } => {
+                    r.message = Some(format!("not installed: {install}"))
+                }
+            }
+            r
+        })
+        .collect()
+}
