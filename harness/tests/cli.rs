@@ -259,3 +259,46 @@ fn bad_wall_control_and_packing() {
         "{e}"
     );
 }
+
+/// `git status` of the work tree, untracked files included.
+fn tree_status(root: &Path) -> String {
+    let out = std::process::Command::new("git")
+        .args(["status", "--porcelain", "--untracked-files=all"])
+        .current_dir(root)
+        .output()
+        .expect("git runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// `dembench verify` in the workspace, with every installed code, writes only into its output
+/// folder: the work tree is as it was (`liggghts -h` used to leave `log.liggghts` wherever it
+/// was asked for its version).
+#[test]
+fn verify_leaves_the_work_tree_clean() {
+    let root = common::root();
+    let before = tree_status(&root);
+    let out = tempfile::tempdir().unwrap();
+    dembench()
+        .current_dir(&root)
+        .args([
+            "verify",
+            "--cases",
+            "cases/collision/linear-e0.9.toml",
+            "--out",
+        ])
+        .arg(out.path())
+        .assert()
+        .success();
+    dembench()
+        .current_dir(&root)
+        .arg("codes")
+        .assert()
+        .success();
+    assert_eq!(tree_status(&root), before);
+    assert!(out.path().join("verify.json").exists());
+}

@@ -234,16 +234,29 @@ pub fn loop_seconds(dir: &Path) -> Option<f64> {
     dump::loop_time(&std::fs::read_to_string(dir.join("log.txt")).ok()?)
 }
 
-/// The first line of `<binary> -h`-style output that names the version.
-pub fn version_line(binary: &str, args: &[&str], starts: &str) -> Option<String> {
+/// Runs a version probe in a scratch folder that is removed afterwards, so that a code that
+/// writes a log wherever it starts (`liggghts -h` writes `log.liggghts`) leaves nothing behind.
+pub fn probe(binary: &str, args: &[&str]) -> Option<String> {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let scratch =
+        std::env::temp_dir().join(format!("dembench-probe-{}-{nanos}", std::process::id()));
+    std::fs::create_dir_all(&scratch).ok()?;
     let out = std::process::Command::new(binary)
         .args(args)
+        .current_dir(&scratch)
         .stdin(std::process::Stdio::null())
-        .output()
-        .ok()?;
-    let text =
-        String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
-    text.lines()
+        .output();
+    let _ = std::fs::remove_dir_all(&scratch);
+    let out = out.ok()?;
+    Some(String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr))
+}
+
+/// The first line of a probe's output that starts with `starts`.
+pub fn version_line(binary: &str, args: &[&str], starts: &str) -> Option<String> {
+    probe(binary, args)?
+        .lines()
         .map(str::trim)
         .find(|l| l.starts_with(starts))
         .map(str::to_string)

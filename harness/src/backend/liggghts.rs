@@ -176,7 +176,7 @@ impl ExternalCode for Liggghts {
     }
 
     fn version(&self) -> Option<String> {
-        family::version_line("liggghts", &["-h"], "LIGGGHTS")
+        family::version_line("liggghts", &["-log", "none", "-h"], "LIGGGHTS")
     }
 
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {

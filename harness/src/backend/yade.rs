@@ -337,12 +337,7 @@ impl ExternalCode for Yade {
     }
 
     fn version(&self) -> Option<String> {
-        let out = Command::new("yade").arg("--version").output().ok()?;
-        let text = String::from_utf8_lossy(&out.stdout).into_owned();
-        text.lines()
-            .map(str::trim)
-            .find(|l| l.starts_with("Yade"))
-            .map(str::to_string)
+        family::version_line("yade", &["--version"], "Yade")
     }
 
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
