@@ -12,7 +12,7 @@
 //! at the cost of the const generic it replaced (README, "The contact model").
 
 use super::context::ContactContext;
-use super::friction::{FrictionPart, Off};
+use super::friction::{FrictionInput, FrictionPart, Off};
 use super::geometry::{ContactKinematics, PairProperties};
 use super::normal::NormalForce;
 use super::real::{cast3, Real};
@@ -144,14 +144,17 @@ where
         if pair.frictionless {
             return N::Real::widen(out);
         }
-        let load = self.normal.friction_load(f_n, kin.overlap);
+        let input = FrictionInput {
+            kin: &kin,
+            pair: &pair,
+            load: self.normal.friction_load(f_n, kin.overlap),
+            dt: N::Real::of(context.dt()),
+            context,
+        };
         let h = history;
-        self.sliding
-            .apply(&kin, &pair, load, context, &mut h.sliding, &mut out);
-        self.rolling
-            .apply(&kin, &pair, load, context, &mut h.rolling, &mut out);
-        self.torsion
-            .apply(&kin, &pair, load, context, &mut h.torsion, &mut out);
+        self.sliding.apply(&input, &mut h.sliding, &mut out);
+        self.rolling.apply(&input, &mut h.rolling, &mut out);
+        self.torsion.apply(&input, &mut h.torsion, &mut out);
         N::Real::widen(out)
     }
 

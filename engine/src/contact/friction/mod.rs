@@ -22,19 +22,28 @@ use super::geometry::{ContactKinematics, PairProperties};
 use super::law::ContactForce;
 use super::real::Real;
 
+/// What a friction part acts on, in the laws' type S: the contact's kinematics and pair, the
+/// normal load of the Coulomb limits and the time step, and the step's context.
+#[derive(Clone, Copy, Debug)]
+pub struct FrictionInput<'a, S: Real> {
+    pub kin: &'a ContactKinematics<S>,
+    pub pair: &'a PairProperties<S>,
+    /// The normal load of the Coulomb limits [N].
+    pub load: S,
+    /// Δt [s], rounded to S once per contact.
+    pub dt: S,
+    pub context: &'a ContactContext<'a>,
+}
+
 /// One friction part of a contact law, evaluated in the floating-point type S.
 pub trait FrictionPart<S: Real>: Send + Sync {
     /// Per-contact state (`()` when the part is off).
     type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
 
-    /// Adds the part's force and torques to `out`; `load` is the normal load of the Coulomb
-    /// limits [N].
+    /// Adds the part's force and torques to `out`.
     fn apply(
         &self,
-        kin: &ContactKinematics<S>,
-        pair: &PairProperties<S>,
-        load: S,
-        context: &ContactContext<'_>,
+        input: &FrictionInput<'_, S>,
         history: &mut Self::History,
         out: &mut ContactForce<S>,
     );
@@ -52,16 +61,7 @@ impl<S: Real> FrictionPart<S> for Off {
     type History = ();
 
     #[inline(always)]
-    fn apply(
-        &self,
-        _: &ContactKinematics<S>,
-        _: &PairProperties<S>,
-        _: S,
-        _: &ContactContext<'_>,
-        _: &mut (),
-        _: &mut ContactForce<S>,
-    ) {
-    }
+    fn apply(&self, _: &FrictionInput<'_, S>, _: &mut (), _: &mut ContactForce<S>) {}
 
     fn swap_bodies(_: &mut ()) {}
 }
@@ -73,15 +73,12 @@ impl<S: Real, P: FrictionPart<S>> FrictionPart<S> for Option<P> {
     #[inline(always)]
     fn apply(
         &self,
-        kin: &ContactKinematics<S>,
-        pair: &PairProperties<S>,
-        load: S,
-        context: &ContactContext<'_>,
+        input: &FrictionInput<'_, S>,
         history: &mut P::History,
         out: &mut ContactForce<S>,
     ) {
         if let Some(part) = self {
-            part.apply(kin, pair, load, context, history, out);
+            part.apply(input, history, out);
         }
     }
 

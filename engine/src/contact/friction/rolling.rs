@@ -7,10 +7,8 @@
 //! Source: Luding, EJECE 12 (2008) 785, objective rolling velocity; MercuryDPM
 //! `FrictionInteraction` (which uses 2R* where this uses R*); physics.md §2.4.
 
-use super::FrictionPart;
-use crate::contact::context::ContactContext;
+use super::{FrictionInput, FrictionPart};
 use crate::contact::friction::coulomb_spring::{CoulombSpring, SpringState};
-use crate::contact::geometry::{ContactKinematics, PairProperties};
 use crate::contact::law::ContactForce;
 use crate::contact::real::Real;
 
@@ -26,16 +24,13 @@ impl<S: Real> FrictionPart<S> for RollingResistance<S> {
     #[inline(always)]
     fn apply(
         &self,
-        kin: &ContactKinematics<S>,
-        pair: &PairProperties<S>,
-        load: S,
-        context: &ContactContext<'_>,
+        input: &FrictionInput<'_, S>,
         h: &mut SpringState<S>,
         out: &mut ContactForce<S>,
     ) {
-        let dt = S::of(context.dt());
+        let (kin, load, dt) = (input.kin, input.load, input.dt);
         let n = kin.normal;
-        let a = pair.reduced_radius;
+        let a = input.pair.reduced_radius;
         let v = -(n.cross(&kin.relative_spin()) * a);
         let projected = h.elongation - n * h.elongation.dot(&n);
         let f = self.spring.update(h, projected, v, load, dt);

@@ -10,10 +10,8 @@
 //! Source: Luding, EJECE 12 (2008) 785, eqs. for the tangential force; MercuryDPM
 //! `SlidingFrictionInteraction`; physics.md §2.3.
 
-use super::FrictionPart;
-use crate::contact::context::ContactContext;
+use super::{FrictionInput, FrictionPart};
 use crate::contact::friction::coulomb_spring::{CoulombSpring, SpringState};
-use crate::contact::geometry::{ContactKinematics, PairProperties};
 use crate::contact::law::ContactForce;
 use crate::contact::real::Real;
 
@@ -29,14 +27,11 @@ impl<S: Real> FrictionPart<S> for SlidingFriction<S> {
     #[inline(always)]
     fn apply(
         &self,
-        kin: &ContactKinematics<S>,
-        _: &PairProperties<S>,
-        load: S,
-        context: &ContactContext<'_>,
+        input: &FrictionInput<'_, S>,
         h: &mut SpringState<S>,
         out: &mut ContactForce<S>,
     ) {
-        let dt = S::of(context.dt());
+        let (kin, load, dt) = (input.kin, input.load, input.dt);
         let n = kin.normal;
         let projected = h.elongation - n * h.elongation.dot(&n);
         let f = self
