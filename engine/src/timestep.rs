@@ -116,16 +116,7 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
 pub fn impact_speed(scene: &Scene) -> f64 {
     let s = &scene.particles;
     let v_max = s.velocity.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let points = s
-        .position
-        .iter()
-        .chain(scene.walls.iter().map(|w| &w.point));
-    let (lo, hi) = points.fold(
-        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
-        |(lo, hi), x| (lo.inf(x), hi.sup(x)),
-    );
-    let height = (hi - lo).norm();
-    let fall = (2.0 * scene.gravity.norm() * height).sqrt();
+    let fall = (2.0 * scene.gravity.norm() * scene.extent()).sqrt();
     (2.0 * v_max + fall).max(1.0e-3)
 }
 

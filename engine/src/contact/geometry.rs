@@ -162,6 +162,17 @@ pub struct BodyState<'a> {
     pub radius: f64,
 }
 
+impl<'a> BodyState<'a> {
+    pub fn new(position: &'a Vec3, velocity: &'a Vec3, spin: &'a Vec3, radius: f64) -> Self {
+        BodyState {
+            position,
+            velocity,
+            spin,
+            radius,
+        }
+    }
+}
+
 /// Sphere–sphere kinematics, or `None` when the spheres are farther apart than r_a + r_b + range.
 #[inline(always)]
 pub fn sphere_sphere(a: BodyState<'_>, b: BodyState<'_>, range: f64) -> Option<ContactKinematics> {
@@ -217,13 +228,13 @@ mod tests {
     fn head_on_spheres_overlap_and_approach() {
         let w = Vec3::zeros();
         let k = sphere_sphere(
-            body(
+            BodyState::new(
                 &Vec3::new(-4.0e-4, 0.0, 0.0),
                 &Vec3::new(0.5, 0.0, 0.0),
                 &w,
                 5.0e-4,
             ),
-            body(
+            BodyState::new(
                 &Vec3::new(4.0e-4, 0.0, 0.0),
                 &Vec3::new(-0.5, 0.0, 0.0),
                 &w,
@@ -239,12 +250,27 @@ mod tests {
         assert!((k.arm_a - 4.0e-4).abs() < 1e-18);
         let z = Vec3::zeros();
         let far = Vec3::new(1.0, 0.0, 0.0);
-        assert!(sphere_sphere(body(&z, &z, &z, 0.5), body(&far, &z, &z, 0.5), 0.0).is_none());
+        assert!(sphere_sphere(
+            BodyState::new(&z, &z, &z, 0.5),
+            BodyState::new(&far, &z, &z, 0.5),
+            0.0
+        )
+        .is_none());
         // Within a law's range the pair interacts at a negative overlap.
         let near = Vec3::new(1.1, 0.0, 0.0);
-        let gap = sphere_sphere(body(&z, &z, &z, 0.5), body(&near, &z, &z, 0.5), 0.2).unwrap();
+        let gap = sphere_sphere(
+            BodyState::new(&z, &z, &z, 0.5),
+            BodyState::new(&near, &z, &z, 0.5),
+            0.2,
+        )
+        .unwrap();
         assert!((gap.overlap + 0.1).abs() < 1e-15);
-        assert!(sphere_sphere(body(&z, &z, &z, 0.5), body(&near, &z, &z, 0.5), 0.05).is_none());
+        assert!(sphere_sphere(
+            BodyState::new(&z, &z, &z, 0.5),
+            BodyState::new(&near, &z, &z, 0.5),
+            0.05
+        )
+        .is_none());
     }
 
     #[test]
@@ -252,7 +278,7 @@ mod tests {
         let floor = PlaneWall::new("floor", Vec3::zeros(), Vec3::new(0.0, 0.0, 1.0), 1).unwrap();
         let spin = Vec3::new(0.0, 100.0, 0.0);
         let k = sphere_wall(
-            body(
+            BodyState::new(
                 &Vec3::new(0.3, 0.2, 4.0e-4),
                 &Vec3::new(0.0, 0.0, -1.0),
                 &spin,
@@ -273,18 +299,9 @@ mod tests {
         );
         let above = Vec3::new(0.0, 0.0, 6.0e-4);
         let still = Vec3::zeros();
-        let body_above = body(&above, &still, &spin, 5.0e-4);
+        let body_above = BodyState::new(&above, &still, &spin, 5.0e-4);
         assert!(sphere_wall(body_above, &floor, 0.0).is_none());
         let k = sphere_wall(body_above, &floor, 2.0e-4).unwrap();
         assert!((k.overlap + 1.0e-4).abs() < 1e-18);
-    }
-
-    fn body<'a>(x: &'a Vec3, v: &'a Vec3, w: &'a Vec3, r: f64) -> BodyState<'a> {
-        BodyState {
-            position: x,
-            velocity: v,
-            spin: w,
-            radius: r,
-        }
     }
 }

@@ -265,14 +265,6 @@ mod tests {
             b: Some(0),
         };
         let (mut h, mut g) = (ContactHistory::default(), ContactHistory::default());
-        fn body<'a>(x: &'a Vec3, v: &'a Vec3, w: &'a Vec3, r: f64) -> BodyState<'a> {
-            BodyState {
-                position: x,
-                velocity: v,
-                spin: w,
-                radius: r,
-            }
-        }
         for k in 0..50 {
             let s = k as f64;
             let xa = Vec3::new(0.0, 1e-6 * s, 0.0);
@@ -282,8 +274,18 @@ mod tests {
             let wa = Vec3::new(300.0, -200.0 * s.cos(), 50.0);
             let wb = Vec3::new(-100.0, 40.0, 500.0 * s.sin());
             let (ra, rb) = (5.0e-4, 5.1e-4);
-            let kab = sphere_sphere(body(&xa, &va, &wa, ra), body(&xb, &vb, &wb, rb), 0.0).unwrap();
-            let kba = sphere_sphere(body(&xb, &vb, &wb, rb), body(&xa, &va, &wa, ra), 0.0).unwrap();
+            let kab = sphere_sphere(
+                BodyState::new(&xa, &va, &wa, ra),
+                BodyState::new(&xb, &vb, &wb, rb),
+                0.0,
+            )
+            .unwrap();
+            let kba = sphere_sphere(
+                BodyState::new(&xb, &vb, &wb, rb),
+                BodyState::new(&xa, &va, &wa, ra),
+                0.0,
+            )
+            .unwrap();
             let f = law.evaluate(&kab, &pair(), &ab, &mut h);
             let m = law.evaluate(&kba, &pair(), &ba, &mut g);
             assert_eq!(m.force_on_a, -f.force_on_a, "step {k}");

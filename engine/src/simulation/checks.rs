@@ -4,7 +4,6 @@ use super::step::Simulation;
 use crate::contact::{Law, PairProperties};
 use crate::observe::energy;
 use crate::stability::{Instability, Partner};
-use crate::Vec3;
 
 impl<L: Law> Simulation<'_, L> {
     /// The elastic energy of every interacting contact's normal spring [J].
@@ -103,20 +102,8 @@ impl<L: Law> Simulation<'_, L> {
             .chain(&self.wall_results)
             .map(|r| (r.normal_force * r.overlap).abs())
             .sum();
-        let points = self
-            .state
-            .position
-            .iter()
-            .chain(self.walls.iter().map(|w| &w.point));
-        let (lo, hi) = points.fold(
-            (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
-            |(lo, hi), x| (lo.inf(x), hi.sup(x)),
-        );
-        let extent = if self.state.is_empty() {
-            0.0
-        } else {
-            (hi - lo).norm()
-        };
+        // At the start the state and the walls are the scene's own.
+        let extent = self.scene.extent();
         let total_mass: f64 = self.state.mass.iter().sum();
         self.energy_budget = energy::kinetic(&self.state)
             + elastic

@@ -72,12 +72,7 @@ impl<L: Law> Simulation<'_, L> {
         let range = law.range();
         let s = &self.state;
         let (x, v, w, r) = (&s.position, &s.velocity, &s.angular_velocity, &s.radius);
-        let body = |i: usize| BodyState {
-            position: &x[i],
-            velocity: &v[i],
-            spin: &w[i],
-            radius: r[i],
-        };
+        let body = |i: usize| BodyState::new(&x[i], &v[i], &w[i], r[i]);
         self.pair_results
             .par_iter_mut()
             .zip(self.pair_history.par_iter_mut())
@@ -164,12 +159,7 @@ impl<L: Law> Simulation<'_, L> {
                             ti += res.torque_on_b;
                         }
                     }
-                    let me = BodyState {
-                        position: &x[i],
-                        velocity: &v[i],
-                        spin: &w[i],
-                        radius: r[i],
-                    };
+                    let me = BodyState::new(&x[i], &v[i], &w[i], r[i]);
                     for (k, wall) in walls.iter().enumerate() {
                         match sphere_wall(me, wall, range) {
                             Some(kin) => {

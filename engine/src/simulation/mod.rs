@@ -83,6 +83,24 @@ impl Scene {
         }
     }
 
+    /// The diagonal of the box around the particles and the wall points [m]; 0 without
+    /// particles.
+    pub fn extent(&self) -> f64 {
+        if self.particles.is_empty() {
+            return 0.0;
+        }
+        let points = self
+            .particles
+            .position
+            .iter()
+            .chain(self.walls.iter().map(|w| &w.point));
+        let (lo, hi) = points.fold(
+            (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), x| (lo.inf(x), hi.sup(x)),
+        );
+        (hi - lo).norm()
+    }
+
     /// Calls `f` with the scene's concrete law (see [`crate::contact::with_law`]).
     pub fn with_law<R>(&self, f: impl LawVisitor<Output = R>) -> Result<R, RunError> {
         with_law(&self.law, self.precision, &self.compliances, f).map_err(RunError::InvalidScene)

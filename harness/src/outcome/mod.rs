@@ -55,19 +55,9 @@ impl Check {
         } else {
             (measured - reference).abs() / reference.abs()
         };
-        Check {
-            quantity: quantity.into(),
-            reference,
-            measured,
-            error,
-            tolerance,
-            pass: error <= tolerance,
-            source: source.into(),
-        }
+        Self::with_error(quantity, (reference, measured, error), tolerance, source)
     }
-}
 
-impl Check {
     /// The check of `measured` against `reference` to an absolute `tolerance`.
     pub fn absolute(
         quantity: &str,
@@ -77,6 +67,12 @@ impl Check {
         source: &str,
     ) -> Self {
         let error = (measured - reference).abs();
+        Self::with_error(quantity, (reference, measured, error), tolerance, source)
+    }
+
+    /// (reference, measured, error) against the tolerance.
+    fn with_error(quantity: &str, values: (f64, f64, f64), tolerance: f64, source: &str) -> Self {
+        let (reference, measured, error) = values;
         Check {
             quantity: quantity.into(),
             reference,

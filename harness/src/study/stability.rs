@@ -164,6 +164,28 @@ fn finished(summary: &Summary, checks_pass: bool) -> StabilityClass {
     }
 }
 
+/// One run: its class, and the message that says why (energy created, or the run's own).
+fn stability_run(
+    code: &str,
+    (value, dt): (f64, f64),
+    class: StabilityClass,
+    summary: Option<&Summary>,
+    message: &Option<String>,
+) -> StabilityRun {
+    let grows = summary.is_some_and(creates_energy);
+    StabilityRun {
+        code: code.into(),
+        value,
+        dt,
+        class,
+        message: if grows {
+            Some(CREATES_ENERGY.into())
+        } else {
+            message.clone()
+        },
+    }
+}
+
 /// The engine's run of one value.
 fn engine_run(v: &CaseVerdict, value: f64, dt: f64) -> StabilityRun {
     let pass = v.checks.iter().all(|k| k.pass);
@@ -172,18 +194,7 @@ fn engine_run(v: &CaseVerdict, value: f64, dt: f64) -> StabilityRun {
         (Some(s), _) => finished(s, pass),
         (None, _) => StabilityClass::Error,
     };
-    let grows = v.summary.as_ref().is_some_and(creates_energy);
-    StabilityRun {
-        code: "engine".into(),
-        value,
-        dt,
-        class,
-        message: if grows {
-            Some(CREATES_ENERGY.into())
-        } else {
-            v.message.clone()
-        },
-    }
+    stability_run("engine", (value, dt), class, v.summary.as_ref(), &v.message)
 }
 
 /// An external code's run of one value: a failed run counts as unstable (the codes stop on
@@ -197,18 +208,7 @@ fn code_run(r: &CodeResult, value: f64, dt: f64) -> StabilityRun {
         (CodeStatus::Unsupported, _) => StabilityClass::Unsupported,
         (CodeStatus::NotInstalled, _) => StabilityClass::NotInstalled,
     };
-    let grows = r.summary.as_ref().is_some_and(creates_energy);
-    StabilityRun {
-        code: r.code.clone(),
-        value,
-        dt,
-        class,
-        message: if grows {
-            Some(CREATES_ENERGY.into())
-        } else {
-            r.message.clone()
-        },
-    }
+    stability_run(&r.code, (value, dt), class, r.summary.as_ref(), &r.message)
 }
 
 /// Runs the sweep and writes `stability.json`, the map and `index.html` into `out`.
