@@ -26,8 +26,6 @@ pub struct PairResult {
     pub normal_force: f64,
     /// δ [m]; zero when the pair does not interact.
     pub overlap: f64,
-    /// Whether the pair interacts: it touches, or is within the law's range.
-    pub active: bool,
 }
 
 impl PairResult {
@@ -75,8 +73,12 @@ pub struct StepView<'a> {
     pub wall_forces: &'a [Vec3],
     pub pairs: &'a [[u32; 2]],
     pub pair_results: &'a [PairResult],
+    /// Whether each candidate pair interacts (touches, or is within the law's range); the
+    /// results of the others are zero.
+    pub pair_active: &'a [bool],
     /// Particle-major: the result for particle i and wall w is at `i * wall_stride + w`.
     pub wall_results: &'a [PairResult],
+    pub wall_active: &'a [bool],
     pub wall_stride: usize,
     /// Σ m·v after the step [kg·m/s].
     pub momentum: Vec3,
@@ -96,8 +98,9 @@ impl StepView<'_> {
             .pairs
             .iter()
             .zip(self.pair_results)
-            .filter(|(_, r)| r.active)
-            .map(|([a, b], r)| ContactRecord {
+            .zip(self.pair_active)
+            .filter(|(_, active)| **active)
+            .map(|(([a, b], r), _)| ContactRecord {
                 a: *a as usize,
                 b: Body::Particle(*b as usize),
                 overlap: r.overlap,
@@ -106,8 +109,9 @@ impl StepView<'_> {
             });
         let walls = (0..self.state.len()).flat_map(move |i| {
             (0..self.walls.len()).filter_map(move |w| {
-                let r = &self.wall_results[i * self.wall_stride + w];
-                r.active.then_some(ContactRecord {
+                let k = i * self.wall_stride + w;
+                let r = &self.wall_results[k];
+                self.wall_active[k].then_some(ContactRecord {
                     a: i,
                     b: Body::Wall(w),
                     overlap: r.overlap,
@@ -120,8 +124,9 @@ impl StepView<'_> {
     }
 }
 
-/// Receives a view after every step.
-pub trait Observer {
+/// Receives a view after every step. Observers are `Send`: the time loop runs on a worker of
+/// the thread pool.
+pub trait Observer: Send {
     fn observe(&mut self, view: &StepView<'_>);
 }
 

@@ -13,8 +13,9 @@ impl<L: Law> Simulation<'_, L> {
             .pair_results
             .iter()
             .zip(&self.neighbors.pairs)
-            .filter(|(r, _)| r.active)
-            .map(|(r, [a, b])| {
+            .zip(&self.pair_active)
+            .filter(|(_, active)| **active)
+            .map(|((r, [a, b]), _)| {
                 let (a, b) = (*a as usize, *b as usize);
                 let pair = PairProperties::of_particles(s, a, b);
                 self.law.elastic_energy(&pair, r.overlap)
@@ -25,7 +26,7 @@ impl<L: Law> Simulation<'_, L> {
             .wall_results
             .iter()
             .enumerate()
-            .filter(|(k, r)| r.active && k % stride < self.walls.len())
+            .filter(|(k, _)| self.wall_active[*k] && k % stride < self.walls.len())
             .map(|(k, r)| {
                 let i = k / stride;
                 let pair = PairProperties::of_wall(s, i, &self.walls[k % stride]);

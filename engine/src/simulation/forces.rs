@@ -76,9 +76,10 @@ impl<L: Law> Simulation<'_, L> {
         self.pair_results
             .par_iter_mut()
             .zip(self.pair_history.par_iter_mut())
+            .zip(self.pair_active.par_iter_mut())
             .zip(self.neighbors.pairs.par_iter())
             .with_min_len(256)
-            .map(|((res, hist), [a, b])| {
+            .map(|(((res, hist), active), [a, b])| {
                 let (a, b) = (*a as usize, *b as usize);
                 match sphere_sphere(body(a), body(b), range) {
                     Some(kin) => {
@@ -95,13 +96,17 @@ impl<L: Law> Simulation<'_, L> {
                             torque_on_b: f.torque_on_b,
                             normal_force: f.normal_force,
                             overlap: kin.overlap,
-                            active: true,
                         };
+                        *active = true;
                         (kin.overlap / r[a].min(r[b]), 1)
                     }
                     None => {
-                        *hist = L::History::default();
-                        *res = PairResult::default();
+                        // A pair that stays apart writes nothing.
+                        if *active {
+                            *hist = L::History::default();
+                            *res = PairResult::default();
+                            *active = false;
+                        }
                         (0.0, 0)
                     }
                 }
@@ -117,6 +122,7 @@ impl<L: Law> Simulation<'_, L> {
         let gravity = self.scene.gravity;
         let dimension = self.scene.dimension;
         let pair_results = &self.pair_results;
+        let pair_active = &self.pair_active;
         let neighbors = &self.neighbors;
         let stride = self.wall_stride;
         let s = &mut self.state;
@@ -137,9 +143,10 @@ impl<L: Law> Simulation<'_, L> {
             .zip(s.torque.par_chunks_mut(PARTICLE_CHUNK))
             .zip(self.wall_results.par_chunks_mut(PARTICLE_CHUNK * stride))
             .zip(self.wall_history.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .zip(self.wall_active.par_chunks_mut(PARTICLE_CHUNK * stride))
             .zip(self.chunks.par_iter_mut())
             .enumerate()
-            .for_each(|(c, ((((fs, ts), wress), whists), sums))| {
+            .for_each(|(c, (((((fs, ts), wress), whists), wacts), sums))| {
                 sums.contacts = 0;
                 sums.max_fraction = 0.0;
                 sums.walls.clear();
@@ -147,10 +154,15 @@ impl<L: Law> Simulation<'_, L> {
                     let i = c * PARTICLE_CHUNK + j;
                     let wres = &mut wress[j * stride..(j + 1) * stride];
                     let whist = &mut whists[j * stride..(j + 1) * stride];
+                    let wact = &mut wacts[j * stride..(j + 1) * stride];
                     let mut fi = m[i] * gravity;
                     let mut ti = Vec3::zeros();
                     for &e in neighbors.incident(i) {
-                        let res = &pair_results[(e / 2) as usize];
+                        let p = (e / 2) as usize;
+                        if !pair_active[p] {
+                            continue;
+                        }
+                        let res = &pair_results[p];
                         if e % 2 == 0 {
                             fi += res.force_on_a;
                             ti += res.torque_on_a;
@@ -187,12 +199,15 @@ impl<L: Law> Simulation<'_, L> {
                                     torque_on_b: Vec3::zeros(),
                                     normal_force: f.normal_force,
                                     overlap: kin.overlap,
-                                    active: true,
                                 };
+                                wact[k] = true;
                             }
                             None => {
-                                whist[k] = L::History::default();
-                                wres[k] = PairResult::default();
+                                if wact[k] {
+                                    whist[k] = L::History::default();
+                                    wres[k] = PairResult::default();
+                                    wact[k] = false;
+                                }
                             }
                         }
                     }

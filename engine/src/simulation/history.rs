@@ -43,6 +43,7 @@ impl<L: Law> Simulation<'_, L> {
             .collect();
         permute(&mut self.wall_history, &rows);
         permute(&mut self.wall_results, &rows);
+        permute(&mut self.wall_active, &rows);
         self.rebuild_with(&carried);
     }
 
@@ -53,9 +54,9 @@ impl<L: Law> Simulation<'_, L> {
             .neighbors
             .pairs
             .iter()
-            .zip(&self.pair_results)
+            .zip(&self.pair_active)
             .enumerate()
-            .filter(|(_, (_, r))| r.active)
+            .filter(|(_, (_, active))| **active)
             .map(|(slot, ([a, b], _))| {
                 let (p, q) = (ids[*a as usize], ids[*b as usize]);
                 ((p.min(q), p.max(q)), p < q, slot as u32)
@@ -77,6 +78,8 @@ impl<L: Law> Simulation<'_, L> {
         self.pair_history.resize(n_pairs, L::History::default());
         self.pair_results.clear();
         self.pair_results.resize(n_pairs, PairResult::default());
+        self.pair_active.clear();
+        self.pair_active.resize(n_pairs, false);
         if carried.is_empty() {
             return;
         }
@@ -96,6 +99,7 @@ impl<L: Law> Simulation<'_, L> {
             }
             self.pair_history[slot] = history;
             self.pair_results[slot] = result;
+            self.pair_active[slot] = true;
         }
     }
 }

@@ -39,12 +39,16 @@ pub struct Simulation<'a, L: Law> {
     pub(super) neighbors: NeighborList,
     pub(super) pair_history: Vec<L::History>,
     pub(super) pair_results: Vec<PairResult>,
+    /// Whether each pair interacts; kept apart from the results so that a pair that stays apart
+    /// costs one byte read and nothing written.
+    pub(super) pair_active: Vec<bool>,
     /// The previous list's history and results, kept to carry them across a rebuild.
     pub(super) old_history: Vec<L::History>,
     pub(super) old_results: Vec<PairResult>,
     /// Particle-major: particle i against wall w at `i * wall_stride + w`.
     pub(super) wall_history: Vec<L::History>,
     pub(super) wall_results: Vec<PairResult>,
+    pub(super) wall_active: Vec<bool>,
     pub(super) wall_stride: usize,
     pub(super) step: u64,
     pub(super) energy0: f64,
@@ -89,10 +93,12 @@ impl<'a, L: Law> Simulation<'a, L> {
             neighbors: NeighborList::with_range(skin, range),
             pair_history: Vec::new(),
             pair_results: Vec::new(),
+            pair_active: Vec::new(),
             old_history: Vec::new(),
             old_results: Vec::new(),
             wall_history: vec![L::History::default(); n * wall_stride],
             wall_results: vec![PairResult::default(); n * wall_stride],
+            wall_active: vec![false; n * wall_stride],
             wall_stride,
             step: 0,
             energy0: 0.0,
@@ -174,6 +180,13 @@ impl<'a, L: Law> Simulation<'a, L> {
     /// Runs the remaining steps of the scene, calling the observer after the start and after
     /// every step.
     pub fn run(&mut self, observer: &mut dyn Observer) -> Result<RunStats, Instability> {
+        // The loop runs on a worker of the thread pool, so that every parallel pass starts from a
+        // worker: started from outside the pool, each pass would hand its work over and wait for
+        // it through the kernel (a futex wake and wait per pass, 15 % of a bench step measured).
+        rayon::scope(|_| self.run_here(observer))
+    }
+
+    fn run_here(&mut self, observer: &mut dyn Observer) -> Result<RunStats, Instability> {
         let start = Instant::now();
         if !self.started {
             self.start()?;
@@ -221,7 +234,9 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_forces: &self.wall_forces,
             pairs: &self.neighbors.pairs,
             pair_results: &self.pair_results,
+            pair_active: &self.pair_active,
             wall_results: &self.wall_results,
+            wall_active: &self.wall_active,
             wall_stride: self.wall_stride,
             momentum: self.momentum,
             wall_force: self.wall_force,
