@@ -87,6 +87,7 @@ fn scene(steps: u64) -> Scene {
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
         precision: Default::default(),
+        spatial_sort: Default::default(),
     }
 }
 
@@ -270,4 +271,24 @@ fn reordering_the_particles_mid_run_changes_nothing() {
         .count();
     assert_eq!(moved, 0, "{moved} of {n} particles moved elsewhere");
     assert_eq!(straight, reordered);
+}
+
+/// Sorting the particles in space at every neighbour-list rebuild changes no trajectory, bit for
+/// bit: the same scene sorted and unsorted, compared particle by particle.
+#[test]
+fn spatial_sorting_changes_nothing() {
+    use engine::simulation::SpatialSort;
+    let run = |sort: SpatialSort| {
+        let mut scene = scene(3000);
+        scene.spatial_sort = sort;
+        scene
+            .with_law(Reordered {
+                scene: &scene,
+                at: u64::MAX,
+                order: None,
+            })
+            .unwrap()
+    };
+    let (never, always) = (run(SpatialSort::Never), run(SpatialSort::Always));
+    assert_eq!(never, always);
 }

@@ -108,6 +108,7 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
         precision: Default::default(),
+        spatial_sort: Default::default(),
     }
 }
 

@@ -53,6 +53,7 @@ fn scene(precision: Precision) -> Scene {
         max_overlap_fraction: 0.5,
         integrator: Default::default(),
         precision,
+        spatial_sort: Default::default(),
     }
 }
 

@@ -52,6 +52,7 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
         max_overlap_fraction: 0.5,
         integrator: Default::default(),
         precision: Default::default(),
+        spatial_sort: Default::default(),
     }
 }
 

@@ -28,6 +28,7 @@ fn record(code: &str, built: &BuiltCase, status: RunStatus) -> BenchResult {
         engine_ratio_wall: None,
         engine_ratio_cpu: None,
         final_kinetic_energy: None,
+        phases: None,
     };
     match status {
         RunStatus::Finished(s) => {
@@ -36,6 +37,7 @@ fn record(code: &str, built: &BuiltCase, status: RunStatus) -> BenchResult {
             r.particle_steps_per_second = Some(s.particle_steps_per_second);
             r.particle_steps_per_cpu_second = Some(s.particle_steps_per_cpu_second);
             r.final_kinetic_energy = s.bulk.map(|b| b.final_kinetic_energy);
+            r.phases = s.phases;
         }
         RunStatus::Failed { message, log, .. } => {
             r.message = Some(format!("{message} (log: {})", log.display()))
@@ -104,6 +106,7 @@ pub fn run(
 
 /// The benchmark table as text.
 pub fn table(report: &BenchReport) -> String {
+    let mut phases = Vec::new();
     let mut s = format!(
         "{}: {} particles, {} steps\n{:<9} {:>14} {:>16} {:>12} {:>12}  status\n",
         report.case,
@@ -116,6 +119,13 @@ pub fn table(report: &BenchReport) -> String {
         "engine/CPU"
     );
     for r in &report.results {
+        if let Some(p) = r.phases {
+            phases.push(format!(
+                "{:<9} phases [s]: integrate {:.3}, neighbours {:.3}, pairs {:.3}, particles {:.3}, \
+                 walls {:.3}, observe {:.3}",
+                r.code, p.integrate, p.neighbors, p.pairs, p.particles, p.walls, p.observe
+            ));
+        }
         let value = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("-".to_string(), f);
         s.push_str(&format!(
             "{:<9} {:>14} {:>16} {:>12} {:>12}  {}{}\n",
@@ -130,6 +140,10 @@ pub fn table(report: &BenchReport) -> String {
                 .map(|m| format!(": {m}"))
                 .unwrap_or_default()
         ));
+    }
+    for p in phases {
+        s.push_str(&p);
+        s.push('\n');
     }
     s
 }

@@ -56,7 +56,8 @@ impl Observer for Final {
         let sigma = stress::contact_stress(view, volume);
         self.stress = [sigma[(0, 0)], sigma[(1, 1)], sigma[(2, 2)]];
         self.positions = (0..s.len())
-            .map(|i| {
+            .map(|k| {
+                let i = view.index(k);
                 let x = s.position[i];
                 [x.x, x.y, x.z, s.radius[i]]
             })

@@ -94,19 +94,21 @@ pub fn particles_vtu(view: &StepView<'_>) -> String {
 /// point per wall contact on the wall plane.
 pub fn contacts_vtp(view: &StepView<'_>) -> String {
     let s = view.state;
-    let mut points: Vec<engine::Vec3> = s.position.clone();
+    // Points 0..n are the particles by id, as in the `.vtu`.
+    let mut points: Vec<engine::Vec3> = (0..s.len()).map(|k| s.position[view.index(k)]).collect();
     let mut lines: Vec<[usize; 2]> = Vec::new();
     let mut normal = Vec::new();
     let mut force = Vec::new();
+    let id = |i: usize| s.id[i] as usize;
     for c in view.contacts() {
         let b = match c.b {
-            Body::Particle(b) => b,
+            Body::Particle(b) => id(b),
             Body::Wall(w) => {
                 points.push(s.position[c.a] - view.walls[w].normal * (s.radius[c.a] - c.overlap));
                 points.len() - 1
             }
         };
-        lines.push([c.a, b]);
+        lines.push([id(c.a), b]);
         normal.push(c.normal_force);
         force.push(c.force_on_a);
     }

@@ -44,6 +44,14 @@ pub trait Integrator: Send {
     /// momentum.
     fn after_forces(&mut self, s: &mut ParticleState, dt: f64) -> KickReport;
 
+    /// Whether [`after_forces`](Self::after_forces) is velocity Verlet's second half kick,
+    /// v += (Δt/2)·F/m and ω += (Δt/2)·T/I for each particle on its own. The force pass then
+    /// kicks each particle as soon as its force is summed, and `after_forces` is not called:
+    /// one pass over the particles fewer, the same numbers.
+    fn fused_half_kick(&self) -> bool {
+        false
+    }
+
     /// Reorders the integrator's own per-particle state like the particles (see
     /// [`ParticleState::permute`]).
     fn permute(&mut self, _order: &[usize]) {}

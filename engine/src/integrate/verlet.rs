@@ -35,6 +35,10 @@ impl Integrator for VelocityVerlet {
     fn after_forces(&mut self, s: &mut ParticleState, dt: f64) -> KickReport {
         kick(s, dt)
     }
+
+    fn fused_half_kick(&self) -> bool {
+        true
+    }
 }
 
 /// Step 1: the first half kick and the drift. Returns the largest squared displacement since

@@ -96,6 +96,12 @@ impl CellList {
         }
     }
 
+    /// Every particle, cell by cell (cells in x, then y, then z order), in index order within
+    /// a cell: an order in which neighbours in space are near in memory.
+    pub fn items(&self) -> &[u32] {
+        &self.items
+    }
+
     /// The cell edge length [m].
     pub fn cell_size(&self) -> f64 {
         self.cell_size

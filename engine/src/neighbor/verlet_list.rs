@@ -68,6 +68,16 @@ impl NeighborList {
         &self.reference
     }
 
+    /// The particles in a spatial order (cell by cell, see [`CellList::items`]), for particles
+    /// at these positions: the order a rebuild may sort them into, so that neighbours in space
+    /// are near in memory.
+    pub fn spatial_order(&mut self, positions: &[Vec3], radii: &[f64]) -> Vec<usize> {
+        let r_max = radii.iter().copied().fold(0.0, f64::max);
+        self.cells
+            .build(positions, 2.0 * r_max + self.range + self.skin);
+        self.cells.items().iter().map(|&i| i as usize).collect()
+    }
+
     /// Rebuilds the pair list for the given positions, radii and particle ids.
     pub fn build(&mut self, positions: &[Vec3], radii: &[f64], ids: &[u32]) {
         let r_max = radii.iter().copied().fold(0.0, f64::max);

@@ -80,6 +80,8 @@ pub struct StepView<'a> {
     pub wall_results: &'a [PairResult],
     pub wall_active: &'a [bool],
     pub wall_stride: usize,
+    /// The current index of the particle with each id (the scene's index).
+    pub index_of: &'a [u32],
     /// Σ m·v after the step [kg·m/s].
     pub momentum: Vec3,
     /// The total force of the walls on the particles at the last evaluation [N].
@@ -91,6 +93,12 @@ pub struct StepView<'a> {
 }
 
 impl StepView<'_> {
+    /// The current index of the scene's particle k.
+    #[inline]
+    pub fn index(&self, k: usize) -> usize {
+        self.index_of[k] as usize
+    }
+
     /// Every contact that interacts now (touches, or is within the law's range):
     /// sphere–sphere first, then sphere–wall.
     pub fn contacts(&self) -> impl Iterator<Item = ContactRecord> + '_ {

@@ -15,12 +15,17 @@
 use super::step::Simulation;
 use crate::contact::geometry::{sphere_sphere, sphere_wall, BodyState};
 use crate::contact::{ContactContext, Law, PairProperties, StepContext};
+use crate::integrate::{all_finite, KickReport};
 use crate::observe::PairResult;
 use crate::Vec3;
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// Particles per chunk of the particle pass.
 pub(super) const PARTICLE_CHUNK: usize = 256;
+
+/// Pairs per block of the pair pass.
+const PAIR_BLOCK: usize = 512;
 
 /// What one chunk of the particle pass found besides the particles' forces.
 #[derive(Clone, Debug, Default)]
@@ -29,6 +34,19 @@ pub(super) struct ChunkSums {
     max_fraction: f64,
     /// (particle id, wall, force of the wall on the particle).
     walls: Vec<(u32, u32, Vec3)>,
+    /// After a fused half kick: whether every particle is finite, and Σ m·v.
+    finite: bool,
+    momentum: Vec3,
+}
+
+impl ChunkSums {
+    fn reset(&mut self) {
+        self.contacts = 0;
+        self.max_fraction = 0.0;
+        self.walls.clear();
+        self.finite = true;
+        self.momentum = Vec3::zeros();
+    }
 }
 
 /// max that lets a NaN win, so that a NaN overlap is reported.
@@ -42,8 +60,10 @@ fn max_nan(a: f64, b: f64) -> f64 {
 }
 
 impl<L: Law> Simulation<'_, L> {
-    /// Evaluates all contact forces and the total force and torque on every particle.
-    pub(super) fn compute_forces(&mut self) {
+    /// Evaluates all contact forces and the total force and torque on every particle; with
+    /// `half_kick`, also kicks every particle (see [`Self::particle_pass`]) and returns what the
+    /// kick saw.
+    pub(super) fn compute_forces(&mut self, half_kick: bool) -> KickReport {
         // The field is lent to the context while the passes write the forces.
         let temperature = std::mem::take(&mut self.state.temperature);
         let step = StepContext {
@@ -51,10 +71,17 @@ impl<L: Law> Simulation<'_, L> {
             dt: self.scene.dt,
             temperature: &temperature,
         };
+        let t0 = Instant::now();
         let (pair_fraction, pair_contacts) = self.pair_pass(&step);
-        self.particle_pass(&step);
+        let t1 = Instant::now();
+        self.particle_pass(&step, half_kick);
+        let t2 = Instant::now();
         self.state.temperature = temperature;
         self.sum_wall_forces();
+        let phases = &mut self.stats.phases;
+        phases.pairs += (t1 - t0).as_secs_f64();
+        phases.particles += (t2 - t1).as_secs_f64();
+        phases.walls += t2.elapsed().as_secs_f64();
         let walls_contacts: usize = self.chunks.iter().map(|c| c.contacts).sum();
         let walls_fraction = self
             .chunks
@@ -64,157 +91,183 @@ impl<L: Law> Simulation<'_, L> {
         self.max_overlap_fraction = max_nan(pair_fraction, walls_fraction);
         self.stats.max_contacts = self.stats.max_contacts.max(pair_contacts);
         self.stats.contact_steps += self.contacts as u64;
+        self.chunks.iter().fold(KickReport::identity(), |a, c| {
+            KickReport::merge(
+                a,
+                KickReport {
+                    finite: c.finite,
+                    momentum: c.momentum,
+                },
+            )
+        })
     }
 
     /// The pair forces; returns the largest δ/min(r) and the number of interacting pairs.
+    /// Pairs go in fixed blocks, each a plain loop; the blocks' maxima and counts are
+    /// order-independent.
     fn pair_pass(&mut self, step: &StepContext<'_>) -> (f64, usize) {
         let law = &self.law;
         let range = law.range();
         let s = &self.state;
         let (x, v, w, r) = (&s.position, &s.velocity, &s.angular_velocity, &s.radius);
-        let body = |i: usize| BodyState::new(&x[i], &v[i], &w[i], r[i]);
+        let pairs = &self.neighbors.pairs;
+        let props = &self.pair_props;
         self.pair_results
-            .par_iter_mut()
-            .zip(self.pair_history.par_iter_mut())
-            .zip(self.pair_active.par_iter_mut())
-            .zip(self.neighbors.pairs.par_iter())
-            .with_min_len(256)
-            .map(|(((res, hist), active), [a, b])| {
-                let (a, b) = (*a as usize, *b as usize);
-                match sphere_sphere(body(a), body(b), range) {
-                    Some(kin) => {
-                        let pair = PairProperties::of_particles(s, a, b);
-                        let context = ContactContext {
-                            step,
-                            a,
-                            b: Some(b),
-                        };
-                        let f = law.evaluate(&kin, &pair, &context, hist);
-                        *res = PairResult {
-                            force_on_a: f.force_on_a,
-                            torque_on_a: f.torque_on_a,
-                            torque_on_b: f.torque_on_b,
-                            normal_force: f.normal_force,
-                            overlap: kin.overlap,
-                        };
-                        *active = true;
-                        (kin.overlap / r[a].min(r[b]), 1)
-                    }
-                    None => {
-                        // A pair that stays apart writes nothing.
-                        if *active {
-                            *hist = L::History::default();
-                            *res = PairResult::default();
-                            *active = false;
+            .par_chunks_mut(PAIR_BLOCK)
+            .zip(self.pair_history.par_chunks_mut(PAIR_BLOCK))
+            .zip(self.pair_active.par_chunks_mut(PAIR_BLOCK))
+            .enumerate()
+            .map(|(block, ((res, hist), active))| {
+                let base = block * PAIR_BLOCK;
+                let (mut fraction, mut contacts, mut nan) = (0.0f64, 0, false);
+                for k in 0..res.len() {
+                    let [a, b] = pairs[base + k];
+                    let (a, b) = (a as usize, b as usize);
+                    let body_a = BodyState::new(&x[a], &v[a], &w[a], r[a]);
+                    let body_b = BodyState::new(&x[b], &v[b], &w[b], r[b]);
+                    match sphere_sphere(body_a, body_b, range) {
+                        Some(kin) => {
+                            let context = ContactContext {
+                                step,
+                                a,
+                                b: Some(b),
+                            };
+                            let f = law.evaluate(&kin, &props[base + k], &context, &mut hist[k]);
+                            res[k] = PairResult {
+                                force_on_a: f.force_on_a,
+                                torque_on_a: f.torque_on_a,
+                                torque_on_b: f.torque_on_b,
+                                normal_force: f.normal_force,
+                                overlap: kin.overlap,
+                            };
+                            active[k] = true;
+                            let q = kin.overlap / r[a].min(r[b]);
+                            fraction = fraction.max(q);
+                            nan |= q.is_nan();
+                            contacts += 1;
                         }
-                        (0.0, 0)
+                        None => {
+                            // A pair that stays apart writes nothing.
+                            if active[k] {
+                                hist[k] = L::History::default();
+                                res[k] = PairResult::default();
+                                active[k] = false;
+                            }
+                        }
                     }
                 }
+                (if nan { f64::NAN } else { fraction }, contacts)
             })
             .reduce(|| (0.0, 0), |p, q| (max_nan(p.0, q.0), p.1 + q.1))
     }
 
-    /// Every particle's total force and torque: gravity, its pairs and its walls.
-    fn particle_pass(&mut self, step: &StepContext<'_>) {
+    /// Every particle's total force and torque: gravity, its pairs and its walls; with
+    /// `half_kick`, then velocity Verlet's second half kick of that particle, v += (Δt/2)·F/m,
+    /// ω += (Δt/2)·T/I, and its finiteness and momentum.
+    fn particle_pass(&mut self, step: &StepContext<'_>, half_kick: bool) {
         let law = &self.law;
         let range = law.range();
         let walls = &self.walls;
         let gravity = self.scene.gravity;
         let dimension = self.scene.dimension;
+        let h = 0.5 * self.scene.dt;
         let pair_results = &self.pair_results;
-        let pair_active = &self.pair_active;
         let neighbors = &self.neighbors;
         let stride = self.wall_stride;
         let s = &mut self.state;
-        let (x, v, w, r, m, mat, id) = (
+        let (x, r, m, inertia, mat, id) = (
             &s.position,
-            &s.velocity,
-            &s.angular_velocity,
             &s.radius,
             &s.mass,
+            &s.inertia,
             &s.material,
             &s.id,
         );
         let n = s.len();
         self.chunks
             .resize_with(n.div_ceil(PARTICLE_CHUNK).max(1), ChunkSums::default);
+        let wall_rows = PARTICLE_CHUNK * stride;
         s.force
             .par_chunks_mut(PARTICLE_CHUNK)
             .zip(s.torque.par_chunks_mut(PARTICLE_CHUNK))
-            .zip(self.wall_results.par_chunks_mut(PARTICLE_CHUNK * stride))
-            .zip(self.wall_history.par_chunks_mut(PARTICLE_CHUNK * stride))
-            .zip(self.wall_active.par_chunks_mut(PARTICLE_CHUNK * stride))
+            .zip(s.velocity.par_chunks_mut(PARTICLE_CHUNK))
+            .zip(s.angular_velocity.par_chunks_mut(PARTICLE_CHUNK))
+            .zip(self.wall_results.par_chunks_mut(wall_rows))
+            .zip(self.wall_history.par_chunks_mut(wall_rows))
+            .zip(self.wall_active.par_chunks_mut(wall_rows))
             .zip(self.chunks.par_iter_mut())
             .enumerate()
-            .for_each(|(c, (((((fs, ts), wress), whists), wacts), sums))| {
-                sums.contacts = 0;
-                sums.max_fraction = 0.0;
-                sums.walls.clear();
-                for j in 0..fs.len() {
-                    let i = c * PARTICLE_CHUNK + j;
-                    let wres = &mut wress[j * stride..(j + 1) * stride];
-                    let whist = &mut whists[j * stride..(j + 1) * stride];
-                    let wact = &mut wacts[j * stride..(j + 1) * stride];
-                    let mut fi = m[i] * gravity;
-                    let mut ti = Vec3::zeros();
-                    for &e in neighbors.incident(i) {
-                        let p = (e / 2) as usize;
-                        if !pair_active[p] {
-                            continue;
+            .for_each(
+                |(c, (((((((fs, ts), vs), ws), wress), whists), wacts), sums))| {
+                    sums.reset();
+                    for j in 0..fs.len() {
+                        let i = c * PARTICLE_CHUNK + j;
+                        let wres = &mut wress[j * stride..(j + 1) * stride];
+                        let whist = &mut whists[j * stride..(j + 1) * stride];
+                        let wact = &mut wacts[j * stride..(j + 1) * stride];
+                        let mut fi = m[i] * gravity;
+                        let mut ti = Vec3::zeros();
+                        // Without a branch: a pair that does not interact holds a zero result, and
+                        // the side picks the sign of the force and which torque (f·(−1) is −f
+                        // exactly, so this is the same sum as subtracting).
+                        for &e in neighbors.incident(i) {
+                            let res = &pair_results[(e / 2) as usize];
+                            let side = (e % 2) as usize;
+                            fi += res.force_on_a * [1.0, -1.0][side];
+                            ti += [&res.torque_on_a, &res.torque_on_b][side];
                         }
-                        let res = &pair_results[p];
-                        if e % 2 == 0 {
-                            fi += res.force_on_a;
-                            ti += res.torque_on_a;
-                        } else {
-                            fi -= res.force_on_a;
-                            ti += res.torque_on_b;
-                        }
-                    }
-                    let me = BodyState::new(&x[i], &v[i], &w[i], r[i]);
-                    for (k, wall) in walls.iter().enumerate() {
-                        match sphere_wall(me, wall, range) {
-                            Some(kin) => {
-                                let pair = PairProperties {
-                                    reduced_mass: m[i],
-                                    reduced_radius: r[i],
-                                    partner_a: mat[i],
-                                    partner_b: wall.partner,
-                                    frictionless: wall.frictionless,
-                                };
-                                let context = ContactContext {
-                                    step,
-                                    a: i,
-                                    b: None,
-                                };
-                                let f = law.evaluate(&kin, &pair, &context, &mut whist[k]);
-                                fi += f.force_on_a;
-                                ti += f.torque_on_a;
-                                sums.walls.push((id[i], k as u32, f.force_on_a));
-                                sums.contacts += 1;
-                                sums.max_fraction = max_nan(sums.max_fraction, kin.overlap / r[i]);
-                                wres[k] = PairResult {
-                                    force_on_a: f.force_on_a,
-                                    torque_on_a: f.torque_on_a,
-                                    torque_on_b: Vec3::zeros(),
-                                    normal_force: f.normal_force,
-                                    overlap: kin.overlap,
-                                };
-                                wact[k] = true;
-                            }
-                            None => {
-                                if wact[k] {
-                                    whist[k] = L::History::default();
-                                    wres[k] = PairResult::default();
-                                    wact[k] = false;
+                        let me = BodyState::new(&x[i], &vs[j], &ws[j], r[i]);
+                        for (k, wall) in walls.iter().enumerate() {
+                            match sphere_wall(me, wall, range) {
+                                Some(kin) => {
+                                    let pair = PairProperties {
+                                        reduced_mass: m[i],
+                                        reduced_radius: r[i],
+                                        partner_a: mat[i],
+                                        partner_b: wall.partner,
+                                        frictionless: wall.frictionless,
+                                    };
+                                    let context = ContactContext {
+                                        step,
+                                        a: i,
+                                        b: None,
+                                    };
+                                    let f = law.evaluate(&kin, &pair, &context, &mut whist[k]);
+                                    fi += f.force_on_a;
+                                    ti += f.torque_on_a;
+                                    sums.walls.push((id[i], k as u32, f.force_on_a));
+                                    sums.contacts += 1;
+                                    sums.max_fraction =
+                                        max_nan(sums.max_fraction, kin.overlap / r[i]);
+                                    wres[k] = PairResult {
+                                        force_on_a: f.force_on_a,
+                                        torque_on_a: f.torque_on_a,
+                                        torque_on_b: Vec3::zeros(),
+                                        normal_force: f.normal_force,
+                                        overlap: kin.overlap,
+                                    };
+                                    wact[k] = true;
+                                }
+                                None => {
+                                    if wact[k] {
+                                        whist[k] = L::History::default();
+                                        wres[k] = PairResult::default();
+                                        wact[k] = false;
+                                    }
                                 }
                             }
                         }
+                        fs[j] = dimension.project_force(fi);
+                        ts[j] = dimension.project_torque(ti);
+                        if half_kick {
+                            vs[j] += (h / m[i]) * fs[j];
+                            ws[j] += (h / inertia[i]) * ts[j];
+                            sums.finite &= all_finite(&x[i], &vs[j], &ws[j]);
+                            sums.momentum += m[i] * vs[j];
+                        }
                     }
-                    fs[j] = dimension.project_force(fi);
-                    ts[j] = dimension.project_torque(ti);
-                }
-            });
+                },
+            );
     }
 
     /// The force of the particles on each wall, summed in id order (see the module docs).

@@ -9,7 +9,7 @@
 //! with its `transfer_history_factor`.
 
 use super::step::Simulation;
-use crate::contact::Law;
+use crate::contact::{Law, PairProperties};
 use crate::observe::PairResult;
 use crate::state::permute;
 
@@ -18,14 +18,21 @@ use crate::state::permute;
 type Carried = ((u32, u32), bool, u32);
 
 impl<L: Law> Simulation<'_, L> {
-    /// Rebuilds the Verlet list, carrying the history of every interacting pair. (A law without
-    /// history carries nothing: the force evaluation that follows rewrites every result.)
+    /// Rebuilds the Verlet list, carrying the history of every interacting pair, and first
+    /// sorts the particles in space when the scene asks for it (a sorted list is read
+    /// near-sequentially). A law without history carries nothing: the force evaluation that
+    /// follows rewrites every result.
     pub(super) fn rebuild_neighbors(&mut self) {
         let carried = if std::mem::size_of::<L::History>() > 0 {
             self.carry_out()
         } else {
             Vec::new()
         };
+        if self.scene.spatial_sort.applies(self.state.len()) {
+            let s = &self.state;
+            let order = self.neighbors.spatial_order(&s.position, &s.radius);
+            self.permute_particles(&order);
+        }
         self.rebuild_with(&carried);
     }
 
@@ -34,6 +41,12 @@ impl<L: Law> Simulation<'_, L> {
     /// the wall forces are summed in id order (`forces`).
     pub fn reorder(&mut self, order: &[usize]) {
         let carried = self.carry_out();
+        self.permute_particles(order);
+        self.rebuild_with(&carried);
+    }
+
+    /// Moves every per-particle array to the new order.
+    fn permute_particles(&mut self, order: &[usize]) {
         self.state.permute(order);
         self.integrator.permute(order);
         let stride = self.wall_stride;
@@ -44,7 +57,9 @@ impl<L: Law> Simulation<'_, L> {
         permute(&mut self.wall_history, &rows);
         permute(&mut self.wall_results, &rows);
         permute(&mut self.wall_active, &rows);
-        self.rebuild_with(&carried);
+        for (k, &id) in self.state.id.iter().enumerate() {
+            self.index_of[id as usize] = k as u32;
+        }
     }
 
     /// The pairs that interact, keyed by ids, sorted.
@@ -80,6 +95,13 @@ impl<L: Law> Simulation<'_, L> {
         self.pair_results.resize(n_pairs, PairResult::default());
         self.pair_active.clear();
         self.pair_active.resize(n_pairs, false);
+        self.pair_props.clear();
+        self.pair_props.extend(
+            self.neighbors
+                .pairs
+                .iter()
+                .map(|[a, b]| PairProperties::of_particles(s, *a as usize, *b as usize)),
+        );
         if carried.is_empty() {
             return;
         }

@@ -59,6 +59,33 @@ pub struct Scene {
     pub integrator: IntegratorKind,
     /// The floating-point type of the contact laws.
     pub precision: Precision,
+    /// Whether the particles are sorted in space at each neighbour-list rebuild.
+    pub spatial_sort: SpatialSort,
+}
+
+/// Sorting the particles in space at each neighbour-list rebuild, so that neighbours are near in
+/// memory: the pair and particle passes then read near-sequentially. It changes no result (sums
+/// follow ids, `Simulation::reorder`), only the order observers see the particles in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SpatialSort {
+    /// From [`SpatialSort::AUTO_FROM`] particles on.
+    #[default]
+    Auto,
+    Always,
+    Never,
+}
+
+impl SpatialSort {
+    /// The scene size from which `Auto` sorts: below it every array fits a core's cache.
+    pub const AUTO_FROM: usize = 4096;
+
+    pub fn applies(self, particles: usize) -> bool {
+        match self {
+            SpatialSort::Auto => particles >= Self::AUTO_FROM,
+            SpatialSort::Always => true,
+            SpatialSort::Never => false,
+        }
+    }
 }
 
 impl Scene {
@@ -80,6 +107,7 @@ impl Scene {
             max_overlap_fraction: 0.5,
             integrator: IntegratorKind::default(),
             precision: Precision::default(),
+            spatial_sort: SpatialSort::default(),
         }
     }
 
@@ -136,6 +164,26 @@ pub struct RunStats {
     pub max_contacts: usize,
     /// Σ over steps of the number of active contacts (sphere–sphere and sphere–wall).
     pub contact_steps: u64,
+    /// Where the wall time went.
+    pub phases: PhaseTimes,
+}
+
+/// Wall seconds of a run by phase of the step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// The integrator's passes (the first; the second where it is not fused into the particle
+    /// pass).
+    pub integrate: f64,
+    /// Neighbour-list rebuilds, with the history carried across them.
+    pub neighbors: f64,
+    /// The pair pass: contact detection and the pair laws.
+    pub pairs: f64,
+    /// The particle pass: sums of pair results, wall contacts, gravity (and the fused kick).
+    pub particles: f64,
+    /// The wall forces summed in id order.
+    pub walls: f64,
+    /// The observer.
+    pub observe: f64,
 }
 
 /// Why a run could not finish.

@@ -2,7 +2,7 @@
 
 use super::forces::ChunkSums;
 use super::{RunError, RunStats, Scene};
-use crate::contact::Law;
+use crate::contact::{Law, PairProperties};
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
 use crate::observe::{Observer, PairResult, StepView};
@@ -42,6 +42,8 @@ pub struct Simulation<'a, L: Law> {
     /// Whether each pair interacts; kept apart from the results so that a pair that stays apart
     /// costs one byte read and nothing written.
     pub(super) pair_active: Vec<bool>,
+    /// m*, R* and partners of each candidate pair, from the last rebuild.
+    pub(super) pair_props: Vec<PairProperties>,
     /// The previous list's history and results, kept to carry them across a rebuild.
     pub(super) old_history: Vec<L::History>,
     pub(super) old_results: Vec<PairResult>,
@@ -50,6 +52,8 @@ pub struct Simulation<'a, L: Law> {
     pub(super) wall_results: Vec<PairResult>,
     pub(super) wall_active: Vec<bool>,
     pub(super) wall_stride: usize,
+    /// The current index of the particle with each id.
+    pub(super) index_of: Vec<u32>,
     pub(super) step: u64,
     pub(super) energy0: f64,
     pub(super) energy_budget: f64,
@@ -94,12 +98,14 @@ impl<'a, L: Law> Simulation<'a, L> {
             pair_history: Vec::new(),
             pair_results: Vec::new(),
             pair_active: Vec::new(),
+            pair_props: Vec::new(),
             old_history: Vec::new(),
             old_results: Vec::new(),
             wall_history: vec![L::History::default(); n * wall_stride],
             wall_results: vec![PairResult::default(); n * wall_stride],
             wall_active: vec![false; n * wall_stride],
             wall_stride,
+            index_of: (0..n as u32).collect(),
             step: 0,
             energy0: 0.0,
             energy_budget: 0.0,
@@ -117,7 +123,7 @@ impl<'a, L: Law> Simulation<'a, L> {
     pub fn start(&mut self) -> Result<(), Instability> {
         self.started = true;
         self.rebuild_neighbors();
-        self.compute_forces();
+        self.compute_forces(false);
         self.momentum = self.state.momentum();
         if self.max_overlap_fraction > self.scene.max_overlap_fraction {
             return Err(self.excessive_overlap());
@@ -136,14 +142,19 @@ impl<'a, L: Law> Simulation<'a, L> {
         let t = (self.step - 1) as f64 * dt;
         self.drive
             .kick_drift(&mut self.walls, &self.controls, &self.wall_forces, t, dt);
+        let t0 = Instant::now();
         let reference = self.neighbors.reference();
         let moved = self
             .integrator
             .before_forces(&mut self.state, dt, reference);
+        let t1 = Instant::now();
+        self.stats.phases.integrate += (t1 - t0).as_secs_f64();
         if self.neighbors.moved_too_far(moved) {
             self.rebuild_neighbors();
+            self.stats.phases.neighbors += t1.elapsed().as_secs_f64();
         }
-        self.compute_forces();
+        let fused = self.integrator.fused_half_kick();
+        let fused_report = self.compute_forces(fused);
         self.drive.kick(
             &mut self.walls,
             &self.controls,
@@ -161,7 +172,14 @@ impl<'a, L: Law> Simulation<'a, L> {
                 .sum();
             self.wall_work += power * dt;
         }
-        let kick = self.integrator.after_forces(&mut self.state, dt);
+        let kick = if fused {
+            fused_report
+        } else {
+            let t = Instant::now();
+            let kick = self.integrator.after_forces(&mut self.state, dt);
+            self.stats.phases.integrate += t.elapsed().as_secs_f64();
+            kick
+        };
         self.momentum = kick.momentum;
         if !kick.finite {
             return Err(self.non_finite());
@@ -194,7 +212,9 @@ impl<'a, L: Law> Simulation<'a, L> {
         self.observe(observer);
         while self.step < self.scene.steps {
             self.step()?;
+            let t = Instant::now();
             self.observe(observer);
+            self.stats.phases.observe += t.elapsed().as_secs_f64();
         }
         self.stats.steps = self.step;
         self.stats.wall_seconds = start.elapsed().as_secs_f64();
@@ -238,6 +258,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_results: &self.wall_results,
             wall_active: &self.wall_active,
             wall_stride: self.wall_stride,
+            index_of: &self.index_of,
             momentum: self.momentum,
             wall_force: self.wall_force,
             contacts: self.contacts,

@@ -7,7 +7,7 @@ use crate::case::{Case, CaseKind};
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::measure::collision::{self, TwoBodies};
 use crate::measure::motion;
-use crate::outcome::{BulkSummary, Failure, Summary};
+use crate::outcome::{BulkSummary, Failure, Phases, Summary};
 use crate::series::{Series, SeriesWriter};
 use engine::observe::{Body, Observer, StepView};
 use engine::simulation::{self, RunError};
@@ -76,21 +76,24 @@ impl Recorder {
 
     fn two_body_row(view: &StepView<'_>) -> Vec<f64> {
         let s = view.state;
-        let (overlap, force) = match view.walls.first() {
-            Some(w) => (s.radius[0] - w.distance(&s.position[0]), 0.0),
-            None => (
-                s.radius[0] + s.radius[1] - (s.position[1] - s.position[0]).norm(),
-                0.0,
-            ),
+        // The scene's particles 0 and 1, wherever the engine keeps them.
+        let (p0, p1) = (view.index(0), view.index(1 % s.len()));
+        let overlap = match view.walls.first() {
+            Some(w) => s.radius[p0] - w.distance(&s.position[p0]),
+            None => s.radius[p0] + s.radius[p1] - (s.position[p1] - s.position[p0]).norm(),
         };
         let force = view
             .contacts()
-            .find(|c| c.a == 0 && matches!(c.b, Body::Particle(1) | Body::Wall(0)))
-            .map_or(force, |c| c.normal_force);
+            .find(|c| match c.b {
+                Body::Particle(b) => (c.a, b) == (p0, p1) || (c.a, b) == (p1, p0),
+                Body::Wall(0) => c.a == p0,
+                Body::Wall(_) => false,
+            })
+            .map_or(0.0, |c| c.normal_force);
         let mut row = vec![view.time, overlap, force];
         for field in [&s.position, &s.velocity, &s.angular_velocity] {
-            for v in field.iter() {
-                row.extend(v.iter());
+            for k in 0..s.len() {
+                row.extend(field[view.index(k)].iter());
             }
         }
         row
@@ -308,12 +311,21 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             energy_drift_per_second: 0.0,
         }
     });
+    let p = stats.phases;
     let timing = Timing {
         wall_seconds: stats.wall_seconds,
         cpu_seconds,
         threads: rayon::current_num_threads(),
         neighbor_rebuilds: stats.neighbor_rebuilds,
         contact_steps: stats.contact_steps,
+        phases: Some(Phases {
+            integrate: p.integrate,
+            neighbors: p.neighbors,
+            pairs: p.pairs,
+            particles: p.particles,
+            walls: p.walls,
+            observe: p.observe,
+        }),
     };
     match summarize(case, built, "engine", &recorder.series, timing, bulk) {
         Ok(summary) => {
@@ -336,6 +348,8 @@ pub struct Timing {
     pub threads: usize,
     pub neighbor_rebuilds: u64,
     pub contact_steps: u64,
+    /// The engine's wall seconds by phase of the step.
+    pub phases: Option<Phases>,
 }
 
 /// Measures a series of any code into a summary, by the case's kind. `bulk` carries what only
@@ -424,6 +438,7 @@ pub fn summarize(
         threads: timing.threads,
         neighbor_rebuilds: timing.neighbor_rebuilds,
         contact_steps: timing.contact_steps,
+        phases: timing.phases,
         collision: collision_summary,
         bulk: bulk_summary,
         measured,
@@ -512,6 +527,7 @@ fn run_loop(case: &Case, built: &BuiltCase, dir: &Path) -> Result<RunStatus, Str
         threads: 1,
         neighbor_rebuilds: 0,
         contact_steps: samples.iter().filter(|p| p.overlap > 0.0).count() as u64,
+        phases: None,
     };
     let summary = summarize(case, built, "engine", &series, timing, None)?;
     write_summary(dir, &summary)?;

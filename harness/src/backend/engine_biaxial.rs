@@ -61,8 +61,9 @@ impl BiaxialRecorder {
             self.spans0 = self.geometry.spans(view.walls);
             self.rotation = vec![0.0; s.len()];
         } else {
-            for (th, w) in self.rotation.iter_mut().zip(&s.angular_velocity) {
-                *th += w.y * view.dt;
+            // By particle id: the engine may sort the particles in space.
+            for (id, w) in s.id.iter().zip(&s.angular_velocity) {
+                self.rotation[*id as usize] += w.y * view.dt;
             }
         }
         let spans = self.geometry.spans(view.walls);
@@ -130,12 +131,13 @@ impl BiaxialRecorder {
             v
         };
         let particles = (0..s.len())
-            .map(|i| {
+            .map(|k| {
+                let i = view.index(k);
                 [
                     x[i].x,
                     x[i].z,
                     s.radius[i],
-                    self.rotation.get(i).copied().unwrap_or(0.0),
+                    self.rotation.get(k).copied().unwrap_or(0.0),
                     0.5 * s.mass[i] * (s.velocity[i] - affine(&x[i])).norm_squared(),
                 ]
             })

@@ -198,6 +198,7 @@ pub fn run(
         threads: 1,
         neighbor_rebuilds: 0,
         contact_steps: 0,
+        phases: None,
     };
     match super::engine::summarize(case, built, code.name(), &series, timing, None) {
         Ok(summary) => match super::engine::write_summary(&dir, &summary) {

@@ -18,6 +18,9 @@ pub struct BenchResult {
     pub engine_ratio_wall: Option<f64>,
     pub engine_ratio_cpu: Option<f64>,
     pub final_kinetic_energy: Option<f64>,
+    /// The engine's wall seconds by phase of the step.
+    #[serde(default)]
+    pub phases: Option<super::Phases>,
 }
 
 /// The whole benchmark, as written to `bench.json`.

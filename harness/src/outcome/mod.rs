@@ -17,7 +17,7 @@ pub use bench::{BenchReport, BenchResult};
 pub use study::{
     Cheapest, Order, StabilityClass, StabilityReport, StabilityRun, SweepReport, SweepRun,
 };
-pub use summary::{BulkSummary, CollisionSummary, Summary};
+pub use summary::{BulkSummary, CollisionSummary, Phases, Summary};
 
 use crate::case::CaseKind;
 use serde::{Deserialize, Serialize};

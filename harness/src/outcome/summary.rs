@@ -62,6 +62,17 @@ pub struct BulkSummary {
     pub energy_drift_per_second: f64,
 }
 
+/// The engine's wall seconds by phase of the step (see `engine::simulation::PhaseTimes`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Phases {
+    pub integrate: f64,
+    pub neighbors: f64,
+    pub pairs: f64,
+    pub particles: f64,
+    pub walls: f64,
+    pub observe: f64,
+}
+
 /// The summary of one run. In JSON its kind's measures sit beside the common fields; reading
 /// it back, the kind says which they are.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -82,6 +93,9 @@ pub struct Summary {
     pub threads: usize,
     pub neighbor_rebuilds: u64,
     pub contact_steps: u64,
+    /// The engine's phase times; none for an external code.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phases: Option<Phases>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub collision: Option<CollisionSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
@@ -111,6 +125,8 @@ struct SummaryFile {
     threads: usize,
     neighbor_rebuilds: u64,
     contact_steps: u64,
+    #[serde(default)]
+    phases: Option<Phases>,
     #[serde(flatten)]
     rest: serde_json::Map<String, serde_json::Value>,
 }
@@ -146,6 +162,7 @@ impl TryFrom<SummaryFile> for Summary {
             threads: f.threads,
             neighbor_rebuilds: f.neighbor_rebuilds,
             contact_steps: f.contact_steps,
+            phases: f.phases,
             collision,
             bulk,
             measured,
@@ -243,6 +260,7 @@ mod tests {
             threads: 1,
             neighbor_rebuilds: 1,
             contact_steps: 5,
+            phases: None,
             collision: Some(collision),
             bulk: None,
             measured: BTreeMap::new(),

@@ -295,6 +295,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         max_overlap_fraction: f.scene.max_overlap_fraction,
         integrator: f.time.integrator.into(),
         precision: f.time.precision.into(),
+        spatial_sort: Default::default(),
     };
     let advice =
         timestep::advise(&scene).map_err(|e| CaseError::new(path, "contact", e.to_string()))?;
