@@ -20,7 +20,32 @@ pub fn process_seconds() -> f64 {
     usage(libc::RUSAGE_SELF)
 }
 
-/// User plus system CPU seconds of the terminated children that were waited for.
-pub fn children_seconds() -> f64 {
-    usage(libc::RUSAGE_CHILDREN)
+/// What the operating system accounted to one child process when it ended.
+#[derive(Clone, Copy, Debug)]
+pub struct ChildUsage {
+    pub status: std::process::ExitStatus,
+    /// User plus system CPU seconds of the child (and of its children it waited for).
+    pub cpu_seconds: f64,
+    /// The child's peak resident set size [bytes].
+    pub peak_rss_bytes: u64,
+}
+
+/// Reaps the child `pid` if it has ended (`wait4` with `WNOHANG`): `Ok(None)` while it runs.
+pub fn try_wait_child(pid: u32) -> std::io::Result<Option<ChildUsage>> {
+    use std::os::unix::process::ExitStatusExt;
+    // SAFETY: wait4 only writes into the status and the struct we pass.
+    unsafe {
+        let mut status: libc::c_int = 0;
+        let mut u: libc::rusage = std::mem::zeroed();
+        match libc::wait4(pid as libc::pid_t, &mut status, libc::WNOHANG, &mut u) {
+            0 => Ok(None),
+            -1 => Err(std::io::Error::last_os_error()),
+            _ => Ok(Some(ChildUsage {
+                status: std::process::ExitStatus::from_raw(status),
+                cpu_seconds: timeval(u.ru_utime) + timeval(u.ru_stime),
+                // Linux reports ru_maxrss in kilobytes.
+                peak_rss_bytes: (u.ru_maxrss.max(0) as u64) * 1024,
+            })),
+        }
+    }
 }

@@ -5,6 +5,11 @@
 
 mod cli;
 
+/// Counts the heap, for the engine's memory figure in `dembench bench`.
+#[global_allocator]
+static ALLOCATOR: harness::alloc::Counting = harness::alloc::Counting;
+
 fn main() -> std::process::ExitCode {
+    ALLOCATOR.install();
     cli::main()
 }

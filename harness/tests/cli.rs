@@ -302,3 +302,50 @@ fn verify_leaves_the_work_tree_clean() {
     assert_eq!(tree_status(&root), before);
     assert!(out.path().join("verify.json").exists());
 }
+
+/// `dembench bench --threads 1,2`: one engine row per thread count, the speed-up, the series
+/// byte-identical on both, and the engine's memory measured by the counting allocator.
+#[test]
+fn bench_runs_each_thread_count_and_compares_their_series() {
+    let dir = tempfile::tempdir().unwrap();
+    dembench()
+        .args([
+            "bench",
+            "--codes",
+            "engine",
+            "--steps",
+            "30",
+            "--threads",
+            "1,2",
+        ])
+        .arg("--case")
+        .arg(common::root().join("cases/bench/settle-10k.toml"))
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("byte-identical"));
+    let text = std::fs::read_to_string(dir.path().join("bench.json")).unwrap();
+    let suite = harness::outcome::BenchSuite::from_json(&text).unwrap();
+    let [report] = suite.cases.as_slice() else {
+        panic!("one deck expected, got {}", suite.cases.len())
+    };
+    let engine: Vec<_> = report
+        .results
+        .iter()
+        .filter(|r| r.code == "engine")
+        .collect();
+    let threads: Vec<_> = engine.iter().map(|r| r.threads).collect();
+    assert_eq!(threads, [Some(1), Some(2)]);
+    assert_eq!(report.identical_across_threads, Some(true));
+    assert_eq!(report.thread_speedup.len(), 2);
+    assert!(report.thread_speedup[1].1 > 0.0);
+    // The particle arrays alone are 10 000 × (17 f64 + …): well over 1 MB.
+    for r in &engine {
+        let bytes = r
+            .peak_memory_bytes
+            .expect("the engine's memory is measured");
+        assert!(bytes > 1_000_000, "{bytes} B");
+    }
+    assert!(dir.path().join("index.html").is_file());
+}

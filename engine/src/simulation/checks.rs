@@ -12,14 +12,10 @@ impl<L: Law> Simulation<'_, L> {
         let pairs: f64 = self
             .pair_results
             .iter()
-            .zip(&self.neighbors.pairs)
+            .zip(&self.pair_props)
             .zip(&self.pair_active)
             .filter(|(_, active)| **active)
-            .map(|((r, [a, b]), _)| {
-                let (a, b) = (*a as usize, *b as usize);
-                let pair = PairProperties::of_particles(s, a, b);
-                self.law.elastic_energy(&pair, r.overlap)
-            })
+            .map(|((r, pair), _)| self.law.elastic_energy(pair, r.overlap))
             .sum();
         let stride = self.wall_stride;
         let walls: f64 = self

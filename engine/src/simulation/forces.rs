@@ -27,8 +27,10 @@ pub(super) const PARTICLE_CHUNK: usize = 256;
 /// Pairs per block of the pair pass.
 const PAIR_BLOCK: usize = 512;
 
-/// What one chunk of the particle pass found besides the particles' forces.
+/// What one chunk of the particle pass found besides the particles' forces. Aligned to two
+/// cache lines, so that the threads writing neighbouring chunks share none.
 #[derive(Clone, Debug, Default)]
+#[repr(align(128))]
 pub(super) struct ChunkSums {
     contacts: usize,
     max_fraction: f64,
@@ -200,6 +202,9 @@ impl<L: Law> Simulation<'_, L> {
             .for_each(
                 |(c, (((((((fs, ts), vs), ws), wress), whists), wacts), sums))| {
                     sums.reset();
+                    // Locals, written back once per chunk.
+                    let (mut contacts, mut max_fraction) = (0, 0.0f64);
+                    let (mut finite, mut momentum) = (true, Vec3::zeros());
                     for j in 0..fs.len() {
                         let i = c * PARTICLE_CHUNK + j;
                         let wres = &mut wress[j * stride..(j + 1) * stride];
@@ -236,9 +241,8 @@ impl<L: Law> Simulation<'_, L> {
                                     fi += f.force_on_a;
                                     ti += f.torque_on_a;
                                     sums.walls.push((id[i], k as u32, f.force_on_a));
-                                    sums.contacts += 1;
-                                    sums.max_fraction =
-                                        max_nan(sums.max_fraction, kin.overlap / r[i]);
+                                    contacts += 1;
+                                    max_fraction = max_nan(max_fraction, kin.overlap / r[i]);
                                     wres[k] = PairResult {
                                         force_on_a: f.force_on_a,
                                         torque_on_a: f.torque_on_a,
@@ -262,10 +266,14 @@ impl<L: Law> Simulation<'_, L> {
                         if half_kick {
                             vs[j] += (h / m[i]) * fs[j];
                             ws[j] += (h / inertia[i]) * ts[j];
-                            sums.finite &= all_finite(&x[i], &vs[j], &ws[j]);
-                            sums.momentum += m[i] * vs[j];
+                            finite &= all_finite(&x[i], &vs[j], &ws[j]);
+                            momentum += m[i] * vs[j];
                         }
                     }
+                    sums.contacts = contacts;
+                    sums.max_fraction = max_fraction;
+                    sums.finite = finite;
+                    sums.momentum = momentum;
                 },
             );
     }

@@ -264,9 +264,12 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             crate::vtk::VtkWriter::new(&dir.join("vtk"), (scene.steps / frames).max(1))
         }),
     };
+    let heap0 = crate::alloc::reset_peak();
     let cpu0 = crate::cpu::process_seconds();
     let result = simulation::run(scene, &mut recorder);
     let cpu_seconds = crate::cpu::process_seconds() - cpu0;
+    let peak_memory_bytes =
+        crate::alloc::peak_bytes_since_reset().map(|p| p.saturating_sub(heap0) as u64);
     if let Some(p) = &recorder.progress {
         p.finish_and_clear();
     }
@@ -326,6 +329,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             walls: p.walls,
             observe: p.observe,
         }),
+        peak_memory_bytes,
     };
     match summarize(case, built, "engine", &recorder.series, timing, bulk) {
         Ok(summary) => {
@@ -350,6 +354,9 @@ pub struct Timing {
     pub contact_steps: u64,
     /// The engine's wall seconds by phase of the step.
     pub phases: Option<Phases>,
+    /// The memory the run took: the engine's peak heap during the run above what was in use
+    /// before it, or an external code's peak resident set.
+    pub peak_memory_bytes: Option<u64>,
 }
 
 /// Measures a series of any code into a summary, by the case's kind. `bulk` carries what only
@@ -439,6 +446,7 @@ pub fn summarize(
         neighbor_rebuilds: timing.neighbor_rebuilds,
         contact_steps: timing.contact_steps,
         phases: timing.phases,
+        peak_memory_bytes: timing.peak_memory_bytes,
         collision: collision_summary,
         bulk: bulk_summary,
         measured,
@@ -528,6 +536,7 @@ fn run_loop(case: &Case, built: &BuiltCase, dir: &Path) -> Result<RunStatus, Str
         neighbor_rebuilds: 0,
         contact_steps: samples.iter().filter(|p| p.overlap > 0.0).count() as u64,
         phases: None,
+        peak_memory_bytes: None,
     };
     let summary = summarize(case, built, "engine", &series, timing, None)?;
     write_summary(dir, &summary)?;

@@ -133,7 +133,6 @@ pub fn run(
             )
         }
     };
-    let cpu0 = crate::cpu::children_seconds();
     let start = Instant::now();
     let mut child = match code
         .command()
@@ -151,9 +150,9 @@ pub fn run(
             )
         }
     };
-    let status = loop {
-        match child.try_wait() {
-            Ok(Some(status)) => break status,
+    let usage = loop {
+        match crate::cpu::try_wait_child(child.id()) {
+            Ok(Some(usage)) => break usage,
             Ok(None) if start.elapsed() > timeout => {
                 let _ = child.kill();
                 let _ = child.wait();
@@ -172,7 +171,7 @@ pub fn run(
         }
     };
     let wall = start.elapsed().as_secs_f64();
-    let cpu = crate::cpu::children_seconds() - cpu0;
+    let (status, cpu) = (usage.status, usage.cpu_seconds);
     if !status.success() {
         return fail(
             Failure::Crashed,
@@ -199,6 +198,7 @@ pub fn run(
         neighbor_rebuilds: 0,
         contact_steps: 0,
         phases: None,
+        peak_memory_bytes: Some(usage.peak_rss_bytes),
     };
     match super::engine::summarize(case, built, code.name(), &series, timing, None) {
         Ok(summary) => match super::engine::write_summary(&dir, &summary) {

@@ -13,7 +13,7 @@ pub mod bench;
 pub mod study;
 pub mod summary;
 
-pub use bench::{BenchReport, BenchResult};
+pub use bench::{BenchReport, BenchResult, BenchSuite};
 pub use study::{
     Cheapest, Order, StabilityClass, StabilityReport, StabilityRun, SweepReport, SweepRun,
 };

@@ -96,6 +96,10 @@ pub struct Summary {
     /// The engine's phase times; none for an external code.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phases: Option<Phases>,
+    /// The memory the run took [bytes]: the engine's peak heap above what was in use before the
+    /// run, or an external code's peak resident set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_memory_bytes: Option<u64>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub collision: Option<CollisionSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
@@ -127,6 +131,8 @@ struct SummaryFile {
     contact_steps: u64,
     #[serde(default)]
     phases: Option<Phases>,
+    #[serde(default)]
+    peak_memory_bytes: Option<u64>,
     #[serde(flatten)]
     rest: serde_json::Map<String, serde_json::Value>,
 }
@@ -163,6 +169,7 @@ impl TryFrom<SummaryFile> for Summary {
             neighbor_rebuilds: f.neighbor_rebuilds,
             contact_steps: f.contact_steps,
             phases: f.phases,
+            peak_memory_bytes: f.peak_memory_bytes,
             collision,
             bulk,
             measured,
@@ -261,6 +268,7 @@ mod tests {
             neighbor_rebuilds: 1,
             contact_steps: 5,
             phases: None,
+            peak_memory_bytes: Some(12_345),
             collision: Some(collision),
             bulk: None,
             measured: BTreeMap::new(),

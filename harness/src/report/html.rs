@@ -5,7 +5,7 @@
 use super::input::{cheapest, Run};
 use super::page::{esc, Cell, Page};
 use super::plot::{code_colour, stem, CaseFigures, HEIGHT, WIDTH};
-use crate::outcome::{BenchReport, CaseStatus, Check, CodeStatus};
+use crate::outcome::{BenchReport, BenchSuite, CaseStatus, Check, CodeStatus};
 
 /// A code's colour as CSS (the first word of `who`: "lammps vs engine" is LAMMPS's).
 pub fn colour(who: &str) -> String {
@@ -46,31 +46,100 @@ pub const CHECK_HEADER: [&str; 7] = [
     "result",
 ];
 
-/// The bench table of a `bench.json`.
+/// Memory as people write it: 512 B, 3.4 MB, 1.2 GB.
+pub fn bytes(b: f64) -> String {
+    match b {
+        b if b >= 1e9 => format!("{:.2} GB", b / 1e9),
+        b if b >= 1e6 => format!("{:.1} MB", b / 1e6),
+        b if b >= 1e3 => format!("{:.1} kB", b / 1e3),
+        b => format!("{b:.0} B"),
+    }
+}
+
+/// The table of one benchmark deck.
 pub fn bench_table(page: &mut Page, b: &BenchReport) {
-    page.heading(&format!("Benchmark: {}", b.case));
+    let first = b.results.first();
+    page.heading(&format!(
+        "Benchmark: {} ({} particles, {} steps)",
+        b.case,
+        first.map_or(0, |r| r.particles),
+        first.map_or(0, |r| r.steps)
+    ));
     let f = |v: Option<f64>, p: usize| v.map_or("-".into(), |v| format!("{v:.prec$e}", prec = p));
+    let g = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.2}"));
     let rows = b.results.iter().map(|r| {
         vec![
             Cell::coloured(&r.code, &colour(&r.code)),
+            Cell::text(&r.threads.map_or("-".into(), |t| t.to_string())),
             Cell::text(&f(r.particle_steps_per_second, 3)),
             Cell::text(&f(r.particle_steps_per_cpu_second, 3)),
-            Cell::text(&f(r.engine_ratio_wall, 2)),
-            Cell::text(&f(r.engine_ratio_cpu, 2)),
+            Cell::text(&g(r.engine_ratio_wall)),
+            Cell::text(&g(r.engine_ratio_cpu)),
+            Cell::text(&r.peak_memory_bytes.map_or("-".into(), |m| bytes(m as f64))),
+            Cell::text(
+                &r.bytes_per_particle()
+                    .map_or("-".into(), |m| format!("{m:.0}")),
+            ),
             Cell::text(r.status.word()),
         ]
     });
     page.table(
         &[
             "code",
+            "threads",
             "particle-steps/s",
             "particle-steps/CPU-s",
             "engine/code (wall)",
             "engine/code (CPU)",
+            "peak memory",
+            "bytes/particle",
             "status",
         ],
         rows,
     );
+    if !b.thread_speedup.is_empty() {
+        let list: Vec<String> = b
+            .thread_speedup
+            .iter()
+            .map(|(t, x)| format!("{t} threads: {x:.2}×"))
+            .collect();
+        page.paragraph(&format!(
+            "Engine speed-up (wall time): {}.",
+            list.join(", ")
+        ));
+    }
+    if let Some(same) = b.identical_across_threads {
+        page.paragraph(if same {
+            "The engine's series is byte-identical on every thread count."
+        } else {
+            "The engine's series DIFFERS between thread counts."
+        });
+    }
+}
+
+/// Every deck of a `bench.json`, and its scaling study.
+pub fn bench_suite(page: &mut Page, suite: &BenchSuite) {
+    if !suite.machine.is_empty() || !suite.date.is_empty() {
+        let machine: Vec<String> = suite
+            .machine
+            .iter()
+            .map(|(k, v)| format!("{k}: {v}"))
+            .collect();
+        page.paragraph(&format!("{}; {}.", suite.date, machine.join(", ")));
+    }
+    page.paragraph(
+        "Memory: the engine's peak heap during the run above what was in use before it; an \
+         external code's peak resident set (its whole process).",
+    );
+    for b in &suite.cases {
+        bench_table(page, b);
+    }
+    if !suite.scaling.is_empty() {
+        page.heading("Scaling");
+        for b in &suite.scaling {
+            bench_table(page, b);
+        }
+    }
 }
 
 /// The whole page.
@@ -133,7 +202,7 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
     page.heading("Cases, capabilities and run times")
         .table(&header, rows);
     if let Some(b) = &run.bench {
-        bench_table(&mut page, b);
+        bench_suite(&mut page, b);
     }
     // The speed–accuracy trade: the cheapest setting of each case's regression dt sweep.
     let trades: Vec<_> = v

@@ -2,14 +2,14 @@
 //! and code, each case's regression sweep, and `bench.json` when the directory has one, all
 //! through the types that wrote them ([`crate::outcome`]).
 
-use crate::outcome::{case_dir, BenchReport, CaseVerdict, Cheapest, SweepReport, VerifyReport};
+use crate::outcome::{case_dir, BenchSuite, CaseVerdict, Cheapest, SweepReport, VerifyReport};
 use std::path::Path;
 
 /// A whole run.
 #[derive(Clone, Debug)]
 pub struct Run {
     pub verify: VerifyReport,
-    pub bench: Option<BenchReport>,
+    pub bench: Option<BenchSuite>,
 }
 
 /// Reads a run directory.
@@ -24,7 +24,7 @@ pub fn read(dir: &Path) -> Result<Run, String> {
     }
     let bench = std::fs::read_to_string(dir.join("bench.json"))
         .ok()
-        .and_then(|text| serde_json::from_str(&text).ok());
+        .and_then(|text| BenchSuite::from_json(&text).ok());
     Ok(Run { verify, bench })
 }
 

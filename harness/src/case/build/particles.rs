@@ -132,11 +132,16 @@ pub(super) fn build(
             ));
         }
         for (n, s) in lattice::generate(l).into_iter().enumerate() {
+            let mut velocity = Vec3::from(s.velocity);
+            // A lattice of discs moves in their plane: the jitter's y component is dropped.
+            if dimension == Dimension::Two {
+                velocity.y = 0.0;
+            }
             push(
                 &mut particles,
                 ParticleInit {
                     position: Vec3::from(s.position),
-                    velocity: Vec3::from(s.velocity),
+                    velocity,
                     angular_velocity: Vec3::zeros(),
                     radius: l.radius,
                     density: f.materials[material].density,
