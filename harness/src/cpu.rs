@@ -26,8 +26,18 @@ pub struct ChildUsage {
     pub status: std::process::ExitStatus,
     /// User plus system CPU seconds of the child (and of its children it waited for).
     pub cpu_seconds: f64,
-    /// The child's peak resident set size [bytes].
-    pub peak_rss_bytes: u64,
+}
+
+/// The peak resident set of a running process since its last `exec` (`VmHWM` in
+/// `/proc/<pid>/status`) [bytes]; `None` once it has ended or where /proc has no such line.
+///
+/// Not `wait4`'s `ru_maxrss`: Linux folds into it the memory of the parent at the moment of
+/// the spawn, so every child of a large harness would look as large as the harness.
+pub fn peak_rss_bytes(pid: u32) -> Option<u64> {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let line = status.lines().find_map(|l| l.strip_prefix("VmHWM:"))?;
+    let kb: u64 = line.trim().trim_end_matches("kB").trim().parse().ok()?;
+    Some(kb * 1024)
 }
 
 /// Reaps the child `pid` if it has ended (`wait4` with `WNOHANG`): `Ok(None)` while it runs.
@@ -43,8 +53,6 @@ pub fn try_wait_child(pid: u32) -> std::io::Result<Option<ChildUsage>> {
             _ => Ok(Some(ChildUsage {
                 status: std::process::ExitStatus::from_raw(status),
                 cpu_seconds: timeval(u.ru_utime) + timeval(u.ru_stime),
-                // Linux reports ru_maxrss in kilobytes.
-                peak_rss_bytes: (u.ru_maxrss.max(0) as u64) * 1024,
             })),
         }
     }

@@ -24,6 +24,26 @@ use std::time::Instant;
 /// Particles per chunk of the particle pass.
 pub(super) const PARTICLE_CHUNK: usize = 256;
 
+/// How many particles ahead the particle pass asks for the pair results it will read.
+const PREFETCH_AHEAD: usize = 4;
+
+/// From this many particles the particle pass prefetches (measured on `bench/settle-10k`
+/// scaled: +22 % at 1e5 particles; −4 % on `bench/dense-10k`, whose pairs stay in cache).
+const PREFETCH_FROM: usize = 50_000;
+
+/// Asks the CPU to bring `x`'s cache line in; changes no value.
+#[inline(always)]
+fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is a hint; it never faults and reads nothing into the program.
+    unsafe {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        _mm_prefetch::<_MM_HINT_T0>((x as *const T).cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
+}
+
 /// Pairs per block of the pair pass.
 const PAIR_BLOCK: usize = 512;
 
@@ -186,6 +206,7 @@ impl<L: Law> Simulation<'_, L> {
             &s.id,
         );
         let n = s.len();
+        let prefetching = n >= PREFETCH_FROM;
         self.chunks
             .resize_with(n.div_ceil(PARTICLE_CHUNK).max(1), ChunkSums::default);
         let wall_rows = PARTICLE_CHUNK * stride;
@@ -215,6 +236,13 @@ impl<L: Law> Simulation<'_, L> {
                         // Without a branch: a pair that does not interact holds a zero result, and
                         // the side picks the sign of the force and which torque (f·(−1) is −f
                         // exactly, so this is the same sum as subtracting).
+                        // The pairs of a particle a few ahead are loaded meanwhile: a pair on
+                        // the far side of a particle sits a layer of the box away in memory.
+                        if prefetching && i + PREFETCH_AHEAD < n {
+                            for &e in neighbors.incident(i + PREFETCH_AHEAD) {
+                                prefetch(&pair_results[(e / 2) as usize]);
+                            }
+                        }
                         for &e in neighbors.incident(i) {
                             let res = &pair_results[(e / 2) as usize];
                             let side = (e % 2) as usize;

@@ -150,7 +150,12 @@ pub fn run(
             )
         }
     };
+    // The peak resident set, read while the child runs (every 10 ms; it can only grow).
+    let mut peak_rss = None;
     let usage = loop {
+        if let Some(b) = crate::cpu::peak_rss_bytes(child.id()) {
+            peak_rss = Some(b);
+        }
         match crate::cpu::try_wait_child(child.id()) {
             Ok(Some(usage)) => break usage,
             Ok(None) if start.elapsed() > timeout => {
@@ -198,7 +203,7 @@ pub fn run(
         neighbor_rebuilds: 0,
         contact_steps: 0,
         phases: None,
-        peak_memory_bytes: Some(usage.peak_rss_bytes),
+        peak_memory_bytes: peak_rss,
     };
     match super::engine::summarize(case, built, code.name(), &series, timing, None) {
         Ok(summary) => match super::engine::write_summary(&dir, &summary) {
