@@ -71,10 +71,9 @@ fn record(code: &str, built: &BuiltCase, threads: Option<usize>, status: RunStat
         RunStatus::Failed { message, log, .. } => {
             r.message = Some(format!("{message} (log: {})", log.display()))
         }
-        RunStatus::Unsupported(m) => r.message = Some(format!("unsupported: {m}")),
-        RunStatus::NotInstalled { install } => {
-            r.message = Some(format!("not installed: {install}"))
-        }
+        // The status word says "unsupported" or "not installed" already.
+        RunStatus::Unsupported(m) => r.message = Some(m),
+        RunStatus::NotInstalled { install } => r.message = Some(format!("install: {install}")),
     }
     r
 }
