@@ -15,6 +15,7 @@ use crate::backend::{engine::Engine, Code, RunStatus};
 use crate::case::build::BuiltCase;
 use crate::case::{self, build, Case};
 use crate::outcome::{case_dir, BenchReport, BenchResult, BenchSuite, CodeStatus};
+use crate::report::plot::{self, Curve};
 use crate::report::{html, page::Page};
 use std::path::{Path, PathBuf};
 
@@ -271,10 +272,62 @@ fn write(suite: &BenchSuite, out: &Path) -> Result<(), String> {
     let json = serde_json::to_string_pretty(suite).map_err(|e| e.to_string())?;
     let path = out.join("bench.json");
     std::fs::write(&path, json + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    if !suite.scaling.is_empty() {
+        scaling_plots(suite, out)?;
+    }
     let mut page = Page::new("dembench bench");
     html::bench_suite(&mut page, suite);
     let path = out.join("index.html");
     std::fs::write(&path, page.finish()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The scaling plots: CPU nanoseconds per particle-step and bytes per particle against N, one
+/// curve per code (`scaling-cost.svg`, `scaling-memory.svg`).
+fn scaling_plots(suite: &BenchSuite, out: &Path) -> Result<(), String> {
+    let curve = |code: &str, y: &dyn Fn(&BenchResult) -> Option<f64>| Curve {
+        code: code.into(),
+        points: suite
+            .scaling
+            .iter()
+            .flat_map(|c| &c.results)
+            .filter(|r| r.code == code)
+            .filter_map(|r| Some((r.particles as f64, y(r)?)))
+            .collect(),
+    };
+    let codes: Vec<String> = suite
+        .scaling
+        .iter()
+        .flat_map(|c| &c.results)
+        .filter(|r| r.status == CodeStatus::Finished)
+        .map(|r| r.code.clone())
+        .fold(Vec::new(), |mut v, c| {
+            if !v.contains(&c) {
+                v.push(c);
+            }
+            v
+        });
+    let cost: Vec<Curve> = codes
+        .iter()
+        .map(|c| curve(c, &|r| r.particle_steps_per_cpu_second.map(|p| 1e9 / p)))
+        .collect();
+    plot::log_plot(
+        &out.join(html::SCALING_COST),
+        "Cost per particle-step",
+        "particles",
+        "CPU time per particle-step [ns]",
+        &cost,
+    )?;
+    let memory: Vec<Curve> = codes
+        .iter()
+        .map(|c| curve(c, &|r| r.bytes_per_particle()))
+        .collect();
+    plot::log_plot(
+        &out.join(html::SCALING_MEMORY),
+        "Peak memory per particle",
+        "particles",
+        "memory per particle [bytes]",
+        &memory,
+    )
 }
 
 fn number(x: Option<f64>, f: &dyn Fn(f64) -> String) -> String {

@@ -46,6 +46,10 @@ pub const CHECK_HEADER: [&str; 7] = [
     "result",
 ];
 
+/// The scaling plots `dembench bench --scaling` writes beside its `bench.json`.
+pub const SCALING_COST: &str = "scaling-cost.svg";
+pub const SCALING_MEMORY: &str = "scaling-memory.svg";
+
 /// Memory as people write it: 512 B, 3.4 MB, 1.2 GB.
 pub fn bytes(b: f64) -> String {
     match b {
@@ -136,6 +140,18 @@ pub fn bench_suite(page: &mut Page, suite: &BenchSuite) {
     }
     if !suite.scaling.is_empty() {
         page.heading("Scaling");
+        page.figure(
+            SCALING_COST,
+            WIDTH,
+            HEIGHT,
+            "CPU time per particle-step against the number of particles",
+        );
+        page.figure(
+            SCALING_MEMORY,
+            WIDTH,
+            HEIGHT,
+            "Peak memory per particle against the number of particles",
+        );
         for b in &suite.scaling {
             bench_table(page, b);
         }

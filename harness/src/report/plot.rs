@@ -45,6 +45,36 @@ pub fn code_colour(code: &str) -> RGBColor {
     }
 }
 
+/// A tick label as people write numbers: 80, 0.05, 1e-4, 2.5e6 (four significant digits at
+/// most, no trailing zeros).
+pub fn tick(v: f64) -> String {
+    fn trim(s: &str) -> &str {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            s
+        }
+    }
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { "0".into() } else { format!("{v}") };
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.digits$}");
+        let t = trim(&s);
+        if t == "-0" {
+            "0".into()
+        } else {
+            t.to_string()
+        }
+    } else {
+        let s = format!("{v:.3e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{exponent}", trim(mantissa))
+    }
+}
+
 /// A curve of one code.
 pub struct Curve {
     pub code: String,
@@ -99,8 +129,8 @@ pub fn line_plot(
         .y_desc(y_label)
         .x_labels(6)
         .y_labels(6)
-        .x_label_formatter(&|v| format!("{v:.3e}"))
-        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .draw()
         .map_err(|e| err(&e))?;
     for c in curves {
@@ -440,12 +470,20 @@ pub fn log_plot(
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .x_label_formatter(&|v| format!("{v:.0e}"))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .draw()
         .map_err(|e| err(&e))?;
+    // Codes in their fixed colours when every curve is one code; else a palette.
+    let by_code = curves
+        .iter()
+        .all(|c| ["engine", "liggghts", "lammps", "yade"].contains(&c.code.as_str()));
     for (k, c) in curves.iter().enumerate() {
-        let colour = Palette99::pick(k).to_rgba();
+        let colour = if by_code {
+            code_colour(&c.code).to_rgba()
+        } else {
+            Palette99::pick(k).to_rgba()
+        };
         let points: Vec<(f64, f64)> = c
             .points
             .iter()
@@ -475,4 +513,30 @@ pub fn log_plot(
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Tick labels as people write numbers, not 8.000e1.
+    #[test]
+    fn ticks_read_as_people_write_numbers() {
+        let cases = [
+            (80.0, "80"),
+            (0.05, "0.05"),
+            (1e-4, "1e-4"),
+            (2.5e6, "2.5e6"),
+            (0.0, "0"),
+            (-0.5, "-0.5"),
+            (0.30000000000000004, "0.3"),
+            (1234.0, "1234"),
+            (12_345.0, "12345"),
+            (1e5, "1e5"),
+            (1.5e-3, "0.0015"),
+        ];
+        for (v, want) in cases {
+            assert_eq!(tick(v), want, "{v}");
+        }
+    }
 }
