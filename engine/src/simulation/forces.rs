@@ -61,16 +61,6 @@ pub(super) struct ChunkSums {
     momentum: Vec3,
 }
 
-impl ChunkSums {
-    fn reset(&mut self) {
-        self.contacts = 0;
-        self.max_fraction = 0.0;
-        self.walls.clear();
-        self.finite = true;
-        self.momentum = Vec3::zeros();
-    }
-}
-
 /// max that lets a NaN win, so that a NaN overlap is reported.
 #[inline(always)]
 fn max_nan(a: f64, b: f64) -> f64 {
@@ -222,8 +212,8 @@ impl<L: Law> Simulation<'_, L> {
             .enumerate()
             .for_each(
                 |(c, (((((((fs, ts), vs), ws), wress), whists), wacts), sums))| {
-                    sums.reset();
-                    // Locals, written back once per chunk.
+                    sums.walls.clear();
+                    // Locals, written into the chunk's sums once at its end.
                     let (mut contacts, mut max_fraction) = (0, 0.0f64);
                     let (mut finite, mut momentum) = (true, Vec3::zeros());
                     for j in 0..fs.len() {
@@ -233,9 +223,6 @@ impl<L: Law> Simulation<'_, L> {
                         let wact = &mut wacts[j * stride..(j + 1) * stride];
                         let mut fi = m[i] * gravity;
                         let mut ti = Vec3::zeros();
-                        // Without a branch: a pair that does not interact holds a zero result, and
-                        // the side picks the sign of the force and which torque (f·(−1) is −f
-                        // exactly, so this is the same sum as subtracting).
                         // The pairs of a particle a few ahead are loaded meanwhile: a pair on
                         // the far side of a particle sits a layer of the box away in memory.
                         if prefetching && i + PREFETCH_AHEAD < n {
@@ -243,6 +230,9 @@ impl<L: Law> Simulation<'_, L> {
                                 prefetch(&pair_results[(e / 2) as usize]);
                             }
                         }
+                        // Without a branch: a pair that does not interact holds a zero result, and
+                        // the side picks the sign of the force and which torque (f·(−1) is −f
+                        // exactly, so this is the same sum as subtracting).
                         for &e in neighbors.incident(i) {
                             let res = &pair_results[(e / 2) as usize];
                             let side = (e % 2) as usize;

@@ -64,8 +64,9 @@ pub struct Scene {
 }
 
 /// Sorting the particles in space at each neighbour-list rebuild, so that neighbours are near in
-/// memory: the pair and particle passes then read near-sequentially. It changes no result (sums
-/// follow ids, `Simulation::reorder`), only the order observers see the particles in.
+/// memory: the pair and particle passes then read near-sequentially. It changes no trajectory
+/// (sums follow ids, `Simulation::reorder`), only the order observers see the particles in, and
+/// so the round-off of sums an observer takes in that order.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SpatialSort {
     /// From [`SpatialSort::AUTO_FROM`] particles on.
@@ -169,7 +170,7 @@ pub struct RunStats {
 }
 
 /// Wall seconds of a run by phase of the step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PhaseTimes {
     /// The integrator's passes (the first; the second where it is not fused into the particle
     /// pass).

@@ -314,21 +314,13 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             energy_drift_per_second: 0.0,
         }
     });
-    let p = stats.phases;
     let timing = Timing {
         wall_seconds: stats.wall_seconds,
         cpu_seconds,
         threads: rayon::current_num_threads(),
         neighbor_rebuilds: stats.neighbor_rebuilds,
         contact_steps: stats.contact_steps,
-        phases: Some(Phases {
-            integrate: p.integrate,
-            neighbors: p.neighbors,
-            pairs: p.pairs,
-            particles: p.particles,
-            walls: p.walls,
-            observe: p.observe,
-        }),
+        phases: Some(stats.phases),
         peak_memory_bytes,
     };
     match summarize(case, built, "engine", &recorder.series, timing, bulk) {

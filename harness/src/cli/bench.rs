@@ -1,18 +1,33 @@
 //! `dembench bench`: the bench decks in every code, side by side.
 
-use super::{bad_input, default_cases, out_dir, run_id, select_codes};
+use super::{bad_input, code_name, default_cases, out_dir, run_id, select_codes};
 use harness::bench::{self, BenchOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+#[derive(clap::Args)]
 pub struct Args {
-    pub codes: Option<Vec<String>>,
-    pub steps: Option<u64>,
-    pub cases: Vec<PathBuf>,
-    pub threads: Vec<usize>,
-    pub scaling: bool,
-    pub sizes: Option<Vec<usize>>,
-    pub out: Option<PathBuf>,
+    #[arg(long, value_delimiter = ',', value_parser = code_name)]
+    codes: Option<Vec<String>>,
+    /// Run only this many steps (default: the case's; for --scaling, 1e7 particle-steps and at
+    /// least 1000 steps).
+    #[arg(long)]
+    steps: Option<u64>,
+    /// A deck to run instead of the default ones (repeatable).
+    #[arg(long = "case")]
+    cases: Vec<PathBuf>,
+    /// Engine thread counts, as in --threads 1,2; the first is the reference row.
+    #[arg(long, value_delimiter = ',')]
+    threads: Vec<usize>,
+    /// Also run the first deck (bench/settle-10k by default) at 1e3, 1e4, 1e5 and 1e6
+    /// particles in the engine, LIGGGHTS and LAMMPS.
+    #[arg(long)]
+    scaling: bool,
+    /// The particle counts of the scaling study, as in --sizes 1000,10000.
+    #[arg(long, value_delimiter = ',')]
+    sizes: Option<Vec<usize>>,
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> ExitCode {

@@ -86,29 +86,7 @@ enum Command {
     },
     /// Run the bench decks (every case in cases/bench) in each code, one after another, and
     /// compare throughput and memory.
-    Bench {
-        #[arg(long, value_delimiter = ',', value_parser = code_name)]
-        codes: Option<Vec<String>>,
-        /// Run only this many steps (default: the case's; for --scaling, 1e7 particle-steps
-        /// and at least 1000 steps).
-        #[arg(long)]
-        steps: Option<u64>,
-        /// A deck to run instead of the default ones (repeatable).
-        #[arg(long = "case")]
-        cases: Vec<PathBuf>,
-        /// Engine thread counts, as in --threads 1,2; the first is the reference row.
-        #[arg(long, value_delimiter = ',')]
-        threads: Vec<usize>,
-        /// Also run the first deck (bench/settle-10k by default) at 1e3, 1e4, 1e5 and 1e6
-        /// particles in the engine, LIGGGHTS and LAMMPS.
-        #[arg(long)]
-        scaling: bool,
-        /// The particle counts of the scaling study, as in --sizes 1000,10000.
-        #[arg(long, value_delimiter = ',')]
-        sizes: Option<Vec<usize>>,
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Bench(bench::Args),
     /// List the cases with their kind and description.
     List {
         #[arg(long)]
@@ -163,29 +141,13 @@ pub fn main() -> ExitCode {
         Command::Codes { cases } => codes::run(cases),
         Command::Sweep { what } => sweep::run(what),
         Command::Report { dir } => report::run(&dir),
-        Command::Bench {
-            codes,
-            steps,
-            cases,
-            threads,
-            scaling,
-            sizes,
-            out,
-        } => bench::run(bench::Args {
-            codes,
-            steps,
-            cases,
-            threads,
-            scaling,
-            sizes,
-            out,
-        }),
+        Command::Bench(args) => bench::run(args),
         Command::List { cases } => list::run(cases),
     }
 }
 
 /// A `--codes` entry: the name of a known code.
-fn code_name(name: &str) -> Result<String, String> {
+pub(super) fn code_name(name: &str) -> Result<String, String> {
     let names = backend::all_code_names();
     if names.contains(&name) {
         Ok(name.to_string())

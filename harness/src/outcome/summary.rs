@@ -62,16 +62,8 @@ pub struct BulkSummary {
     pub energy_drift_per_second: f64,
 }
 
-/// The engine's wall seconds by phase of the step (see `engine::simulation::PhaseTimes`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Phases {
-    pub integrate: f64,
-    pub neighbors: f64,
-    pub pairs: f64,
-    pub particles: f64,
-    pub walls: f64,
-    pub observe: f64,
-}
+/// The engine's wall seconds by phase of the step, as the engine measures them.
+pub use engine::simulation::PhaseTimes as Phases;
 
 /// The summary of one run. In JSON its kind's measures sit beside the common fields; reading
 /// it back, the kind says which they are.
