@@ -16,28 +16,49 @@
 //!
 //! With k2 growing with δ_max, the same holds with k2 = k2(δ_max) of the impact, since δ_max is
 //! reached in phase 1 and only reset on the tensile line.
+//!
+//! **Past the plastic-flow limit** (k2 growing, V/ω1 > δ*_max): phase 1 ends at δ*_max, at the
+//! speed v* = √(V² − ω1²·δ*²); from there the bodies move on the limit line k̂2·(δ − δ0),
+//! δ0 = φ_f·a12, which they follow in and out: harmonic about δ0 with ω2 = √(k̂2/m*) and the
+//! amplitude A = √((δ* − δ0)² + (v*/ω2)²). Phases 3 and 4 are as above from δ0, with
+//! δ_min = (k̂2 − k1)/(k̂2 + kc)·δ*_max. For kc = 0 this gives e² = 1 − (1 − k1/k̂2)/χ²,
+//! χ = V/(ω1·δ*_max).
 
 use engine::contact::normal::LudingParams;
 
-/// k2(δ_max) for a12 = 2R*: k1 + (k̂2 − k1)·δ_max/δ*_max, capped at k̂2,
-/// δ*_max = k̂2/(k̂2 − k1)·φ_f·a12.
+/// δ*_max = k̂2/(k̂2 − k1)·φ_f·a12, or infinity with a constant k2 (no plastic-flow limit).
+pub fn plastic_limit(law: &LudingParams, a12: f64) -> f64 {
+    if law.constant_k2 {
+        f64::INFINITY
+    } else {
+        law.k2_max / (law.k2_max - law.k1) * law.phi_f * a12
+    }
+}
+
+/// k2(δ_max) for a12 = 2R*: k1 + (k̂2 − k1)·δ_max/δ*_max, capped at k̂2.
 pub fn k2(law: &LudingParams, max_overlap: f64, a12: f64) -> f64 {
     if law.constant_k2 {
         return law.k2_max;
     }
-    let star = law.k2_max / (law.k2_max - law.k1) * law.phi_f * a12;
+    let star = plastic_limit(law, a12);
     (law.k1 + (law.k2_max - law.k1) * max_overlap / star).min(law.k2_max)
 }
 
-/// The normal force along a sequence of (δ, δ̇), from a fresh contact.
+/// The normal force along a sequence of (δ, δ̇), from a fresh contact. Below δ*_max the clamp
+/// form; at and above it the limit line k̂2·(δ − φ_f·a12), with δ_max held at δ*_max.
 pub fn forces(law: &LudingParams, reduced_radius: f64, path: &[(f64, f64)]) -> Vec<f64> {
     let a12 = 2.0 * reduced_radius;
+    let star = plastic_limit(law, a12);
     let mut max_overlap = 0.0f64;
     path.iter()
         .map(|&(d, rate)| {
             if d <= 0.0 {
                 max_overlap = 0.0;
                 return 0.0;
+            }
+            if d >= star {
+                max_overlap = star;
+                return law.k2_max * (d - law.phi_f * a12) + law.damping * rate;
             }
             max_overlap = max_overlap.max(d);
             let k2 = k2(law, max_overlap, a12);
@@ -95,19 +116,33 @@ pub fn impact(
     reduced_radius: f64,
     speed: f64,
 ) -> LudingImpact {
+    use std::f64::consts::{FRAC_PI_2, PI};
     let (k1, kc, m) = (law.k1, law.kc, reduced_mass);
     let w1 = (k1 / m).sqrt();
-    let d_max = speed / w1;
-    let k2 = k2(law, d_max, 2.0 * reduced_radius);
+    let star = plastic_limit(law, 2.0 * reduced_radius);
+    // Phase 1 ends at the largest overlap the history keeps, δ_h; phase 2 is harmonic on the
+    // line k2·(δ − δ0): δ − δ0 = A·sin(φ), φ growing from φ1 at the end of phase 1.
+    let (t1, d_hist, k2, amp, phi1) = if speed / w1 <= star {
+        let d_max = speed / w1;
+        let k2 = k2(law, d_max, 2.0 * reduced_radius);
+        (FRAC_PI_2 / w1, d_max, k2, (k1 / k2) * d_max, FRAC_PI_2)
+    } else {
+        let k2 = law.k2_max;
+        let w2 = (k2 / m).sqrt();
+        let d0 = (1.0 - k1 / k2) * star;
+        let v_star = (speed * speed - (w1 * star).powi(2)).sqrt();
+        let amp = ((star - d0).powi(2) + (v_star / w2).powi(2)).sqrt();
+        let t1 = (w1 * star / speed).asin() / w1;
+        (t1, star, k2, amp, ((star - d0) / amp).asin())
+    };
     let w2 = (k2 / m).sqrt();
-    let d0 = (1.0 - k1 / k2) * d_max;
-    let amp = d_max - d0;
-    let d_min = (k2 - k1) / (k2 + kc) * d_max;
-    let t1 = std::f64::consts::FRAC_PI_2 / w1;
-    // Unloading: δ − δ0 = A·cos(ω2·t); f = k2·(δ − δ0) is zero at the quarter period.
-    let force_duration = t1 + std::f64::consts::FRAC_PI_2 / w2;
-    let t2 = ((d_min - d0) / amp).clamp(-1.0, 1.0).acos() / w2;
-    let v_min = amp * w2 * (w2 * t2).sin();
+    let d0 = (1.0 - k1 / k2) * d_hist;
+    let d_min = (k2 - k1) / (k2 + kc) * d_hist;
+    // f = k2·(δ − δ0) is zero at φ = π; the line meets the tensile line at φ = π + θ_min.
+    let force_duration = t1 + (PI - phi1) / w2;
+    let theta_min = ((d0 - d_min) / amp).clamp(-1.0, 1.0).asin();
+    let t2 = (PI + theta_min - phi1) / w2;
+    let v_min = amp * w2 * theta_min.cos();
     let (restitution, sticks, duration) = if kc == 0.0 {
         // Free flight from δ0 at the speed A·ω2.
         let v = amp * w2;
@@ -125,8 +160,8 @@ pub fn impact(
     LudingImpact {
         restitution,
         sticks,
-        max_overlap: d_max,
-        max_force: k1 * d_max,
+        max_overlap: d0 + amp,
+        max_force: k2 * amp,
         contact_duration: duration,
         force_duration,
     }
@@ -184,6 +219,55 @@ mod tests {
         let q = std::f64::consts::FRAC_PI_2;
         assert!((i.force_duration - q * (1.0 + 0.5)).abs() < 1e-12);
         assert_eq!(i.max_overlap, 1.0);
+    }
+
+    /// Past δ*_max, kc = 0: e² = 1 − (1 − k1/k̂2)/χ², continuous with √(k1/k̂2) at χ = 1;
+    /// the peak overlap and force follow from energy on the limit line.
+    #[test]
+    fn restitution_past_the_plastic_flow_limit() {
+        let mut l = law(3.0, 0.0);
+        l.constant_k2 = false;
+        // a12 = 2, δ* = 3/2 · 0.05 · 2 = 0.15, ω1 = 1.
+        let star = 0.15;
+        for chi in [1.0, 1.1, 1.4, 3.0] {
+            let i = impact(&l, 1.0, 1.0, chi * star);
+            let e = (1.0 - (1.0 - 1.0 / 3.0) / (chi * chi)).sqrt();
+            assert!((i.restitution - e).abs() < 1e-12, "χ={chi}: {i:?}");
+            // ½·m·V² = ½·k1·δ*² + ½·k̂2·(A² − (δ* − δ0)²), δ0 = 0.1.
+            let a2 = ((chi * star).powi(2) - star * star) / 3.0 + 0.05f64.powi(2);
+            assert!((i.max_overlap - (0.1 + a2.sqrt())).abs() < 1e-12, "χ={chi}");
+            assert!((i.max_force - 3.0 * a2.sqrt()).abs() < 1e-12, "χ={chi}");
+        }
+        // Just below the limit the growing-k2 formula gives the same e: no jump at δ*.
+        let below = impact(&l, 1.0, 1.0, 0.999_999 * star);
+        assert!((below.restitution - (1.0f64 / 3.0).sqrt()).abs() < 1e-6);
+        // With adhesion, the energy left after the tensile line (phases 3 and 4).
+        l.kc = 0.5;
+        let i = impact(&l, 1.0, 1.0, 1.4 * star);
+        let d_min = 2.0 / 3.5 * star;
+        let (a2, d0) = (
+            ((1.4 * star).powi(2) - star * star) / 3.0 + 0.05f64.powi(2),
+            0.1,
+        );
+        let v_min2 = 3.0 * (a2 - (d0 - d_min).powi(2));
+        let e = ((v_min2 - 0.5 * d_min * d_min) / (1.4 * star).powi(2)).sqrt();
+        assert!((i.restitution - e).abs() < 1e-12, "{i:?} vs {e}");
+    }
+
+    #[test]
+    fn clamp_form_follows_the_limit_line_past_the_plastic_flow_limit() {
+        let mut l = law(3.0, 0.5);
+        l.constant_k2 = false;
+        // a12 = 1: δ* = 0.075, φ_f·a12 = 0.05.
+        let path: Vec<(f64, f64)> = [0.05, 0.075, 0.15, 0.1, 0.05, 0.02]
+            .iter()
+            .map(|&d| (d, 0.0))
+            .collect();
+        let f = forces(&l, 0.5, &path);
+        let expect = [0.05, 0.075, 0.3, 0.15, 0.0, -0.01];
+        for (a, b) in f.iter().zip(expect) {
+            assert!((a - b).abs() < 1e-15, "{f:?}");
+        }
     }
 
     #[test]

@@ -13,6 +13,12 @@
 //!   k2(δ_max) = k1 + (k̂2 − k1)·δ_max/δ*_max, capped at k̂2 = `k2_max`, with the plastic-flow
 //!   limit δ*_max = k̂2/(k̂2 − k1)·φ_f·a12 (eq. 7) and a12 = 2·R* = 2·a1·a2/(a1 + a2) (2r against
 //!   a wall), as in Yade's `LudingPM` and MercuryDPM. With `constant_k2`, k2 = k̂2 always.
+//! - δ_max is capped at δ*_max (Luding 2008; Yade's `LudingPM`, MercuryDPM): beyond it the
+//!   force follows the reversible limit branch k̂2·(δ − δ0) with δ0 = (1 − k1/k̂2)·δ*_max =
+//!   φ_f·a12, which meets the loading line k1·δ at δ*_max. A collision loaded past δ*_max loses
+//!   only the energy of its loading up to δ*_max: e² = 1 − (1 − k1/k̂2)/χ² with χ = V/(ω1·δ*_max)
+//!   (kc = 0, no viscosity). With `constant_k2` there is no plastic-flow limit and δ_max grows
+//!   with the overlap.
 //! - On the tensile branch δ_max is reset to (k2 + kc)/(k2 − k1)·δ, so that the branches meet
 //!   where the contact now is (Singh, Magnanimo & Luding 2013, eq. 9; MercuryDPM does the same).
 //! - The normal load of the Coulomb limits is measured from the adhesive branch, f_n + kc·δ
@@ -126,10 +132,16 @@ impl<S: Real> LudingHysteretic<S> {
         }
     }
 
+    /// δ*_max for a contact with a12 = 2R*; zero with `constant_k2` (no limit).
+    #[inline(always)]
+    pub fn plastic_limit(&self, a12: S) -> S {
+        self.plastic_limit_factor * a12
+    }
+
     /// k2(δ_max) for a contact with a12 = 2R*.
     #[inline(always)]
     pub fn unloading_stiffness(&self, max_overlap: S, a12: S) -> S {
-        let limit = self.plastic_limit_factor * a12;
+        let limit = self.plastic_limit(a12);
         if max_overlap >= limit {
             self.k2_max
         } else {
@@ -151,15 +163,24 @@ impl<S: Real> NormalForce for LudingHysteretic<S> {
         _: &ContactContext<'_>,
         h: &mut LudingHistory<S>,
     ) -> S {
+        let a12 = S::of(2.0) * pair.reduced_radius;
+        let limit = self.plastic_limit(a12);
+        let limited = limit > S::of(0.0);
         if overlap > h.max_overlap {
-            h.max_overlap = overlap;
+            h.max_overlap = if limited && overlap > limit {
+                limit
+            } else {
+                overlap
+            };
         }
-        let k2 = self.unloading_stiffness(h.max_overlap, S::of(2.0) * pair.reduced_radius);
+        let k2 = self.unloading_stiffness(h.max_overlap, a12);
         let delta0 = (S::of(1.0) - self.k1 / k2) * h.max_overlap;
         let mut f = k2 * (overlap - delta0);
         let loading = self.k1 * overlap;
         let tension = -self.kc * overlap;
-        if f >= loading {
+        if limited && overlap >= limit {
+            // The limit branch k̂2·(δ − φ_f·a12), above the loading line.
+        } else if f >= loading {
             f = loading;
         } else if f <= tension {
             f = tension;
@@ -249,6 +270,39 @@ mod tests {
         assert!((law.unloading_stiffness(0.075, a12) - 2.0).abs() < 1e-15);
         assert!((law.unloading_stiffness(0.15, a12) - 3.0).abs() < 1e-15);
         assert_eq!(law.unloading_stiffness(1.0, a12), 3.0);
+    }
+
+    /// Past δ*_max the force leaves the loading line for the limit branch k̂2·(δ − φ_f·a12),
+    /// and unloads along it: δ_max, and with it δ0, stop at δ*_max.
+    #[test]
+    fn beyond_the_plastic_flow_limit_the_force_follows_the_limit_branch() {
+        // a12 = 1, δ*_max = 3/2 · 0.1 = 0.15, φ_f·a12 = 0.1.
+        let law = LudingHysteretic::<f64>::new(&params(1.0, 3.0, 0.5, 0.1, false));
+        let mut h = LudingHistory::default();
+        let step = crate::contact::context::StepContext::at(0.0, 1e-6);
+        let ctx = ContactContext {
+            step: &step,
+            a: 0,
+            b: Some(1),
+        };
+        let f = |d: f64, h: &mut LudingHistory| law.force(&pair(), d, 0.0, &ctx, h);
+        assert!((f(0.1, &mut h) - 0.1).abs() < 1e-15);
+        assert!((f(0.15, &mut h) - 0.15).abs() < 1e-15);
+        // k̂2·(0.3 − 0.1) = 0.6, where the loading line would give 0.3.
+        assert!((f(0.3, &mut h) - 0.6).abs() < 1e-15);
+        assert!((h.max_overlap - 0.15).abs() < 1e-15);
+        // Back down the same line, through δ*_max, to zero force at φ_f·a12.
+        assert!((f(0.2, &mut h) - 0.3).abs() < 1e-15);
+        assert!((f(0.12, &mut h) - 0.06).abs() < 1e-15);
+        assert!(f(0.1, &mut h).abs() < 1e-15);
+        // Reloading from tension rejoins the same branch.
+        assert!((f(0.05, &mut h) + 0.025).abs() < 1e-15);
+        assert!((f(0.4, &mut h) - 0.9).abs() < 1e-15);
+        // Without the plastic-flow limit (constant k2) δ_max follows the overlap.
+        let constant = LudingHysteretic::<f64>::new(&params(1.0, 3.0, 0.5, 0.1, true));
+        let mut h = LudingHistory::default();
+        assert!((constant.force(&pair(), 0.3, 0.0, &ctx, &mut h) - 0.3).abs() < 1e-15);
+        assert_eq!(h.max_overlap, 0.3);
     }
 
     #[test]
