@@ -103,6 +103,7 @@
 //!     damping: None,
 //!     restitution: None,
 //!     limit_force: false,
+//!     restitution_rule: Default::default(),
 //! });
 //! let scene = Scene::new(particles, LawSpec::normal(own), 1.0e-8, 20_000);
 //!

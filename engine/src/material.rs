@@ -3,7 +3,10 @@
 //! For two bodies 1 and 2 in contact (physics.md, notation):
 //! - effective modulus: 1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2; a rigid wall adds nothing;
 //! - reduced radius: R* = R1·R2/(R1 + R2); against a wall R* = R;
-//! - reduced mass: m* = m1·m2/(m1 + m2); against a wall m* = m.
+//! - reduced mass: m* = m1·m2/(m1 + m2); against a wall m* = m;
+//! - effective shear modulus (Hertz–Mindlin): 1/G* = (2 − ν1)/G1 + (2 − ν2)/G2 with
+//!   G = E/(2(1 + ν)), i.e. 1/G* = 2(2 − ν1)(1 + ν1)/E1 + 2(2 − ν2)(1 + ν2)/E2 (LIGGGHTS
+//!   `global_properties.cpp`, YADE `HertzMindlin.cpp`); a rigid wall adds nothing.
 
 /// A material: its density and, for laws that need them, its elastic constants.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,9 +21,49 @@ pub struct Material {
 }
 
 impl Material {
+    /// The elastic constants, or `None` when E or ν is missing.
+    pub fn elastic(&self) -> Option<Elastic> {
+        Some(Elastic {
+            youngs_modulus: self.youngs_modulus?,
+            poisson_ratio: self.poisson_ratio?,
+        })
+    }
+
     /// The elastic compliance (1 − ν²)/E [1/Pa], or `None` when E or ν is missing.
     pub fn compliance(&self) -> Option<f64> {
-        Some((1.0 - self.poisson_ratio?.powi(2)) / self.youngs_modulus?)
+        self.elastic().map(|e| e.compliance())
+    }
+}
+
+/// The elastic constants of a contact partner: a material, or a wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Elastic {
+    /// E [Pa]; infinite for a rigid body.
+    pub youngs_modulus: f64,
+    /// ν [-].
+    pub poisson_ratio: f64,
+}
+
+impl Elastic {
+    /// A rigid body: both compliances are zero.
+    pub const RIGID: Elastic = Elastic {
+        youngs_modulus: f64::INFINITY,
+        poisson_ratio: 0.0,
+    };
+
+    /// Whether the body is rigid (E infinite).
+    pub fn is_rigid(&self) -> bool {
+        self.youngs_modulus == f64::INFINITY
+    }
+
+    /// The normal compliance (1 − ν²)/E [1/Pa]; 0 for a rigid body.
+    pub fn compliance(&self) -> f64 {
+        (1.0 - self.poisson_ratio * self.poisson_ratio) / self.youngs_modulus
+    }
+
+    /// The shear compliance (2 − ν)/G = 2(2 − ν)(1 + ν)/E [1/Pa]; 0 for a rigid body.
+    pub fn shear_compliance(&self) -> f64 {
+        2.0 * (2.0 - self.poisson_ratio) * (1.0 + self.poisson_ratio) / self.youngs_modulus
     }
 }
 
@@ -99,6 +142,22 @@ mod tests {
         let t = ModulusTable::from_compliances(&[c, 0.0]);
         assert!((t.get(0, 1) - 5.0e7 / 0.91).abs() < 1e-6);
         assert_eq!(t.get(1, 0), t.get(0, 1));
+    }
+
+    /// G* = E/(4(2 − ν)(1 + ν)) for identical bodies; against a rigid wall twice that.
+    #[test]
+    fn shear_modulus_of_identical_bodies_and_of_a_wall() {
+        let glass = Elastic {
+            youngs_modulus: 5.0e7,
+            poisson_ratio: 0.3,
+        };
+        let s = glass.shear_compliance();
+        let g = 5.0e7 / (2.0 * 1.3);
+        let t = ModulusTable::from_compliances(&[s, Elastic::RIGID.shear_compliance()]);
+        assert!((t.get(0, 0) - g / (2.0 * 1.7)).abs() < 1e-6 * g);
+        assert!((t.get(0, 1) - g / 1.7).abs() < 1e-6 * g);
+        assert_eq!(Elastic::RIGID.compliance(), 0.0);
+        assert!(Elastic::RIGID.is_rigid() && !glass.is_rigid());
     }
 
     #[test]

@@ -46,7 +46,12 @@ fn scene(steps: u64) -> Scene {
             wall("x0", Vec3::zeros(), Vec3::x(), 2),
             wall("x1", Vec3::repeat(0.0132), -Vec3::x(), 3),
         ],
-        compliances: vec![None, Some(0.0), Some(0.0), Some(0.0)],
+        elastic: vec![
+            None,
+            Some(engine::material::Elastic::RIGID),
+            Some(engine::material::Elastic::RIGID),
+            Some(engine::material::Elastic::RIGID),
+        ],
         gravity: Vec3::new(0.0, 0.0, -9.81),
         dt: 1.0e-6,
         steps,
@@ -57,6 +62,7 @@ fn scene(steps: u64) -> Scene {
                 damping: None,
                 restitution: Some(0.5),
                 limit_force: false,
+                restitution_rule: engine::contact::normal::calibrate::RestitutionRule::Realised,
             }),
             tangential: Some(TangentialModel::Sliding(CoulombParams {
                 stiffness: 285.7,
@@ -141,7 +147,7 @@ fn pair_forces_conserve_momentum() {
     let mut s = scene(2000);
     s.walls.clear();
     s.wall_controls.clear();
-    s.compliances.truncate(1);
+    s.elastic.truncate(1);
     s.gravity = Vec3::zeros();
     struct Momentum(Vec<Vec3>, f64);
     impl Observer for Momentum {

@@ -97,7 +97,7 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
     Scene {
         particles,
         walls: vec![floor],
-        compliances: vec![None, Some(0.0)],
+        elastic: vec![None, Some(engine::material::Elastic::RIGID)],
         gravity: Vec3::zeros(),
         dt: DT,
         steps: 6000,

@@ -94,6 +94,7 @@ fn a_law_with_a_range_acts_before_contact_and_keeps_its_history() {
         damping: None,
         restitution: None,
         limit_force: false,
+        restitution_rule: engine::contact::normal::calibrate::RestitutionRule::Realised,
     });
     let mut scene = Scene::new(particles, LawSpec::normal(own), dt, steps);
     scene.skin = Some(1.0e-9);

@@ -31,7 +31,7 @@ fn scene(precision: Precision) -> Scene {
         walls: Vec::new(),
         wall_controls: Vec::new(),
         dimension: Default::default(),
-        compliances: vec![None],
+        elastic: vec![None],
         gravity: Vec3::zeros(),
         dt: 1.0e-7,
         steps: 1500,
@@ -47,6 +47,7 @@ fn scene(precision: Precision) -> Scene {
                 damping: None,
                 restitution: Some(0.5),
                 limit_force: true,
+                restitution_rule: engine::contact::normal::calibrate::RestitutionRule::Realised,
             }))
         },
         skin: None,

@@ -37,7 +37,11 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
         ],
         wall_controls: vec![WallControl::Fixed, control],
         dimension,
-        compliances: vec![None, Some(0.0), Some(0.0)],
+        elastic: vec![
+            None,
+            Some(engine::material::Elastic::RIGID),
+            Some(engine::material::Elastic::RIGID),
+        ],
         gravity: Vec3::zeros(),
         // t_c/100 of the particle against one wall.
         dt: std::f64::consts::PI * (m / K).sqrt() / 100.0,
@@ -47,6 +51,7 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
             damping: None,
             restitution: Some(0.3),
             limit_force: true,
+            restitution_rule: engine::contact::normal::calibrate::RestitutionRule::Realised,
         })),
         skin: None,
         max_overlap_fraction: 0.5,

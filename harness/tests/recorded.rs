@@ -5,6 +5,8 @@
 
 mod common;
 
+use engine::contact::normal::calibrate::RestitutionRule;
+use engine::contact::NormalModel;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -34,7 +36,16 @@ fn engine_reproduces_liggghts_and_lammps_to_the_printed_digits() {
     let recorded: Recorded = toml::from_str(&text).unwrap();
     let mut failures = Vec::new();
     for run in &recorded.run {
-        let case = common::with_dt(&common::shipped(&run.case), run.dt);
+        let mut case = common::with_dt(&common::shipped(&run.case), run.dt);
+        // The codes set the dashpot from e by the free contact's formula even when the force is
+        // clamped (LIGGGHTS `limitForce`, LAMMPS `limit_damping`): the engine's
+        // `restitution_rule = "unclamped"`.
+        if let NormalModel::Linear(p) = &mut case.file.contact.normal {
+            p.restitution_rule = RestitutionRule::Unclamped;
+        }
+        if let NormalModel::Hertz(p) = &mut case.file.contact.normal {
+            p.restitution_rule = RestitutionRule::Unclamped;
+        }
         let summary = common::run(&case);
         for (quantity, expected) in &run.values {
             let got = summary.get(quantity).expect("known quantity");

@@ -11,20 +11,23 @@
 //! without sliding has no tangential history and no tangential code). Rolling and torsion are
 //! types for the two common cases, both off and rolling alone; with torsion on, each of the two
 //! is an `Option` (a flag costs about 10 % of a contact's time where a type costs nothing, and
-//! torsion is the rare part). The clamp of attractive forces is a flag (within the noise of the
-//! const generic it replaced). That makes 2 × 3 × 2 × 3 = 36 compositions of the force loop.
+//! torsion is the rare part). Hertz–Mindlin sliding is a type with both spin parts `Option`s. The
+//! clamp of attractive forces is a flag (within the noise of the const generic it replaced). That
+//! makes 2 × 3 × (2 × 3 + 1) = 42 compositions of the force loop.
 //!
 //! **Registering a normal law** is one variant in [`NormalModel`] and one line in the
 //! `each_normal!` macro below; see the crate docs, "Adding a contact law".
 
 use super::friction::{
-    CoulombParams, FrictionPart, Off, RollingResistance, SlidingFriction, TorsionResistance,
+    CoulombParams, FrictionPart, MindlinParams, Off, RollingResistance, SlidingFriction,
+    TorsionResistance,
 };
 use super::law::{ContactLaw, Law};
 use super::normal::{HertzParams, LinearParams, LudingParams, NormalForce, NormalParams};
 use super::param::ParamError;
 use super::real::{Precision, Real};
 use crate::dimension::Dimension;
+use crate::material::Elastic;
 use serde::Deserialize;
 
 /// `[contact.normal]`: the normal model, by its `model` name, with its parameters.
@@ -94,6 +97,18 @@ impl NormalModel {
 pub enum TangentialModel {
     /// A tangential Coulomb spring ([`crate::contact::friction::sliding`]).
     Sliding(CoulombParams),
+    /// Hertz–Mindlin: k_t = 8·G*·√(R*·δ) ([`crate::contact::friction::mindlin`]).
+    Mindlin(MindlinParams),
+}
+
+impl TangentialModel {
+    /// The model's name in a case file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TangentialModel::Sliding(_) => "sliding",
+            TangentialModel::Mindlin(_) => "mindlin",
+        }
+    }
 }
 
 /// `[contact]`: the parts of a scene's contact law; a part left out is off.
@@ -117,11 +132,25 @@ impl LawSpec {
         }
     }
 
-    /// The sliding spring's parameters, when sliding friction is on.
+    /// The linear sliding spring's parameters, when that is the tangential model.
     pub fn sliding(&self) -> Option<CoulombParams> {
-        self.tangential.map(|t| match t {
-            TangentialModel::Sliding(p) => p,
-        })
+        match self.tangential {
+            Some(TangentialModel::Sliding(p)) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// The Hertz–Mindlin part's parameters, when that is the tangential model.
+    pub fn mindlin(&self) -> Option<MindlinParams> {
+        match self.tangential {
+            Some(TangentialModel::Mindlin(p)) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// Whether some part needs every partner's E and ν.
+    pub fn needs_moduli(&self) -> bool {
+        self.normal.needs_moduli() || self.mindlin().is_some()
     }
 
     /// Checks every part; the error names the field within `[contact]` (`normal.k1`,
@@ -137,6 +166,9 @@ impl LawSpec {
                 s.validate().map_err(|e| e.within(table))?;
             }
         }
+        if let Some(m) = self.mindlin() {
+            m.validate().map_err(|e| e.within("tangential"))?;
+        }
         Ok(())
     }
 }
@@ -148,45 +180,51 @@ pub trait LawVisitor {
 }
 
 /// Validates `spec`, builds its law in `precision` for contact partners with these elastic
-/// compliances (see [`NormalParams::build`]), and calls `f` with it.
+/// constants (see [`NormalParams::build`]), and calls `f` with it.
 pub fn with_law<R>(
     spec: &LawSpec,
     precision: Precision,
-    compliances: &[Option<f64>],
+    elastic: &[Option<Elastic>],
     f: impl LawVisitor<Output = R>,
 ) -> Result<R, String> {
     spec.validate().map_err(|e| e.to_string())?;
     match precision {
-        Precision::F64 => with_normal::<f64, R>(spec, compliances, f),
-        Precision::F32 => with_normal::<f32, R>(spec, compliances, f),
+        Precision::F64 => with_normal::<f64, R>(spec, elastic, f),
+        Precision::F32 => with_normal::<f32, R>(spec, elastic, f),
     }
 }
 
 fn with_normal<S: Real, R>(
     spec: &LawSpec,
-    compliances: &[Option<f64>],
+    elastic: &[Option<Elastic>],
     f: impl LawVisitor<Output = R>,
 ) -> Result<R, String> {
     each_normal!(&spec.normal, p => {
-        let normal = p.build::<S>(compliances)?;
-        Ok(with_sliding(spec, normal, f))
+        let normal = p.build::<S>(elastic)?;
+        with_sliding(spec, normal, elastic, f)
     })
 }
 
 fn with_sliding<N: NormalForce + 'static, R>(
     spec: &LawSpec,
     normal: N,
+    elastic: &[Option<Elastic>],
     f: impl LawVisitor<Output = R>,
-) -> R {
-    match spec.sliding() {
+) -> Result<R, String> {
+    Ok(match spec.tangential {
         None => with_spin(spec, normal, Off, f),
-        Some(p) => {
+        Some(TangentialModel::Sliding(p)) => {
             let sliding = SlidingFriction {
                 spring: p.spring::<N::Real>(),
             };
             with_spin(spec, normal, sliding, f)
         }
-    }
+        // The rarer part: its rolling and torsion are `Option`s, one composition per law.
+        Some(TangentialModel::Mindlin(p)) => {
+            let sliding = p.build::<N::Real>(elastic)?;
+            with_optional_spin(spec, normal, sliding, f)
+        }
+    })
 }
 
 fn with_spin<N, T, R>(spec: &LawSpec, normal: N, sliding: T, f: impl LawVisitor<Output = R>) -> R
@@ -219,14 +257,31 @@ where
         }
         _ => {}
     }
+    with_optional_spin(spec, normal, sliding, f)
+}
+
+/// Rolling and torsion each as an `Option`.
+fn with_optional_spin<N, T, R>(
+    spec: &LawSpec,
+    normal: N,
+    sliding: T,
+    f: impl LawVisitor<Output = R>,
+) -> R
+where
+    N: NormalForce + 'static,
+    T: FrictionPart<N::Real> + 'static,
+{
+    let spring = |p: CoulombParams| p.spring::<N::Real>();
     f.visit(ContactLaw {
         normal,
         sliding,
-        rolling: spec.rolling.map(rolling),
-        torsion: spec.torsion.map(|p| TorsionResistance {
-            spring: p.spring::<N::Real>(),
-        }),
-        non_negative,
+        rolling: spec
+            .rolling
+            .map(|p| RollingResistance { spring: spring(p) }),
+        torsion: spec
+            .torsion
+            .map(|p| TorsionResistance { spring: spring(p) }),
+        non_negative: spec.normal.limit_force(),
     })
 }
 
@@ -271,6 +326,7 @@ mod tests {
                 damping: None,
                 restitution: None,
                 limit_force: false,
+                restitution_rule: crate::contact::normal::calibrate::RestitutionRule::Realised,
             }))
         };
         assert_eq!(spec.validate().unwrap_err().field, "rolling.mu_dynamic");

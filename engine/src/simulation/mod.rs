@@ -27,6 +27,7 @@ use crate::contact::real::Precision;
 use crate::contact::{with_law, Law, LawSpec, LawVisitor};
 use crate::dimension::Dimension;
 use crate::integrate::IntegratorKind;
+use crate::material::Elastic;
 use crate::observe::Observer;
 use crate::stability::Instability;
 use crate::state::ParticleState;
@@ -43,9 +44,9 @@ pub struct Scene {
     pub wall_controls: Vec<WallControl>,
     /// 2D (discs in the x–z plane) or 3D.
     pub dimension: Dimension,
-    /// Elastic compliance (1 − ν²)/E per contact partner: the materials, then the walls (0 for a
-    /// rigid wall). `None` where a material has no elastic constants.
-    pub compliances: Vec<Option<f64>>,
+    /// The elastic constants of every contact partner: the materials, then the walls
+    /// ([`Elastic::RIGID`] for a rigid wall). `None` where a material has no elastic constants.
+    pub elastic: Vec<Option<Elastic>>,
     pub gravity: Vec3,
     /// Δt [s].
     pub dt: f64,
@@ -99,7 +100,7 @@ impl Scene {
             walls: Vec::new(),
             wall_controls: Vec::new(),
             dimension: Dimension::Three,
-            compliances: vec![None; materials],
+            elastic: vec![None; materials],
             gravity: Vec3::zeros(),
             dt,
             steps,
@@ -132,7 +133,7 @@ impl Scene {
 
     /// Calls `f` with the scene's concrete law (see [`crate::contact::with_law`]).
     pub fn with_law<R>(&self, f: impl LawVisitor<Output = R>) -> Result<R, RunError> {
-        with_law(&self.law, self.precision, &self.compliances, f).map_err(RunError::InvalidScene)
+        with_law(&self.law, self.precision, &self.elastic, f).map_err(RunError::InvalidScene)
     }
 
     /// What the engine cannot run, whatever the law.

@@ -29,7 +29,7 @@ pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
 
 /// The number of atom types: one per material and one per wall.
 pub fn atom_types(scene: &Scene) -> usize {
-    scene.compliances.len()
+    scene.elastic.len()
 }
 
 /// Writes the data file text.

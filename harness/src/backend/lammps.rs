@@ -6,6 +6,8 @@
 //!   [`crate::translate::lammps_tsuji_restitution`], which applies LIGGGHTS's Hertz damping, or
 //!   `hertz (4/3)E* 0 damping viscoelastic` for the elastic law; E* per type pair;
 //! - `limit_damping` for `limit_force`; `tangential linear_history k_t 0 μ` when sliding is on;
+//!   Hertz–Mindlin as `tangential mindlin 8G* 0 μ` (k_t = 8G*·a, a = √(R*δ); the displacement
+//!   rule) or `mindlin/force` (the force rule), G* per type pair, no tangential dashpot;
 //! - walls: `fix wall/gran granular … xplane|yplane|zplane lo hi` with the contact's own
 //!   coefficients (m* = m, R* = r, E* of the particle against the wall).
 //!
@@ -17,7 +19,8 @@ use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
 use crate::translate;
-use engine::contact::normal::{HertzParams, LinearDamping};
+use engine::contact::friction::MindlinHistory;
+use engine::contact::normal::LinearDamping;
 use engine::contact::NormalModel;
 use engine::simulation::Scene;
 use std::fmt::Write;
@@ -41,12 +44,12 @@ fn model(scene: &Scene, a: usize, b: usize) -> String {
             let g = family::linear_damping(scene, stiffness, damping, a, b);
             format!("hooke {stiffness:?} {g:?} damping {kind}")
         }
-        NormalModel::Hertz(HertzParams { restitution, .. }) => {
+        NormalModel::Hertz(hertz) => {
             // Wall–wall type pairs have no atoms; they only need a finite number.
             let kn = Some(4.0 / 3.0 * family::type_modulus(scene, a, b))
                 .filter(|k| k.is_finite())
                 .unwrap_or(1.0);
-            match restitution {
+            match hertz.liggghts_restitution() {
                 Some(e) if e < 1.0 => format!(
                     "hertz {kn:?} {:?} damping tsuji",
                     translate::lammps_tsuji_restitution(e)
@@ -57,15 +60,24 @@ fn model(scene: &Scene, a: usize, b: usize) -> String {
         // Rejected by `Deck::supports`.
         _ => "unsupported".into(),
     };
-    match law.sliding() {
-        Some(t) => {
+    match (law.sliding(), law.mindlin()) {
+        (Some(t), _) => {
             let _ = write!(
                 m,
                 " tangential linear_history {:?} 0.0 {:?}",
                 t.stiffness, t.mu_static
             );
         }
-        None => m.push_str(" tangential linear_nohistory 0.0 0.0"),
+        (_, Some(p)) => {
+            // k_t = kt·a with a = √(R*·δ): kt = 8·G* of the type pair; no tangential dashpot.
+            let variant = match p.history {
+                MindlinHistory::Displacement => "mindlin",
+                MindlinHistory::Force => "mindlin/force",
+            };
+            let kt = 8.0 * family::type_shear_modulus(scene, a, b);
+            let _ = write!(m, " tangential {variant} {kt:?} 0.0 {:?}", p.mu_static);
+        }
+        _ => m.push_str(" tangential linear_nohistory 0.0 0.0"),
     }
     if law.normal.limit_force() {
         m.push_str(" limit_damping");

@@ -9,9 +9,8 @@ use super::dump;
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
-use crate::translate;
 use engine::contact::normal::LinearDamping;
-use engine::contact::NormalModel;
+use engine::contact::{LawSpec, NormalModel, TangentialModel};
 use engine::simulation::Scene;
 use engine::Vec3;
 use std::fmt::Write;
@@ -41,6 +40,25 @@ pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
     if law.rolling.is_some() || law.torsion.is_some() {
         return Err("Luding's rolling and torsion springs are not mapped to this code".into());
     }
+    match law.tangential {
+        None | Some(TangentialModel::Sliding(_)) => {}
+        Some(TangentialModel::Mindlin(m)) => {
+            if m.mu_static != m.mu_dynamic() {
+                return Err("the code has one friction coefficient; μ_s ≠ μ_d".into());
+            }
+            if !matches!(law.normal, NormalModel::Hertz(_)) {
+                return Err(
+                    "Hertz–Mindlin friction is mapped with the Hertz normal law only".into(),
+                );
+            }
+        }
+        Some(other) => {
+            return Err(format!(
+                "the {} tangential model is not mapped to this code",
+                other.name()
+            ))
+        }
+    }
     if let Some(t) = law.sliding() {
         if t.mu_static != t.mu_dynamic() {
             return Err("the code has one friction coefficient; μ_s ≠ μ_d".into());
@@ -62,7 +80,7 @@ pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
         }
     }
     if let NormalModel::Linear(p) = law.normal {
-        if let LinearDamping::Restitution(_) = p.damping_kind() {
+        if let LinearDamping::Calibrated(_) = p.damping_kind() {
             one_mass_per_type(&built.scene)?;
         }
     }
@@ -73,7 +91,7 @@ pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
 /// damping of a restitution-calibrated law is exact only then.
 pub fn one_mass_per_type(scene: &Scene) -> Result<Vec<f64>, String> {
     let s = &scene.particles;
-    let n_mat = scene.compliances.len() - scene.walls.len();
+    let n_mat = scene.elastic.len() - scene.walls.len();
     let mut mass = vec![f64::NAN; n_mat];
     for i in 0..s.len() {
         let m = &mut mass[s.material[i]];
@@ -99,10 +117,37 @@ pub fn type_reduced_mass(mass: &[f64], a: usize, b: usize) -> f64 {
     }
 }
 
-/// E* between atom types a and b from the scene's compliances (rigid walls have 0).
+/// E* between atom types a and b from the scene's elastic constants (rigid walls add nothing).
 pub fn type_modulus(scene: &Scene, a: usize, b: usize) -> f64 {
-    let c = |k: usize| scene.compliances[k].unwrap_or(0.0);
+    let c = |k: usize| scene.elastic[k].map_or(0.0, |e| e.compliance());
     1.0 / (c(a) + c(b))
+}
+
+/// G* between atom types a and b (rigid walls add nothing): 1/G* = s_a + s_b with the shear
+/// compliances s = (2 − ν)/G; a finite stand-in for a pair of rigid types, which never touch.
+pub fn type_shear_modulus(scene: &Scene, a: usize, b: usize) -> f64 {
+    let s = |k: usize| scene.elastic[k].map_or(0.0, |e| e.shear_compliance());
+    Some(1.0 / (s(a) + s(b)))
+        .filter(|g| g.is_finite())
+        .unwrap_or(1.0)
+}
+
+/// The friction coefficient of the law's tangential part (0 without one).
+pub fn friction_coefficient(law: &LawSpec) -> f64 {
+    match (law.sliding(), law.mindlin()) {
+        (Some(t), _) => t.mu_static,
+        (_, Some(m)) => m.mu_static,
+        _ => 0.0,
+    }
+}
+
+/// E [Pa] and ν of atom type k as a code's material: a rigid wall is E = 1e30 (ν = 0.3), the
+/// stiffest the codes take, whose compliances are below round-off against any particle's.
+pub fn type_elastic(scene: &Scene, k: usize) -> (f64, f64) {
+    match scene.elastic[k] {
+        Some(e) if !e.is_rigid() => (e.youngs_modulus, e.poisson_ratio),
+        _ => (1.0e30, 0.3),
+    }
 }
 
 /// The normal damping per unit mass γ/m* [1/s] (or γ [kg/s] when `absolute`) of a linear law
@@ -117,9 +162,9 @@ pub fn linear_damping(
     match damping {
         LinearDamping::None => 0.0,
         LinearDamping::Absolute(g) => g,
-        LinearDamping::Restitution(e) => {
+        LinearDamping::Calibrated(c) => {
             let mass = one_mass_per_type(scene).unwrap_or_default();
-            translate::gamma_per_mass(stiffness, type_reduced_mass(&mass, a, b), e)
+            c * (stiffness / type_reduced_mass(&mass, a, b)).sqrt()
         }
     }
 }

@@ -4,7 +4,9 @@
 //!   with `gamman_abs` = γ), `gammat` = 0, `coefficientFriction`;
 //! - Hertz: `model hertz` with `youngsModulus`, `poissonsRatio` per type and
 //!   `coefficientRestitution` per type pair (1 for the elastic law); a rigid wall gets E = 1e30;
-//! - `limitForce on` for `limit_force`; `tangential history` when sliding is on;
+//! - `limitForce on` for `limit_force`; `tangential history` when sliding is on: the linear
+//!   spring with `hooke/stiffness`, Hertz–Mindlin's k_t = 8·G*·√(R*·δ) with `hertz` (the
+//!   displacement rule); always `tangential_damping off`;
 //! - walls: `fix wall/gran … primitive type T xplane|yplane|zplane c` with the same model.
 //!
 //! LIGGGHTS uses the contact point at r − δ/2, like the engine (liggghts-lammps.md §6.3).
@@ -13,7 +15,8 @@ use super::{lammps_family as family, liggghts_biaxial, CaseWriter, ExternalCode}
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
-use engine::contact::normal::{HertzParams, LinearDamping};
+use engine::contact::friction::MindlinHistory;
+use engine::contact::normal::LinearDamping;
 use engine::contact::NormalModel;
 use engine::simulation::Scene;
 use std::fmt::Write;
@@ -59,9 +62,8 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
         scene.skin.unwrap_or(0.4 * r_max)
     );
     d.push_str("neigh_modify    delay 0 every 1 check yes\n");
-    let (kt, mu) = law
-        .sliding()
-        .map_or((0.0, 0.0), |t| (t.stiffness, t.mu_static));
+    let kt = law.sliding().map_or(0.0, |t| t.stiffness);
+    let mu = family::friction_coefficient(law);
     let mut options = String::new();
     let model = match law.normal {
         NormalModel::Linear(p) => {
@@ -83,20 +85,17 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
             }
             "hooke/stiffness"
         }
-        NormalModel::Hertz(HertzParams { restitution, .. }) => {
-            let e: Vec<f64> = (0..n)
-                .map(|k| match scene.compliances[k] {
-                    Some(c) if c > 0.0 => (1.0 - 0.09) / c,
-                    _ => 1.0e30,
-                })
-                .collect();
-            let nu = vec![0.3; n];
+        NormalModel::Hertz(hertz) => {
+            let (e, nu): (Vec<f64>, Vec<f64>) =
+                (0..n).map(|k| family::type_elastic(scene, k)).unzip();
             if e.iter().any(|&y| y > 1.0e9) {
                 // LIGGGHTS refuses E > 1 GPa in SI units unless told otherwise.
                 d.push_str("hard_particles  yes\n");
             }
             d += &per_type("p5", "youngsModulus", &e);
             d += &per_type("p6", "poissonsRatio", &nu);
+            // The restitution whose LIGGGHTS factor is the engine's (calibrated when clamped).
+            let restitution = hertz.liggghts_restitution();
             d += &per_pair("p7", "coefficientRestitution", n, |_, _| {
                 restitution.unwrap_or(1.0)
             });
@@ -106,7 +105,8 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
         _ => "unsupported",
     };
     d += &per_pair("p9", "coefficientFriction", n, |_, _| mu);
-    let tangential = if law.sliding().is_some() {
+    // With `model hertz` the history spring is Mindlin's, k_t = 8·G*·√(R*·δ).
+    let tangential = if law.tangential.is_some() {
         "history"
     } else {
         "no_history"
@@ -144,8 +144,13 @@ impl CaseWriter for Deck {
                  parametrisation)"
                     .into(),
             ),
-            // The deck writes ν = 0.3 and E = 0.91/compliance, which keeps each compliance.
-            NormalModel::Hertz(_) | NormalModel::Linear(_) => Ok(()),
+            NormalModel::Hertz(_) | NormalModel::Linear(_) => match built.scene.law.mindlin() {
+                Some(m) if m.history != MindlinHistory::Displacement => Err(
+                    "LIGGGHTS's Mindlin spring keeps the displacement (history = \"displacement\")"
+                        .into(),
+                ),
+                _ => Ok(()),
+            },
             other => Err(format!(
                 "the {} law is not mapped to LIGGGHTS",
                 other.name()

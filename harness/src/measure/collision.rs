@@ -79,6 +79,7 @@ fn stuck(
         stuck: true,
         tangential_speed_after: f64::NAN,
         spin_after: f64::NAN,
+        angular_momentum_balance: angular_momentum_balance(series, bodies)?,
     })
 }
 
@@ -91,6 +92,27 @@ fn kinetic_energy(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64
         e += 0.5 * m * v.norm_squared() + 0.5 * i * w.norm_squared();
     }
     Ok(e)
+}
+
+/// |L_end − L_0| / scale for two spheres (see `CollisionSummary::angular_momentum_balance`);
+/// NaN with a wall.
+fn angular_momentum_balance(series: &Series, bodies: &TwoBodies) -> Result<f64, String> {
+    if bodies.wall_normal.is_some() || series.rows.len() < 2 {
+        return Ok(f64::NAN);
+    }
+    let at = |row: usize| -> Result<(Vec3, f64), String> {
+        let (mut l, mut scale) = (Vec3::zeros(), 0.0);
+        for (b, (m, i)) in bodies.mass.iter().zip(&bodies.inertia).enumerate() {
+            let x = vec_at(series, row, names(&body(b + 1, 'x', false)))?;
+            let v = vec_at(series, row, names(&body(b + 1, 'v', true)))?;
+            let w = vec_at(series, row, names(&body(b + 1, 'w', true)))?;
+            l += *m * x.cross(&v) + *i * w;
+            scale += m * x.norm() * v.norm() + i * w.norm();
+        }
+        Ok((l, scale))
+    };
+    let ((l0, s0), (l1, s1)) = (at(0)?, at(series.rows.len() - 1)?);
+    Ok((l1 - l0).norm() / (s0 + s1))
 }
 
 /// The normal relative speed at a row, positive when approaching.
@@ -181,5 +203,6 @@ pub fn measure(series: &Series, bodies: &TwoBodies) -> Result<CollisionSummary, 
         stuck: false,
         tangential_speed_after: tangential_speed(series, bodies, after)?,
         spin_after: vec_at(series, after, names(&body(1, 'w', true)))?.norm(),
+        angular_momentum_balance: angular_momentum_balance(series, bodies)?,
     })
 }

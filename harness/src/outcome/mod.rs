@@ -278,6 +278,11 @@ pub mod nan {
     use serde::{Deserialize, Deserializer};
     use std::collections::BTreeMap;
 
+    /// NaN, for a field older summaries do not have.
+    pub fn missing() -> f64 {
+        f64::NAN
+    }
+
     pub fn or_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
         Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
     }

@@ -37,6 +37,15 @@ pub struct CollisionSummary {
     pub tangential_speed_after: f64,
     #[serde(deserialize_with = "super::nan::or_null")]
     pub spin_after: f64,
+    /// Two spheres (no wall): |L_end − L_0| over the scale Σ(m·|x|·|v| + I·|ω|) of the first
+    /// and last rows, with L = Σ(m·x × v + I·ω) about the origin. Contacts exert no external
+    /// torque, so only the torque arms' consistency with the forces can change it. NaN with a
+    /// wall.
+    #[serde(
+        default = "super::nan::missing",
+        deserialize_with = "super::nan::or_null"
+    )]
+    pub angular_momentum_balance: f64,
 }
 
 /// The summary of a bulk run.
@@ -180,6 +189,9 @@ impl Summary {
                 "max_overlap" => Some(c.max_overlap),
                 "max_normal_force" => Some(c.max_normal_force),
                 "kinetic_energy_ratio" => Some(c.kinetic_energy_after / c.kinetic_energy_before),
+                "tangential_speed_after" => Some(c.tangential_speed_after),
+                "spin_after" => Some(c.spin_after),
+                "angular_momentum_balance" => Some(c.angular_momentum_balance),
                 _ => None,
             };
         }
@@ -242,6 +254,7 @@ mod tests {
             stuck: false,
             tangential_speed_after: f64::NAN,
             spin_after: f64::NAN,
+            angular_momentum_balance: f64::NAN,
         };
         let mut s = Summary {
             case: "c".into(),

@@ -9,14 +9,24 @@
 //! | Luding, undamped | the four-phase closed form of [`super::luding`] |
 //!
 //! The kinetic-energy ratio after/before is e² for these central impacts without rotation.
+//!
+//! **Gross sliding** ([`gross_sliding`]): a sphere that hits a rigid wall obliquely, without
+//! spin, with a tangential speed large enough that its contact point slides throughout, gets
+//! the tangential impulse μ·J_n, J_n = m(1 + e)·V (rigid-body impulse relations; Maw, Barber &
+//! Fawcett 1976; Chung & Ooi 2011, test 6). The spin comes from the torque arm r − δ/2:
+//! I·ω = μ·(r·J_n − ½∫δ·f_n dt), and for the elastic Hertz law ∫δ·f_n dt = m∫δ̇² dt =
+//! 2m·V·δ_max·(2/5)·B(2/5, 3/2) (energy: δ̇² = V²(1 − (δ/δ_max)^{5/2})).
 //! Masses, radii and moduli are recomputed here from the case file, not taken from the engine.
 
 use super::hertz::HertzImpact;
-use super::linear_dashpot::{damping_for_restitution, LinearImpact};
+use super::linear_dashpot::{
+    clamped_damping_for_restitution, damping_for_restitution, LinearImpact,
+};
 use super::luding;
 use super::ode;
 use super::Reference;
 use crate::case::schema::CaseFile;
+use engine::contact::normal::calibrate::RestitutionRule;
 use engine::contact::normal::{HertzParams, LinearParams};
 use engine::contact::NormalModel;
 use engine::Vec3;
@@ -122,11 +132,72 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
     if !(p.speed > 0.0) {
         return Err("the bodies do not approach each other".into());
     }
+    if file.walls.is_empty() && !central(file) {
+        // Two spheres that meet off-centre slide past each other: the line of centres turns
+        // during the contact, so the central-impact closed forms do not hold (measured for
+        // mindlin/oblique-spheres-60-force: e 1.3 % below 1 in all four codes alike). What
+        // holds is the balance of angular momentum; the rest is checked against other codes.
+        return Ok(vec![reference(
+            "angular_momentum_balance",
+            0.0,
+            "conservation of angular momentum: a contact's torques balance the moment of its force",
+        )]);
+    }
     let mut refs = references_of_law(file, &p)?;
     if !central(file) {
         refs.retain(|r| r.quantity != "kinetic_energy_ratio");
     }
+    refs.extend(gross_sliding(file, &p));
     Ok(refs)
+}
+
+/// The tangential speed and spin after a gross-sliding impact of an elastic Hertz sphere on a
+/// rigid wall (see the module docs); nothing for any other case, or when the contact point
+/// would stop sliding: that needs v_t > (1 + 1/β)·μ·(1 + e)·V with β = I/(m·r²) = 2/5.
+pub fn gross_sliding(file: &CaseFile, p: &Pair) -> Vec<Reference> {
+    let ([a], [w]) = (file.particles.as_slice(), file.walls.as_slice()) else {
+        return Vec::new();
+    };
+    let elastic = matches!(
+        file.contact.normal,
+        NormalModel::Hertz(HertzParams {
+            restitution: None | Some(1.0),
+            ..
+        })
+    );
+    let mu = match (file.contact.sliding(), file.contact.mindlin()) {
+        (Some(t), _) if t.mu_dynamic() == t.mu_static => t.mu_static,
+        (_, Some(m)) if m.mu_dynamic() == m.mu_static => m.mu_static,
+        _ => return Vec::new(),
+    };
+    let (Some(e_star), true) = (p.effective_modulus, elastic) else {
+        return Vec::new();
+    };
+    if w.material.is_some() || Vec3::from(a.angular_velocity) != Vec3::zeros() {
+        return Vec::new();
+    }
+    let n = Vec3::from(w.normal).normalize();
+    let v = Vec3::from(a.velocity);
+    let v_t = (v - v.dot(&n) * n).norm();
+    let speed = p.speed;
+    let impulse_speed = mu * 2.0 * speed;
+    if v_t <= 3.5 * impulse_speed {
+        return Vec::new();
+    }
+    let h = HertzImpact {
+        effective_modulus: e_star,
+        reduced_radius: p.reduced_radius,
+        reduced_mass: p.reduced_mass,
+        speed,
+    };
+    let r = a.radius;
+    let b = super::gamma::beta(0.4, 1.5);
+    let spin = mu * speed * (5.0 * r - b * h.max_overlap()) / (r * r);
+    let src = "gross sliding: tangential impulse μ·J_n, torque arm r − δ/2 (Hertz δ(t) by energy)";
+    vec![
+        reference("tangential_speed_after", v_t - impulse_speed, src),
+        reference("spin_after", spin, src),
+    ]
 }
 
 fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String> {
@@ -138,9 +209,14 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
             damping,
             restitution,
             limit_force,
+            restitution_rule,
         }) => {
+            let realised = *restitution_rule == RestitutionRule::Realised;
             let gamma = match (damping, restitution) {
                 (Some(g), _) => *g,
+                (None, Some(e)) if *limit_force && realised => {
+                    clamped_damping_for_restitution(*stiffness, p.reduced_mass, *e)
+                }
                 (None, Some(e)) => damping_for_restitution(*stiffness, p.reduced_mass, *e),
                 (None, None) => 0.0,
             };
@@ -213,6 +289,7 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
         NormalModel::Hertz(HertzParams {
             restitution,
             limit_force,
+            restitution_rule,
         }) => {
             let e_star = p
                 .effective_modulus
@@ -236,16 +313,32 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
                 Some(e) => {
                     let l = e.ln();
                     let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
-                    let c = -2.0 * (5.0f64 / 6.0).sqrt() * beta;
                     let k = h.stiffness();
                     let m = p.reduced_mass;
                     let r = p.reduced_radius;
-                    let law = |d: f64, u: f64| {
-                        let sn = 2.0 * e_star * (r * d).sqrt();
-                        k * d.powf(1.5) + c * (sn * m).sqrt() * u
+                    let solve = |c: f64, steps: usize| {
+                        let law = |d: f64, u: f64| {
+                            let sn = 2.0 * e_star * (r * d).sqrt();
+                            k * d.powf(1.5) + c * (sn * m).sqrt() * u
+                        };
+                        ode::solve(m, p.speed, law, *limit_force, h.contact_duration(), steps)
                     };
-                    let s =
-                        ode::solve(m, p.speed, law, *limit_force, h.contact_duration(), 400_000);
+                    // LIGGGHTS's factor, exact without the clamp; with it, the factor whose
+                    // solution rebounds at e, by bisection on coarser solutions.
+                    let mut c = -2.0 * (5.0f64 / 6.0).sqrt() * beta;
+                    if *limit_force && *restitution_rule == RestitutionRule::Realised {
+                        let (mut lo, mut hi) = (c, 4.0 * c);
+                        for _ in 0..40 {
+                            let mid = 0.5 * (lo + hi);
+                            if solve(mid, 40_000).restitution > *e {
+                                lo = mid;
+                            } else {
+                                hi = mid;
+                            }
+                        }
+                        c = 0.5 * (lo + hi);
+                    }
+                    let s = solve(c, 400_000);
                     let src = "RK4 solution of the damped Hertz law, 4e5 steps per t_c";
                     refs.push(reference("restitution", s.restitution, src));
                     refs.push(reference("contact_duration", s.contact_duration, src));

@@ -26,6 +26,31 @@ pub fn damping_for_restitution(stiffness: f64, reduced_mass: f64, e: f64) -> f64
     -2.0 * l * (reduced_mass * stiffness).sqrt() / (std::f64::consts::PI.powi(2) + l * l).sqrt()
 }
 
+/// The damping that gives restitution e when forces are clamped at zero (the contact ends at
+/// f_n = 0): Schwager & Pöschel's e(γ) below, inverted by bisection over the underdamped range.
+pub fn clamped_damping_for_restitution(stiffness: f64, reduced_mass: f64, e: f64) -> f64 {
+    let critical = 2.0 * (reduced_mass * stiffness).sqrt();
+    let e_of = |damping: f64| {
+        LinearImpact {
+            stiffness,
+            damping,
+            reduced_mass,
+            speed: 1.0,
+        }
+        .force_zero_restitution()
+    };
+    let (mut lo, mut hi) = (0.0, critical * (1.0 - 1e-12));
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if e_of(mid) > e {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 impl LinearImpact {
     pub fn omega0(&self) -> f64 {
         (self.stiffness / self.reduced_mass).sqrt()

@@ -1,5 +1,5 @@
-//! Friction parts: sliding, rolling and torsion resistance, each a [`FrictionPart`], and the
-//! Coulomb spring they share ([`coulomb_spring`]).
+//! Friction parts: sliding (linear, or Hertz–Mindlin in [`mindlin`]), rolling and torsion
+//! resistance, each a [`FrictionPart`], and the Coulomb spring they share ([`coulomb_spring`]).
 //!
 //! A part adds its force and torques to a contact from the contact kinematics and the normal
 //! load (see [`crate::contact::normal::NormalForce::friction_load`]). [`Off`] is the part that
@@ -8,11 +8,13 @@
 //! when off (see [`crate::contact::select`] for which parts are chosen which way).
 
 pub mod coulomb_spring;
+pub mod mindlin;
 pub mod rolling;
 pub mod sliding;
 pub mod torsion;
 
 pub use coulomb_spring::{CoulombParams, CoulombSpring, SpringState};
+pub use mindlin::{MindlinFriction, MindlinHistory, MindlinParams};
 pub use rolling::RollingResistance;
 pub use sliding::SlidingFriction;
 pub use torsion::TorsionResistance;

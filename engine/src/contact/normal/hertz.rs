@@ -8,17 +8,20 @@
 //!   γ = −2·√(5/6)·β·√(S_n·m*), with β = ln e / √(ln² e + π²) and S_n = 2·E*·√(R*·δ).
 //!
 //! The damping grows as δ^{1/4}, so the restitution does not depend on the impact speed; it is
-//! close to, but not exactly, the target e. Sources: Johnson, Contact Mechanics (1985) §4 for the
+//! the target e for a free contact. With `limit_force` the contact ends at f_n = 0 and the
+//! factor that realises e is found numerically ([`super::calibrate`]: 0.46607 for e = 0.5,
+//! where LIGGGHTS's formula realises 0.5503; `restitution_rule = "unclamped"` keeps it). Sources: Johnson, Contact Mechanics (1985) §4 for the
 //! elastic law; LIGGGHTS `normal_model_hertz.h` and Tsuji et al. (1992) for the damping;
 //! physics.md §1 and §4.3–4.4, liggghts-lammps.md §4.2.
 
+use super::calibrate::{self, RestitutionRule};
 use super::{NormalForce, NormalParams};
 use crate::contact::context::ContactContext;
 use crate::contact::param::{self, ParamError};
 use crate::contact::real::Real;
 use crate::contact::PairProperties;
 use crate::dimension::Dimension;
-use crate::material::ModulusTable;
+use crate::material::{Elastic, ModulusTable};
 use serde::Deserialize;
 
 /// `[contact.normal] model = "hertz"`; E and ν come from the materials.
@@ -30,6 +33,40 @@ pub struct HertzParams {
     /// Clamp the normal force at zero.
     #[serde(default)]
     pub limit_force: bool,
+    /// Whether `restitution` is the realised e (default) or LIGGGHTS's formula.
+    #[serde(default)]
+    pub restitution_rule: RestitutionRule,
+}
+
+impl HertzParams {
+    /// c in γ = c·√(m*·S_n) for the target restitution, with the clamp and the rule
+    /// ([`super::calibrate`]); 0 for the elastic law.
+    pub fn damping_factor(&self) -> f64 {
+        match self.restitution {
+            Some(e) if e < 1.0 => {
+                calibrate::hertz_damping_factor(e, self.limit_force, self.restitution_rule)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// The restitution to give a code that applies LIGGGHTS's formula (LIGGGHTS, LAMMPS through
+    /// its Tsuji translation) for this law's damping: the case's own, unless the clamp calls for
+    /// a calibrated factor.
+    pub fn liggghts_restitution(&self) -> Option<f64> {
+        match self.restitution {
+            Some(e)
+                if e < 1.0
+                    && self.limit_force
+                    && self.restitution_rule == RestitutionRule::Realised =>
+            {
+                Some(calibrate::liggghts_restitution_of_factor(
+                    self.damping_factor(),
+                ))
+            }
+            other => other,
+        }
+    }
 }
 
 impl NormalParams for HertzParams {
@@ -57,12 +94,12 @@ impl NormalParams for HertzParams {
         }
     }
 
-    fn build<S: Real>(&self, compliances: &[Option<f64>]) -> Result<Hertz<S>, String> {
-        let known = compliances
+    fn build<S: Real>(&self, elastic: &[Option<Elastic>]) -> Result<Hertz<S>, String> {
+        let known = elastic
             .iter()
             .enumerate()
             .map(|(k, c)| {
-                c.ok_or_else(|| {
+                c.map(|c| c.compliance()).ok_or_else(|| {
                     format!(
                         "the Hertz law needs Young's modulus and Poisson ratio for contact \
                          partner {k}"
@@ -71,9 +108,9 @@ impl NormalParams for HertzParams {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let moduli = ModulusTable::from_compliances(&known);
-        Ok(match self.restitution {
-            Some(e) => Hertz::with_restitution(moduli, e),
-            None => Hertz::elastic(moduli),
+        Ok(Hertz {
+            moduli,
+            damping_factor: S::of(self.damping_factor()),
         })
     }
 }
@@ -96,13 +133,11 @@ impl<S: Real> Hertz<S> {
         }
     }
 
-    /// The Hertz law damped to the restitution e ∈ (0, 1].
+    /// The Hertz law damped to the restitution e ∈ (0, 1] of a free contact (LIGGGHTS's factor).
     pub fn with_restitution(moduli: ModulusTable, restitution: f64) -> Self {
-        let l = restitution.ln();
-        let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
         Hertz {
             moduli,
-            damping_factor: S::of(-2.0 * (5.0f64 / 6.0).sqrt() * beta),
+            damping_factor: S::of(calibrate::hertz_liggghts_factor(restitution)),
         }
     }
 }
@@ -187,9 +222,14 @@ mod tests {
         let p = HertzParams {
             restitution: None,
             limit_force: false,
+            restitution_rule: crate::contact::normal::calibrate::RestitutionRule::Realised,
         };
-        assert!(p.build::<f64>(&[Some(1e-8), Some(0.0)]).is_ok());
-        let e = p.build::<f64>(&[Some(1e-8), None]).err().unwrap();
+        let glass = Elastic {
+            youngs_modulus: 5.0e7,
+            poisson_ratio: 0.3,
+        };
+        assert!(p.build::<f64>(&[Some(glass), Some(Elastic::RIGID)]).is_ok());
+        let e = p.build::<f64>(&[Some(glass), None]).err().unwrap();
         assert!(e.contains("partner 1"), "{e}");
         assert!(p.check_dimension(Dimension::Two).is_err());
         assert!(p.check_dimension(Dimension::Three).is_ok());

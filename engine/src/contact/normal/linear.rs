@@ -9,9 +9,12 @@
 //!
 //! With η = γ/(2m*), ω0² = k/m* and ω = √(ω0² − η²) the contact lasts t_c = π/ω and the
 //! restitution is e = exp(−η·t_c), as long as the contact is taken to end at δ = 0 (attractive
-//! forces allowed). Source: Luding, EJECE 12 (2008) 785, §2; MercuryDPM
+//! forces allowed). With `limit_force` the contact ends at f_n = 0, and the damping that
+//! realises e is larger ([`super::calibrate`]; `restitution_rule = "unclamped"` keeps the
+//! formula above, LIGGGHTS's convention). Source: Luding, EJECE 12 (2008) 785, §2; MercuryDPM
 //! `LinearViscoelasticNormalSpecies`; physics.md §2.2 and §4.1.
 
+use super::calibrate::{self, RestitutionRule};
 use super::{NormalForce, NormalParams};
 use crate::contact::context::ContactContext;
 use crate::contact::param::{self, ParamError};
@@ -32,6 +35,9 @@ pub struct LinearParams {
     /// Clamp the normal force at zero.
     #[serde(default)]
     pub limit_force: bool,
+    /// Whether `restitution` is the realised e (default) or the free contact's formula.
+    #[serde(default)]
+    pub restitution_rule: RestitutionRule,
 }
 
 /// How the linear law's dashpot is given.
@@ -41,16 +47,25 @@ pub enum LinearDamping {
     None,
     /// γ [kg/s] for every pair.
     Absolute(f64),
-    /// γ calibrated per pair to this restitution.
-    Restitution(f64),
+    /// γ = c·√(m*·k) per pair, with this c: calibrated to the case's restitution (with its
+    /// clamp and rule, [`LinearParams::restitution_factor`]).
+    Calibrated(f64),
 }
 
 impl LinearParams {
+    /// c in γ = c·√(m*·k) for the target restitution, with the clamp and the rule
+    /// ([`super::calibrate`]); 0 without a target.
+    pub fn restitution_factor(&self) -> f64 {
+        self.restitution.map_or(0.0, |e| {
+            calibrate::linear_factor(e, self.limit_force, self.restitution_rule)
+        })
+    }
+
     /// The dashpot as given.
     pub fn damping_kind(&self) -> LinearDamping {
         match (self.damping, self.restitution) {
             (Some(g), _) => LinearDamping::Absolute(g),
-            (None, Some(e)) => LinearDamping::Restitution(e),
+            (None, Some(_)) => LinearDamping::Calibrated(self.restitution_factor()),
             (None, None) => LinearDamping::None,
         }
     }
@@ -77,13 +92,14 @@ impl NormalParams for LinearParams {
         self.limit_force
     }
 
-    fn build<S: Real>(&self, _: &[Option<f64>]) -> Result<LinearSpringDashpot<S>, String> {
+    fn build<S: Real>(
+        &self,
+        _: &[Option<crate::material::Elastic>],
+    ) -> Result<LinearSpringDashpot<S>, String> {
         Ok(match self.damping_kind() {
             LinearDamping::None => LinearSpringDashpot::with_damping(self.stiffness, 0.0),
             LinearDamping::Absolute(g) => LinearSpringDashpot::with_damping(self.stiffness, g),
-            LinearDamping::Restitution(e) => {
-                LinearSpringDashpot::with_restitution(self.stiffness, e)
-            }
+            LinearDamping::Calibrated(c) => LinearSpringDashpot::with_factor(self.stiffness, c),
         })
     }
 }
@@ -109,12 +125,18 @@ impl<S: Real> LinearSpringDashpot<S> {
         }
     }
 
-    /// A law whose damping is calibrated per pair to the restitution e ∈ (0, 1].
+    /// A law whose damping is calibrated per pair to the restitution e ∈ (0, 1] of a free
+    /// contact (one that ends at δ = 0).
     pub fn with_restitution(stiffness: f64, restitution: f64) -> Self {
+        Self::with_factor(stiffness, restitution_damping_factor(restitution))
+    }
+
+    /// A law with γ = c·√(m*·k) per pair.
+    pub fn with_factor(stiffness: f64, factor: f64) -> Self {
         LinearSpringDashpot {
             stiffness: S::of(stiffness),
             absolute_damping: S::of(0.0),
-            restitution_factor: S::of(restitution_damping_factor(restitution)),
+            restitution_factor: S::of(factor),
         }
     }
 
@@ -210,9 +232,13 @@ mod tests {
             damping: None,
             restitution: Some(0.5),
             limit_force: false,
+            restitution_rule: crate::contact::normal::calibrate::RestitutionRule::Realised,
         };
         assert!(ok.validate().is_ok());
-        assert_eq!(ok.damping_kind(), LinearDamping::Restitution(0.5));
+        assert_eq!(
+            ok.damping_kind(),
+            LinearDamping::Calibrated(restitution_damping_factor(0.5))
+        );
         let both = LinearParams {
             damping: Some(0.1),
             ..ok

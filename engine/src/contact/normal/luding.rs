@@ -88,7 +88,10 @@ impl NormalParams for LudingParams {
         self.limit_force
     }
 
-    fn build<S: Real>(&self, _: &[Option<f64>]) -> Result<LudingHysteretic<S>, String> {
+    fn build<S: Real>(
+        &self,
+        _: &[Option<crate::material::Elastic>],
+    ) -> Result<LudingHysteretic<S>, String> {
         Ok(LudingHysteretic::new(self))
     }
 }

@@ -8,6 +8,7 @@
 //! (with `validate()`, implementing [`NormalParams`]), and the law itself (implementing
 //! [`NormalForce`]). [`crate::contact::select`] registers the laws a scene can name.
 
+pub mod calibrate;
 pub mod hertz;
 pub mod linear;
 pub mod luding;
@@ -21,6 +22,7 @@ use super::param::ParamError;
 use super::real::Real;
 use super::PairProperties;
 use crate::dimension::Dimension;
+use crate::material::Elastic;
 use nalgebra::ComplexField;
 
 /// A normal force law, evaluated in the floating-point type `Real` (f64 or f32).
@@ -93,7 +95,7 @@ pub trait NormalParams {
         Ok(())
     }
 
-    /// The law, for contact partners with these elastic compliances (1 − ν²)/E: the materials,
-    /// then the walls (0 for a rigid wall; `None` where a material gives no E or ν).
-    fn build<S: Real>(&self, compliances: &[Option<f64>]) -> Result<Self::Law<S>, String>;
+    /// The law, for contact partners with these elastic constants: the materials, then the
+    /// walls ([`Elastic::RIGID`] for a rigid wall; `None` where a material gives no E or ν).
+    fn build<S: Real>(&self, elastic: &[Option<Elastic>]) -> Result<Self::Law<S>, String>;
 }

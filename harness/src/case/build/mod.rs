@@ -34,6 +34,9 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
             "max_overlap",
             "max_normal_force",
             "kinetic_energy_ratio",
+            "tangential_speed_after",
+            "spin_after",
+            "angular_momentum_balance",
         ],
         CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step"],
         CaseKind::Loop => &["loop_force_error"],
@@ -182,8 +185,8 @@ impl<'a> Materials<'a> {
         })
     }
 
-    /// The elastic compliance (1 − ν²)/E of each material, where it has E and ν.
-    fn compliances(&self) -> Vec<Option<f64>> {
+    /// The elastic constants of each material, where it has E and ν.
+    fn elastic(&self) -> Vec<Option<engine::material::Elastic>> {
         self.case
             .file
             .materials
@@ -195,7 +198,7 @@ impl<'a> Materials<'a> {
                     youngs_modulus: m.youngs_modulus,
                     poisson_ratio: m.poisson_ratio,
                 }
-                .compliance()
+                .elastic()
             })
             .collect()
     }
@@ -272,7 +275,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         origins,
         packing,
     } = particles::build(case, &materials, dimension)?;
-    let (walls, compliances) = walls::build(case, &materials, packing.as_ref(), dimension)?;
+    let (walls, elastic) = walls::build(case, &materials, packing.as_ref(), dimension)?;
     let wall_controls = walls::controls(case, &walls, dimension)?;
     check_kind(case, &particles, &walls)?;
     particles::check_initial_overlaps(case, &particles, &walls, &origins)?;
@@ -286,7 +289,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         walls,
         wall_controls,
         dimension,
-        compliances,
+        elastic,
         gravity,
         dt: f.time.dt,
         steps,
@@ -331,7 +334,7 @@ fn check_law(case: &Case, dimension: Dimension) -> Result<(), CaseError> {
     law.normal
         .check_dimension(dimension)
         .map_err(|e| CaseError::new(path, "contact.normal.model", e))?;
-    if law.normal.needs_moduli() {
+    if law.needs_moduli() {
         for (k, m) in f.materials.iter().enumerate() {
             for (value, name) in [
                 (m.youngs_modulus, "youngs_modulus"),
@@ -343,7 +346,11 @@ fn check_law(case: &Case, dimension: Dimension) -> Result<(), CaseError> {
                         format!("material[{k}].{name}"),
                         format!(
                             "missing: the {} law needs `{name}` for material `{}`",
-                            law.normal.name(),
+                            if law.normal.needs_moduli() {
+                                law.normal.name()
+                            } else {
+                                "mindlin"
+                            },
                             m.name
                         ),
                     ));

@@ -6,22 +6,23 @@ use crate::case::load::{Case, CaseError};
 use crate::case::packing::Packing;
 use crate::case::schema::{StrainProfile, WallControlSpec};
 use engine::dimension::Dimension;
+use engine::material::Elastic;
 use engine::wall::{PlaneWall, Pressure, StressControl, WallArea, WallControl, WallMotion};
 use engine::Vec3;
 
-/// The walls, and the elastic compliance of every contact partner: the materials, then one
-/// per wall (0 for a rigid wall).
+/// The walls, and the elastic constants of every contact partner: the materials, then one
+/// per wall (rigid, or the wall's material).
 pub(super) fn build(
     case: &Case,
     materials: &Materials<'_>,
     packing: Option<&Packing>,
     dimension: Dimension,
-) -> Result<(Vec<PlaneWall>, Vec<Option<f64>>), CaseError> {
+) -> Result<(Vec<PlaneWall>, Vec<Option<Elastic>>), CaseError> {
     let f = &case.file;
     let path = &case.path;
     let lookup = |field: String, name: &str| materials.lookup(field, name);
     let mut walls = Vec::new();
-    let mut compliances = materials.compliances();
+    let mut elastic = materials.elastic();
     for (k, w) in f.walls.iter().enumerate() {
         let point = match (&w.point, packing) {
             (Some(p), _) => finite3(case, &format!("wall[{k}].point"), p)?,
@@ -52,9 +53,9 @@ pub(super) fn build(
                 "expected a non-zero normal",
             )
         })?;
-        compliances.push(match &w.material {
-            None => Some(0.0),
-            Some(name) => compliances[lookup(format!("wall[{k}].material"), name)?],
+        elastic.push(match &w.material {
+            None => Some(Elastic::RIGID),
+            Some(name) => elastic[lookup(format!("wall[{k}].material"), name)?],
         });
         if dimension == Dimension::Two && wall.normal.y != 0.0 {
             return Err(CaseError::new(
@@ -66,7 +67,7 @@ pub(super) fn build(
         wall.frictionless = w.frictionless;
         walls.push(wall);
     }
-    Ok((walls, compliances))
+    Ok((walls, elastic))
 }
 
 /// The index of the wall opposite wall k: the one whose normal is antiparallel to k's.
