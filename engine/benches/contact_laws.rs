@@ -121,6 +121,7 @@ fn laws(c: &mut Criterion) {
             rolling: Off,
             torsion: Off,
             non_negative: false,
+            compressive_load: false,
         },
     );
     bench_law(
@@ -132,6 +133,7 @@ fn laws(c: &mut Criterion) {
             rolling: Off,
             torsion: Off,
             non_negative: true,
+            compressive_load: false,
         },
     );
     bench_law(
@@ -143,6 +145,7 @@ fn laws(c: &mut Criterion) {
             rolling: None::<RollingResistance<f64>>,
             torsion: None::<TorsionResistance<f64>>,
             non_negative: false,
+            compressive_load: false,
         },
     );
     let rolling = RollingResistance {
@@ -160,6 +163,7 @@ fn laws(c: &mut Criterion) {
             rolling: Some(rolling),
             torsion: Some(torsion),
             non_negative: false,
+            compressive_load: false,
         },
     );
     bench_law(
@@ -171,6 +175,7 @@ fn laws(c: &mut Criterion) {
             rolling,
             torsion,
             non_negative: false,
+            compressive_load: false,
         },
     );
     bench_law(
@@ -182,6 +187,7 @@ fn laws(c: &mut Criterion) {
             rolling: Some(rolling),
             torsion: None::<TorsionResistance<f64>>,
             non_negative: false,
+            compressive_load: false,
         },
     );
     bench_law(
@@ -193,6 +199,7 @@ fn laws(c: &mut Criterion) {
             rolling,
             torsion: Off,
             non_negative: false,
+            compressive_load: false,
         },
     );
     // The same laws in f32 (the kinematics rounded in, the forces widened out, as in a run).
@@ -208,6 +215,7 @@ fn laws(c: &mut Criterion) {
             rolling: Off,
             torsion: Off,
             non_negative: false,
+            compressive_load: false,
         },
     );
     bench_law(
@@ -223,6 +231,7 @@ fn laws(c: &mut Criterion) {
                 spring: spring::<f32>(100.0, 0.1),
             }),
             non_negative: false,
+            compressive_load: false,
         },
     );
 }

@@ -82,6 +82,7 @@
 //!     rolling: Off,
 //!     torsion: Off,
 //!     non_negative: false,
+//!     compressive_load: false,
 //! };
 //!
 //! let mut particles = ParticleState::default();

@@ -77,6 +77,7 @@ fn scene(steps: u64) -> Scene {
                 mu_dynamic: None,
             }),
             torsion: None,
+            friction_load: Default::default(),
         },
         skin: None,
         max_overlap_fraction: 0.5,

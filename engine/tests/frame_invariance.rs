@@ -43,6 +43,7 @@ fn full_spec() -> LawSpec {
         tangential: Some(TangentialModel::Sliding(spring(300.0, 0.5))),
         rolling: Some(spring(100.0, 0.1)),
         torsion: Some(spring(100.0, 0.1)),
+        friction_load: Default::default(),
     }
 }
 
@@ -186,6 +187,7 @@ fn rigid_rotation_builds_no_friction() {
             spring: spring(100.0, 0.1).spring(),
         },
         non_negative: false,
+        compressive_load: false,
     };
     let step = StepContext::at(0.0, DT);
     let context = ContactContext {

@@ -89,6 +89,9 @@ pub struct ContactLaw<N, T = Off, R = Off, O = Off> {
     pub torsion: O,
     /// Clamp the total normal force at zero.
     pub non_negative: bool,
+    /// Load the Coulomb limits with the compressive part of the normal load only, instead of
+    /// its magnitude ([`crate::contact::select::FrictionLoad`]).
+    pub compressive_load: bool,
 }
 
 impl<N> ContactLaw<N> {
@@ -100,6 +103,7 @@ impl<N> ContactLaw<N> {
             rolling: Off,
             torsion: Off,
             non_negative: false,
+            compressive_load: false,
         }
     }
 }
@@ -147,7 +151,16 @@ where
         let input = FrictionInput {
             kin: &kin,
             pair: &pair,
-            load: self.normal.friction_load(f_n, kin.overlap),
+            load: {
+                let base = self.normal.friction_base(f_n, kin.overlap);
+                if !self.compressive_load {
+                    nalgebra::ComplexField::abs(base)
+                } else if base > zero {
+                    base
+                } else {
+                    zero
+                }
+            },
             dt: N::Real::of(context.dt()),
             context,
         };
@@ -212,6 +225,7 @@ mod tests {
         let free = ContactLaw::normal_only(normal).evaluate(&kin, &pair(), &ctx, &mut h);
         let clamped = ContactLaw {
             non_negative: true,
+            compressive_load: false,
             ..ContactLaw::normal_only(normal)
         };
         let c = clamped.evaluate(&kin, &pair(), &ctx, &mut h);
@@ -224,6 +238,51 @@ mod tests {
         let r = clamped.evaluate(&pushing, &pair(), &ctx, &mut h);
         assert_eq!(r.normal_force, 0.01);
         assert_eq!(r.force_on_a, Vec3::new(-0.01, 0.0, 0.0));
+    }
+
+    /// While an unclamped dashpot pulls (f_n < 0), the magnitude load keeps friction on and
+    /// the compressive load switches it off.
+    #[test]
+    fn a_pulling_contact_has_friction_only_under_the_magnitude_load() {
+        let law = |compressive_load| ContactLaw {
+            normal: LinearSpringDashpot::<f64>::with_damping(1000.0, 1.0),
+            sliding: SlidingFriction {
+                spring: CoulombParams {
+                    stiffness: 100.0,
+                    damping: 0.0,
+                    mu_static: 0.5,
+                    mu_dynamic: None,
+                }
+                .spring(),
+            },
+            rolling: Off,
+            torsion: Off,
+            non_negative: false,
+            compressive_load,
+        };
+        let z = Vec3::zeros();
+        let (xa, xb) = (z, Vec3::new(9.9e-4, 0.0, 0.0));
+        let (va, vb) = (Vec3::new(-1.0, 0.1, 0.0), z);
+        let kin = sphere_sphere(
+            BodyState::new(&xa, &va, &z, 5.0e-4),
+            BodyState::new(&xb, &vb, &z, 5.0e-4),
+            0.0,
+        )
+        .unwrap();
+        let step = StepContext::at(0.0, 1e-3);
+        let ctx = ContactContext {
+            step: &step,
+            a: 0,
+            b: Some(1),
+        };
+        let tangential = |f: ContactForce| (f.force_on_a - kin.normal * -f.normal_force).norm();
+        let magnitude = law(false).evaluate(&kin, &pair(), &ctx, &mut ContactHistory::default());
+        let compressive = law(true).evaluate(&kin, &pair(), &ctx, &mut ContactHistory::default());
+        assert!(magnitude.normal_force < 0.0);
+        // Sticking under μ·|f_n| = 0.495 N: the spring's k·v_t·Δt = 0.01 N.
+        assert!((tangential(magnitude) - 0.01).abs() < 1e-12);
+        assert_eq!(tangential(compressive), 0.0);
+        assert_eq!(compressive.normal_force, magnitude.normal_force);
     }
 
     /// Evaluating a pair as (b, a) with the history swapped gives the force on a negated and
@@ -252,6 +311,7 @@ mod tests {
                 spring: spring(100.0, 0.1),
             },
             non_negative: false,
+            compressive_load: false,
         };
         let step = StepContext::at(0.0, 1e-5);
         let ab = ContactContext {

@@ -24,4 +24,4 @@ pub use context::{ContactContext, StepContext};
 pub use geometry::{ContactKinematics, PairProperties};
 pub use law::{ContactForce, ContactHistory, ContactLaw, Law};
 pub use param::ParamError;
-pub use select::{with_law, LawSpec, LawVisitor, NormalModel, TangentialModel};
+pub use select::{with_law, FrictionLoad, LawSpec, LawVisitor, NormalModel, TangentialModel};

@@ -111,6 +111,21 @@ impl TangentialModel {
     }
 }
 
+/// `[contact] friction_load`: what normal load the Coulomb limits of the friction parts take.
+///
+/// A dashpot that is not clamped pulls at the end of a contact (f_n < 0), and LIGGGHTS and
+/// LAMMPS still load the friction limits with |f_n| then: the contact resists sliding while it
+/// separates. `Compressive` takes max(f_n, 0) instead (for Luding's law, of f_n + kc·δ).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum FrictionLoad {
+    /// |f_n| (LIGGGHTS, LAMMPS).
+    #[default]
+    Magnitude,
+    /// max(f_n, 0): no friction while the dashpot pulls.
+    Compressive,
+}
+
 /// `[contact]`: the parts of a scene's contact law; a part left out is off.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -119,6 +134,9 @@ pub struct LawSpec {
     pub tangential: Option<TangentialModel>,
     pub rolling: Option<CoulombParams>,
     pub torsion: Option<CoulombParams>,
+    /// The normal load of the friction limits.
+    #[serde(default)]
+    pub friction_load: FrictionLoad,
 }
 
 impl LawSpec {
@@ -129,6 +147,7 @@ impl LawSpec {
             tangential: None,
             rolling: None,
             torsion: None,
+            friction_load: FrictionLoad::Magnitude,
         }
     }
 
@@ -233,6 +252,7 @@ where
     T: FrictionPart<N::Real> + 'static,
 {
     let non_negative = spec.normal.limit_force();
+    let compressive_load = spec.friction_load == FrictionLoad::Compressive;
     let rolling = |p: CoulombParams| RollingResistance {
         spring: p.spring::<N::Real>(),
     };
@@ -244,6 +264,7 @@ where
                 rolling: Off,
                 torsion: Off,
                 non_negative,
+                compressive_load,
             })
         }
         (Some(r), None) => {
@@ -253,6 +274,7 @@ where
                 rolling: rolling(r),
                 torsion: Off,
                 non_negative,
+                compressive_load,
             })
         }
         _ => {}
@@ -282,6 +304,7 @@ where
             .torsion
             .map(|p| TorsionResistance { spring: spring(p) }),
         non_negative: spec.normal.limit_force(),
+        compressive_load: spec.friction_load == FrictionLoad::Compressive,
     })
 }
 

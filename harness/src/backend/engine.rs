@@ -9,6 +9,7 @@ use crate::measure::collision::{self, TwoBodies};
 use crate::measure::motion;
 use crate::outcome::{BulkSummary, Failure, Phases, Summary};
 use crate::series::{Series, SeriesWriter};
+use engine::contact::NormalModel;
 use engine::observe::{Body, Observer, StepView};
 use engine::simulation::{self, RunError};
 use engine::Vec3;
@@ -166,6 +167,20 @@ impl Observer for Recorder {
                 p.set_position(view.step);
             }
         }
+    }
+}
+
+/// The restitution a law's dashpot is calibrated to realise, if any.
+fn restitution_target(normal: &NormalModel) -> Option<f64> {
+    use engine::contact::normal::calibrate::RestitutionRule::Realised;
+    match normal {
+        NormalModel::Linear(p) if p.damping.is_none() && p.restitution_rule == Realised => {
+            p.restitution.filter(|e| *e < 1.0)
+        }
+        NormalModel::Hertz(p) if p.restitution_rule == Realised => {
+            p.restitution.filter(|e| *e < 1.0)
+        }
+        _ => None,
     }
 }
 
@@ -427,6 +442,7 @@ pub fn summarize(
         kind,
         model: case.file.contact.normal.name().into(),
         limit_force: case.file.contact.normal.limit_force(),
+        restitution_target: restitution_target(&case.file.contact.normal),
         dt: scene.dt,
         steps: scene.steps,
         particles: n,

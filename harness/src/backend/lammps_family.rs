@@ -10,7 +10,7 @@ use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
 use engine::contact::normal::LinearDamping;
-use engine::contact::{LawSpec, NormalModel, TangentialModel};
+use engine::contact::{FrictionLoad, LawSpec, NormalModel, TangentialModel};
 use engine::simulation::Scene;
 use engine::Vec3;
 use std::fmt::Write;
@@ -31,6 +31,18 @@ pub const LOOPS_ENGINE_ONLY: &str = "prescribed-overlap loops are engine-only";
 /// Why a code runs no motion case yet.
 pub const MOTION_NOT_MAPPED: &str = "motion cases are not mapped to this code yet";
 
+/// Why a code cannot load friction with the compressive normal force only.
+pub const COMPRESSIVE_LOAD: &str =
+    "the code loads friction with |f_n|, also while an unclamped dashpot pulls \
+     (friction_load = \"compressive\" needs limit_force = true here)";
+
+/// Whether the law's friction load maps onto |f_n|: it does unless the load is compressive-only
+/// and the force may turn negative (with the force clamped the two are the same).
+pub fn compressive_load_maps(law: &LawSpec) -> bool {
+    let friction = law.tangential.is_some() || law.rolling.is_some() || law.torsion.is_some();
+    law.friction_load == FrictionLoad::Magnitude || law.normal.limit_force() || !friction
+}
+
 /// The representability checks LIGGGHTS and LAMMPS share (YADE too, but for its friction).
 pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
     let law = &built.scene.law;
@@ -39,6 +51,9 @@ pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
     }
     if law.rolling.is_some() || law.torsion.is_some() {
         return Err("Luding's rolling and torsion springs are not mapped to this code".into());
+    }
+    if !compressive_load_maps(law) {
+        return Err(COMPRESSIVE_LOAD.into());
     }
     match law.tangential {
         None | Some(TangentialModel::Sliding(_)) => {}

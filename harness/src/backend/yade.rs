@@ -215,6 +215,9 @@ pub fn supports_friction(built: &BuiltCase) -> Result<(), String> {
     if law.rolling.is_some() || law.torsion.is_some() {
         return Err("YADE's Luding law has no rolling or torsion resistance".into());
     }
+    if !family::compressive_load_maps(law) {
+        return Err(family::COMPRESSIVE_LOAD.into());
+    }
     match law.tangential {
         None => {}
         Some(TangentialModel::Sliding(t)) if t.mu_static != t.mu_dynamic() || t.damping != 0.0 => {

@@ -84,6 +84,10 @@ pub struct Summary {
     pub kind: CaseKind,
     pub model: String,
     pub limit_force: bool,
+    /// The restitution the case asks the dashpot to realise (a linear or Hertz law with a
+    /// target e < 1 and the default rule); none otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restitution_target: Option<f64>,
     pub dt: f64,
     pub steps: u64,
     pub particles: usize,
@@ -118,6 +122,8 @@ struct SummaryFile {
     kind: CaseKind,
     model: String,
     limit_force: bool,
+    #[serde(default)]
+    restitution_target: Option<f64>,
     dt: f64,
     steps: u64,
     particles: usize,
@@ -159,6 +165,7 @@ impl TryFrom<SummaryFile> for Summary {
             kind: f.kind,
             model: f.model,
             limit_force: f.limit_force,
+            restitution_target: f.restitution_target,
             dt: f.dt,
             steps: f.steps,
             particles: f.particles,
@@ -262,6 +269,7 @@ mod tests {
             kind: CaseKind::Collision,
             model: "linear".into(),
             limit_force: false,
+            restitution_target: None,
             dt: 1e-7,
             steps: 10,
             particles: 2,

@@ -5,7 +5,7 @@
 use super::input::{cheapest, Run};
 use super::page::{esc, Cell, Page};
 use super::plot::{code_colour, stem, CaseFigures, HEIGHT, WIDTH};
-use crate::outcome::{BenchReport, BenchSuite, CaseStatus, Check, CodeStatus};
+use crate::outcome::{BenchReport, BenchSuite, CaseStatus, CaseVerdict, Check, CodeStatus};
 
 /// A code's colour as CSS (the first word of `who`: "lammps vs engine" is LAMMPS's).
 pub fn colour(who: &str) -> String {
@@ -158,6 +158,56 @@ pub fn bench_suite(page: &mut Page, suite: &BenchSuite) {
     }
 }
 
+/// Requested against realised restitution: every case whose dashpot is calibrated to a target
+/// e, in every code that ran it.
+fn restitution_table(page: &mut Page, cases: &[CaseVerdict], codes: &[&str]) {
+    let rows: Vec<Vec<Cell>> = cases
+        .iter()
+        .filter_map(|case| {
+            let s = case.summary.as_ref()?;
+            let target = s.restitution_target?;
+            let realised =
+                |s: &crate::outcome::Summary| s.collision.as_ref().map(|c| c.restitution);
+            let engine = realised(s)?;
+            let mut worst = (engine / target - 1.0).abs();
+            let mut row = vec![
+                Cell::link(&case.name, &stem(&case.name)),
+                Cell::text(&s.model),
+                Cell::text(if s.limit_force { "f_n = 0" } else { "δ = 0" }),
+                Cell::text(&format!("{target}")),
+                Cell::text(&format!("{engine:.5}")),
+            ];
+            for code in codes {
+                let e = case
+                    .codes
+                    .iter()
+                    .find(|r| r.code == *code)
+                    .and_then(|r| r.summary.as_ref())
+                    .and_then(realised);
+                if let Some(e) = e {
+                    worst = worst.max((e / target - 1.0).abs());
+                }
+                row.push(Cell::text(&e.map_or("–".into(), |e| format!("{e:.5}"))));
+            }
+            row.push(Cell::text(&format!("{:.1e}", worst)));
+            Some(row)
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    let mut header = vec!["case", "law", "contact ends at", "requested e", "engine"];
+    header.extend(codes);
+    header.push("largest |e/e_req − 1|");
+    page.heading("Restitution: requested against realised")
+        .paragraph(
+            "Every collision whose dashpot is calibrated to a restitution (restitution_rule = \
+             \"realised\", the default), with the force clamped at zero or not, in every code \
+             that ran it; the residual is the integrator's O(η·Δt).",
+        )
+        .table(&header, rows);
+}
+
 /// The whole page.
 pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
     let v = &run.verify;
@@ -217,6 +267,7 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
     });
     page.heading("Cases, capabilities and run times")
         .table(&header, rows);
+    restitution_table(&mut page, &v.cases, &codes);
     if let Some(b) = &run.bench {
         bench_suite(&mut page, b);
     }

@@ -2,7 +2,7 @@
 //! resistance, each a [`FrictionPart`], and the Coulomb spring they share ([`coulomb_spring`]).
 //!
 //! A part adds its force and torques to a contact from the contact kinematics and the normal
-//! load (see [`crate::contact::normal::NormalForce::friction_load`]). [`Off`] is the part that
+//! load (see [`crate::contact::normal::NormalForce::friction_base`]). [`Off`] is the part that
 //! is not there: zero-sized, with no history and no code. `Option<P>` is a part switched on or
 //! off when the run starts: it keeps P's history and costs one predictable branch per contact
 //! when off (see [`crate::contact::select`] for which parts are chosen which way).

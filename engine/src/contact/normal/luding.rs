@@ -196,8 +196,8 @@ impl<S: Real> NormalForce for LudingHysteretic<S> {
     fn swap_bodies(_: &mut LudingHistory<S>) {}
 
     #[inline(always)]
-    fn friction_load(&self, normal_force: S, overlap: S) -> S {
-        (normal_force + self.kc * overlap).abs()
+    fn friction_base(&self, normal_force: S, overlap: S) -> S {
+        normal_force + self.kc * overlap
     }
 
     fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
@@ -311,8 +311,8 @@ mod tests {
     #[test]
     fn friction_load_is_measured_from_the_adhesive_branch() {
         let law = LudingHysteretic::<f64>::new(&params(1.0, 2.0, 0.5, 0.05, true));
-        assert_eq!(law.friction_load(-0.1, 0.2), 0.0);
-        assert_eq!(law.friction_load(0.3, 0.2), 0.4);
+        assert_eq!(law.friction_base(-0.1, 0.2), 0.0);
+        assert_eq!(law.friction_base(0.3, 0.2), 0.4);
     }
 
     #[test]

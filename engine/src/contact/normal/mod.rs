@@ -23,7 +23,6 @@ use super::real::Real;
 use super::PairProperties;
 use crate::dimension::Dimension;
 use crate::material::Elastic;
-use nalgebra::ComplexField;
 
 /// A normal force law, evaluated in the floating-point type `Real` (f64 or f32).
 pub trait NormalForce: Send + Sync {
@@ -55,11 +54,13 @@ pub trait NormalForce: Send + Sync {
     /// such as δ_max stay as they are; a vector measured from a to b changes sign.
     fn swap_bodies(history: &mut Self::History);
 
-    /// The normal load of the Coulomb limits of the friction parts [N]: |f_n| unless the law
-    /// measures it otherwise (Luding's adhesive law measures it from the adhesive branch).
+    /// The signed normal load the Coulomb limits of the friction parts are measured on [N]: f_n
+    /// unless the law measures it otherwise (Luding's adhesive law measures it from the adhesive
+    /// branch, f_n + kc·δ). The limit takes its magnitude, or only its compressive part
+    /// ([`crate::contact::select::FrictionLoad`]).
     #[inline(always)]
-    fn friction_load(&self, normal_force: Self::Real, _overlap: Self::Real) -> Self::Real {
-        normal_force.abs()
+    fn friction_base(&self, normal_force: Self::Real, _overlap: Self::Real) -> Self::Real {
+        normal_force
     }
 
     /// The elastic energy stored in a contact at overlap δ [J] (the work of the elastic part of
