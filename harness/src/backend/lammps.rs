@@ -8,6 +8,10 @@
 //! - `limit_damping` for `limit_force`; `tangential linear_history k_t 0 μ` when sliding is on;
 //!   Hertz–Mindlin as `tangential mindlin 8G* 0 μ` (k_t = 8G*·a, a = √(R*δ); the displacement
 //!   rule) or `mindlin/force` (the force rule), G* per type pair, no tangential dashpot;
+//! - the tangential dashpot as `linear_history k_t x_γt μ` with x_γt = γ_t/γ_n (LAMMPS's is a
+//!   multiple of the normal one); Luding's rolling and torsion springs as `rolling sds k_r γ_r μ_r`
+//!   and `twisting sds k_o·R*² γ_o·R*² μ_o·R*` (both act at the arm R*, contact-mappings.md §3.6);
+//!   motion cases (one sphere on a wall) run with the same deck;
 //! - walls: `fix wall/gran granular … xplane|yplane|zplane lo hi` with the contact's own
 //!   coefficients (m* = m, R* = r, E* of the particle against the wall).
 //!
@@ -62,9 +66,24 @@ fn model(scene: &Scene, a: usize, b: usize) -> String {
     };
     match (law.sliding(), law.mindlin()) {
         (Some(t), _) => {
+            // LAMMPS's tangential dashpot is x_γt times the normal one: x_γt = γ_t/γ_n.
+            let ratio = match law.normal {
+                NormalModel::Linear(p) if t.damping != 0.0 => {
+                    let g = family::linear_damping(scene, p.stiffness, p.damping_kind(), a, b);
+                    let gamma_n = match p.damping_kind() {
+                        LinearDamping::Absolute(_) => g,
+                        _ => {
+                            let mass = family::one_mass_per_type(scene).unwrap_or_default();
+                            g * family::type_reduced_mass(&mass, a, b)
+                        }
+                    };
+                    t.damping / gamma_n
+                }
+                _ => 0.0,
+            };
             let _ = write!(
                 m,
-                " tangential linear_history {:?} 0.0 {:?}",
+                " tangential linear_history {:?} {ratio:?} {:?}",
                 t.stiffness, t.mu_static
             );
         }
@@ -78,6 +97,28 @@ fn model(scene: &Scene, a: usize, b: usize) -> String {
             let _ = write!(m, " tangential {variant} {kt:?} 0.0 {:?}", p.mu_static);
         }
         _ => m.push_str(" tangential linear_nohistory 0.0 0.0"),
+    }
+    // The engine's rolling and torsion springs act at the arm R* of the pair (README, "The
+    // contact model"); LAMMPS's `rolling sds` takes the same R*, so its coefficients are the
+    // engine's, and `twisting sds` works on the twist angle: k·R*², γ·R*² and a limit μ·R*
+    // (a length) (contact-mappings.md §3.6 with ℓ = R*).
+    let radius = family::one_radius_per_type(scene).unwrap_or_default();
+    let arm = family::type_reduced_radius(&radius, a, b);
+    if let Some(r) = law.rolling {
+        let _ = write!(
+            m,
+            " rolling sds {:?} {:?} {:?}",
+            r.stiffness, r.damping, r.mu_static
+        );
+    }
+    if let Some(o) = law.torsion {
+        let _ = write!(
+            m,
+            " twisting sds {:?} {:?} {:?}",
+            o.stiffness * arm * arm,
+            o.damping * arm * arm,
+            o.mu_static * arm
+        );
     }
     if law.normal.limit_force() {
         m.push_str(" limit_damping");
@@ -135,7 +176,7 @@ pub struct Deck;
 
 impl CaseWriter for Deck {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
-        family::supports(case, built)?;
+        family::supports_with(case, built, family::Friction::WithSpin)?;
         let scene = &built.scene;
         match scene.law.normal {
             NormalModel::Linear(_) | NormalModel::Hertz(_) => {}
@@ -188,7 +229,7 @@ impl ExternalCode for Lammps {
                  or shear)",
             ),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
-            CaseKind::Motion => Err(family::MOTION_NOT_MAPPED),
+            CaseKind::Motion => Ok(&Deck),
         }
     }
 

@@ -43,14 +43,39 @@ pub fn compressive_load_maps(law: &LawSpec) -> bool {
     law.friction_load == FrictionLoad::Magnitude || law.normal.limit_force() || !friction
 }
 
+/// What of the friction parts a code maps beyond the shared ones.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Friction {
+    /// A tangential spring without a dashpot, no rolling or torsion (LIGGGHTS damps the spring
+    /// only while it sticks, and its rolling models are others).
+    Plain,
+    /// Also the tangential dashpot (as a ratio of the normal one) and rolling and torsion
+    /// springs (`rolling sds`, `twisting sds`): LAMMPS.
+    WithSpin,
+}
+
 /// The representability checks LIGGGHTS and LAMMPS share (YADE too, but for its friction).
-pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
+pub fn supports(case: &Case, built: &BuiltCase) -> Result<(), String> {
+    supports_with(case, built, Friction::Plain)
+}
+
+/// The representability checks, with the friction a code maps.
+pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Result<(), String> {
     let law = &built.scene.law;
     if built.scene.dimension == engine::dimension::Dimension::Two {
         return Err("2D discs are engine-only here (not mapped to a 2D deck)".into());
     }
-    if law.rolling.is_some() || law.torsion.is_some() {
+    let spin = law.rolling.is_some() || law.torsion.is_some();
+    if spin && friction == Friction::Plain {
         return Err("Luding's rolling and torsion springs are not mapped to this code".into());
+    }
+    for p in [law.rolling, law.torsion].into_iter().flatten() {
+        if p.mu_static != p.mu_dynamic() {
+            return Err("the code has one rolling and one twisting coefficient; μ_s ≠ μ_d".into());
+        }
+    }
+    if spin {
+        one_radius_per_type(&built.scene)?;
     }
     if !compressive_load_maps(law) {
         return Err(COMPRESSIVE_LOAD.into());
@@ -78,10 +103,21 @@ pub fn supports(_case: &Case, built: &BuiltCase) -> Result<(), String> {
         if t.mu_static != t.mu_dynamic() {
             return Err("the code has one friction coefficient; μ_s ≠ μ_d".into());
         }
-        if t.damping != 0.0 {
+        let normal_dashpot = match law.normal {
+            NormalModel::Linear(p) => !matches!(p.damping_kind(), LinearDamping::None),
+            _ => false,
+        };
+        if t.damping != 0.0 && friction == Friction::Plain {
             return Err(
                 "the code damps the tangential spring only while sticking; set the tangential \
                  damping to 0"
+                    .into(),
+            );
+        }
+        if t.damping != 0.0 && !normal_dashpot {
+            return Err(
+                "the code's tangential dashpot is a multiple of the normal one, and the case has \
+                 no normal dashpot"
                     .into(),
             );
         }
@@ -121,6 +157,36 @@ pub fn one_mass_per_type(scene: &Scene) -> Result<Vec<f64>, String> {
         }
     }
     Ok(mass)
+}
+
+/// The radius of each material's particles, when each material has one size (a rolling or
+/// twisting spring maps with the type pair's R*).
+pub fn one_radius_per_type(scene: &Scene) -> Result<Vec<f64>, String> {
+    let s = &scene.particles;
+    let n_mat = scene.elastic.len() - scene.walls.len();
+    let mut radius = vec![f64::NAN; n_mat];
+    for i in 0..s.len() {
+        let r = &mut radius[s.material[i]];
+        if r.is_nan() {
+            *r = s.radius[i];
+        } else if (*r - s.radius[i]).abs() > 1e-12 * *r {
+            return Err(
+                "rolling and twisting springs map per type pair only when every material has one \
+                 particle size"
+                    .into(),
+            );
+        }
+    }
+    Ok(radius)
+}
+
+/// R* of atom types a and b (0-based; a wall type counts as flat: R* = r of the other).
+pub fn type_reduced_radius(radius: &[f64], a: usize, b: usize) -> f64 {
+    match (radius.get(a), radius.get(b)) {
+        (Some(ra), Some(rb)) if ra.is_finite() && rb.is_finite() => ra * rb / (ra + rb),
+        (Some(r), _) | (_, Some(r)) if r.is_finite() => *r,
+        _ => 1.0,
+    }
 }
 
 /// The reduced mass of atom types a and b (0-based; wall types count as infinitely heavy).
