@@ -7,6 +7,8 @@
 //! - `limitForce on` for `limit_force`; `tangential history` when sliding is on: the linear
 //!   spring with `hooke/stiffness`, Hertz–Mindlin's k_t = 8·G*·√(R*·δ) with `hertz` (the
 //!   displacement rule); always `tangential_damping off`;
+//! - Luding (growing k2, no friction): the undocumented `model luding` with k1, k̂2/k1, kc/k1,
+//!   φ_f per type pair, no pull-off force, e from γ0 through its linear dashpot formula;
 //! - walls: `fix wall/gran … primitive type T xplane|yplane|zplane c` with the same model.
 //!
 //! LIGGGHTS uses the contact point at r − δ/2, like the engine (liggghts-lammps.md §6.3).
@@ -16,7 +18,7 @@ use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
 use engine::contact::friction::MindlinHistory;
-use engine::contact::normal::LinearDamping;
+use engine::contact::normal::{LinearDamping, LudingParams};
 use engine::contact::NormalModel;
 use engine::simulation::Scene;
 use std::fmt::Write;
@@ -43,6 +45,15 @@ fn per_type(name: &str, prop: &str, values: &[f64]) -> String {
         let _ = write!(line, " {v:?}");
     }
     line + "\n"
+}
+
+/// The e whose `model luding` dashpot √(4m*k1/(1 + (π/ln e)²)) is γ0 for reduced mass m*:
+/// ln e = −π/√(4m*k1/γ0² − 1); 1 without a dashpot.
+fn luding_restitution(damping: f64, k1: f64, reduced_mass: f64) -> f64 {
+    if damping == 0.0 {
+        return 1.0;
+    }
+    (-std::f64::consts::PI / (4.0 * reduced_mass * k1 / (damping * damping) - 1.0).sqrt()).exp()
 }
 
 /// The deck text for a scene.
@@ -101,6 +112,27 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
             });
             "hertz"
         }
+        NormalModel::Luding(p) => {
+            // The undocumented `model luding` (LIGGGHTS 3.8.0, contact-mappings.md §1.7): k1 in
+            // N/m, k̂2 and kc as ratios to k1, φ_f, no pull-off force; its dashpot is the free
+            // linear one of k1 for e, γ = √(4m*k1/(1 + (π/ln e)²)), so e per type pair from γ0.
+            d += &per_pair("p5", "LoadingStiffness", n, |_, _| p.k1);
+            d += &per_pair("p6", "UnloadingStiffness", n, |_, _| p.k2_max / p.k1);
+            d += &per_pair("p7", "coefficientAdhesionStiffness", n, |_, _| p.kc / p.k1);
+            d += &per_pair("p8", "coefficientPlasticityDepth", n, |_, _| p.phi_f);
+            d += &per_pair("p10", "pullOffForce", n, |_, _| 0.0);
+            let mass = family::one_mass_per_type(scene).unwrap_or_default();
+            d += &per_pair("p11", "coefficientRestitution", n, |a, b| {
+                luding_restitution(p.damping, p.k1, family::type_reduced_mass(&mass, a, b))
+            });
+            // Its clamp (on by default) acts only without adhesion; the engine's acts on request.
+            options.push_str(if p.limit_force {
+                " limitForce on"
+            } else {
+                " limitForce off"
+            });
+            "luding"
+        }
         // Rejected by `Deck::supports`.
         _ => "unsupported",
     };
@@ -112,7 +144,7 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
         "no_history"
     };
     options.push_str(" tangential_damping off");
-    if law.normal.limit_force() {
+    if law.normal.limit_force() && !matches!(law.normal, NormalModel::Luding(_)) {
         options.push_str(" limitForce on");
     }
     let _ = writeln!(
@@ -132,6 +164,35 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
     d + &family::tail(case, scene, true)
 }
 
+/// What of Luding's law `model luding` represents.
+fn luding_supported(p: &LudingParams, scene: &Scene) -> Result<(), String> {
+    if p.constant_k2 {
+        return Err("LIGGGHTS's model luding always grows k2 with δ_max".into());
+    }
+    if p.limit_force && p.kc > 0.0 {
+        return Err("LIGGGHTS's model luding clamps the force only without adhesion".into());
+    }
+    if scene.law.tangential.is_some() {
+        return Err(
+            "friction with LIGGGHTS's model luding (tangential tan_luding) is not mapped yet"
+                .into(),
+        );
+    }
+    if p.damping > 0.0 {
+        let mass = family::one_mass_per_type(scene)?;
+        // The lightest pair: two of the lightest particles.
+        let m_min = mass
+            .iter()
+            .copied()
+            .filter(|m| m.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        if 4.0 * 0.5 * m_min * p.k1 <= p.damping * p.damping {
+            return Err("the dashpot is overdamped; model luding takes it through e".into());
+        }
+    }
+    Ok(())
+}
+
 /// The deck of a collision or bulk case: primitive walls, one `pair_style gran`.
 pub struct Deck;
 
@@ -139,11 +200,7 @@ impl CaseWriter for Deck {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
         family::supports(case, built)?;
         match built.scene.law.normal {
-            NormalModel::Luding(_) => Err(
-                "Luding's law is not mapped to LIGGGHTS (its hooke/hysteresis model has another \
-                 parametrisation)"
-                    .into(),
-            ),
+            NormalModel::Luding(p) => luding_supported(&p, &built.scene),
             NormalModel::Hertz(_) | NormalModel::Linear(_) => match built.scene.law.mindlin() {
                 Some(m) if m.history != MindlinHistory::Displacement => Err(
                     "LIGGGHTS's Mindlin spring keeps the displacement (history = \"displacement\")"
@@ -203,5 +260,27 @@ impl ExternalCode for Liggghts {
 
     fn loop_seconds(&self, dir: &Path) -> Option<f64> {
         family::loop_seconds(dir)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::luding_restitution;
+
+    /// `model luding` sets γ = √(4m*k1/(1 + (π/ln e)²)) (normal_model_luding.h): the e we give
+    /// it must give back the engine's γ0.
+    #[test]
+    fn the_luding_restitution_gives_back_the_dashpot() {
+        let (k1, m) = (1000.0, 5.236e-7);
+        for gamma in [1e-6, 1e-4, 1e-3, 0.02] {
+            let e = luding_restitution(gamma, k1, m);
+            let l = e.ln();
+            let back = (4.0 * m * k1 / (1.0 + (std::f64::consts::PI / l).powi(2))).sqrt();
+            assert!(
+                (back - gamma).abs() < 1e-12 * gamma.max(1e-3),
+                "{gamma}: {back}"
+            );
+        }
+        assert_eq!(luding_restitution(0.0, k1, m), 1.0);
     }
 }
