@@ -3,7 +3,8 @@
 //! For loading–unloading loops of history-dependent laws (Luding's hysteretic law), the two
 //! bodies of a scene do not move under their forces; their relative normal position follows a
 //! piecewise-linear path δ(t) instead. At every step t_k = t_0 + k·Δt the law is evaluated with
-//! δ(t_k), the path's slope as δ̇, and the contact's history, exactly as the time step would
+//! δ(t_k), the path's slope over the step that led there as δ̇ (at a corner, the incoming
+//! segment's), and the contact's history, exactly as the time step would
 //! (same composed law, same history handling: created at first touch, dropped once δ falls to
 //! −range, the law's reach, 0 for a contact law).
 
@@ -58,7 +59,11 @@ pub fn overlap_path(scene: &Scene, path: &[(f64, f64)]) -> Result<Vec<PathSample
             let range = law.range();
             for k in 0..=steps {
                 let time = t0 + k as f64 * dt;
-                let (overlap, rate) = path_at(self.path, time);
+                // The slope is the one that brought the contact here, that of the step's first
+                // half: at a corner of the path, the incoming segment's (as a code that moves a
+                // body at the segment's speed and evaluates the force at the end of the step).
+                let (overlap, _) = path_at(self.path, time);
+                let (_, rate) = path_at(self.path, time - 0.5 * dt);
                 let normal_force = if overlap > -range {
                     let kin = ContactKinematics::normal_only(Vec3::x(), overlap, rate);
                     let step = StepContext::at(time, dt);

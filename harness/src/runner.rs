@@ -42,7 +42,7 @@ pub fn run_case(
             if case.file.case.kind == CaseKind::Loop {
                 let path = out_dir.join("engine/series.csv");
                 match Series::read_csv(&path)
-                    .and_then(|s| reference::luding::loop_force_error(case, &s))
+                    .and_then(|s| reference::loops::loop_force_error(case, &s))
                 {
                     Ok(e) => {
                         summary.measured.insert("loop_force_error".into(), e);
@@ -102,7 +102,15 @@ pub fn run_codes(
                 summary: None,
             };
             match status {
-                RunStatus::Finished(summary) => {
+                RunStatus::Finished(mut summary) => {
+                    if case.file.case.kind == CaseKind::Loop {
+                        let path = out_dir.join(code.name()).join("series.csv");
+                        if let Ok(e) = Series::read_csv(&path)
+                            .and_then(|s| reference::loops::loop_force_error(case, &s))
+                        {
+                            summary.measured.insert("loop_force_error".into(), e);
+                        }
+                    }
                     r.checks = compare::against_references(case, refs, |q| summary.get(q));
                     if let Some(e) = engine {
                         let other = summary.comparable();

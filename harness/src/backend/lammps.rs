@@ -195,7 +195,11 @@ impl CaseWriter for Deck {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        family::prepare(&built.scene, deck(case, &built.scene), dir)
+        let scene = match case.file.case.kind {
+            CaseKind::Loop => family::loop_scene(case, &built.scene),
+            _ => built.scene.clone(),
+        };
+        family::prepare(&scene, deck(case, &scene), dir)
     }
 
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
@@ -228,7 +232,7 @@ impl ExternalCode for Lammps {
                 "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
                  or shear)",
             ),
-            CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
+            CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),
         }
     }

@@ -250,8 +250,128 @@ pub fn linear_damping(
     }
 }
 
+/// The (t, δ) points of a loop case's path.
+fn loop_path(case: &Case) -> Vec<(f64, f64)> {
+    case.file.overlap_loop.as_ref().map_or(Vec::new(), |l| {
+        l.path.iter().map(|p| (p[0], p[1])).collect()
+    })
+}
+
+/// The line of centres of a loop case's two particles, from the first to the second.
+fn loop_axis(scene: &Scene) -> Vec3 {
+    let x = &scene.particles.position;
+    (x[1] - x[0]).normalize()
+}
+
+/// The scene a code runs a loop case from: the second particle placed at the path's first
+/// overlap along the line of centres, both at rest (`fix move` drives them).
+pub fn loop_scene(case: &Case, scene: &Scene) -> Scene {
+    let mut s = scene.clone();
+    if let (Some(&(_, d0)), 2) = (loop_path(case).first(), s.particles.len()) {
+        let n = loop_axis(scene);
+        let reach = s.particles.radius[0] + s.particles.radius[1];
+        s.particles.position[1] = s.particles.position[0] + n * (reach - d0);
+        for v in s
+            .particles
+            .velocity
+            .iter_mut()
+            .chain(&mut s.particles.angular_velocity)
+        {
+            *v = Vec3::zeros();
+        }
+    }
+    s
+}
+
+/// The prescribed path as runs: the first particle held, the second moved along the line of
+/// centres at the path's slope, segment by segment (`fix move linear`, positions from the
+/// segment's start), a dump every step.
+fn loop_tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
+    let mut d = String::new();
+    let _ = writeln!(d, "timestep        {:?}", scene.dt);
+    d.push_str(
+        "group           ga id 1
+group           gb id 2
+",
+    );
+    d.push_str(
+        "fix             ma ga move linear 0.0 0.0 0.0
+",
+    );
+    let _ = writeln!(
+        d,
+        "dump            d1 all custom 1 dump.txt {}",
+        dump::DUMP_COLUMNS
+    );
+    if liggghts {
+        let fmt = std::iter::once("%d")
+            .chain(std::iter::repeat_n("%.17g", 12))
+            .collect::<Vec<_>>()
+            .join(" ");
+        let _ = writeln!(d, "dump_modify     d1 sort id format \"{fmt}\"");
+    } else {
+        d.push_str(
+            "dump_modify     d1 sort id format float %.17g
+",
+        );
+    }
+    d.push_str(
+        "thermo          1000
+",
+    );
+    let n = loop_axis(scene);
+    for w in loop_path(case).windows(2) {
+        let ((t0, d0), (t1, d1)) = (w[0], w[1]);
+        let steps = ((t1 - t0) / scene.dt).round() as u64;
+        // δ grows as the second particle approaches the first: v = −δ̇·n.
+        let v = n * (-(d1 - d0) / (t1 - t0));
+        let _ = writeln!(
+            d,
+            "fix             mb gb move linear {:?} {:?} {:?}
+run             {steps}
+unfix           mb",
+            v.x, v.y, v.z
+        );
+    }
+    d
+}
+
+/// A loop case's series from a dump: t, δ from the positions, δ̇ from the velocities and f_n
+/// from the force on the first particle, one row per step (a step dumped twice, at the end of
+/// one run and the start of the next, counts once).
+pub fn loop_series(frames: &[dump::Frame], case: &Case, scene: &Scene) -> Result<Series, String> {
+    let t0 = loop_path(case).first().map_or(0.0, |p| p.0);
+    let r = &scene.particles.radius;
+    let mut series = Series::new(&["t", "overlap", "overlap_rate", "normal_force"]);
+    let mut last = None;
+    for frame in frames {
+        if last == Some(frame.step) {
+            continue;
+        }
+        last = Some(frame.step);
+        let [a, b] = frame.atoms.as_slice() else {
+            return Err(format!(
+                "step {}: expected two atoms in the dump",
+                frame.step
+            ));
+        };
+        let gap = b.x - a.x;
+        let n = gap.normalize();
+        series.rows.push(vec![
+            t0 + frame.step as f64 * scene.dt,
+            r[0] + r[1] - gap.norm(),
+            (a.v - b.v).dot(&n),
+            -a.f.dot(&n),
+        ]);
+    }
+    Ok(series)
+}
+
 /// Lines that set gravity, the integrator, the time step, the output and the run.
 pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
+    if case.file.case.kind == CaseKind::Loop {
+        return loop_tail(case, scene, liggghts);
+    }
     let mut d = String::new();
     let g = scene.gravity;
     if g.norm() > 0.0 {
@@ -320,6 +440,7 @@ pub fn command(binary: &str) -> std::process::Command {
 pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
     match case.file.case.kind {
         CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),
+        CaseKind::Loop => loop_series(&dump::read(&dir.join("dump.txt"))?, case, &built.scene),
         _ => {
             let frames = dump::read(&dir.join("dump.txt"))?;
             dump::two_body_series(&frames, &built.scene)

@@ -216,7 +216,11 @@ impl CaseWriter for Deck {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        family::prepare(&built.scene, deck(case, &built.scene), dir)
+        let scene = match case.file.case.kind {
+            CaseKind::Loop => family::loop_scene(case, &built.scene),
+            _ => built.scene.clone(),
+        };
+        family::prepare(&scene, deck(case, &scene), dir)
     }
 
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
@@ -245,7 +249,7 @@ impl ExternalCode for Liggghts {
         match kind {
             CaseKind::Collision | CaseKind::Bulk => Ok(&Deck),
             CaseKind::Biaxial => Ok(&liggghts_biaxial::Deck),
-            CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
+            CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Err(family::MOTION_NOT_MAPPED),
         }
     }

@@ -73,28 +73,6 @@ pub fn forces(law: &LudingParams, reduced_radius: f64, path: &[(f64, f64)]) -> V
         .collect()
 }
 
-/// The largest deviation of a loop case's force from the piecewise law along the same path,
-/// relative to the largest force: max_k |f_k − f_ref,k| / max_k |f_ref,k|.
-pub fn loop_force_error(
-    case: &crate::case::Case,
-    series: &crate::series::Series,
-) -> Result<f64, String> {
-    let engine::contact::NormalModel::Luding(law) = &case.file.contact.normal else {
-        return Err("a loop reference needs Luding's law".into());
-    };
-    let pair = super::collision::pair(&case.file)?;
-    let col = |name: &str| series.column(name).ok_or(format!("no column `{name}`"));
-    let (d, rate, f) = (col("overlap")?, col("overlap_rate")?, col("normal_force")?);
-    let path: Vec<(f64, f64)> = d.iter().copied().zip(rate).collect();
-    let expected = forces(law, pair.reduced_radius, &path);
-    let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let worst = f
-        .iter()
-        .zip(&expected)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    Ok(worst / scale)
-}
-
 /// An undamped plastic collision.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LudingImpact {

@@ -9,6 +9,7 @@
 //! - [`ode`]: a fine RK4 solution of a two-body normal-force ODE, for laws without a closed form
 //!   (damped Hertz).
 //! - [`luding`]: Luding's piecewise law and its plastic and adhesive collisions.
+//! - [`loops`]: a loop case's law along its overlap path.
 //! - [`motion`]: a sphere sliding, rolling and spinning on a wall.
 //! - [`collision`]: the references of a collision case, chosen from its law.
 //!
@@ -18,6 +19,7 @@ pub mod collision;
 pub mod gamma;
 pub mod hertz;
 pub mod linear_dashpot;
+pub mod loops;
 pub mod luding;
 pub mod motion;
 pub mod ode;
@@ -56,7 +58,7 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
         }
         CaseKind::Loop => Ok(vec![reference(
             "loop_force_error",
-            "Luding's piecewise law along the same path (clamp form)",
+            "the case's law evaluated independently along the same path (Luding's in clamp form)",
         )]),
         CaseKind::Motion => motion::references(&case.file),
         CaseKind::Biaxial => Ok(vec![
