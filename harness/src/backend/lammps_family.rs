@@ -289,36 +289,10 @@ pub fn loop_scene(case: &Case, scene: &Scene) -> Scene {
 fn loop_tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     let mut d = String::new();
     let _ = writeln!(d, "timestep        {:?}", scene.dt);
-    d.push_str(
-        "group           ga id 1
-group           gb id 2
-",
-    );
-    d.push_str(
-        "fix             ma ga move linear 0.0 0.0 0.0
-",
-    );
-    let _ = writeln!(
-        d,
-        "dump            d1 all custom 1 dump.txt {}",
-        dump::DUMP_COLUMNS
-    );
-    if liggghts {
-        let fmt = std::iter::once("%d")
-            .chain(std::iter::repeat_n("%.17g", 12))
-            .collect::<Vec<_>>()
-            .join(" ");
-        let _ = writeln!(d, "dump_modify     d1 sort id format \"{fmt}\"");
-    } else {
-        d.push_str(
-            "dump_modify     d1 sort id format float %.17g
-",
-        );
-    }
-    d.push_str(
-        "thermo          1000
-",
-    );
+    d.push_str("group           ga id 1\ngroup           gb id 2\n");
+    d.push_str("fix             ma ga move linear 0.0 0.0 0.0\n");
+    d += &dump_lines(1, liggghts);
+    d.push_str("thermo          1000\n");
     let n = loop_axis(scene);
     for w in loop_path(case).windows(2) {
         let ((t0, d0), (t1, d1)) = (w[0], w[1]);
@@ -327,9 +301,7 @@ group           gb id 2
         let v = n * (-(d1 - d0) / (t1 - t0));
         let _ = writeln!(
             d,
-            "fix             mb gb move linear {:?} {:?} {:?}
-run             {steps}
-unfix           mb",
+            "fix             mb gb move linear {:?} {:?} {:?}\nrun             {steps}\nunfix           mb",
             v.x, v.y, v.z
         );
     }
@@ -367,6 +339,25 @@ pub fn loop_series(frames: &[dump::Frame], case: &Case, scene: &Scene) -> Result
     Ok(series)
 }
 
+/// The dump of positions, velocities, forces and spins every `every` steps, at full precision
+/// (LIGGGHTS takes a format per column).
+fn dump_lines(every: u64, liggghts: bool) -> String {
+    let mut d = format!(
+        "dump            d1 all custom {every} dump.txt {}\n",
+        dump::DUMP_COLUMNS
+    );
+    if liggghts {
+        let fmt = std::iter::once("%d")
+            .chain(std::iter::repeat_n("%.17g", 12))
+            .collect::<Vec<_>>()
+            .join(" ");
+        let _ = writeln!(d, "dump_modify     d1 sort id format \"{fmt}\"");
+    } else {
+        d.push_str("dump_modify     d1 sort id format float %.17g\n");
+    }
+    d
+}
+
 /// Lines that set gravity, the integrator, the time step, the output and the run.
 pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     if case.file.case.kind == CaseKind::Loop {
@@ -398,21 +389,7 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             d.push_str("thermo_modify   norm no\n");
         }
         _ => {
-            let every = super::series_every(case, scene.steps);
-            let _ = writeln!(
-                d,
-                "dump            d1 all custom {every} dump.txt {}",
-                dump::DUMP_COLUMNS
-            );
-            if liggghts {
-                let fmt = std::iter::once("%d")
-                    .chain(std::iter::repeat_n("%.17g", 12))
-                    .collect::<Vec<_>>()
-                    .join(" ");
-                let _ = writeln!(d, "dump_modify     d1 sort id format \"{fmt}\"");
-            } else {
-                d.push_str("dump_modify     d1 sort id format float %.17g\n");
-            }
+            d += &dump_lines(super::series_every(case, scene.steps), liggghts);
             d.push_str("thermo          1000\n");
         }
     }

@@ -47,19 +47,7 @@ impl CoulombParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         param::positive("stiffness", self.stiffness, "stiffness in N/m")?;
         param::non_negative("damping", self.damping, "damping in kg/s")?;
-        param::non_negative("mu_static", self.mu_static, "friction coefficient")?;
-        let mu_d = self.mu_dynamic();
-        param::non_negative("mu_dynamic", mu_d, "friction coefficient")?;
-        if mu_d > self.mu_static {
-            return Err(ParamError::new(
-                "mu_dynamic",
-                format!(
-                    "expected mu_dynamic ≤ mu_static = {}, got {mu_d}",
-                    self.mu_static
-                ),
-            ));
-        }
-        Ok(())
+        validate_coefficients(self.mu_static, self.mu_dynamic())
     }
 
     /// The spring in the laws' type S.
@@ -71,6 +59,19 @@ impl CoulombParams {
             mu_dynamic: S::of(self.mu_dynamic()),
         }
     }
+}
+
+/// 0 ≤ μ_d ≤ μ_s, with the fields `mu_static` and `mu_dynamic` named.
+pub fn validate_coefficients(mu_static: f64, mu_dynamic: f64) -> Result<(), ParamError> {
+    param::non_negative("mu_static", mu_static, "friction coefficient")?;
+    param::non_negative("mu_dynamic", mu_dynamic, "friction coefficient")?;
+    if mu_dynamic > mu_static {
+        return Err(ParamError::new(
+            "mu_dynamic",
+            format!("expected mu_dynamic ≤ mu_static = {mu_static}, got {mu_dynamic}"),
+        ));
+    }
+    Ok(())
 }
 
 /// The per-contact state of one Coulomb spring.

@@ -25,7 +25,7 @@
 
 use super::{FrictionInput, FrictionPart};
 use crate::contact::law::ContactForce;
-use crate::contact::param::{self, ParamError};
+use crate::contact::param::ParamError;
 use crate::contact::real::Real;
 use crate::material::{Elastic, ModulusTable};
 use nalgebra::Vector3;
@@ -63,19 +63,7 @@ impl MindlinParams {
 
     /// 0 ≤ μ_d ≤ μ_s.
     pub fn validate(&self) -> Result<(), ParamError> {
-        param::non_negative("mu_static", self.mu_static, "friction coefficient")?;
-        let mu_d = self.mu_dynamic();
-        param::non_negative("mu_dynamic", mu_d, "friction coefficient")?;
-        if mu_d > self.mu_static {
-            return Err(ParamError::new(
-                "mu_dynamic",
-                format!(
-                    "expected mu_dynamic ≤ mu_static = {}, got {mu_d}",
-                    self.mu_static
-                ),
-            ));
-        }
-        Ok(())
+        super::coulomb_spring::validate_coefficients(self.mu_static, self.mu_dynamic())
     }
 
     /// The part for contact partners with these elastic constants (materials, then walls).
