@@ -35,6 +35,24 @@ impl Material {
     }
 }
 
+/// One value per contact partner from its elastic constants, or the error naming the first
+/// partner without them: `who` is what needs them ("the Hertz law", …).
+pub fn per_partner(
+    elastic: &[Option<Elastic>],
+    who: &str,
+    value: impl Fn(&Elastic) -> f64,
+) -> Result<Vec<f64>, String> {
+    elastic
+        .iter()
+        .enumerate()
+        .map(|(k, e)| {
+            e.as_ref().map(&value).ok_or_else(|| {
+                format!("{who} needs Young's modulus and Poisson ratio for contact partner {k}")
+            })
+        })
+        .collect()
+}
+
 /// The elastic constants of a contact partner: a material, or a wall.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Elastic {

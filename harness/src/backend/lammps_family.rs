@@ -9,6 +9,7 @@ use super::dump;
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
+use engine::contact::friction::MindlinParams;
 use engine::contact::normal::LinearDamping;
 use engine::contact::{FrictionLoad, LawSpec, NormalModel, TangentialModel};
 use engine::simulation::Scene;
@@ -30,6 +31,17 @@ pub const LOOPS_ENGINE_ONLY: &str = "prescribed-overlap loops are engine-only";
 
 /// Why a code runs no motion case yet.
 pub const MOTION_NOT_MAPPED: &str = "motion cases are not mapped to this code yet";
+
+/// What every peer's Hertz–Mindlin mapping needs: one μ, and the Hertz normal law.
+pub fn mindlin_maps(law: &LawSpec, m: &MindlinParams) -> Result<(), String> {
+    if m.mu_static != m.mu_dynamic() {
+        return Err("the code has one friction coefficient; μ_s ≠ μ_d".into());
+    }
+    if !matches!(law.normal, NormalModel::Hertz(_)) {
+        return Err("Hertz–Mindlin friction is mapped with the Hertz normal law only".into());
+    }
+    Ok(())
+}
 
 /// Why a code cannot load friction with the compressive normal force only.
 pub const COMPRESSIVE_LOAD: &str =
@@ -82,16 +94,7 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
     }
     match law.tangential {
         None | Some(TangentialModel::Sliding(_)) => {}
-        Some(TangentialModel::Mindlin(m)) => {
-            if m.mu_static != m.mu_dynamic() {
-                return Err("the code has one friction coefficient; μ_s ≠ μ_d".into());
-            }
-            if !matches!(law.normal, NormalModel::Hertz(_)) {
-                return Err(
-                    "Hertz–Mindlin friction is mapped with the Hertz normal law only".into(),
-                );
-            }
-        }
+        Some(TangentialModel::Mindlin(m)) => mindlin_maps(law, &m)?,
         Some(other) => {
             return Err(format!(
                 "the {} tangential model is not mapped to this code",
@@ -141,43 +144,37 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
 /// The mass of each material's particles, when each material has one size: the per-type-pair
 /// damping of a restitution-calibrated law is exact only then.
 pub fn one_mass_per_type(scene: &Scene) -> Result<Vec<f64>, String> {
-    let s = &scene.particles;
-    let n_mat = scene.elastic.len() - scene.walls.len();
-    let mut mass = vec![f64::NAN; n_mat];
-    for i in 0..s.len() {
-        let m = &mut mass[s.material[i]];
-        if m.is_nan() {
-            *m = s.mass[i];
-        } else if (*m - s.mass[i]).abs() > 1e-12 * *m {
-            return Err(
-                "a restitution-calibrated damping maps to a per-type constant only when every \
-                 material has one particle size"
-                    .into(),
-            );
-        }
-    }
-    Ok(mass)
+    one_value_per_type(scene, &scene.particles.mass).map_err(|_| {
+        "a restitution-calibrated damping maps to a per-type constant only when every material \
+         has one particle size"
+            .into()
+    })
 }
 
 /// The radius of each material's particles, when each material has one size (a rolling or
 /// twisting spring maps with the type pair's R*).
 pub fn one_radius_per_type(scene: &Scene) -> Result<Vec<f64>, String> {
-    let s = &scene.particles;
+    one_value_per_type(scene, &scene.particles.radius).map_err(|_| {
+        "rolling and twisting springs map per type pair only when every material has one \
+         particle size"
+            .into()
+    })
+}
+
+/// The per-particle `values` as one per material, when every particle of a material has the
+/// same (to 1e-12); NaN for a material without particles.
+fn one_value_per_type(scene: &Scene, values: &[f64]) -> Result<Vec<f64>, ()> {
     let n_mat = scene.elastic.len() - scene.walls.len();
-    let mut radius = vec![f64::NAN; n_mat];
-    for i in 0..s.len() {
-        let r = &mut radius[s.material[i]];
-        if r.is_nan() {
-            *r = s.radius[i];
-        } else if (*r - s.radius[i]).abs() > 1e-12 * *r {
-            return Err(
-                "rolling and twisting springs map per type pair only when every material has one \
-                 particle size"
-                    .into(),
-            );
+    let mut per_type = vec![f64::NAN; n_mat];
+    for (&m, &v) in scene.particles.material.iter().zip(values) {
+        let slot = &mut per_type[m];
+        if slot.is_nan() {
+            *slot = v;
+        } else if (*slot - v).abs() > 1e-12 * *slot {
+            return Err(());
         }
     }
-    Ok(radius)
+    Ok(per_type)
 }
 
 /// R* of atom types a and b (0-based; a wall type counts as flat: R* = r of the other).

@@ -225,18 +225,11 @@ pub fn supports_friction(built: &BuiltCase) -> Result<(), String> {
         }
         Some(TangentialModel::Sliding(_)) => {}
         Some(TangentialModel::Mindlin(m)) => {
-            if m.mu_static != m.mu_dynamic() {
-                return Err("YADE friction has one coefficient; μ_s ≠ μ_d".into());
-            }
+            family::mindlin_maps(law, &m)?;
             if m.history != MindlinHistory::Force {
                 return Err(
                     "YADE's Mindlin law increments the tangential force (history = \"force\")"
                         .into(),
-                );
-            }
-            if !matches!(law.normal, NormalModel::Hertz(_)) {
-                return Err(
-                    "Hertz–Mindlin friction is mapped with the Hertz normal law only".into(),
                 );
             }
         }

@@ -311,8 +311,6 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
                     refs.push(reference("kinetic_energy_ratio", 1.0, src));
                 }
                 Some(e) => {
-                    let l = e.ln();
-                    let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
                     let k = h.stiffness();
                     let m = p.reduced_mass;
                     let r = p.reduced_radius;
@@ -325,7 +323,7 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
                     };
                     // LIGGGHTS's factor, exact without the clamp; with it, the factor whose
                     // solution rebounds at e, by bisection on coarser solutions.
-                    let mut c = -2.0 * (5.0f64 / 6.0).sqrt() * beta;
+                    let mut c = super::hertz::liggghts_damping_factor(*e);
                     if *limit_force && *restitution_rule == RestitutionRule::Realised {
                         let (mut lo, mut hi) = (c, 4.0 * c);
                         for _ in 0..40 {

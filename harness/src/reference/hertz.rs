@@ -16,6 +16,14 @@ pub struct HertzImpact {
     pub speed: f64,
 }
 
+/// c = −2√(5/6)·β(e), β(e) = ln e/√(ln² e + π²): the factor of the damped Hertz law's
+/// γ = c·√(m*·S_n) that LIGGGHTS derives from e (Tsuji et al. 1992), exact for a free contact.
+pub fn liggghts_damping_factor(e: f64) -> f64 {
+    let l = e.ln();
+    let beta = l / (l * l + std::f64::consts::PI.powi(2)).sqrt();
+    -2.0 * (5.0f64 / 6.0).sqrt() * beta
+}
+
 /// ∫₀¹ dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2).
 pub fn duration_integral() -> f64 {
     0.4 * beta(0.4, 0.5)

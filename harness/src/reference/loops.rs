@@ -51,8 +51,7 @@ pub fn forces(case: &Case, path: &[(f64, f64)]) -> Result<Vec<f64>, String> {
                     if law.limit_force && law.restitution_rule == RestitutionRule::Realised {
                         return Err("no loop reference for a clamped, calibrated Hertz law".into());
                     }
-                    let l = e.ln();
-                    -2.0 * (5.0f64 / 6.0).sqrt() * l / (l * l + std::f64::consts::PI.powi(2)).sqrt()
+                    super::hertz::liggghts_damping_factor(e)
                 }
                 _ => 0.0,
             };

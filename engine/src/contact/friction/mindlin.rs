@@ -71,18 +71,8 @@ impl MindlinParams {
         &self,
         elastic: &[Option<Elastic>],
     ) -> Result<MindlinFriction<S>, String> {
-        let shear = elastic
-            .iter()
-            .enumerate()
-            .map(|(k, e)| {
-                e.map(|e| e.shear_compliance()).ok_or_else(|| {
-                    format!(
-                        "Mindlin friction needs Young's modulus and Poisson ratio for contact \
-                         partner {k}"
-                    )
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let shear =
+            crate::material::per_partner(elastic, "Mindlin friction", Elastic::shear_compliance)?;
         Ok(MindlinFriction {
             shear_moduli: ModulusTable::from_compliances(&shear),
             mu_static: S::of(self.mu_static),

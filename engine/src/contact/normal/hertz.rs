@@ -95,18 +95,7 @@ impl NormalParams for HertzParams {
     }
 
     fn build<S: Real>(&self, elastic: &[Option<Elastic>]) -> Result<Hertz<S>, String> {
-        let known = elastic
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                c.map(|c| c.compliance()).ok_or_else(|| {
-                    format!(
-                        "the Hertz law needs Young's modulus and Poisson ratio for contact \
-                         partner {k}"
-                    )
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let known = crate::material::per_partner(elastic, "the Hertz law", Elastic::compliance)?;
         let moduli = ModulusTable::from_compliances(&known);
         Ok(Hertz {
             moduli,

@@ -144,7 +144,12 @@ impl<S: Real> LudingHysteretic<S> {
     /// k2(δ_max) for a contact with a12 = 2R*.
     #[inline(always)]
     pub fn unloading_stiffness(&self, max_overlap: S, a12: S) -> S {
-        let limit = self.plastic_limit(a12);
+        self.stiffness_below(max_overlap, self.plastic_limit(a12))
+    }
+
+    /// k2(δ_max) for a contact whose plastic-flow limit is `limit` = δ*_max.
+    #[inline(always)]
+    fn stiffness_below(&self, max_overlap: S, limit: S) -> S {
         if max_overlap >= limit {
             self.k2_max
         } else {
@@ -176,7 +181,7 @@ impl<S: Real> NormalForce for LudingHysteretic<S> {
                 overlap
             };
         }
-        let k2 = self.unloading_stiffness(h.max_overlap, a12);
+        let k2 = self.stiffness_below(h.max_overlap, limit);
         let delta0 = (S::of(1.0) - self.k1 / k2) * h.max_overlap;
         let mut f = k2 * (overlap - delta0);
         let loading = self.k1 * overlap;
