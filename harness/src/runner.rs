@@ -42,7 +42,7 @@ pub fn run_case(
             if case.file.case.kind == CaseKind::Loop {
                 let path = out_dir.join("engine/series.csv");
                 match Series::read_csv(&path)
-                    .and_then(|s| reference::loops::loop_force_error(case, &s))
+                    .and_then(|s| reference::loops::loop_force_error(case, &s, Default::default()))
                 {
                     Ok(e) => {
                         summary.measured.insert("loop_force_error".into(), e);
@@ -105,9 +105,9 @@ pub fn run_codes(
                 RunStatus::Finished(mut summary) => {
                     if case.file.case.kind == CaseKind::Loop {
                         let path = out_dir.join(code.name()).join("series.csv");
-                        if let Ok(e) = Series::read_csv(&path)
-                            .and_then(|s| reference::loops::loop_force_error(case, &s))
-                        {
+                        if let Ok(e) = Series::read_csv(&path).and_then(|s| {
+                            reference::loops::loop_force_error(case, &s, code.adhesive_update())
+                        }) {
                             summary.measured.insert("loop_force_error".into(), e);
                         }
                     }
@@ -137,11 +137,10 @@ pub fn run_codes(
                     r.message = Some(message);
                     r.log = Some(log);
                 }
-                RunStatus::Unsupported(reason) => {
-                    r.message = Some(format!("unsupported: {reason}"))
-                }
+                // The reports print the status word before the message.
+                RunStatus::Unsupported(reason) => r.message = Some(reason),
                 RunStatus::NotInstalled { install } => {
-                    r.message = Some(format!("not installed: {install}"))
+                    r.message = Some(format!("install: {install}"))
                 }
             }
             r

@@ -10,6 +10,7 @@ use super::{on_path, Code, RunStatus};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::outcome::Failure;
+use crate::reference::luding::AdhesiveUpdate;
 use crate::series::Series;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -39,6 +40,10 @@ pub trait ExternalCode: Sync {
     /// Seconds of the code's own main loop, from its log, when it reports one.
     fn loop_seconds(&self, _dir: &Path) -> Option<f64> {
         None
+    }
+    /// How the code moves δ_max on Luding's adhesive branch.
+    fn adhesive_update(&self) -> AdhesiveUpdate {
+        AdhesiveUpdate::KeepK2
     }
 }
 
@@ -85,6 +90,10 @@ impl<T: ExternalCode> Code for T {
 
     fn run(&self, case: &Case, built: &BuiltCase, out: &Path) -> RunStatus {
         run(self, case, built, out, DEFAULT_TIMEOUT)
+    }
+
+    fn adhesive_update(&self) -> AdhesiveUpdate {
+        ExternalCode::adhesive_update(self)
     }
 }
 

@@ -9,7 +9,7 @@ use super::dump;
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
-use engine::contact::friction::MindlinParams;
+use engine::contact::friction::{CoulombParams, MindlinParams};
 use engine::contact::normal::LinearDamping;
 use engine::contact::{FrictionLoad, LawSpec, NormalModel, TangentialModel};
 use engine::simulation::Scene;
@@ -28,9 +28,6 @@ pub fn axis_plane(normal: &Vec3, point: &Vec3) -> Option<(usize, f64, f64)> {
 
 /// Why a code runs no loop case: the overlap path is prescribed, not integrated.
 pub const LOOPS_ENGINE_ONLY: &str = "prescribed-overlap loops are engine-only";
-
-/// Why a code runs no motion case yet.
-pub const MOTION_NOT_MAPPED: &str = "motion cases are not mapped to this code yet";
 
 /// What every peer's Hertz–Mindlin mapping needs: one μ, and the Hertz normal law.
 pub fn mindlin_maps(law: &LawSpec, m: &MindlinParams) -> Result<(), String> {
@@ -55,12 +52,24 @@ pub fn compressive_load_maps(law: &LawSpec) -> bool {
     law.friction_load == FrictionLoad::Magnitude || law.normal.limit_force() || !friction
 }
 
+/// Why LIGGGHTS runs no tangential dashpot: its `tangential history` adds γ_t·v_t only while
+/// the spring k_t·|ξ| is below μ|f_n|, and does not count it against that limit. Its first force
+/// (at set-up) does not advance the spring, so a contact that slides at the start gets the
+/// whole γ_t·v_t: in friction/sliding-to-rolling-one-mu with γ_t = 0.04 kg/s the sphere spins
+/// up to 4.8 rad/s in its first ten steps and slides 3.4 % shorter (measured on 2026-12-15).
+pub const LIGGGHTS_TANGENTIAL_DASHPOT: &str =
+    "the code adds the tangential dashpot only while the spring sticks, unlimited by Coulomb (a \
+     sliding start gets the whole γ_t·v_t); set the tangential damping to 0";
+
 /// What of the friction parts a code maps beyond the shared ones.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Friction {
-    /// A tangential spring without a dashpot, no rolling or torsion (LIGGGHTS damps the spring
-    /// only while it sticks, and its rolling models are others).
+    /// A tangential spring without a dashpot, no rolling or torsion (the biaxial decks).
     Plain,
+    /// LIGGGHTS: also one of rolling or torsion resistance as `rolling_friction epsd3` (the
+    /// linear law), whose dashpot acts only below the limit (contact-mappings.md §2.2, §2.4).
+    /// The tangential spring stays undamped: see [`LIGGGHTS_TANGENTIAL_DASHPOT`].
+    Liggghts,
     /// Also the tangential dashpot (as a ratio of the normal one) and rolling and torsion
     /// springs (`rolling sds`, `twisting sds`): LAMMPS.
     WithSpin,
@@ -89,6 +98,9 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
     if spin {
         one_radius_per_type(&built.scene)?;
     }
+    if spin && friction == Friction::Liggghts {
+        epsd3_maps(&built.scene)?;
+    }
     if !compressive_load_maps(law) {
         return Err(COMPRESSIVE_LOAD.into());
     }
@@ -110,14 +122,10 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
             NormalModel::Linear(p) => !matches!(p.damping_kind(), LinearDamping::None),
             _ => false,
         };
-        if t.damping != 0.0 && friction == Friction::Plain {
-            return Err(
-                "the code damps the tangential spring only while sticking; set the tangential \
-                 damping to 0"
-                    .into(),
-            );
+        if t.damping != 0.0 && friction != Friction::WithSpin {
+            return Err(LIGGGHTS_TANGENTIAL_DASHPOT.into());
         }
-        if t.damping != 0.0 && !normal_dashpot {
+        if t.damping != 0.0 && !normal_dashpot && friction == Friction::WithSpin {
             return Err(
                 "the code's tangential dashpot is a multiple of the normal one, and the case has \
                  no normal dashpot"
@@ -139,6 +147,48 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
         }
     }
     Ok(())
+}
+
+/// Whether LIGGGHTS's `rolling_friction epsd3` represents the law's rolling or torsion spring:
+/// one of the two (`torsionTorque on` puts the twist into the rolling spring), a constant
+/// normal stiffness k_n (its spring is c_k·k_n·μ²·R*², c_k one global scalar ≥ 1) and, with a
+/// dashpot, one mass per type (its dashpot scales with the pair's rolling inertia).
+fn epsd3_maps(scene: &Scene) -> Result<(), String> {
+    let law = &scene.law;
+    let part = match (law.rolling, law.torsion) {
+        (Some(_), Some(_)) => {
+            return Err(
+                "LIGGGHTS has one rolling spring (torsionTorque folds the twist into it); \
+                        the case has rolling and torsion resistance"
+                    .into(),
+            )
+        }
+        (Some(p), None) | (None, Some(p)) => p,
+        (None, None) => return Ok(()),
+    };
+    let NormalModel::Linear(normal) = law.normal else {
+        return Err(
+            "LIGGGHTS's rolling spring (epsd3) scales with the normal stiffness; it is mapped \
+             with the linear law only"
+                .into(),
+        );
+    };
+    let c_k = epsd3_stiffness_factor(normal.stiffness, &part);
+    if !(c_k >= 1.0) {
+        return Err(format!(
+            "LIGGGHTS's epsd3 needs k/(k_n·μ²) ≥ 1 (rollingStiffness); the case has {c_k}"
+        ));
+    }
+    if part.damping != 0.0 {
+        one_mass_per_type(scene)?;
+    }
+    Ok(())
+}
+
+/// c_k = k/(k_n·μ²): epsd3's `rollingStiffness`, whose spring c_k·k_n·μ²·R*² is the engine's
+/// K = k·R*² at the arm R*.
+pub fn epsd3_stiffness_factor(normal_stiffness: f64, part: &CoulombParams) -> f64 {
+    part.stiffness / (normal_stiffness * part.mu_static * part.mu_static)
 }
 
 /// The mass of each material's particles, when each material has one size: the per-type-pair

@@ -9,6 +9,8 @@
 //!   code declares: per case kind, the writer of its input, or why it has none.
 //! - [`liggghts`], [`lammps`], [`yade`]: the external codes; [`lammps_family`] what LIGGGHTS and
 //!   LAMMPS share, [`data_file`] their data file, [`dump`] their output.
+//! - [`liggghts_hysteresis`]: LIGGGHTS once more, with Luding's law in its documented
+//!   `model hooke/hysteresis` (a code of its own: `liggghts-hysteresis`).
 //! - [`liggghts_biaxial`], [`yade_biaxial`], [`biaxial_walls`]: the biaxial box in the external
 //!   codes.
 //!
@@ -25,6 +27,7 @@ pub mod lammps;
 pub mod lammps_family;
 pub mod liggghts;
 pub mod liggghts_biaxial;
+pub mod liggghts_hysteresis;
 pub mod yade;
 pub mod yade_biaxial;
 
@@ -33,6 +36,7 @@ pub use external::{CaseWriter, ExternalCode};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::outcome::{CodeStatus, Failure, Summary};
+use crate::reference::luding::AdhesiveUpdate;
 use std::path::{Path, PathBuf};
 
 /// The outcome of running a case in one code.
@@ -77,6 +81,10 @@ pub trait Code: Sync {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String>;
     /// Runs the case, writing into `out/<name>/`.
     fn run(&self, case: &Case, built: &BuiltCase, out: &Path) -> RunStatus;
+    /// How the code moves δ_max on Luding's adhesive branch, for the loop references.
+    fn adhesive_update(&self) -> AdhesiveUpdate {
+        AdhesiveUpdate::KeepK2
+    }
 }
 
 /// Every code dembench knows, the engine first.
@@ -86,6 +94,7 @@ pub fn codes() -> Vec<&'static dyn Code> {
         &liggghts::Liggghts,
         &lammps::Lammps,
         &yade::Yade,
+        &liggghts_hysteresis::LiggghtsHysteresis,
     ]
 }
 

@@ -9,7 +9,11 @@
 //!   `betas` = 0; rigid walls get E = 1e30;
 //! - Luding: `LudingMat(k1, kp = k̂2, kc, PhiF = φ_f, G0 = γ0, ks = 0)`; the harmonic-mean
 //!   combination keeps the values of identical materials;
-//! - friction: `frictionAngle = atan μ`.
+//! - friction: `frictionAngle = atan μ`;
+//! - rolling and torsion resistance: `CohFrictMat(young = k/r, poisson = k_t/k,
+//!   momentRotationLaw = True)` with `Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm
+//!   = True, always_use_moment_law = True)`, walls as boxes (YADE's walls have no ScGeom6D), see
+//!   [`cohfrict`]. Its moments, like its forces, have no dashpot, so it maps only undamped laws.
 //!
 //! Both ViscEl and Mindlin clip the normal force at zero, so a damped law maps only with
 //! `limit_force = true`. YADE integrates with leapfrog: the recorder sits before
@@ -56,6 +60,14 @@ fn material(scene: &Scene, k: usize, density: f64) -> String {
     let kt = law.sliding().map_or(0.0, |t| t.stiffness);
     let mu = family::friction_coefficient(law);
     let angle = translate::yade_friction_angle(mu);
+    if let Some(c) = cohfrict(scene) {
+        return format!(
+            "CohFrictMat(young={:?}, poisson={:?}, density={density:?}, frictionAngle={angle:?}, \
+             isCohesive=False, momentRotationLaw=True, alphaKr={:?}, alphaKtw={:?}, etaRoll={:?}, \
+             etaTwist={:?})",
+            c.young, c.poisson, c.alpha_roll, c.alpha_twist, c.eta_roll, c.eta_twist
+        );
+    }
     match law.normal {
         NormalModel::Linear(p) => {
             let (stiffness, damping) = (p.stiffness, p.damping_kind());
@@ -82,6 +94,100 @@ fn material(scene: &Scene, k: usize, density: f64) -> String {
         // Rejected by `Script::supports`.
         _ => "unsupported".into(),
     }
+}
+
+/// The `CohFrictMat` of a law with rolling or torsion resistance (checked by
+/// [`supports_friction`]: linear, undamped, one sphere size, and either one sphere on walls or
+/// spheres without walls).
+///
+/// YADE's contact (`Ip2_CohFrictMat_CohFrictMat_CohFrictPhys`, measured on a sphere of radius r
+/// on a box): k_n = E·r and k_s = ν·k_n for one material; rolling and twist stiffnesses
+/// α·k_s·R1·R2 [N·m/rad] and limits η·min(R1, R2)·|f_n| [N·m], with R1 = R2 = r on a box too.
+/// The engine's springs act at the arm a = R* (r on a wall, r/2 between equal spheres):
+/// K = k·a² and limit μ·a·|f_n|, so α = k·a²/(k_s·r²) and η = μ·a/r.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CohFrict {
+    pub young: f64,
+    pub poisson: f64,
+    pub alpha_roll: f64,
+    pub alpha_twist: f64,
+    pub eta_roll: f64,
+    pub eta_twist: f64,
+}
+
+/// [`CohFrict`] for the scene, or `None` without rolling and torsion resistance.
+pub fn cohfrict(scene: &Scene) -> Option<CohFrict> {
+    let law = &scene.law;
+    if law.rolling.is_none() && law.torsion.is_none() {
+        return None;
+    }
+    let NormalModel::Linear(normal) = law.normal else {
+        return None;
+    };
+    let r = scene.particles.radius.first().copied()?;
+    let arm = if scene.walls.is_empty() { 0.5 * r } else { r };
+    let k_s = law.sliding().map_or(0.0, |t| t.stiffness);
+    let alpha = |p: Option<engine::contact::friction::CoulombParams>| {
+        p.map_or(0.0, |p| p.stiffness * arm * arm / (k_s * r * r))
+    };
+    let eta = |p: Option<engine::contact::friction::CoulombParams>| {
+        p.map_or(-1.0, |p| p.mu_static * arm / r)
+    };
+    Some(CohFrict {
+        young: normal.stiffness / r,
+        poisson: k_s / normal.stiffness,
+        alpha_roll: alpha(law.rolling),
+        alpha_twist: alpha(law.torsion),
+        eta_roll: eta(law.rolling),
+        eta_twist: eta(law.torsion),
+    })
+}
+
+/// Why YADE's CohFrict moments cannot represent a law, if they cannot.
+fn cohfrict_maps(scene: &Scene) -> Result<(), String> {
+    let law = &scene.law;
+    let NormalModel::Linear(normal) = law.normal else {
+        return Err(
+            "YADE's rolling and twisting moments (CohFrictPhys) are mapped with the \
+                    linear law only"
+                .into(),
+        );
+    };
+    if pair_damping(scene, normal.stiffness, normal.damping_kind()) != 0.0 {
+        return Err(
+            "YADE's CohFrictPhys, the law with rolling and twisting moments, has no \
+                    normal dashpot"
+                .into(),
+        );
+    }
+    for p in [law.rolling, law.torsion].into_iter().flatten() {
+        if p.damping != 0.0 {
+            return Err("YADE's CohFrictPhys moments have no dashpot".into());
+        }
+        if p.mu_static != p.mu_dynamic() {
+            return Err("the code has one rolling and one twisting coefficient; μ_s ≠ μ_d".into());
+        }
+    }
+    if law.sliding().is_none() {
+        return Err(
+            "YADE's moment stiffnesses are multiples of the shear stiffness; the case \
+                    has no sliding friction"
+                .into(),
+        );
+    }
+    family::one_radius_per_type(scene)?;
+    let materials: std::collections::BTreeSet<_> = scene.particles.material.iter().collect();
+    if materials.len() > 1 {
+        return Err("YADE's moment parameters are mapped for one particle material".into());
+    }
+    if !scene.walls.is_empty() && scene.particles.len() > 1 {
+        return Err(
+            "YADE's moment parameters scale with R1·R2, not with R*: one material \
+                    cannot serve sphere–sphere and sphere–wall contacts at once"
+                .into(),
+        );
+    }
+    Ok(())
 }
 
 /// The script text for a scene.
@@ -116,16 +222,36 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         "]:\n    b = utils.sphere((x, y, z), r, material=m)\n    b.state.vel = Vector3(vx, vy, vz)\n    \
          b.state.angVel = Vector3(wx, wy, wz)\n    bodies.append(O.bodies.append(b))\n",
     );
+    let moments = cohfrict(scene).is_some();
+    let r_max = s.radius.iter().copied().fold(0.0, f64::max);
     for (k, w) in scene.walls.iter().enumerate() {
         let (axis, c, sign) = family::axis_plane(&w.normal, &w.point).expect("checked by supports");
-        let _ = writeln!(
-            py,
-            "O.bodies.append(utils.wall({c:?}, axis={axis}, sense={}, material=m{}))",
-            if sign > 0.0 { 1 } else { -1 },
-            n_mat + k
-        );
+        if moments {
+            // A box whose face is the wall plane, 1 m wide, 10 radii deep.
+            let depth = 10.0 * r_max;
+            let mut centre = [0.0; 3];
+            let mut half = [1.0; 3];
+            centre[axis] = c - sign * depth;
+            half[axis] = depth;
+            let _ = writeln!(
+                py,
+                "O.bodies.append(utils.box(({:?}, {:?}, {:?}), ({:?}, {:?}, {:?}), fixed=True, material=m{}))",
+                centre[0], centre[1], centre[2], half[0], half[1], half[2], n_mat + k
+            );
+        } else {
+            let _ = writeln!(
+                py,
+                "O.bodies.append(utils.wall({c:?}, axis={axis}, sense={}, material=m{}))",
+                if sign > 0.0 { 1 } else { -1 },
+                n_mat + k
+            );
+        }
     }
     let (ip2, law2) = match law.normal {
+        _ if moments => (
+            "Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()".to_string(),
+            "Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=True)",
+        ),
         NormalModel::Linear(_) => (
             "Ip2_ViscElMat_ViscElMat_ViscElPhys()".to_string(),
             "Law2_ScGeom_ViscElPhys_Basic()",
@@ -151,7 +277,6 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         _ => ("unsupported".to_string(), "unsupported"),
     };
     let g = scene.gravity;
-    let r_max = s.radius.iter().copied().fold(0.0, f64::max);
     let (every, record) = match case.file.case.kind {
         CaseKind::Bulk => ((scene.steps / 20).max(1), "bulk"),
         _ => (super::series_every(case, scene.steps), "bodies"),
@@ -169,8 +294,8 @@ pub fn script(case: &Case, scene: &Scene) -> String {
                  b = O.bodies[i]; f = O.forces.f(i); p = b.state.pos; v = b.state.vel; w = b.state.angVel\n        \
                  rows.append([O.iter, i + 1, p[0], p[1], p[2], v[0], v[1], v[2], f[0], f[1], f[2], w[0], w[1], w[2]])\n\
          O.engines = [\n    ForceResetter(),\n    \
-             InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], verletDist={skin:?}),\n    \
-             InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [{ip2}], [{law2}]),\n    \
+             InsertionSortCollider([Bo1_Sphere_Aabb(), {bo1}], verletDist={skin:?}),\n    \
+             InteractionLoop({ig2}, [{ip2}], [{law2}]),\n    \
              PyRunner(command='record()', iterPeriod={every}, initRun=True),\n    \
              NewtonIntegrator(damping=0.0, gravity=({:?}, {:?}, {:?})),\n]\n\
          O.dt = {:?}\n\
@@ -185,6 +310,12 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         scene.dt,
         scene.steps,
         skin = scene.skin.unwrap_or(0.4 * r_max),
+        bo1 = if moments { "Bo1_Box_Aabb()" } else { "Bo1_Wall_Aabb()" },
+        ig2 = if moments {
+            "[Ig2_Sphere_Sphere_ScGeom6D(), Ig2_Box_Sphere_ScGeom6D()]"
+        } else {
+            "[Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()]"
+        },
     );
     py
 }
@@ -213,7 +344,7 @@ pub fn supports_friction(built: &BuiltCase) -> Result<(), String> {
         return Err("YADE has no discs: 2D cases are engine-only".into());
     }
     if law.rolling.is_some() || law.torsion.is_some() {
-        return Err("YADE's Luding law has no rolling or torsion resistance".into());
+        cohfrict_maps(scene)?;
     }
     if !family::compressive_load_maps(law) {
         return Err(family::COMPRESSIVE_LOAD.into());
@@ -366,7 +497,7 @@ impl ExternalCode for Yade {
             CaseKind::Collision | CaseKind::Bulk => Ok(&Script),
             CaseKind::Biaxial => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
-            CaseKind::Motion => Err("motion cases are not mapped to YADE yet"),
+            CaseKind::Motion => Ok(&Script),
         }
     }
 
@@ -382,5 +513,59 @@ impl ExternalCode for Yade {
 
     fn loop_seconds(&self, dir: &Path) -> Option<f64> {
         read_rows(dir).ok().map(|r| r.loop_seconds)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cohfrict, cohfrict_maps, Scene};
+    use crate::case::{build::build, load::load};
+
+    fn scene(name: &str) -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../cases")
+            .join(name);
+        build(&load(&path).unwrap()).unwrap().scene
+    }
+
+    /// YADE's moments: k_n = E·r, k_s = ν·k_n, rotational stiffness α·k_s·R1·R2 and limit
+    /// η·min(R1, R2)·|f_n| with R1 = R2 = r on a box (measured). For a sphere on a wall they
+    /// must give the engine's k·r² and μ·r·|f_n| (the arm is R* = r).
+    #[test]
+    fn cohfrict_moments_give_the_engines_spring_and_limit_on_a_wall() {
+        for (name, rolling) in [
+            ("friction/rolling-resistance-undamped.toml", true),
+            ("friction/torsion-resistance-undamped.toml", false),
+        ] {
+            let s = scene(name);
+            cohfrict_maps(&s).unwrap();
+            let c = cohfrict(&s).unwrap();
+            let r = s.particles.radius[0];
+            let part = if rolling {
+                s.law.rolling
+            } else {
+                s.law.torsion
+            }
+            .unwrap();
+            let (alpha, eta, other) = if rolling {
+                (c.alpha_roll, c.eta_roll, c.alpha_twist)
+            } else {
+                (c.alpha_twist, c.eta_twist, c.alpha_roll)
+            };
+            let kn = c.young * r;
+            let ks = c.poisson * kn;
+            let spring = alpha * ks * r * r;
+            assert!(
+                (spring / (part.stiffness * r * r) - 1.0).abs() < 1e-14,
+                "{name}"
+            );
+            assert!(
+                (eta * r / (part.mu_static * r) - 1.0).abs() < 1e-15,
+                "{name}"
+            );
+            assert_eq!(other, 0.0, "{name}: the other moment is off");
+        }
+        // With dashpots (normal and rolling) the law does not map.
+        assert!(cohfrict_maps(&scene("friction/rolling-resistance.toml")).is_err());
     }
 }

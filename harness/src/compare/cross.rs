@@ -6,6 +6,12 @@
 //!   difference relative to the engine's largest |value|: `force_curve_max`, `force_curve_rms`,
 //!   `overlap_curve_max`, `overlap_curve_rms`. Together they compare the force–overlap curves.
 //!
+//! - Motion cases (one sphere on a wall): the velocity and spin vectors instead, as the largest
+//!   and the RMS length of the difference vector relative to the engine's largest speed of the
+//!   sphere, V = max(|v|, r·|ω|) (and V/r for the spin): `velocity_curve_max`,
+//!   `velocity_curve_rms`, `spin_curve_max`, `spin_curve_rms`. A sphere that only spins has no
+//!   velocity scale of its own.
+//!
 //! - Biaxial cases: only the quantities in [`BIAXIAL_COMPARED`], and the curves q(ε_a) and
 //!   ε_v(ε_a) on the engine's axial strains (`deviatoric_curve_*`, `volumetric_curve_*`): many-body
 //!   trajectories diverge between codes, so the macroscopic response is what can agree.
@@ -121,6 +127,59 @@ pub fn curve_difference_on(
     (n > 0).then(|| (max, (sum / n as f64).sqrt()))
 }
 
+fn vector_columns(s: &Series, prefix: &str) -> Option<Vec<Vec<f64>>> {
+    ["x", "y", "z"]
+        .iter()
+        .map(|a| s.column(&format!("{prefix}{a}")))
+        .collect()
+}
+
+fn length(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// The largest length of the vector columns `prefix`x, y, z (0 without them).
+pub fn largest_length(series: &Series, prefix: &str) -> f64 {
+    vector_columns(series, prefix).map_or(0.0, |y| {
+        (0..y[0].len())
+            .map(|k| length([y[0][k], y[1][k], y[2][k]]))
+            .fold(0.0, f64::max)
+    })
+}
+
+/// Max and RMS length of the difference of the vector columns `prefix`x, y, z of `other`
+/// against `engine` on the engine's times, relative to `scale`.
+pub fn vector_curve_difference(
+    engine: &Series,
+    other: &Series,
+    prefix: &str,
+    scale: f64,
+) -> Option<(f64, f64)> {
+    let (te, to) = (engine.column("t")?, other.column("t")?);
+    let (ye, yo) = (
+        vector_columns(engine, prefix)?,
+        vector_columns(other, prefix)?,
+    );
+    if !(scale > 0.0) {
+        return None;
+    }
+    let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
+    for (k, t) in te.iter().enumerate() {
+        let mut d = [0.0; 3];
+        for a in 0..3 {
+            match interpolate(&to, &yo[a], *t) {
+                Some(v) => d[a] = v - ye[a][k],
+                None => return (n > 0).then(|| (max, (sum / n as f64).sqrt())),
+            }
+        }
+        let d = length(d) / scale;
+        max = max.max(d);
+        sum += d * d;
+        n += 1;
+    }
+    (n > 0).then(|| (max, (sum / n as f64).sqrt()))
+}
+
 /// The cross-code checks of one code against the engine.
 pub fn checks(
     case: &Case,
@@ -138,7 +197,20 @@ pub fn checks(
         let Some(m) = other(q) else { continue };
         out.push(Check::new(q, *e, m, tolerance(case, code, q), "engine"));
     }
-    if let Some((e, o)) = curves {
+    let motion = case.file.case.kind == crate::case::CaseKind::Motion;
+    if let (Some((e, o)), true) = (curves, motion) {
+        let r = case.file.particles.first().map_or(1.0, |p| p.radius);
+        let speed = largest_length(e, "v1").max(r * largest_length(e, "w1"));
+        for (prefix, short, scale) in [("v1", "velocity", speed), ("w1", "spin", speed / r)] {
+            if let Some((max, rms)) = vector_curve_difference(e, o, prefix, scale) {
+                for (name, value) in [("max", max), ("rms", rms)] {
+                    let q = format!("{short}_curve_{name}");
+                    let tol = tolerance(case, code, &q);
+                    out.push(Check::new(&q, 0.0, value, tol, "engine curve"));
+                }
+            }
+        }
+    } else if let Some((e, o)) = curves {
         let (x, columns) = if biaxial {
             ("axial_strain", ["deviatoric_stress", "volumetric_strain"])
         } else {
@@ -177,8 +249,26 @@ mod tests {
                 .push(vec![t + 0.5, t + 0.5 + if k == 4 { 0.1 } else { 0.0 }]);
         }
         let (max, rms) = curve_difference(&a, &b, "normal_force").unwrap();
+        assert!(vector_curve_difference(&a, &b, "v1", 1.0).is_none());
         // b is a shifted copy of a, except near t = 4.5, where it is 0.1 high.
         assert!((max - 0.05 / 10.0).abs() < 1e-12, "{max}");
         assert!(rms > 0.0 && rms < max);
+    }
+
+    #[test]
+    fn vector_curves_compare_the_length_of_the_difference() {
+        let names = ["t", "v1x", "v1y", "v1z"];
+        let (mut a, mut b) = (Series::new(&names), Series::new(&names));
+        for k in 0..=4 {
+            let t = k as f64;
+            a.rows.push(vec![t, 2.0, 0.0, 0.0]);
+            // 0.03 off in y and 0.04 in z at t = 2: a difference 0.05 long, of a largest 2.
+            let off = if k == 2 { [0.03, 0.04] } else { [0.0, 0.0] };
+            b.rows.push(vec![t, 2.0, off[0], off[1]]);
+        }
+        assert_eq!(largest_length(&a, "v1"), 2.0);
+        let (max, rms) = vector_curve_difference(&a, &b, "v1", 2.0).unwrap();
+        assert!((max - 0.025).abs() < 1e-15, "{max}");
+        assert!((rms - 0.025 / 5f64.sqrt()).abs() < 1e-15, "{rms}");
     }
 }

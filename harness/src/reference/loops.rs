@@ -10,17 +10,28 @@
 
 use super::collision::pair;
 use super::linear_dashpot::{clamped_damping_for_restitution, damping_for_restitution};
+use super::luding::AdhesiveUpdate;
 use crate::case::Case;
 use crate::series::Series;
 use engine::contact::normal::calibrate::RestitutionRule;
 use engine::contact::NormalModel;
 
-/// The reference force at every (δ, δ̇) of the path.
-pub fn forces(case: &Case, path: &[(f64, f64)]) -> Result<Vec<f64>, String> {
+/// The reference force at every (δ, δ̇) of the path; `update` is the code's δ_max rule on
+/// Luding's adhesive branch.
+pub fn forces(
+    case: &Case,
+    path: &[(f64, f64)],
+    update: AdhesiveUpdate,
+) -> Result<Vec<f64>, String> {
     let p = pair(&case.file)?;
     let clamp = |f: f64, on: bool| if on { f.max(0.0) } else { f };
     match &case.file.contact.normal {
-        NormalModel::Luding(law) => Ok(super::luding::forces(law, p.reduced_radius, path)),
+        NormalModel::Luding(law) => Ok(super::luding::forces_with(
+            law,
+            p.reduced_radius,
+            path,
+            update,
+        )),
         NormalModel::Linear(law) => {
             let realised = law.restitution_rule == RestitutionRule::Realised;
             let gamma = match (law.damping, law.restitution) {
@@ -75,11 +86,15 @@ pub fn forces(case: &Case, path: &[(f64, f64)]) -> Result<Vec<f64>, String> {
 
 /// The largest deviation of a loop case's force from its reference along the same path,
 /// relative to the largest force: max_k |f_k − f_ref,k| / max_k |f_ref,k|.
-pub fn loop_force_error(case: &Case, series: &Series) -> Result<f64, String> {
+pub fn loop_force_error(
+    case: &Case,
+    series: &Series,
+    update: AdhesiveUpdate,
+) -> Result<f64, String> {
     let col = |name: &str| series.column(name).ok_or(format!("no column `{name}`"));
     let (d, rate, f) = (col("overlap")?, col("overlap_rate")?, col("normal_force")?);
     let path: Vec<(f64, f64)> = d.iter().copied().zip(rate).collect();
-    let expected = forces(case, &path)?;
+    let expected = forces(case, &path, update)?;
     let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let worst = f
         .iter()

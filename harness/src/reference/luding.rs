@@ -44,9 +44,33 @@ pub fn k2(law: &LudingParams, max_overlap: f64, a12: f64) -> f64 {
     (law.k1 + (law.k2_max - law.k1) * max_overlap / star).min(law.k2_max)
 }
 
+/// How δ_max moves down on the adhesive branch f = −kc·δ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AdhesiveUpdate {
+    /// With the old k2 kept: δ_max = (k2 + kc)/(k2 − k1)·δ (Luding 2008, MercuryDPM, YADE, the
+    /// engine, LIGGGHTS `model luding`).
+    #[default]
+    KeepK2,
+    /// The δ_max whose own k2(δ_max) line passes through (δ, −kc·δ): the root of
+    /// k2(δ_max)·(δ − δ_max) + k1·δ_max = −kc·δ with k2 linear in δ_max,
+    /// δ_max = ½[δ + √(δ² + 4(k1 + kc)·δ·δ*/(k̂2 − k1))] (LIGGGHTS `model hooke/hysteresis`,
+    /// contact-mappings.md §1.4).
+    Exact,
+}
+
 /// The normal force along a sequence of (δ, δ̇), from a fresh contact. Below δ*_max the clamp
 /// form; at and above it the limit line k̂2·(δ − φ_f·a12), with δ_max held at δ*_max.
 pub fn forces(law: &LudingParams, reduced_radius: f64, path: &[(f64, f64)]) -> Vec<f64> {
+    forces_with(law, reduced_radius, path, AdhesiveUpdate::KeepK2)
+}
+
+/// [`forces`] with the given update of δ_max on the adhesive branch.
+pub fn forces_with(
+    law: &LudingParams,
+    reduced_radius: f64,
+    path: &[(f64, f64)],
+    update: AdhesiveUpdate,
+) -> Vec<f64> {
     let a12 = 2.0 * reduced_radius;
     let star = plastic_limit(law, a12);
     let mut max_overlap = 0.0f64;
@@ -66,7 +90,13 @@ pub fn forces(law: &LudingParams, reduced_radius: f64, path: &[(f64, f64)]) -> V
             let unloading = k2 * (d - d0);
             let f = (-law.kc * d).max((law.k1 * d).min(unloading));
             if unloading < -law.kc * d {
-                max_overlap = (k2 + law.kc) / (k2 - law.k1) * d;
+                max_overlap = match update {
+                    AdhesiveUpdate::KeepK2 => (k2 + law.kc) / (k2 - law.k1) * d,
+                    AdhesiveUpdate::Exact => {
+                        let c = (law.k2_max - law.k1) / star;
+                        0.5 * (d + (d * d + 4.0 * (law.k1 + law.kc) * d / c).sqrt())
+                    }
+                };
             }
             f + law.damping * rate
         })
@@ -260,5 +290,42 @@ mod tests {
         for (a, b) in f.iter().zip(expect) {
             assert!((a - b).abs() < 1e-15, "{f:?}");
         }
+    }
+
+    /// On the adhesive branch the exact update puts (δ, −kc·δ) on the line of its own k2,
+    /// k2(δ_max)·(δ − δ_max) + k1·δ_max = −kc·δ; the linear one on the line of the old k2. Both
+    /// give the same force while unloading along −kc·δ, and differ once the contact reloads.
+    #[test]
+    fn the_exact_adhesive_update_lies_on_its_own_k2_line() {
+        let l = LudingParams {
+            constant_k2: false,
+            ..law(5.0, 0.5)
+        };
+        let (r, a12) = (0.5, 1.0);
+        let star = plastic_limit(&l, a12);
+        // Load to 0.02 (< δ* = 0.0625), unload into tension to 0.002, reload to 0.004.
+        let path: Vec<(f64, f64)> = [0.02, 0.01, 0.004, 0.002, 0.003, 0.004]
+            .iter()
+            .map(|&d| (d, 0.0))
+            .collect();
+        let keep = forces_with(&l, r, &path, AdhesiveUpdate::KeepK2);
+        let exact = forces_with(&l, r, &path, AdhesiveUpdate::Exact);
+        for k in 0..4 {
+            assert!(
+                (keep[k] - exact[k]).abs() < 1e-15,
+                "{k}: {keep:?} {exact:?}"
+            );
+        }
+        assert!((keep[3] + 0.5 * 0.002).abs() < 1e-15, "on −kc·δ: {keep:?}");
+        // After δ = 0.002 on the tensile line, the exact δ_max solves the quadratic.
+        let d = 0.002;
+        let c = (l.k2_max - l.k1) / star;
+        let dm = 0.5 * (d + (d * d + 4.0 * (l.k1 + l.kc) * d / c).sqrt());
+        let k2 = k2(&l, dm, a12);
+        assert!((k2 * (d - dm) + l.k1 * dm + l.kc * d).abs() < 1e-15);
+        // Reloading follows that line: f(0.003) = k2·(0.003 − δ0), δ0 = (1 − k1/k2)·δ_max.
+        let expect = k2 * (0.003 - (1.0 - l.k1 / k2) * dm);
+        assert!((exact[4] - expect).abs() < 1e-15, "{exact:?} {expect}");
+        assert!((exact[4] - keep[4]).abs() > 1e-5, "{exact:?} {keep:?}");
     }
 }

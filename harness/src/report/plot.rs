@@ -39,6 +39,7 @@ pub fn code_colour(code: &str) -> RGBColor {
         "liggghts" => RGBColor(31, 119, 180),
         "lammps" => RGBColor(214, 39, 40),
         "yade" => RGBColor(44, 160, 44),
+        "liggghts-hysteresis" => RGBColor(23, 190, 207),
         "engine kinetic" => RGBColor(0, 0, 0),
         "engine elastic" => RGBColor(255, 127, 14),
         _ => RGBColor(148, 103, 189),
@@ -477,7 +478,7 @@ pub fn log_plot(
     // Codes in their fixed colours when every curve is one code; else a palette.
     let by_code = curves
         .iter()
-        .all(|c| ["engine", "liggghts", "lammps", "yade"].contains(&c.code.as_str()));
+        .all(|c| crate::backend::all_code_names().contains(&c.code.as_str()));
     for (k, c) in curves.iter().enumerate() {
         let colour = if by_code {
             code_colour(&c.code).to_rgba()
