@@ -338,7 +338,7 @@ fn number(x: Option<f64>, f: &dyn Fn(f64) -> String) -> String {
 pub fn table(report: &BenchReport) -> String {
     let mut phases = Vec::new();
     let mut s = format!(
-        "{}: {} particles, {} steps\n{:<11} {:>3} {:>12} {:>14} {:>11} {:>10} {:>9}  status\n",
+        "{}: {} particles, {} steps\n{:<19} {:>3} {:>12} {:>14} {:>11} {:>10} {:>9}  status\n",
         report.case,
         report.results.first().map_or(0, |r| r.particles),
         report.results.first().map_or(0, |r| r.steps),
@@ -366,7 +366,7 @@ pub fn table(report: &BenchReport) -> String {
             ));
         }
         s.push_str(&format!(
-            "{:<11} {:>3} {:>12} {:>14} {:>11} {:>10} {:>9}  {}{}\n",
+            "{:<19} {:>3} {:>12} {:>14} {:>11} {:>10} {:>9}  {}{}\n",
             r.code,
             r.threads.map_or("-".into(), |t| t.to_string()),
             number(r.particle_steps_per_second, &|v| format!("{v:.3e}")),
