@@ -152,7 +152,7 @@ where
             kin: &kin,
             pair: &pair,
             load: {
-                let base = self.normal.friction_base(f_n, kin.overlap);
+                let base = self.normal.friction_base(f_n, kin.overlap, &history.normal);
                 if !self.compressive_load {
                     nalgebra::ComplexField::abs(base)
                 } else if base > zero {

@@ -13,7 +13,7 @@
 //! is an `Option` (a flag costs about 10 % of a contact's time where a type costs nothing, and
 //! torsion is the rare part). Hertz–Mindlin sliding is a type with both spin parts `Option`s. The
 //! clamp of attractive forces is a flag (within the noise of the const generic it replaced). That
-//! makes 2 × 3 × (2 × 3 + 1) = 42 compositions of the force loop.
+//! makes 2 × 4 × (2 × 3 + 1) = 56 compositions of the force loop.
 //!
 //! **Registering a normal law** is one variant in [`NormalModel`] and one line in the
 //! `each_normal!` macro below; see the crate docs, "Adding a contact law".
@@ -23,7 +23,9 @@ use super::friction::{
     TorsionResistance,
 };
 use super::law::{ContactLaw, Law};
-use super::normal::{HertzParams, LinearParams, LudingParams, NormalForce, NormalParams};
+use super::normal::{
+    HertzParams, LinearParams, LudingParams, NormalForce, NormalParams, SinteringParams,
+};
 use super::param::ParamError;
 use super::real::{Precision, Real};
 use crate::dimension::Dimension;
@@ -35,6 +37,9 @@ use serde::Deserialize;
 /// Non-exhaustive: code outside the engine that matches on it (the harness's backends,
 /// references and sweeps) has a default arm, so a new law is "unsupported" there until it is
 /// mapped, and adding one touches no backend.
+// The sintering law's tables sit inline (16 rows each), so that a spec stays `Copy`; a spec is
+// read once per run, never per contact.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
 #[serde(tag = "model", rename_all = "lowercase")]
 #[non_exhaustive]
@@ -45,6 +50,9 @@ pub enum NormalModel {
     Hertz(HertzParams),
     /// Luding's adhesive elasto-plastic law ([`crate::contact::normal::luding`]).
     Luding(LudingParams),
+    /// Luding's law with time- and temperature-dependent stiffness
+    /// ([`crate::contact::normal::sintering`]).
+    Sintering(SinteringParams),
 }
 
 /// Runs `$body` with `$p` bound to the parameters of whichever normal model `$model` holds:
@@ -55,6 +63,7 @@ macro_rules! each_normal {
             NormalModel::Linear($p) => $body,
             NormalModel::Hertz($p) => $body,
             NormalModel::Luding($p) => $body,
+            NormalModel::Sintering($p) => $body,
         }
     };
 }

@@ -181,6 +181,7 @@ impl CaseWriter for Deck {
         match scene.law.normal {
             NormalModel::Linear(_) | NormalModel::Hertz(_) => {}
             NormalModel::Luding(_) => return Err("LAMMPS has no Luding plastic law".into()),
+            NormalModel::Sintering(_) => return Err(family::SINTERING_ENGINE_ONLY.into()),
             other => return Err(format!("the {} law is not mapped to LAMMPS", other.name())),
         }
         let materials: std::collections::BTreeSet<_> = scene.particles.material.iter().collect();

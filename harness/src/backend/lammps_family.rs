@@ -26,6 +26,10 @@ pub fn axis_plane(normal: &Vec3, point: &Vec3) -> Option<(usize, f64, f64)> {
     })
 }
 
+/// Why no peer runs the sintering law.
+pub const SINTERING_ENGINE_ONLY: &str =
+    "no peer code has a time- and temperature-dependent stiffness: sintering is engine-only";
+
 /// Why a code runs no loop case: the overlap path is prescribed, not integrated.
 pub const LOOPS_ENGINE_ONLY: &str = "prescribed-overlap loops are engine-only";
 

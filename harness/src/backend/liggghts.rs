@@ -290,6 +290,7 @@ impl CaseWriter for Deck {
                 ),
                 _ => Ok(()),
             },
+            NormalModel::Sintering(_) => Err(family::SINTERING_ENGINE_ONLY.into()),
             other => Err(format!(
                 "the {} law is not mapped to LIGGGHTS",
                 other.name()

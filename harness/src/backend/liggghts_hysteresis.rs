@@ -99,6 +99,9 @@ pub fn properties(scene: &Scene, p: &LudingParams, n: usize) -> String {
 
 /// What of Luding's law `model hooke/hysteresis` represents.
 fn supported(scene: &Scene) -> Result<(), String> {
+    if let NormalModel::Sintering(_) = scene.law.normal {
+        return Err(family::SINTERING_ENGINE_ONLY.into());
+    }
     let NormalModel::Luding(p) = scene.law.normal else {
         return Err(
             "runs Luding's law only (model hooke/hysteresis); the other laws run in \

@@ -431,6 +431,7 @@ impl CaseWriter for Script {
                     return Err("friction with YADE's Luding law is not mapped".into());
                 }
             }
+            NormalModel::Sintering(_) => return Err(family::SINTERING_ENGINE_ONLY.into()),
             other => return Err(format!("the {} law is not mapped to YADE", other.name())),
         }
         Ok(())

@@ -1,6 +1,7 @@
 //! The reference of a loop case: its law evaluated independently along the same overlap path.
 //!
 //! - Luding: the piecewise law in clamp form ([`super::luding::forces`]);
+//! - sintering: the same with the stiffnesses of [`super::sintering::stiffness_along`];
 //! - linear: f_n = k·δ + γ·δ̇ with γ given, or calibrated to the case's restitution from m*
 //!   (the free or the clamped formula of [`super::linear_dashpot`]);
 //! - Hertz: f_n = (4/3)·E*·√(R*·δ)·δ + c·√(m*·S_n)·δ̇, S_n = 2E*·√(R*·δ), elastic (c = 0) or
@@ -16,10 +17,11 @@ use crate::series::Series;
 use engine::contact::normal::calibrate::RestitutionRule;
 use engine::contact::NormalModel;
 
-/// The reference force at every (δ, δ̇) of the path; `update` is the code's δ_max rule on
-/// Luding's adhesive branch.
+/// The reference force at every (δ, δ̇) of the path, sampled at `times`; `update` is the code's
+/// δ_max rule on Luding's adhesive branch.
 pub fn forces(
     case: &Case,
+    times: &[f64],
     path: &[(f64, f64)],
     update: AdhesiveUpdate,
 ) -> Result<Vec<f64>, String> {
@@ -32,6 +34,28 @@ pub fn forces(
             path,
             update,
         )),
+        NormalModel::Sintering(law) => {
+            // The stiffnesses along the path by RK4 on the sintering ODE, then Luding's law
+            // with them (reference/sintering.rs).
+            let touching: Vec<bool> = path.iter().map(|&(d, _)| d > 0.0).collect();
+            let dt = case.file.time.dt;
+            let k = super::sintering::stiffness_along(law, times, &touching, dt, 16);
+            let at = |n: usize| {
+                let [k1, k2, kc] = k[n].unwrap_or([law.k1, law.k2_max, law.kc]);
+                engine::contact::normal::LudingParams {
+                    k1,
+                    k2_max: k2,
+                    kc,
+                    ..law.luding_at([1.0; 3])
+                }
+            };
+            Ok(super::luding::forces_varying(
+                at,
+                p.reduced_radius,
+                path,
+                update,
+            ))
+        }
         NormalModel::Linear(law) => {
             let realised = law.restitution_rule == RestitutionRule::Realised;
             let gamma = match (law.damping, law.restitution) {
@@ -94,7 +118,7 @@ pub fn loop_force_error(
     let col = |name: &str| series.column(name).ok_or(format!("no column `{name}`"));
     let (d, rate, f) = (col("overlap")?, col("overlap_rate")?, col("normal_force")?);
     let path: Vec<(f64, f64)> = d.iter().copied().zip(rate).collect();
-    let expected = forces(case, &path, update)?;
+    let expected = forces(case, &col("t")?, &path, update)?;
     let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let worst = f
         .iter()

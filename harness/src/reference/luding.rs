@@ -71,15 +71,28 @@ pub fn forces_with(
     path: &[(f64, f64)],
     update: AdhesiveUpdate,
 ) -> Vec<f64> {
+    forces_varying(|_| *law, reduced_radius, path, update)
+}
+
+/// [`forces_with`] with the law of sample k given by `law_at(k)` (the sintering law's
+/// stiffnesses change along the path); δ_max is kept from sample to sample.
+pub fn forces_varying(
+    law_at: impl Fn(usize) -> LudingParams,
+    reduced_radius: f64,
+    path: &[(f64, f64)],
+    update: AdhesiveUpdate,
+) -> Vec<f64> {
     let a12 = 2.0 * reduced_radius;
-    let star = plastic_limit(law, a12);
     let mut max_overlap = 0.0f64;
     path.iter()
-        .map(|&(d, rate)| {
+        .enumerate()
+        .map(|(k, &(d, rate))| {
             if d <= 0.0 {
                 max_overlap = 0.0;
                 return 0.0;
             }
+            let law = &law_at(k);
+            let star = plastic_limit(law, a12);
             if d >= star {
                 max_overlap = star;
                 return law.k2_max * (d - law.phi_f * a12) + law.damping * rate;

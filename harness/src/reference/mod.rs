@@ -10,6 +10,7 @@
 //!   (damped Hertz).
 //! - [`luding`]: Luding's piecewise law and its plastic and adhesive collisions.
 //! - [`loops`]: a loop case's law along its overlap path.
+//! - [`sintering`]: the sintering law's stiffness in time (closed form, RK4 on its ODE).
 //! - [`motion`]: a sphere sliding, rolling and spinning on a wall.
 //! - [`collision`]: the references of a collision case, chosen from its law.
 //!
@@ -23,6 +24,7 @@ pub mod loops;
 pub mod luding;
 pub mod motion;
 pub mod ode;
+pub mod sintering;
 
 /// A reference value and where it comes from.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

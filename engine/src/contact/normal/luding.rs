@@ -135,6 +135,30 @@ impl<S: Real> LudingHysteretic<S> {
         }
     }
 
+    /// The law with stiffnesses k1 < k̂2 and kc in S (the sintering law's current ones), φ_f and
+    /// γ0 as given.
+    #[inline(always)]
+    pub fn with_stiffness(
+        k1: S,
+        k2_max: S,
+        kc: S,
+        phi_f: S,
+        damping: S,
+        constant_k2: bool,
+    ) -> Self {
+        LudingHysteretic {
+            k1,
+            k2_max,
+            kc,
+            damping,
+            plastic_limit_factor: if constant_k2 {
+                S::of(0.0)
+            } else {
+                k2_max / (k2_max - k1) * phi_f
+            },
+        }
+    }
+
     /// δ*_max for a contact with a12 = 2R*; zero with `constant_k2` (no limit).
     #[inline(always)]
     pub fn plastic_limit(&self, a12: S) -> S {
@@ -201,7 +225,7 @@ impl<S: Real> NormalForce for LudingHysteretic<S> {
     fn swap_bodies(_: &mut LudingHistory<S>) {}
 
     #[inline(always)]
-    fn friction_base(&self, normal_force: S, overlap: S) -> S {
+    fn friction_base(&self, normal_force: S, overlap: S, _: &LudingHistory<S>) -> S {
         normal_force + self.kc * overlap
     }
 
@@ -316,8 +340,9 @@ mod tests {
     #[test]
     fn friction_load_is_measured_from_the_adhesive_branch() {
         let law = LudingHysteretic::<f64>::new(&params(1.0, 2.0, 0.5, 0.05, true));
-        assert_eq!(law.friction_base(-0.1, 0.2), 0.0);
-        assert_eq!(law.friction_base(0.3, 0.2), 0.4);
+        let h = LudingHistory::default();
+        assert_eq!(law.friction_base(-0.1, 0.2, &h), 0.0);
+        assert_eq!(law.friction_base(0.3, 0.2, &h), 0.4);
     }
 
     #[test]

@@ -12,10 +12,12 @@ pub mod calibrate;
 pub mod hertz;
 pub mod linear;
 pub mod luding;
+pub mod sintering;
 
 pub use hertz::{Hertz, HertzParams};
 pub use linear::{LinearDamping, LinearParams, LinearSpringDashpot};
 pub use luding::{LudingHysteretic, LudingParams};
+pub use sintering::{SinteringLuding, SinteringParams};
 
 use super::context::ContactContext;
 use super::param::ParamError;
@@ -59,7 +61,12 @@ pub trait NormalForce: Send + Sync {
     /// branch, f_n + kc·δ). The limit takes its magnitude, or only its compressive part
     /// ([`crate::contact::select::FrictionLoad`]).
     #[inline(always)]
-    fn friction_base(&self, normal_force: Self::Real, _overlap: Self::Real) -> Self::Real {
+    fn friction_base(
+        &self,
+        normal_force: Self::Real,
+        _overlap: Self::Real,
+        _history: &Self::History,
+    ) -> Self::Real {
         normal_force
     }
 
