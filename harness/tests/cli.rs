@@ -283,6 +283,7 @@ fn verify_leaves_the_work_tree_clean() {
     let root = common::root();
     let before = tree_status(&root);
     let out = tempfile::tempdir().unwrap();
+    let junit = out.path().join("junit.xml");
     dembench()
         .current_dir(&root)
         .args([
@@ -292,8 +293,23 @@ fn verify_leaves_the_work_tree_clean() {
             "--out",
         ])
         .arg(out.path())
+        .arg("--junit")
+        .arg(&junit)
         .assert()
         .success();
+    // One JUnit test case per code, the engine and each external code, none failing.
+    let text = std::fs::read_to_string(&junit).unwrap();
+    let report = quick_junit::Report::deserialize_from_str(&text).unwrap();
+    let cases = &report.test_suites[0].test_cases;
+    assert_eq!(
+        cases.len(),
+        harness::backend::all_code_names().len(),
+        "{text}"
+    );
+    assert!(cases
+        .iter()
+        .all(|c| c.name.as_str() == "collision/linear-e0.9"));
+    assert_eq!(report.failures + report.errors, 0, "{text}");
     dembench()
         .current_dir(&root)
         .arg("codes")

@@ -66,10 +66,13 @@ enum Command {
         /// Output directory; reports/<run-id> by default.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Codes to run, comma-separated: engine, liggghts, lammps, yade. Default: the engine and
-        /// every installed code.
+        /// Codes to run, comma-separated: engine, liggghts, lammps, yade, liggghts-hysteresis.
+        /// Default: the engine and every installed code.
         #[arg(long, value_delimiter = ',', value_parser = code_name)]
         codes: Option<Vec<String>>,
+        /// Also write the run as JUnit XML to this file: one test case per case × code.
+        #[arg(long)]
+        junit: Option<PathBuf>,
     },
     /// Sweep a case: `dembench sweep dt CASE` (time step) or `dembench sweep stability CASE`.
     Sweep {
@@ -137,7 +140,12 @@ pub fn main() -> ExitCode {
         } => run::run(&case, &out, codes, vtk),
         Command::Prepare { case, out } => prepare::run(&case, out.as_deref()),
         Command::Check { cases } => check::run(&cases),
-        Command::Verify { cases, out, codes } => verify::run(cases, out, codes),
+        Command::Verify {
+            cases,
+            out,
+            codes,
+            junit,
+        } => verify::run(cases, out, codes, junit),
         Command::Codes { cases } => codes::run(cases),
         Command::Sweep { what } => sweep::run(what),
         Command::Report { dir } => report::run(&dir),

@@ -6,7 +6,12 @@ use harness::verify;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-pub fn run(cases: Option<PathBuf>, out: Option<PathBuf>, codes: Option<Vec<String>>) -> ExitCode {
+pub fn run(
+    cases: Option<PathBuf>,
+    out: Option<PathBuf>,
+    codes: Option<Vec<String>>,
+    junit: Option<PathBuf>,
+) -> ExitCode {
     let codes = select_codes(codes);
     let paths = match case_paths(cases) {
         Ok(p) => p,
@@ -45,6 +50,17 @@ pub fn run(cases: Option<PathBuf>, out: Option<PathBuf>, codes: Option<Vec<Strin
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(3);
+        }
+    }
+    if let Some(path) = &junit {
+        let written = harness::report::junit::xml(&report, harness::outcome::in_ci())
+            .and_then(|text| std::fs::write(path, text).map_err(|e| e.to_string()));
+        match written {
+            Ok(()) => println!("junit: {}", path.display()),
+            Err(e) => {
+                eprintln!("error: {}: {e}", path.display());
+                return ExitCode::from(3);
+            }
         }
     }
     match harness::report::write(&out) {

@@ -12,6 +12,7 @@
 
 pub mod html;
 pub mod input;
+pub mod junit;
 pub mod markdown;
 pub mod packing;
 pub mod page;
