@@ -136,7 +136,10 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
                     .into(),
             );
         }
-        if !matches!(law.normal, NormalModel::Linear(_)) {
+        // LIGGGHTS also maps it with Luding's law, as `model luding tangential tan_luding`.
+        let luding_here =
+            friction == Friction::Liggghts && matches!(law.normal, NormalModel::Luding(_));
+        if !matches!(law.normal, NormalModel::Linear(_)) && !luding_here {
             return Err("sliding friction is mapped with the linear normal law only".into());
         }
     }

@@ -7,8 +7,9 @@
 //! - `limitForce on` for `limit_force`; `tangential history` when sliding is on: the linear
 //!   spring with `hooke/stiffness`, Hertz–Mindlin's k_t = 8·G*·√(R*·δ) with `hertz` (the
 //!   displacement rule); always `tangential_damping off`;
-//! - Luding (growing k2, no friction): the undocumented `model luding` with k1, k̂2/k1, kc/k1,
-//!   φ_f per type pair, no pull-off force, e from γ0 through its linear dashpot formula;
+//! - Luding (growing k2): the undocumented `model luding` with k1, k̂2/k1, kc/k1, φ_f per type
+//!   pair, no pull-off force, e from γ0 through its linear dashpot formula; sliding friction as
+//!   its `tangential tan_luding` (one μ, no tangential dashpot);
 //! - walls: `fix wall/gran … primitive type T xplane|yplane|zplane c` with the same model.
 //!
 //! LIGGGHTS uses the contact point at r − δ/2, like the engine (liggghts-lammps.md §6.3).
@@ -19,7 +20,7 @@ use crate::case::{Case, CaseKind};
 use crate::series::Series;
 use engine::contact::friction::MindlinHistory;
 use engine::contact::normal::{LinearDamping, LudingParams};
-use engine::contact::NormalModel;
+use engine::contact::{NormalModel, TangentialModel};
 use engine::simulation::Scene;
 use std::fmt::Write;
 use std::path::Path;
@@ -96,6 +97,7 @@ pub fn deck_with(case: &Case, scene: &Scene, luding: LudingModel) -> String {
     let kt = law.sliding().map_or(0.0, |t| t.stiffness);
     let mu = family::friction_coefficient(law);
     let mut options = String::new();
+    let mut luding_friction = false;
     let model = match law.normal {
         NormalModel::Linear(p) => {
             let (stiffness, damping) = (p.stiffness, p.damping_kind());
@@ -145,6 +147,18 @@ pub fn deck_with(case: &Case, scene: &Scene, luding: LudingModel) -> String {
             d += &per_pair("p7", "coefficientAdhesionStiffness", n, |_, _| p.kc / p.k1);
             d += &per_pair("p8", "coefficientPlasticityDepth", n, |_, _| p.phi_f);
             d += &per_pair("p10", "pullOffForce", n, |_, _| 0.0);
+            if let Some(t) = law.sliding() {
+                // `tangential tan_luding` (contact-mappings.md §1.7): k_t = k1·coeffFrictionStiffness,
+                // μ_d = μ_s·FluidViscosity (one μ here), the Coulomb load |f_n + kc·δ − f0|
+                // (f0 = 0), as the engine's Luding law. Its dashpot γ_t·FrictionViscosity is off
+                // through `tangential_damping off` (γ_t = 0); LIGGGHTS requires the factor > 0.
+                d += &per_pair("p20", "coeffFrictionStiffness", n, |_, _| {
+                    t.stiffness / p.k1
+                });
+                d += &per_pair("p21", "FluidViscosity", n, |_, _| 1.0);
+                d += &per_pair("p22", "FrictionViscosity", n, |_, _| 1.0);
+                luding_friction = true;
+            }
             let mass = family::one_mass_per_type(scene).unwrap_or_default();
             d += &per_pair("p11", "coefficientRestitution", n, |a, b| {
                 luding_restitution(p.damping, p.k1, family::type_reduced_mass(&mass, a, b))
@@ -162,10 +176,10 @@ pub fn deck_with(case: &Case, scene: &Scene, luding: LudingModel) -> String {
     };
     d += &per_pair("p9", "coefficientFriction", n, |_, _| mu);
     // With `model hertz` the history spring is Mindlin's, k_t = 8·G*·√(R*·δ).
-    let tangential = if law.tangential.is_some() {
-        "history"
-    } else {
-        "no_history"
+    let tangential = match (law.tangential.is_some(), luding_friction) {
+        (_, true) => "tan_luding",
+        (true, false) => "history",
+        (false, false) => "no_history",
     };
     let rolling = epsd3(scene, n, &mut d);
     if let Some(torsion_torque) = rolling {
@@ -246,11 +260,16 @@ fn luding_supported(p: &LudingParams, scene: &Scene) -> Result<(), String> {
     if p.limit_force && p.kc > 0.0 {
         return Err("LIGGGHTS's model luding clamps the force only without adhesion".into());
     }
-    if scene.law.tangential.is_some() {
-        return Err(
-            "friction with LIGGGHTS's model luding (tangential tan_luding) is not mapped yet"
-                .into(),
-        );
+    if scene.law.rolling.is_some() || scene.law.torsion.is_some() {
+        return Err("rolling and torsion with LIGGGHTS's model luding are not mapped".into());
+    }
+    if let Some(t) = scene.law.tangential {
+        if !matches!(t, TangentialModel::Sliding(_)) {
+            return Err(format!(
+                "the {} tangential model is not mapped with LIGGGHTS's model luding",
+                t.name()
+            ));
+        }
     }
     if p.damping > 0.0 {
         let mass = family::one_mass_per_type(scene)?;
