@@ -16,12 +16,14 @@ const K1: f64 = 1000.0;
 const K2: f64 = 5000.0;
 const G: f64 = 9.81;
 
-struct Overlaps(Vec<(f64, f64)>);
+/// (t, δ, v_z) every few steps.
+struct Overlaps(Vec<(f64, f64, f64)>);
 
 impl Observer for Overlaps {
     fn observe(&mut self, v: &StepView<'_>) {
-        if v.step.is_multiple_of(100) {
-            self.0.push((v.time, R - v.state.position[0].z));
+        if v.step.is_multiple_of(10) {
+            let s = v.state;
+            self.0.push((v.time, R - s.position[0].z, s.velocity[0].z));
         }
     }
 }
@@ -91,7 +93,7 @@ fn a_sphere_under_its_weight_follows_its_stiffening_contact() {
     let s = |t: f64| 2.0 - 1.0 / (1.0 + t / (2.0 * t0));
     let quasi_static = |t: f64| delta0 + force / (s(t) * k2_0);
     let mut worst = 0.0f64;
-    for &(t, delta) in seen.0.iter().filter(|(t, _)| *t > 50.0 * t_c) {
+    for &(t, delta, _) in seen.0.iter().filter(|(t, _, _)| *t > 50.0 * t_c) {
         let h = 1e-3 * t0;
         let rate = (quasi_static(t + h) - quasi_static(t - h)) / (2.0 * h);
         let expected = delta0 + (force - damping * rate) / (s(t) * k2_0);
@@ -99,10 +101,39 @@ fn a_sphere_under_its_weight_follows_its_stiffening_contact() {
     }
     assert!(worst < 1e-7, "worst {worst:e} of δ_max");
     // It has stiffened: at 5 t0, s = 2 − 1/3.5 and δ well below δ_max.
-    let (_, last) = seen.0[seen.0.len() - 1];
+    let (_, last, _) = seen.0[seen.0.len() - 1];
     assert!(
         (last / quasi_static(5.0 * t0) - 1.0).abs() < 1e-3,
         "{last:e}"
     );
     assert!(last < 0.6 * delta_max);
+
+    // Energy bookkeeping: the furnace does work W = ∫ ½(δ − δ0)²·dk2 on the contact as it
+    // stiffens, the dashpot dissipates D = ∫ γ·δ̇² dt, and the rest changes the sphere's kinetic
+    // and gravitational energy and the elastic energy ½·k2(t)·(δ − δ0)² on the un/re-loading line
+    // (the loading line's ½·k1·δ² at the start is the same point): Δ(E_k + E_g + E_el) = W − D.
+    let k2 = |t: f64| s(t) * k2_0;
+    let energy = |t: f64, delta: f64, v: f64| {
+        0.5 * mass * v * v + force * (R - delta) + 0.5 * k2(t) * (delta - delta0).powi(2)
+    };
+    let (mut work, mut dissipated) = (0.0, 0.0);
+    for w in seen.0.windows(2) {
+        let ((ta, da, va), (tb, db, vb)) = (w[0], w[1]);
+        let spring = 0.25 * ((da - delta0).powi(2) + (db - delta0).powi(2));
+        work += spring * (k2(tb) - k2(ta));
+        dissipated += damping * 0.5 * (va * va + vb * vb) * (tb - ta);
+    }
+    let (t0_, d0_, v0_) = seen.0[0];
+    let (t1_, d1_, v1_) = seen.0[seen.0.len() - 1];
+    let change = energy(t1_, d1_, v1_) - energy(t0_, d0_, v0_);
+    let imbalance = (change - (work - dissipated)) / work;
+    // Measured 2.6e-9 of W (trapezoids over every 10th step); D is 1.3e-4 of W.
+    assert!(
+        imbalance.abs() < 1e-7,
+        "ΔE = {change:e}, W = {work:e}, D = {dissipated:e}: {imbalance:e}"
+    );
+    assert!(
+        dissipated < 1e-3 * work,
+        "slow sintering dissipates little: {dissipated:e} of {work:e}"
+    );
 }
