@@ -19,6 +19,7 @@
 
 pub mod alloc;
 pub mod backend;
+pub mod baseline;
 pub mod bench;
 pub mod case;
 pub mod compare;

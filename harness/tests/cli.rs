@@ -365,3 +365,44 @@ fn bench_runs_each_thread_count_and_compares_their_series() {
     }
     assert!(dir.path().join("index.html").is_file());
 }
+
+/// `verify --baseline`: a repeated run changes nothing; the same case with one law constant
+/// changed on purpose (k = 1000 → 1001 N/m) fails, naming the case, the code and the quantity.
+#[test]
+fn verify_against_a_baseline_catches_a_changed_constant() {
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let case = root.join("cases/collision/linear-e0.9.toml");
+    let run = |cases: &std::path::Path, out: &str, baseline: Option<&str>| {
+        let mut c = dembench();
+        c.args(["verify", "--codes", "engine", "--cases"])
+            .arg(cases)
+            .arg("--out")
+            .arg(dir.path().join(out));
+        if let Some(b) = baseline {
+            c.arg("--baseline").arg(dir.path().join(b));
+        }
+        c.assert()
+    };
+    run(&case, "first", None).success();
+    run(&case, "again", Some("first"))
+        .success()
+        .stdout(predicate::str::contains("baseline: 0 of"));
+    let changed = dir.path().join("changed/collision");
+    std::fs::create_dir_all(&changed).unwrap();
+    let text = std::fs::read_to_string(&case).unwrap();
+    assert!(text.contains("stiffness = 1000.0"));
+    let path = changed.join("linear-e0.9.toml");
+    std::fs::write(
+        &path,
+        text.replace("stiffness = 1000.0", "stiffness = 1001.0"),
+    )
+    .unwrap();
+    run(&path, "third", Some("first"))
+        .code(1)
+        .stdout(predicate::str::contains(
+            "changed against the baseline: collision/linear-e0.9 [engine] restitution",
+        ));
+    let json = std::fs::read_to_string(dir.path().join("third/baseline.json")).unwrap();
+    assert!(json.contains("\"quantity\": \"max_overlap\""), "{json}");
+}

@@ -73,6 +73,13 @@ enum Command {
         /// Also write the run as JUnit XML to this file: one test case per case × code.
         #[arg(long)]
         junit: Option<PathBuf>,
+        /// Compare with an earlier verify run's directory: every quantity and series column of
+        /// every case and code both hold; exit 1 when one moved beyond the tolerance.
+        #[arg(long)]
+        baseline: Option<PathBuf>,
+        /// The relative tolerance of `--baseline`.
+        #[arg(long, default_value_t = harness::baseline::DEFAULT_TOLERANCE)]
+        baseline_tolerance: f64,
     },
     /// Sweep a case: `dembench sweep dt CASE` (time step) or `dembench sweep stability CASE`.
     Sweep {
@@ -145,7 +152,17 @@ pub fn main() -> ExitCode {
             out,
             codes,
             junit,
-        } => verify::run(cases, out, codes, junit),
+            baseline,
+            baseline_tolerance,
+        } => verify::run(
+            cases,
+            out,
+            codes,
+            verify::Extras {
+                junit,
+                baseline: baseline.map(|dir| (dir, baseline_tolerance)),
+            },
+        ),
         Command::Codes { cases } => codes::run(cases),
         Command::Sweep { what } => sweep::run(what),
         Command::Report { dir } => report::run(&dir),

@@ -1,17 +1,40 @@
 //! `dembench verify`: every case, every code, one report.
 
 use super::{bad_input, case_paths, out_dir, select_codes};
+use harness::outcome::VerifyReport;
 use harness::report::text;
 use harness::verify;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// What `verify` writes or checks besides its run: a JUnit file, a baseline to compare with.
+pub struct Extras {
+    pub junit: Option<PathBuf>,
+    /// An earlier run's directory and the relative tolerance.
+    pub baseline: Option<(PathBuf, f64)>,
+}
+
+/// The earlier run's report, read before anything runs so that a bad directory costs nothing.
+fn read_baseline(dir: &Path) -> Result<VerifyReport, String> {
+    let path = dir.join("verify.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
 
 pub fn run(
     cases: Option<PathBuf>,
     out: Option<PathBuf>,
     codes: Option<Vec<String>>,
-    junit: Option<PathBuf>,
+    extras: Extras,
 ) -> ExitCode {
+    let junit = extras.junit;
+    let baseline = match &extras.baseline {
+        Some((dir, tolerance)) => match read_baseline(dir) {
+            Ok(r) => Some((dir.clone(), *tolerance, r)),
+            Err(e) => return bad_input(format!("--baseline: {e}")),
+        },
+        None => None,
+    };
     let codes = select_codes(codes);
     let paths = match case_paths(cases) {
         Ok(p) => p,
@@ -74,7 +97,19 @@ pub fn run(
         report.errors,
         json.display()
     );
-    if report.ok() {
+    let mut unchanged = true;
+    if let Some((dir, tolerance, base)) = &baseline {
+        let comparison = harness::baseline::compare(&report, &out, base, dir, *tolerance);
+        print!("{}", comparison.text());
+        let path = out.join("baseline.json");
+        if let Ok(text) = serde_json::to_string_pretty(&comparison) {
+            if let Err(e) = std::fs::write(&path, text + "\n") {
+                eprintln!("error: {}: {e}", path.display());
+            }
+        }
+        unchanged = comparison.ok();
+    }
+    if report.ok() && unchanged {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

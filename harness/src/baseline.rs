@@ -1,0 +1,192 @@
+//! A verify run against an earlier one: `dembench verify --baseline DIR`.
+//!
+//! For every case both runs hold, and every code that finished in both, each measured quantity
+//! (the summary's comparable quantities: those against the closed form and those compared
+//! across codes) and each column of the series, as the largest difference on the baseline's
+//! output times relative to the baseline's largest |value| ([`crate::compare::cross`]'s curve
+//! difference). A quantity changes when its relative difference exceeds the tolerance (1e-9 by
+//! default: every code here is deterministic, so a run repeats itself to the last digit unless
+//! something changed). Cases or codes that only one run holds are listed, not judged.
+
+use crate::compare::cross::curve_difference;
+use crate::outcome::{case_dir, CodeStatus, Summary, VerifyReport};
+use crate::series::Series;
+use serde::Serialize;
+use std::path::Path;
+
+/// The default relative tolerance of a baseline comparison.
+pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+
+/// One quantity that moved.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Change {
+    pub case: String,
+    pub code: String,
+    /// A summary quantity, or `curve:<column>` for a series column.
+    pub quantity: String,
+    pub baseline: f64,
+    pub now: f64,
+    /// |now − baseline|/|baseline| (the absolute difference for a zero baseline); for a curve,
+    /// its largest difference relative to the baseline's largest |value|.
+    pub relative: f64,
+}
+
+/// What a run changed against its baseline.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Comparison {
+    pub tolerance: f64,
+    /// Quantities and curves compared.
+    pub compared: usize,
+    pub changes: Vec<Change>,
+    /// `case [code]` that one run holds and the other does not.
+    pub only_in_baseline: Vec<String>,
+    pub only_now: Vec<String>,
+}
+
+impl Comparison {
+    pub fn ok(&self) -> bool {
+        self.changes.is_empty()
+    }
+
+    /// One line per change, and a last line with the counts.
+    pub fn text(&self) -> String {
+        let mut s = String::new();
+        for c in &self.changes {
+            let what = if c.quantity.starts_with("curve:") {
+                format!(
+                    "differs by {:.3e} of the baseline's largest value",
+                    c.relative
+                )
+            } else {
+                format!(
+                    "{:e} → {:e} (relative {:.3e})",
+                    c.baseline, c.now, c.relative
+                )
+            };
+            s += &format!(
+                "changed against the baseline: {} [{}] {}: {what}, tolerance {:e}\n",
+                c.case, c.code, c.quantity, self.tolerance
+            );
+        }
+        for k in &self.only_in_baseline {
+            s += &format!("in the baseline only: {k}\n");
+        }
+        for k in &self.only_now {
+            s += &format!("not in the baseline: {k}\n");
+        }
+        s += &format!(
+            "baseline: {} of {} quantities and curves changed\n",
+            self.changes.len(),
+            self.compared
+        );
+        s
+    }
+}
+
+fn relative(now: f64, base: f64) -> f64 {
+    if now == base || (now.is_nan() && base.is_nan()) {
+        return 0.0;
+    }
+    let d = (now - base).abs();
+    if base == 0.0 {
+        d
+    } else {
+        d / base.abs()
+    }
+}
+
+/// The finished summaries of a report, by (case, code).
+fn summaries(r: &VerifyReport) -> Vec<(String, String, &Summary)> {
+    let mut out = Vec::new();
+    for v in &r.cases {
+        if let Some(s) = &v.summary {
+            out.push((v.name.clone(), "engine".to_string(), s));
+        }
+        for c in &v.codes {
+            if let (CodeStatus::Finished, Some(s)) = (c.status, &c.summary) {
+                out.push((v.name.clone(), c.code.clone(), s));
+            }
+        }
+    }
+    out
+}
+
+/// Compares the run in `now_dir` (report `now`) with the one in `base_dir`.
+pub fn compare(
+    now: &VerifyReport,
+    now_dir: &Path,
+    base: &VerifyReport,
+    base_dir: &Path,
+    tolerance: f64,
+) -> Comparison {
+    let mut out = Comparison {
+        tolerance,
+        ..Default::default()
+    };
+    let (now_runs, base_runs) = (summaries(now), summaries(base));
+    let key = |case: &str, code: &str| format!("{case} [{code}]");
+    for (case, code, b) in &base_runs {
+        let Some((_, _, n)) = now_runs.iter().find(|(c, k, _)| c == case && k == code) else {
+            out.only_in_baseline.push(key(case, code));
+            continue;
+        };
+        let now_values = n.comparable();
+        for (q, bv) in b.comparable() {
+            let Some((_, nv)) = now_values.iter().find(|(k, _)| *k == q) else {
+                continue;
+            };
+            out.compared += 1;
+            let r = relative(*nv, bv);
+            if r > tolerance || r.is_nan() {
+                out.changes.push(Change {
+                    case: case.clone(),
+                    code: code.clone(),
+                    quantity: q,
+                    baseline: bv,
+                    now: *nv,
+                    relative: r,
+                });
+            }
+        }
+        let series =
+            |dir: &Path| Series::read_csv(&case_dir(dir, case).join(code).join("series.csv"));
+        if let (Ok(bs), Ok(ns)) = (series(base_dir), series(now_dir)) {
+            for column in bs.columns.iter().filter(|c| *c != "t") {
+                let Some((max, _)) = curve_difference(&bs, &ns, column) else {
+                    continue;
+                };
+                out.compared += 1;
+                if max > tolerance || max.is_nan() {
+                    out.changes.push(Change {
+                        case: case.clone(),
+                        code: code.clone(),
+                        quantity: format!("curve:{column}"),
+                        baseline: 0.0,
+                        now: max,
+                        relative: max,
+                    });
+                }
+            }
+        }
+    }
+    for (case, code, _) in &now_runs {
+        if !base_runs.iter().any(|(c, k, _)| c == case && k == code) {
+            out.only_now.push(key(case, code));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::relative;
+
+    #[test]
+    fn relative_change_is_zero_only_for_the_same_value() {
+        assert_eq!(relative(1.0, 1.0), 0.0);
+        assert_eq!(relative(f64::NAN, f64::NAN), 0.0);
+        assert!((relative(1.1, 1.0) - 0.1).abs() < 1e-15);
+        assert_eq!(relative(1e-3, 0.0), 1e-3);
+        assert!(relative(1.0, f64::NAN).is_nan());
+    }
+}
