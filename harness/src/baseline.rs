@@ -68,11 +68,19 @@ impl Comparison {
                 c.case, c.code, c.quantity, self.tolerance
             );
         }
-        for k in &self.only_in_baseline {
-            s += &format!("in the baseline only: {k}\n");
-        }
-        for k in &self.only_now {
-            s += &format!("not in the baseline: {k}\n");
+        for (what, list) in [
+            ("in the baseline only", &self.only_in_baseline),
+            ("not in the baseline", &self.only_now),
+        ] {
+            for k in list.iter().take(10) {
+                s += &format!("{what}: {k}\n");
+            }
+            if list.len() > 10 {
+                s += &format!(
+                    "{what}: … and {} more (baseline.json lists them)\n",
+                    list.len() - 10
+                );
+            }
         }
         s += &format!(
             "baseline: {} of {} quantities and curves changed\n",
@@ -177,9 +185,79 @@ pub fn compare(
     out
 }
 
+/// What [`save`] wrote.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Saved {
+    pub series: usize,
+    pub bytes: u64,
+}
+
+/// Every `rows`-th row of a series and its last, so that at most about `rows` remain.
+pub fn downsample(s: &Series, rows: usize) -> Series {
+    let n = s.rows.len();
+    let step = n.div_ceil(rows.max(1)).max(1);
+    let mut out = Series {
+        columns: s.columns.clone(),
+        rows: s.rows.iter().step_by(step).cloned().collect(),
+    };
+    if n > 0 && !(n - 1).is_multiple_of(step) {
+        out.rows.push(s.rows[n - 1].clone());
+    }
+    out
+}
+
+/// A compact baseline of the verify run in `run`, meant to be committed: its `verify.json` and
+/// every case's and code's series, downsampled to about `rows` rows (the rows kept are rows of
+/// the run, so a comparison with a later full run interpolates nothing). No dumps, logs or plots.
+pub fn save(run: &Path, out: &Path, rows: usize) -> Result<Saved, String> {
+    let json = run.join("verify.json");
+    let text = std::fs::read_to_string(&json).map_err(|e| format!("{}: {e}", json.display()))?;
+    let report: VerifyReport =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", json.display()))?;
+    let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
+    std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
+    let target = out.join("verify.json");
+    std::fs::write(&target, &text).map_err(|e| io(&target, e))?;
+    let mut saved = Saved {
+        series: 0,
+        bytes: text.len() as u64,
+    };
+    for (case, code, _) in summaries(&report) {
+        let from = case_dir(run, &case).join(&code).join("series.csv");
+        let Ok(series) = Series::read_csv(&from) else {
+            continue;
+        };
+        let dir = case_dir(out, &case).join(&code);
+        std::fs::create_dir_all(&dir).map_err(|e| io(&dir, e))?;
+        let to = dir.join("series.csv");
+        downsample(&series, rows)
+            .write_csv(&to)
+            .map_err(|e| io(&to, e))?;
+        saved.series += 1;
+        saved.bytes += std::fs::metadata(&to).map_or(0, |m| m.len());
+    }
+    Ok(saved)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::relative;
+    use super::{downsample, relative};
+    use crate::series::Series;
+
+    #[test]
+    fn downsampling_keeps_rows_of_the_run_and_the_last() {
+        let mut s = Series::new(&["t", "x"]);
+        for k in 0..10 {
+            s.rows.push(vec![k as f64, 2.0 * k as f64]);
+        }
+        let d = downsample(&s, 4);
+        let t: Vec<f64> = d.rows.iter().map(|r| r[0]).collect();
+        assert_eq!(t, vec![0.0, 3.0, 6.0, 9.0]);
+        let d = downsample(&s, 3);
+        let t: Vec<f64> = d.rows.iter().map(|r| r[0]).collect();
+        assert_eq!(t, vec![0.0, 4.0, 8.0, 9.0]);
+        assert_eq!(downsample(&s, 100).rows.len(), 10);
+    }
 
     #[test]
     fn relative_change_is_zero_only_for_the_same_value() {

@@ -366,7 +366,8 @@ fn bench_runs_each_thread_count_and_compares_their_series() {
     assert!(dir.path().join("index.html").is_file());
 }
 
-/// `verify --baseline`: a repeated run changes nothing; the same case with one law constant
+/// `verify --baseline`: a repeated run changes nothing, against the run or its saved baseline;
+/// the same case with one law constant
 /// changed on purpose (k = 1000 → 1001 N/m) fails, naming the case, the code and the quantity.
 #[test]
 fn verify_against_a_baseline_catches_a_changed_constant() {
@@ -386,6 +387,19 @@ fn verify_against_a_baseline_catches_a_changed_constant() {
     };
     run(&case, "first", None).success();
     run(&case, "again", Some("first"))
+        .success()
+        .stdout(predicate::str::contains("baseline: 0 of"));
+    // A saved baseline (verify.json and downsampled series) judges the same.
+    dembench()
+        .args(["baseline", "save"])
+        .arg(dir.path().join("first"))
+        .arg("--out")
+        .arg(dir.path().join("saved"))
+        .args(["--rows", "50"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("baseline: 1 series"));
+    run(&case, "again-saved", Some("saved"))
         .success()
         .stdout(predicate::str::contains("baseline: 0 of"));
     let changed = dir.path().join("changed/collision");

@@ -88,6 +88,11 @@ enum Command {
     },
     /// Write the HTML report and summary.md of an earlier verify run's directory.
     Report { dir: PathBuf },
+    /// `dembench baseline save RUN --out DIR`: a compact baseline of a verify run, to commit.
+    Baseline {
+        #[command(subcommand)]
+        what: BaselineKind,
+    },
     /// Print the installed codes, what each runs by kind of case, and which shipped case each
     /// can represent.
     Codes {
@@ -166,6 +171,9 @@ pub fn main() -> ExitCode {
         Command::Codes { cases } => codes::run(cases),
         Command::Sweep { what } => sweep::run(what),
         Command::Report { dir } => report::run(&dir),
+        Command::Baseline {
+            what: BaselineKind::Save { run, out, rows },
+        } => save_baseline(&run, &out, rows),
         Command::Bench(args) => bench::run(args),
         Command::List { cases } => list::run(cases),
     }
@@ -273,4 +281,34 @@ fn select_codes(codes: Option<Vec<String>>) -> Vec<&'static dyn Code> {
 /// Engine-only unless codes are asked for: what the sweeps run by default.
 fn engine_unless(codes: Option<Vec<String>>) -> Vec<&'static dyn Code> {
     select_codes(codes.or(Some(vec!["engine".into()])))
+}
+
+#[derive(Subcommand)]
+pub enum BaselineKind {
+    /// Write the run's verify.json and its series downsampled to about --rows rows (no dumps,
+    /// logs or plots) into --out, for `verify --baseline`.
+    Save {
+        /// A verify run's directory.
+        run: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Rows kept of each series.
+        #[arg(long, default_value_t = 400)]
+        rows: usize,
+    },
+}
+
+fn save_baseline(run: &Path, out: &Path, rows: usize) -> ExitCode {
+    match harness::baseline::save(run, out, rows) {
+        Ok(s) => {
+            println!(
+                "baseline: {} series and verify.json, {:.1} MB, in {}",
+                s.series,
+                s.bytes as f64 / 1e6,
+                out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => bad_input(e),
+    }
 }
