@@ -29,6 +29,11 @@ pub fn run_case(
             Vec::new()
         }
     };
+    // The case's folder holds this run only: no code's earlier results stay beside it.
+    if let Err(e) = backend::clear_code_dirs(out_dir) {
+        verdict.message = Some(e);
+        return verdict;
+    }
     match backend::engine::Engine.run(case, built, out_dir) {
         RunStatus::Failed {
             failure,

@@ -420,3 +420,46 @@ fn verify_against_a_baseline_catches_a_changed_constant() {
     let json = std::fs::read_to_string(dir.path().join("third/baseline.json")).unwrap();
     assert!(json.contains("\"quantity\": \"max_overlap\""), "{json}");
 }
+
+/// A code's folder starts empty: with a fake `liggghts` that exits 0 and writes nothing, a run
+/// into a folder that holds an earlier real run fails (before, the old dump was parsed and every
+/// check passed), `dembench run` exits 1 as `verify` would, and no old summary stays behind.
+#[test]
+fn a_rerun_never_reads_the_files_of_an_earlier_run() {
+    if !harness::backend::on_path("liggghts") {
+        eprintln!("LIGGGHTS not installed (apt-get install -y liggghts): test skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let case = common::root().join("cases/collision/linear-e0.9.toml");
+    dembench()
+        .args(["run", "--codes", "engine,liggghts", "--out"])
+        .arg(&out)
+        .arg(&case)
+        .assert()
+        .success();
+    assert!(out.join("liggghts/dump.txt").exists());
+    assert!(out.join("liggghts/summary.json").exists());
+    let bin = dir.path().join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let fake = bin.join("liggghts");
+    std::fs::write(&fake, "#!/bin/sh\nexit 0\n").unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    dembench()
+        .env("PATH", path)
+        .args(["run", "--codes", "engine,liggghts", "--out"])
+        .arg(&out)
+        .arg(&case)
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains("[liggghts]").and(predicate::str::contains("unparsable")));
+    assert!(!out.join("liggghts/dump.txt").exists());
+    assert!(!out.join("liggghts/summary.json").exists());
+}

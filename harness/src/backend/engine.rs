@@ -220,7 +220,7 @@ impl Code for Engine {
 /// Runs a built case in the engine, writing `out/engine/series.csv` and `summary.json`.
 pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, String> {
     let dir = out.join("engine");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    super::fresh_dir(&dir)?;
     let scene = &built.scene;
     let kind = case.file.case.kind;
     if kind == CaseKind::Loop {

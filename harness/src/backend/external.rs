@@ -124,8 +124,8 @@ pub fn run(
         message,
         log: log.clone(),
     };
-    if let Err(e) = std::fs::create_dir_all(&dir) {
-        return fail(Failure::Io, format!("{}: {e}", dir.display()));
+    if let Err(e) = super::fresh_dir(&dir) {
+        return fail(Failure::Io, e);
     }
     if let Err(e) = writer.prepare(case, built, &dir) {
         return fail(Failure::Io, format!("cannot write the input: {e}"));

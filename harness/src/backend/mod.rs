@@ -108,6 +108,27 @@ pub fn all_code_names() -> Vec<&'static str> {
     codes().iter().map(|c| c.name()).collect()
 }
 
+/// Makes `dir` an empty folder: a code's run never reads a file an earlier run left there, and
+/// a folder never mixes two runs' results (an old summary beside a new error, say).
+pub fn fresh_dir(dir: &Path) -> Result<(), String> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))
+}
+
+/// Removes every code's folder under a case's output folder, so that it holds this run's codes
+/// only (a code not asked for, or that cannot run the case, leaves no earlier results behind).
+pub fn clear_code_dirs(out: &Path) -> Result<(), String> {
+    for name in all_code_names() {
+        let dir = out.join(name);
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+    }
+    Ok(())
+}
+
 /// Whether a binary is on PATH.
 pub fn on_path(binary: &str) -> bool {
     std::env::var_os("PATH").is_some_and(|paths| {

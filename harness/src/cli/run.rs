@@ -59,5 +59,10 @@ pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, vtk: bool) -> Ex
         print!("{}", text::table(std::slice::from_ref(&verdict)));
     }
     println!("wrote {}", out.join("engine").display());
-    ExitCode::SUCCESS
+    // As `verify`: 1 when a check failed or a code's run failed (or, in CI, a code is missing).
+    match verdict.status {
+        harness::outcome::CaseStatus::Pass => ExitCode::SUCCESS,
+        harness::outcome::CaseStatus::Fail => ExitCode::from(1),
+        harness::outcome::CaseStatus::Error => ExitCode::from(3),
+    }
 }
