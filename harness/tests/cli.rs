@@ -463,3 +463,32 @@ fn a_rerun_never_reads_the_files_of_an_earlier_run() {
     assert!(!out.join("liggghts/dump.txt").exists());
     assert!(!out.join("liggghts/summary.json").exists());
 }
+
+/// A hanging binary cannot stall a run: `dembench codes` with a `liggghts` that sleeps for ten
+/// minutes kills its version probe after DEMBENCH_PROBE_TIMEOUT (1 s here) and goes on.
+#[test]
+fn a_hanging_version_probe_is_cut_off() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = dir.path().join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let fake = bin.join("liggghts");
+    std::fs::write(&fake, "#!/bin/sh\nexec sleep 600\n").unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let start = std::time::Instant::now();
+    dembench()
+        .env("PATH", path)
+        .env("DEMBENCH_PROBE_TIMEOUT", "1")
+        .arg("codes")
+        .timeout(std::time::Duration::from_secs(120))
+        .assert()
+        .success()
+        .stdout(predicate::str::is_match(r"(?m)^liggghts +yes +\?$").unwrap());
+    // Two probes (liggghts and liggghts-hysteresis) of 1 s each, and the rest of the table.
+    assert!(start.elapsed() < std::time::Duration::from_secs(60));
+}

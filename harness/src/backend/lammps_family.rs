@@ -512,23 +512,66 @@ pub fn loop_seconds(dir: &Path) -> Option<f64> {
     dump::loop_time(&std::fs::read_to_string(dir.join("log.txt")).ok()?)
 }
 
+/// How long a version probe may take before it is killed: 20 s, or `DEMBENCH_PROBE_TIMEOUT`
+/// seconds.
+pub fn probe_timeout() -> std::time::Duration {
+    let seconds = std::env::var("DEMBENCH_PROBE_TIMEOUT")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|s| *s > 0.0)
+        .unwrap_or(20.0);
+    std::time::Duration::from_secs_f64(seconds)
+}
+
+/// How much of a probe's output is read (a version is in its first lines).
+const PROBE_BYTES: u64 = 64 * 1024;
+
 /// Runs a version probe in a scratch folder that is removed afterwards, so that a code that
 /// writes a log wherever it starts (`liggghts -h` writes `log.liggghts`) leaves nothing behind.
+/// The probe writes into files there, is killed after [`probe_timeout`], and only the first
+/// 64 KB of what it printed are read: a hanging or chattering binary cannot stall a run.
 pub fn probe(binary: &str, args: &[&str]) -> Option<String> {
+    use std::io::Read;
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos());
     let scratch =
         std::env::temp_dir().join(format!("dembench-probe-{}-{nanos}", std::process::id()));
     std::fs::create_dir_all(&scratch).ok()?;
-    let out = std::process::Command::new(binary)
-        .args(args)
-        .current_dir(&scratch)
-        .stdin(std::process::Stdio::null())
-        .output();
+    let output = scratch.join("probe.out");
+    let result = (|| {
+        let file = std::fs::File::create(&output).ok()?;
+        let mut child = std::process::Command::new(binary)
+            .args(args)
+            .current_dir(&scratch)
+            .stdin(std::process::Stdio::null())
+            .stdout(file.try_clone().ok()?)
+            .stderr(file)
+            .spawn()
+            .ok()?;
+        let (start, timeout) = (std::time::Instant::now(), probe_timeout());
+        loop {
+            match child.try_wait() {
+                Ok(Some(_)) => break,
+                Ok(None) if start.elapsed() > timeout => {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    return None;
+                }
+                Ok(None) => std::thread::sleep(std::time::Duration::from_millis(10)),
+                Err(_) => return None,
+            }
+        }
+        let mut text = Vec::new();
+        std::fs::File::open(&output)
+            .ok()?
+            .take(PROBE_BYTES)
+            .read_to_end(&mut text)
+            .ok()?;
+        Some(String::from_utf8_lossy(&text).into_owned())
+    })();
     let _ = std::fs::remove_dir_all(&scratch);
-    let out = out.ok()?;
-    Some(String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr))
+    result
 }
 
 /// The first line of a probe's output that starts with `starts`.

@@ -21,31 +21,42 @@ pub fn run(cases: Option<PathBuf>) -> ExitCode {
         Err(e) => return bad_input(e),
     };
     let codes = backend::codes();
-    println!("code      installed  version");
+    // Columns as wide as the longest code name (at least 10), and the case column as the
+    // longest case name (at least 34).
+    let name_w = codes.iter().map(|c| c.name().len()).max().unwrap_or(9);
+    let col = |c: &&dyn backend::Code| c.name().len().max(10);
+    let first_w = paths
+        .iter()
+        .filter_map(|p| case::load(p).ok())
+        .map(|c| c.name().len())
+        .max()
+        .unwrap_or(0)
+        .max(34);
+    println!("{:<name_w$} {:<10} version", "code", "installed");
     for c in &codes {
         let (installed, version) = match c.installed() {
             Ok(()) => ("yes", c.version().unwrap_or_else(|| "?".into())),
             Err(install) => ("NO", format!("(install: {install})")),
         };
-        println!("{:<9} {:<10} {}", c.name(), installed, version);
+        println!("{:<name_w$} {:<10} {}", c.name(), installed, version);
     }
     println!();
     let header = |first: &str| {
-        let mut h = format!("{first:<34}");
+        let mut h = format!("{first:<first_w$}");
         for c in &codes {
-            h.push_str(&format!(" {:<10}", c.name()));
+            h.push_str(&format!(" {:<w$}", c.name(), w = col(c)));
         }
         h
     };
     println!("{}", header("kind"));
     let mut reasons = Vec::new();
     for kind in KINDS {
-        let mut line = format!("{:<34}", kind.as_str());
+        let mut line = format!("{:<first_w$}", kind.as_str());
         for c in &codes {
             match c.runs_kind(kind) {
-                Ok(()) => line.push_str(&format!(" {:<10}", "yes")),
+                Ok(()) => line.push_str(&format!(" {:<w$}", "yes", w = col(c))),
                 Err(r) => {
-                    line.push_str(&format!(" {:<10}", "-"));
+                    line.push_str(&format!(" {:<w$}", "-", w = col(c)));
                     reasons.push(format!("{} cases / {}: {r}", kind.as_str(), c.name()));
                 }
             }
@@ -61,12 +72,12 @@ pub fn run(cases: Option<PathBuf>) -> ExitCode {
         let Ok(built) = build::build(&case) else {
             continue;
         };
-        let mut line = format!("{:<34}", case.name());
+        let mut line = format!("{:<first_w$}", case.name());
         for c in &codes {
             match c.supports(&case, &built) {
-                Ok(()) => line.push_str(&format!(" {:<10}", "yes")),
+                Ok(()) => line.push_str(&format!(" {:<w$}", "yes", w = col(c))),
                 Err(r) => {
-                    line.push_str(&format!(" {:<10}", "-"));
+                    line.push_str(&format!(" {:<w$}", "-", w = col(c)));
                     if c.runs_kind(case.file.case.kind).is_ok() {
                         reasons.push(format!("{} / {}: unsupported: {r}", case.name(), c.name()));
                     }
