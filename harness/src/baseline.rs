@@ -9,7 +9,7 @@
 //! something changed). Cases or codes that only one run holds are listed, not judged.
 
 use crate::compare::cross::curve_difference;
-use crate::outcome::{case_dir, CodeStatus, Summary, VerifyReport};
+use crate::outcome::{case_dir, relative_error, CodeStatus, Summary, VerifyReport};
 use crate::series::Series;
 use serde::Serialize;
 use std::path::Path;
@@ -91,16 +91,12 @@ impl Comparison {
     }
 }
 
+/// The relative change of a check's error, but zero for the same value (NaN included).
 fn relative(now: f64, base: f64) -> f64 {
     if now == base || (now.is_nan() && base.is_nan()) {
         return 0.0;
     }
-    let d = (now - base).abs();
-    if base == 0.0 {
-        d
-    } else {
-        d / base.abs()
-    }
+    relative_error(base, now)
 }
 
 /// The finished summaries of a report, by (case, code).

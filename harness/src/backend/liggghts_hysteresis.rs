@@ -119,11 +119,10 @@ fn supported(scene: &Scene) -> Result<(), String> {
     {
         return Err("LIGGGHTS's hooke/hysteresis forces k_t = k1; friction is not mapped".into());
     }
-    let radius = &scene.particles.radius;
-    let mass = &scene.particles.mass;
     let materials: std::collections::BTreeSet<_> = scene.particles.material.iter().collect();
-    let same = |v: &[f64]| v.iter().all(|&x| (x - v[0]).abs() <= 1e-12 * v[0]);
-    if materials.len() > 1 || !same(radius) || !same(mass) {
+    let one_size =
+        family::one_radius_per_type(scene).is_ok() && family::one_mass_per_type(scene).is_ok();
+    if materials.len() > 1 || !one_size {
         return Err(
             "hooke/hysteresis computes k1 per contact from R* and m*: it matches one k1 \
                     for one particle size of one material only"
@@ -131,7 +130,7 @@ fn supported(scene: &Scene) -> Result<(), String> {
         );
     }
     if p.damping > 0.0 {
-        let m_pair = 0.5 * mass[0];
+        let m_pair = 0.5 * scene.particles.mass[0];
         if 4.0 * m_pair * p.k1 <= p.damping * p.damping {
             return Err("the dashpot is overdamped; hooke/hysteresis takes it through e".into());
         }

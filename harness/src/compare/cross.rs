@@ -165,14 +165,14 @@ pub fn vector_curve_difference(
     }
     let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
     for (k, t) in te.iter().enumerate() {
-        let mut d = [0.0; 3];
-        for a in 0..3 {
-            match interpolate(&to, &yo[a], *t) {
-                Some(v) => d[a] = v - ye[a][k],
-                None => return (n > 0).then(|| (max, (sum / n as f64).sqrt())),
-            }
-        }
-        let d = length(d) / scale;
+        // Where the other series does not cover t, skip it, as curve_difference_on does.
+        let Some(d) = (0..3)
+            .map(|a| interpolate(&to, &yo[a], *t).map(|v| v - ye[a][k]))
+            .collect::<Option<Vec<f64>>>()
+        else {
+            continue;
+        };
+        let d = length([d[0], d[1], d[2]]) / scale;
         max = max.max(d);
         sum += d * d;
         n += 1;

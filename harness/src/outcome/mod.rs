@@ -40,6 +40,15 @@ pub struct Check {
     pub source: String,
 }
 
+/// |measured − reference|/|reference|, or |measured| for a zero reference.
+pub fn relative_error(reference: f64, measured: f64) -> f64 {
+    if reference == 0.0 {
+        measured.abs()
+    } else {
+        (measured - reference).abs() / reference.abs()
+    }
+}
+
 impl Check {
     /// The check of `measured` against `reference` to a relative `tolerance` (absolute for a
     /// zero reference).
@@ -50,11 +59,7 @@ impl Check {
         tolerance: f64,
         source: &str,
     ) -> Self {
-        let error = if reference == 0.0 {
-            measured.abs()
-        } else {
-            (measured - reference).abs() / reference.abs()
-        };
+        let error = relative_error(reference, measured);
         Self::with_error(quantity, (reference, measured, error), tolerance, source)
     }
 

@@ -307,10 +307,9 @@ pub struct SinteringLuding<S: Real = f64> {
 pub struct SinteringHistory<S: Real = f64> {
     /// δ_max [m].
     pub max_overlap: S,
-    /// The current (k1, k̂2, kc) [N/m].
+    /// The current (k1, k̂2, kc) [N/m]; k1 = 0 until the contact forms (every k1 target is
+    /// positive).
     pub stiffness: [f64; 3],
-    /// Whether the contact has formed (its stiffness set).
-    pub formed: bool,
 }
 
 impl<S: Real> SinteringLuding<S> {
@@ -329,9 +328,8 @@ impl<S: Real> SinteringLuding<S> {
         let dt = context.dt();
         let p = &self.params;
         let target = p.targets(p.temperature.at(context.time() - 0.5 * dt));
-        if !h.formed {
+        if h.stiffness[0] == 0.0 {
             h.stiffness = target;
-            h.formed = true;
             return;
         }
         for (k, t) in h.stiffness.iter_mut().zip(target) {
