@@ -91,6 +91,7 @@ fn scene(steps: u64) -> Scene {
                 area: WallArea::Constant(1.0e-4),
             }),
         ],
+        wall_stages: Vec::new(),
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),
         precision: Default::default(),

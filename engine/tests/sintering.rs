@@ -67,11 +67,13 @@ fn a_sphere_under_its_weight_follows_its_stiffening_contact() {
         time_scale: t0,
         stiffness: Targets::new(&[[300.0, 1.0, 1.0, 1.0], [900.0, 2.0, 2.0, 2.0]]).unwrap(),
         temperature: Program::new(&[[0.0, 300.0], [0.0, 900.0]]).unwrap(),
+        adhesion: None,
     };
     let scene = Scene {
         particles,
         walls: vec![PlaneWall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap()],
         wall_controls: vec![WallControl::Fixed],
+        wall_stages: Vec::new(),
         dimension: Dimension::Three,
         elastic: vec![None, Some(engine::material::Elastic::RIGID)],
         gravity: Vec3::new(0.0, 0.0, -G),

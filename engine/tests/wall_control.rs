@@ -36,6 +36,7 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
             PlaneWall::new("lid", Vec3::new(0.0, 0.0, 2.0 * R), -Vec3::z(), 2).unwrap(),
         ],
         wall_controls: vec![WallControl::Fixed, control],
+        wall_stages: Vec::new(),
         dimension,
         elastic: vec![
             None,
@@ -151,4 +152,74 @@ fn strain_controlled_lid_follows_the_cosine_profile() {
     // The particle is squeezed between the walls: in equilibrium at the end each contact takes
     // half the displacement.
     assert!((last.particle_z - (R - 0.5 * displacement)).abs() < 1e-3 * displacement);
+}
+
+/// Stages: the lid presses with p₁·A, then with p₂·A (each settles at δ = p·A/k), then is
+/// driven by a ramp from where it stands, then is held. Each stage runs from the state the one
+/// before it left: the prescribed ramp starts at the settled lid, not at its initial point.
+#[test]
+fn staged_lid_settles_at_each_pressure_then_follows_its_ramp_from_there() {
+    use engine::wall::WallStage;
+    let stress = |load: f64| {
+        WallControl::Stress(StressControl {
+            pressure: Pressure::Constant(load),
+            mass: 1.0e-3,
+            damping: 2.0,
+            area: WallArea::Constant(1.0),
+        })
+    };
+    let (p1, p2) = (2.0, 0.5);
+    let stage = 200_000u64;
+    let (speed, ramp) = (1.0e-3, 1.0e-3);
+    let mut scene = column(Dimension::Three, stress(p1), 1);
+    let ramp_steps = (2.0 * ramp / scene.dt) as u64;
+    scene.steps = 2 * stage + ramp_steps + 1000;
+    scene.wall_stages = vec![
+        WallStage {
+            start_step: stage,
+            controls: vec![WallControl::Fixed, stress(p2)],
+        },
+        WallStage {
+            start_step: 2 * stage,
+            controls: vec![
+                WallControl::Fixed,
+                WallControl::Prescribed(WallMotion::Ramp {
+                    velocity: -speed,
+                    duration: ramp,
+                }),
+            ],
+        },
+        WallStage {
+            start_step: 2 * stage + ramp_steps,
+            controls: vec![WallControl::Fixed, WallControl::Fixed],
+        },
+    ];
+    let mut last = Last::default();
+    run(&scene, &mut last).unwrap();
+    let dt = scene.dt;
+    let lid_at = |step: u64| last.lid_path[step as usize].1;
+    for (end, load) in [(stage, p1), (2 * stage, p2)] {
+        let expected = 2.0 * R - 2.0 * load / K;
+        assert!(
+            (lid_at(end) - expected).abs() < 1e-9 * R,
+            "p·A = {load}: lid at {:e}, expected {expected:e}",
+            lid_at(end)
+        );
+    }
+    // The ramp moves the lid by −v·t from the settled point; s grows away from the particles.
+    let z2 = lid_at(2 * stage);
+    for k in (0..ramp_steps).step_by(97) {
+        let t = k as f64 * dt;
+        let expected = z2 + speed * t.min(ramp);
+        let z = lid_at(2 * stage + k);
+        assert!(
+            (z - expected).abs() < 1e-12 * R,
+            "ramp step {k}: {z:e} vs {expected:e}"
+        );
+    }
+    // Held: the lid stays where the ramp left it, at rest.
+    let z3 = lid_at(2 * stage + ramp_steps);
+    assert!((z3 - (z2 + speed * ramp)).abs() < 1e-12 * R);
+    assert_eq!(last.lid, z3);
+    assert_eq!(last.lid_speed, 0.0);
 }

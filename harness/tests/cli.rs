@@ -487,3 +487,93 @@ fn fake_liggghts(dir: &Path, body: &str) -> String {
         std::env::var("PATH").unwrap_or_default()
     )
 }
+
+/// The staged cases' and the sintering law's bad input: one line naming the field.
+#[test]
+fn bad_stages_and_sintering_tables() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let packings = root.join("cases/packings").display().to_string();
+    let base = std::fs::read_to_string(root.join("cases/staged/sintering-2d.toml"))
+        .unwrap()
+        .replace("../packings", &packings);
+    let check = |text: String, field: &str, says: &str| {
+        let (e, _) = rejected(&text);
+        assert!(e.contains(&format!("field `{field}`")), "{field}: {e}");
+        assert!(e.contains(says), "{field}: {e}");
+    };
+    check(
+        base.replacen(
+            "duration = 0.1\ntemperature = 900.0",
+            "temperature = 900.0",
+            1,
+        ),
+        "stage[1].duration",
+        "missing: expected the stage's simulated time in s",
+    );
+    check(
+        base.replacen(
+            "walls.top = { mode = \"strain\"",
+            "walls.lid = { mode = \"strain\"",
+            1,
+        ),
+        "stage[5].walls.lid",
+        "no wall of that name; the walls are left, right, bottom, top",
+    );
+    check(
+        base.replacen("duration = 0.95", "duration = 1.0", 1),
+        "time.duration",
+        "expected the stages' total, 0.95 s",
+    );
+    check(
+        base.replacen("temperature = 900.0", "temperature = -900.0", 1),
+        "stage[1].temperature",
+        "expected a positive temperature in K",
+    );
+    check(
+        base.replacen("time_scale = 2.0e-2", "time_scale = -2.0e-2", 1),
+        "contact.normal.time_scale",
+        "expected a positive sintering time t0 in s",
+    );
+    check(
+        base.replacen(
+            "temperature = [[0.0, 300.0]]",
+            "temperature = [[1.0, 300.0], [0.5, 400.0]]",
+            1,
+        ),
+        "contact.normal.temperature",
+        "expected times in order",
+    );
+    check(
+        base.replacen("[900.0, 0.5, 1.0, 3.0]", "[900.0, 0.0, 1.0, 3.0]", 1),
+        "contact.normal.stiffness",
+        "k1 factor > 0",
+    );
+    check(
+        base.replacen(
+            "name = \"top\"\nnormal = [0.0, 0.0, -1.0]",
+            "name = \"top\"\nnormal = [0.0, 0.0, -1.0]\ncontrol = { mode = \"strain\", strain = 0.1 }",
+            1,
+        ),
+        "wall[3].control",
+        "a staged case sets the wall controls per stage",
+    );
+    // A stage's temperature needs the sintering law.
+    let luding = std::fs::read_to_string(root.join("cases/staged/pct-2d.toml"))
+        .unwrap()
+        .replace("../packings", &packings)
+        .replacen(
+            "name = \"relaxation\"",
+            "name = \"relaxation\"\ntemperature = 600.0",
+            1,
+        );
+    check(
+        luding,
+        "stage[1].temperature",
+        "needs [contact.normal] model = \"sintering\"",
+    );
+    check(
+        base.replacen("kind = \"staged\"", "kind = \"biaxial\"", 1),
+        "stage",
+        "only a kind = \"staged\" case has stages",
+    );
+}

@@ -69,6 +69,11 @@ pub trait Law: Send + Sync {
 
     /// The elastic energy of the normal spring at overlap δ [J], for energy balances.
     fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64;
+
+    /// A contact's current (k1, k̂2, kc) [N/m] where they change in time (sintering).
+    fn contact_stiffness(_history: &Self::History) -> Option<[f64; 3]> {
+        None
+    }
 }
 
 /// The history of a composed law: one field per part (zero-sized for parts that are off).
@@ -188,6 +193,10 @@ where
 
     fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64 {
         self.normal.elastic_energy(pair, overlap)
+    }
+
+    fn contact_stiffness(h: &Self::History) -> Option<[f64; 3]> {
+        N::contact_stiffness(&h.normal)
     }
 }
 

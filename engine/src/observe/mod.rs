@@ -90,6 +90,9 @@ pub struct StepView<'a> {
     pub contacts: usize,
     /// Computes, on demand, the elastic energy of every active contact's normal spring [J].
     pub elastic_energy: &'a dyn Fn() -> f64,
+    /// The current (k1, k̂2, kc) [N/m] of candidate pair k (an index into `pairs`) where the
+    /// law changes them in time (sintering); `None` otherwise.
+    pub contact_stiffness: &'a dyn Fn(usize) -> Option<[f64; 3]>,
 }
 
 impl StepView<'_> {

@@ -31,7 +31,7 @@ use crate::material::Elastic;
 use crate::observe::Observer;
 use crate::stability::Instability;
 use crate::state::ParticleState;
-use crate::wall::{PlaneWall, WallControl};
+use crate::wall::{PlaneWall, WallControl, WallStage};
 use crate::Vec3;
 use std::fmt;
 
@@ -42,6 +42,8 @@ pub struct Scene {
     pub walls: Vec<PlaneWall>,
     /// How each wall moves, index by index; missing entries are fixed walls.
     pub wall_controls: Vec<WallControl>,
+    /// Later changes of the wall controls, in order of their start steps (a staged run).
+    pub wall_stages: Vec<WallStage>,
     /// 2D (discs in the x–z plane) or 3D.
     pub dimension: Dimension,
     /// The elastic constants of every contact partner: the materials, then the walls
@@ -99,6 +101,7 @@ impl Scene {
             particles,
             walls: Vec::new(),
             wall_controls: Vec::new(),
+            wall_stages: Vec::new(),
             dimension: Dimension::Three,
             elastic: vec![None; materials],
             gravity: Vec3::zeros(),
@@ -144,6 +147,22 @@ impl Scene {
                 self.wall_controls.len(),
                 self.walls.len()
             )));
+        }
+        for (k, stage) in self.wall_stages.iter().enumerate() {
+            if stage.controls.len() > self.walls.len() {
+                return Err(RunError::InvalidScene(format!(
+                    "wall stage {k}: {} wall controls for {} walls",
+                    stage.controls.len(),
+                    self.walls.len()
+                )));
+            }
+            let after = k.checked_sub(1).map(|j| self.wall_stages[j].start_step);
+            if after.is_some_and(|a| stage.start_step <= a) {
+                return Err(RunError::InvalidScene(format!(
+                    "wall stage {k}: starts at step {}, not after the stage before it",
+                    stage.start_step
+                )));
+            }
         }
         let n = self.particles.len();
         if !self.particles.temperature.is_empty() && self.particles.temperature.len() != n {

@@ -27,6 +27,8 @@ pub struct Simulation<'a, L: Law> {
     pub(super) walls: Vec<PlaneWall>,
     pub(super) controls: Vec<WallControl>,
     pub(super) drive: WallDrive,
+    /// The next entry of the scene's wall stages to start.
+    next_stage: usize,
     /// The force the particles exert on each wall at the last evaluation [N].
     pub(super) wall_forces: Vec<Vec3>,
     /// The work the walls have done on the particles, ∫ F·v_w dt [J].
@@ -80,7 +82,7 @@ impl<'a, L: Law> Simulation<'a, L> {
         let walls = scene.walls.clone();
         let mut controls = scene.wall_controls.clone();
         controls.resize(walls.len(), WallControl::Fixed);
-        let drive = WallDrive::new(&walls, &controls);
+        let drive = WallDrive::staged(&walls, &controls, &scene.wall_stages);
         let range = law.range();
         Ok(Simulation {
             scene,
@@ -90,6 +92,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             walls,
             controls,
             drive,
+            next_stage: 0,
             wall_work: 0.0,
             chunks: Vec::new(),
             wall_log: Vec::new(),
@@ -140,6 +143,7 @@ impl<'a, L: Law> Simulation<'a, L> {
         self.step += 1;
         let dt = self.scene.dt;
         let t = (self.step - 1) as f64 * dt;
+        self.begin_stage();
         self.drive
             .kick_drift(&mut self.walls, &self.controls, &self.wall_forces, t, dt);
         let t0 = Instant::now();
@@ -195,6 +199,21 @@ impl<'a, L: Law> Simulation<'a, L> {
         Ok(())
     }
 
+    /// Switches the walls to the next stage's controls when it starts at this step.
+    fn begin_stage(&mut self) {
+        let Some(stage) = self.scene.wall_stages.get(self.next_stage) else {
+            return;
+        };
+        if stage.start_step + 1 != self.step {
+            return;
+        }
+        self.next_stage += 1;
+        self.controls.clone_from(&stage.controls);
+        self.controls.resize(self.walls.len(), WallControl::Fixed);
+        let t = stage.start_step as f64 * self.scene.dt;
+        self.drive.begin_stage(&mut self.walls, &self.controls, t);
+    }
+
     /// Runs the remaining steps of the scene, calling the observer after the start and after
     /// every step.
     pub fn run(&mut self, observer: &mut dyn Observer) -> Result<RunStats, Instability> {
@@ -224,7 +243,12 @@ impl<'a, L: Law> Simulation<'a, L> {
 
     /// Shows the observer the state after the last step.
     pub fn observe(&self, observer: &mut dyn Observer) {
-        observer.observe(&self.view(&|| self.elastic_energy()));
+        let stiffness = |k: usize| {
+            self.pair_history
+                .get(k)
+                .and_then(|h| L::contact_stiffness(h))
+        };
+        observer.observe(&self.view(&|| self.elastic_energy(), &stiffness));
     }
 
     /// The particles, in their current order (see [`ParticleState::id`]).
@@ -242,7 +266,11 @@ impl<'a, L: Law> Simulation<'a, L> {
         self.step
     }
 
-    fn view<'s>(&'s self, elastic: &'s dyn Fn() -> f64) -> StepView<'s> {
+    fn view<'s>(
+        &'s self,
+        elastic: &'s dyn Fn() -> f64,
+        stiffness: &'s dyn Fn(usize) -> Option<[f64; 3]>,
+    ) -> StepView<'s> {
         StepView {
             step: self.step,
             total_steps: self.scene.steps,
@@ -263,6 +291,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_force: self.wall_force,
             contacts: self.contacts,
             elastic_energy: elastic,
+            contact_stiffness: stiffness,
         }
     }
 }

@@ -16,6 +16,12 @@
 //! pressure over its current size. The wall is integrated with velocity Verlet, like the
 //! particles: half kick and drift before the forces, half kick after them; the damping sees the
 //! half-step velocity.
+//!
+//! **Stages.** A run may change its walls' controls at chosen steps ([`WallStage`]): from
+//! stage start t_s on, a prescribed motion is s(t) = s(t_s) + s_stage(t − t_s) and a pressure
+//! program p(t − t_s) restarts, so each stage's profile starts from where the wall is. A
+//! stress-controlled wall keeps its speed across the change; a wall that turns prescribed or
+//! fixed takes its stage's speed (zero at a cosine profile's start).
 
 use super::PlaneWall;
 use crate::Vec3;
@@ -133,6 +139,14 @@ pub enum WallControl {
     Stress(StressControl),
 }
 
+/// The walls' controls from a step on: after `start_step` steps, at t_s = `start_step`·Δt,
+/// every wall takes its entry of `controls` (missing entries are fixed walls).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WallStage {
+    pub start_step: u64,
+    pub controls: Vec<WallControl>,
+}
+
 /// The moving state of the walls of a running simulation.
 #[derive(Clone, Debug, Default)]
 pub struct WallDrive {
@@ -141,6 +155,9 @@ pub struct WallDrive {
     /// s and ṡ per wall.
     displacement: Vec<f64>,
     speed: Vec<f64>,
+    /// s at the start of the current stage, and that start t_s [s].
+    base: Vec<f64>,
+    stage_start: f64,
     /// Whether any wall moves; a scene of fixed walls skips all of this.
     active: bool,
 }
@@ -152,7 +169,32 @@ impl WallDrive {
             origin: walls.iter().map(|w| w.point).collect(),
             displacement: vec![0.0; walls.len()],
             speed: vec![0.0; walls.len()],
+            base: vec![0.0; walls.len()],
+            stage_start: 0.0,
             active: controls.iter().any(|c| *c != WallControl::Fixed),
+        }
+    }
+
+    /// The drive of walls whose controls change at `stages`: active if any stage moves a wall.
+    pub fn staged(walls: &[PlaneWall], controls: &[WallControl], stages: &[WallStage]) -> Self {
+        let mut drive = WallDrive::new(walls, controls);
+        drive.active |= stages
+            .iter()
+            .any(|s| s.controls.iter().any(|c| *c != WallControl::Fixed));
+        drive
+    }
+
+    /// Starts a stage at time t: each wall's profile now runs from its current displacement;
+    /// walls that are not stress-controlled in the new stage stop (a prescribed motion sets its
+    /// own speed on the next step).
+    pub fn begin_stage(&mut self, walls: &mut [PlaneWall], controls: &[WallControl], t: f64) {
+        self.base.clone_from(&self.displacement);
+        self.stage_start = t;
+        for (k, w) in walls.iter_mut().enumerate() {
+            if !matches!(controls[k], WallControl::Stress(_)) {
+                self.speed[k] = 0.0;
+                w.velocity = Vec3::zeros();
+            }
         }
     }
 
@@ -176,7 +218,8 @@ impl WallDrive {
         force: &Vec3,
         t: f64,
     ) -> f64 {
-        let load = c.pressure.at(t) * c.area.of(walls) + force.dot(&walls[k].normal);
+        let load =
+            c.pressure.at(t - self.stage_start) * c.area.of(walls) + force.dot(&walls[k].normal);
         (load - c.damping * self.speed[k]) / c.mass
     }
 
@@ -198,8 +241,9 @@ impl WallDrive {
             match &controls[k] {
                 WallControl::Fixed => {}
                 WallControl::Prescribed(m) => {
-                    self.displacement[k] = m.displacement(t + dt);
-                    self.speed[k] = m.speed(t + 0.5 * dt);
+                    let ts = t - self.stage_start;
+                    self.displacement[k] = self.base[k] + m.displacement(ts + dt);
+                    self.speed[k] = m.speed(ts + 0.5 * dt);
                 }
                 WallControl::Stress(c) => {
                     let a = self.acceleration(walls, k, c, &forces[k], t);

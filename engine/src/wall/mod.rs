@@ -10,7 +10,9 @@
 
 pub mod control;
 
-pub use control::{Pressure, StressControl, WallArea, WallControl, WallDrive, WallMotion};
+pub use control::{
+    Pressure, StressControl, WallArea, WallControl, WallDrive, WallMotion, WallStage,
+};
 
 use crate::Vec3;
 

@@ -1,12 +1,13 @@
 //! The built-in engine as a backend: runs a case in-process and writes its series and summary.
 
-use super::engine_biaxial::BiaxialRecorder;
+use super::engine_biaxial::{BiaxialRecorder, StagedExtras};
 use super::{Code, RunStatus};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::measure::collision::{self, TwoBodies};
 use crate::measure::motion;
+use crate::measure::staged;
 use crate::outcome::{BulkSummary, Failure, Phases, Summary};
 use crate::series::{Series, SeriesWriter};
 use engine::contact::NormalModel;
@@ -233,6 +234,12 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             .chain(&biaxial::ENGINE_COLUMNS)
             .map(|s| s.to_string())
             .collect(),
+        CaseKind::Staged => biaxial::COLUMNS
+            .iter()
+            .chain(&biaxial::ENGINE_COLUMNS)
+            .chain(&staged::STAGED_COLUMNS)
+            .map(|s| s.to_string())
+            .collect(),
         _ => two_body_columns(scene.particles.len()),
     };
     let series_path = dir.join("series.csv");
@@ -270,6 +277,15 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             CaseKind::Biaxial => Some(BiaxialRecorder::new(
                 BiaxialBox::of(scene)?,
                 &case.file.output.snapshots,
+                &dir,
+            )),
+            CaseKind::Staged => Some(BiaxialRecorder::staged(
+                staged::staged_box(scene)?,
+                StagedExtras {
+                    stages: built.stages.clone(),
+                    solid: staged::solid_volume(scene),
+                    law: scene.law.normal,
+                },
                 &dir,
             )),
             _ => None,
@@ -423,6 +439,9 @@ pub fn summarize(
         CaseKind::Biaxial => {
             let geometry = BiaxialBox::of(scene)?;
             measured = biaxial::measure(series, &geometry)?;
+        }
+        CaseKind::Staged => {
+            measured = staged::measure(series, scene, &built.stages)?;
         }
         CaseKind::Loop => {
             let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));

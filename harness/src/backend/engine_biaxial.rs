@@ -2,11 +2,17 @@
 //! tensor, energies, particle rotations, the coordination number, and packing snapshots at
 //! chosen axial strains for the report's pictures.
 //!
+//! A staged case adds the stage, the solid fraction, the temperature and the contacts' mean
+//! (k1, k̂2, kc) to every row ([`crate::measure::staged::STAGED_COLUMNS`]), and snapshots the
+//! packing at the end of every stage.
+//!
 //! The engine keeps no orientation, so the recorder integrates each particle's rotation about
 //! the out-of-plane axis y itself, θ_i += ω_i,y·Δt after every step (exact for the discs of 2D,
 //! the in-plane rotation for a plane-strain 3D box).
 
+use crate::case::build::Stage;
 use crate::measure::biaxial::BiaxialBox;
+use engine::contact::NormalModel;
 use engine::observe::{stress, Body, StepView};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -26,6 +32,35 @@ pub struct Snapshot {
     /// [x_a, z_a, x_b, z_b, f_n (N)] per contact with f_n > 0: centre to centre, or centre to
     /// the wall plane.
     pub contacts: Vec<[f64; 5]>,
+    /// kc (N/m) of each contact above, where the law changes it in time (sintering, healing):
+    /// the particle–particle contacts have it, wall contacts `None`. Empty for other laws.
+    #[serde(default)]
+    pub contact_stiffness: Vec<Option<f64>>,
+}
+
+/// What a staged case records beyond a biaxial one.
+pub struct StagedExtras {
+    pub stages: Vec<Stage>,
+    /// Σ particle volumes [m³] (areas in 2D).
+    pub solid: f64,
+    pub law: NormalModel,
+}
+
+impl StagedExtras {
+    /// The law's (k1, k̂2, kc) where they are constants; zero for a law without them.
+    fn constant_stiffness(&self) -> [f64; 3] {
+        match &self.law {
+            NormalModel::Luding(p) => [p.k1, p.k2_max, p.kc],
+            _ => [0.0; 3],
+        }
+    }
+
+    fn temperature(&self, t: f64) -> f64 {
+        match &self.law {
+            NormalModel::Sintering(p) => p.temperature.at(t),
+            _ => 0.0,
+        }
+    }
 }
 
 /// The per-run state of a biaxial recording.
@@ -37,6 +72,7 @@ pub struct BiaxialRecorder {
     pending: Vec<f64>,
     dir: PathBuf,
     pub written: Vec<PathBuf>,
+    pub staged: Option<StagedExtras>,
 }
 
 impl BiaxialRecorder {
@@ -50,7 +86,15 @@ impl BiaxialRecorder {
             pending,
             dir: dir.join("snapshots"),
             written: Vec::new(),
+            staged: None,
         }
+    }
+
+    /// A recorder for a staged case: no strain snapshots, one at the end of every stage.
+    pub fn staged(geometry: BiaxialBox, extras: StagedExtras, dir: &Path) -> Self {
+        let mut r = BiaxialRecorder::new(geometry, &[], dir);
+        r.staged = Some(extras);
+        r
     }
 
     /// Called after every step: integrates the rotations, and writes a snapshot when the axial
@@ -69,6 +113,20 @@ impl BiaxialRecorder {
         let spans = self.geometry.spans(view.walls);
         let a = self.geometry.axial_axis;
         let strain = (self.spans0[a] - spans[a]) / self.spans0[a];
+        if let Some(extras) = &self.staged {
+            let end = extras
+                .stages
+                .iter()
+                .enumerate()
+                .find(|(_, s)| s.start_step + s.steps == view.step);
+            if let Some((k, s)) = end {
+                let snap = self.snapshot(view, strain);
+                std::fs::create_dir_all(&self.dir)?;
+                let path = self.dir.join(format!("stage-{k}-{}.json", s.name));
+                std::fs::write(&path, serde_json::to_string(&snap)? + "\n")?;
+                self.written.push(path);
+            }
+        }
         while let Some(&next) = self.pending.first() {
             if strain + 1e-12 < next {
                 break;
@@ -89,6 +147,33 @@ impl BiaxialRecorder {
             .geometry
             .row(view.time, view.walls, view.wall_forces, &self.spans0);
         row.extend(self.extra_columns(view));
+        if let Some(extras) = &self.staged {
+            let stage = extras
+                .stages
+                .iter()
+                .rposition(|s| s.start_step < view.step)
+                .unwrap_or(0);
+            let spans = self.geometry.spans(view.walls);
+            let volume: f64 = spans.iter().product();
+            let (mut sum, mut n) = ([0.0; 3], 0usize);
+            for k in (0..view.pairs.len()).filter(|&k| view.pair_active[k]) {
+                if let Some(s) = (view.contact_stiffness)(k) {
+                    (0..3).for_each(|i| sum[i] += s[i]);
+                    n += 1;
+                }
+            }
+            let mean = if n > 0 {
+                sum.map(|s| s / n as f64)
+            } else {
+                extras.constant_stiffness()
+            };
+            row.extend([
+                stage as f64,
+                extras.solid / volume,
+                extras.temperature(view.time),
+            ]);
+            row.extend(mean);
+        }
         row
     }
 
@@ -142,6 +227,23 @@ impl BiaxialRecorder {
                 ]
             })
             .collect();
+        let contact_stiffness = if self.staged.is_some() {
+            let pairs = (0..view.pairs.len())
+                .filter(|&k| view.pair_active[k] && view.pair_results[k].normal_force > 0.0)
+                .map(|k| (view.contact_stiffness)(k).map(|s| s[2]));
+            let walls = view
+                .contacts()
+                .filter(|c| matches!(c.b, Body::Wall(_)) && c.normal_force > 0.0)
+                .map(|_| None);
+            let all: Vec<Option<f64>> = pairs.chain(walls).collect();
+            if all.iter().any(Option::is_some) {
+                all
+            } else {
+                Vec::new()
+            }
+        } else {
+            Vec::new()
+        };
         let contacts = view
             .contacts()
             .filter(|c| c.normal_force > 0.0)
@@ -165,6 +267,7 @@ impl BiaxialRecorder {
             box_max: [bound(0, 1), bound(2, 1)],
             particles,
             contacts,
+            contact_stiffness,
         }
     }
 }

@@ -235,6 +235,10 @@ impl ExternalCode for Lammps {
             ),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),
+            CaseKind::Staged => Err(
+                "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
+                 or shear)",
+            ),
         }
     }
 

@@ -350,6 +350,7 @@ impl ExternalCode for Liggghts {
             CaseKind::Biaxial => Ok(&liggghts_biaxial::Deck),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),
+            CaseKind::Staged => Err(family::STAGED_NOT_IN_LIGGGHTS),
         }
     }
 

@@ -146,7 +146,7 @@ pub fn series_every(case: &Case, steps: u64) -> u64 {
         .output
         .every
         .unwrap_or(match case.file.case.kind {
-            CaseKind::Bulk | CaseKind::Biaxial => (steps / 400).max(1),
+            CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => (steps / 400).max(1),
             CaseKind::Motion => (steps / 4000).max(1),
             _ => 1,
         })

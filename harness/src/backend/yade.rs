@@ -499,6 +499,7 @@ impl ExternalCode for Yade {
             CaseKind::Biaxial => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
             CaseKind::Motion => Ok(&Script),
+            CaseKind::Staged => Err(family::STAGED_NOT_IN_YADE),
         }
     }
 

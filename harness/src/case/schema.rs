@@ -21,6 +21,9 @@
 //! [packing]         file (a packing written by `dembench prepare`), material (kind = "biaxial")
 //! [preparation]     count, radius = [min, max], solid_fraction, aspect, pressure, wall_mass,
 //!                   wall_damping, duration, seed, friction, file: how `dembench prepare` makes it
+//! [[stage]]         name, duration [s], walls = { <wall> = control, ... } (walls not named
+//!                   are fixed), temperature [K] (reached at the stage's end), adhesion (kc
+//!                   factor from the stage's start) (kind = "staged")
 //! [output]          every (steps between series rows)
 //! [verify]          per-quantity relative tolerances, e.g. restitution = 1e-3
 //! ```
@@ -57,6 +60,9 @@ pub struct CaseFile {
     pub packing: Option<PackingSpec>,
     /// `[preparation]`: how `dembench prepare` makes that packing.
     pub preparation: Option<PreparationSpec>,
+    /// `[[stage]]`: the stages of a staged case, run one after the other.
+    #[serde(rename = "stage", default)]
+    pub stages: Vec<StageSpec>,
     /// `[sweep]`: a fixed sweep that `verify` runs as a regression case.
     pub sweep: Option<SweepSpec>,
     /// `[verify]`: relative tolerances by quantity name, overriding the defaults, e.g.
@@ -95,6 +101,9 @@ pub enum CaseKind {
     /// A box of particles between walls: one strain-controlled, one stress-controlled; measures
     /// the macroscopic stress–strain response.
     Biaxial,
+    /// A box of particles taken through `[[stage]]`s (pressure, sintering, relaxation,
+    /// compression, tension, healing); measures each stage's end state and response.
+    Staged,
 }
 
 impl CaseKind {
@@ -105,6 +114,7 @@ impl CaseKind {
             CaseKind::Loop => "loop",
             CaseKind::Motion => "motion",
             CaseKind::Biaxial => "biaxial",
+            CaseKind::Staged => "staged",
         }
     }
 }
@@ -426,6 +436,26 @@ pub enum WallControlSpec {
         #[serde(default)]
         damping: f64,
     },
+}
+
+/// `[[stage]]`: one stage of a staged case. It runs from the state the stage before it left.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageSpec {
+    pub name: String,
+    /// Simulated time of the stage [s] (required; optional here so that its absence gets an
+    /// error naming the stage).
+    pub duration: Option<f64>,
+    /// The walls that move in this stage, by name, with their controls; the others are fixed.
+    /// A `strain` is of the wall's span at t = 0, reached over the stage (or `duration`).
+    #[serde(default)]
+    pub walls: BTreeMap<String, WallControlSpec>,
+    /// The temperature [K] at the stage's end, reached linearly from the one before (the
+    /// sintering law); held when absent.
+    pub temperature: Option<f64>,
+    /// The factor on every contact's kc target from the stage's start (the sintering law's
+    /// `adhesion`); kept when absent.
+    pub adhesion: Option<f64>,
 }
 
 /// The time profile of a strain-controlled wall.

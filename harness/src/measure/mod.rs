@@ -3,3 +3,4 @@
 pub mod biaxial;
 pub mod collision;
 pub mod motion;
+pub mod staged;

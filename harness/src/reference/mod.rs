@@ -74,5 +74,18 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
                  stresses F/A, as max |σ_c − σ_wall|/p",
             ),
         ]),
+        CaseKind::Staged => Ok(vec![
+            reference(
+                "pressure_held",
+                "each stress-controlled wall's force balance at the end of its stage: \
+                 σ_wall = p, as the largest |⟨σ_wall⟩/p − 1| over the stage's last fifth",
+            ),
+            reference(
+                "wall_stress_balance",
+                "quasi-static equilibrium at the end of every stage: the contact stress \
+                 (1/V)Σf⊗l equals the wall stresses F/A, as the largest |⟨σ_c − σ_wall⟩| over \
+                 the stage's last fifth, relative to the stage's largest wall stress",
+            ),
+        ]),
     }
 }

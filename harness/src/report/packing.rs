@@ -8,7 +8,12 @@
 //! - discs coloured by their fluctuating kinetic energy ½m|v − v_affine|² (the motion beyond the
 //!   box's homogeneous deformation) on a log scale over four decades below the largest.
 //!
-//! The box walls are drawn as a grey frame. z points up.
+//! - for the sintering law, contacts coloured by their adhesion stiffness kc (light yellow the
+//!   weakest, dark red the strongest contact of the picture), width ∝ f_n, on grey discs: the
+//!   contacts that sintered or healed longest against those that formed later.
+//!
+//! A staged case's snapshots (`stage-*.json`, one at the end of every stage) are drawn the same
+//! way. The box walls are drawn as a grey frame. z points up.
 
 use super::plot::{stem, Figure};
 use crate::backend::engine_biaxial::Snapshot;
@@ -44,8 +49,20 @@ fn sequential(t: f64) -> String {
     }
 }
 
-/// The SVG text of one picture; `by_rotation` picks the colouring (and the force chains).
-pub fn svg(s: &Snapshot, title: &str, by_rotation: bool) -> String {
+/// What a picture colours.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Colouring {
+    /// Discs by rotation, with the force chains.
+    Rotation,
+    /// Discs by fluctuating kinetic energy.
+    Kinetic,
+    /// Contacts by kc, width by force.
+    Stiffness,
+}
+
+/// The SVG text of one picture, coloured as asked.
+pub fn svg(s: &Snapshot, title: &str, colouring: Colouring) -> String {
+    let by_rotation = colouring == Colouring::Rotation;
     let (x0, z0) = (s.box_min[0], s.box_min[1]);
     let (w, h) = (s.box_max[0] - x0, s.box_max[1] - z0);
     let margin = 30.0;
@@ -75,7 +92,9 @@ pub fn svg(s: &Snapshot, title: &str, by_rotation: bool) -> String {
         .max(1e-300);
     let ke_max = s.particles.iter().map(|p| p[4]).fold(0.0, f64::max);
     for p in &s.particles {
-        let fill = if by_rotation {
+        let fill = if colouring == Colouring::Stiffness {
+            "rgb(235,235,235)".to_string()
+        } else if by_rotation {
             diverging((p[3] / theta_max).clamp(-1.0, 1.0))
         } else if ke_max > 0.0 && p[4] > 0.0 {
             sequential(1.0 + (p[4] / ke_max).log10() / 4.0)
@@ -109,7 +128,40 @@ pub fn svg(s: &Snapshot, title: &str, by_rotation: bool) -> String {
             }
         }
     }
-    let legend = if by_rotation {
+    let stiff: Vec<f64> = s.contact_stiffness.iter().flatten().copied().collect();
+    let (k_lo, k_hi) = stiff
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), k| {
+            (a.min(*k), b.max(*k))
+        });
+    if colouring == Colouring::Stiffness {
+        let f_max = s.contacts.iter().map(|c| c[4]).fold(0.0, f64::max);
+        for (c, k) in s.contacts.iter().zip(&s.contact_stiffness) {
+            let Some(k) = k else { continue };
+            let width = (3.0 * c[4] / f_max.max(1e-300)).max(0.6);
+            let t = if k_hi > k_lo {
+                (k - k_lo) / (k_hi - k_lo)
+            } else {
+                1.0
+            };
+            let _ = writeln!(
+                out,
+                "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"{}\" stroke-width=\"{width:.2}\" stroke-linecap=\"round\"/>",
+                px(c[0]),
+                pz(c[1]),
+                px(c[2]),
+                pz(c[3]),
+                sequential(t)
+            );
+        }
+    }
+    let legend = if colouring == Colouring::Stiffness {
+        format!(
+            "contact colour: kc from {} (light) to {} N/m (dark); line width ∝ f_n",
+            super::plot::tick(k_lo),
+            super::plot::tick(k_hi)
+        )
+    } else if by_rotation {
         format!(
             "θ_y: blue ≤ −{theta_max:.3}, red ≥ +{theta_max:.3} rad (95th pct.); line width ∝ f_n"
         )
@@ -149,19 +201,34 @@ pub fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
             .unwrap_or_default()
             .to_string_lossy()
             .into_owned();
-        for (by_rotation, what) in [(true, "rotation"), (false, "kinetic")] {
+        let mut colourings = vec![
+            (
+                Colouring::Rotation,
+                "rotation",
+                "rotations and force chains",
+            ),
+            (Colouring::Kinetic, "kinetic", "fluctuating kinetic energy"),
+        ];
+        if snap.contact_stiffness.iter().any(Option::is_some) {
+            colourings.push((
+                Colouring::Stiffness,
+                "adhesion",
+                "contact adhesion kc and force",
+            ));
+        }
+        let at = match tag.strip_prefix("stage-") {
+            Some(stage) => format!(
+                "after stage {} (t = {} s, ε_a = {:.4})",
+                stage.split_once('-').map_or(stage, |(_, name)| name),
+                super::plot::tick(snap.time),
+                snap.axial_strain
+            ),
+            None => format!("at ε_a = {:.3}", snap.axial_strain),
+        };
+        for (colouring, what, label) in colourings {
             let name = format!("{}-{tag}-{what}.svg", stem(&case.name));
-            let caption = format!(
-                "{} at ε_a = {:.3}: {}",
-                case.name,
-                snap.axial_strain,
-                if by_rotation {
-                    "rotations and force chains"
-                } else {
-                    "fluctuating kinetic energy"
-                }
-            );
-            std::fs::write(plots_dir.join(&name), svg(&snap, &caption, by_rotation))
+            let caption = format!("{} {at}: {label}", case.name);
+            std::fs::write(plots_dir.join(&name), svg(&snap, &caption, colouring))
                 .map_err(|e| format!("{name}: {e}"))?;
             out.push(Figure {
                 file: format!("plots/{name}"),
@@ -193,6 +260,7 @@ mod tests {
                 [2.0e-3, 1.0e-3, 3.0e-3, 1.0e-3, 1.0],
                 [3.0e-3, 1.0e-3, 4.0e-3, 1.0e-3, 1.0e-3],
             ],
+            contact_stiffness: Vec::new(),
         }
     }
 
@@ -200,7 +268,7 @@ mod tests {
     /// visible, its width proportional to the normal force; the box is 4:2, so is the picture.
     #[test]
     fn discs_chains_and_colours() {
-        let s = svg(&snapshot(), "t", true);
+        let s = svg(&snapshot(), "t", Colouring::Rotation);
         assert_eq!(s.matches("<circle").count(), 3);
         // The third contact carries 1/2000 of the largest force: 0.0015 px, not drawn.
         assert_eq!(s.matches("<line").count(), 2);
@@ -210,7 +278,7 @@ mod tests {
         assert!(s.contains("fill=\"rgb(178,24,43)\""), "{s}");
         assert!(s.contains("fill=\"rgb(33,102,172)\""), "{s}");
         assert!(s.contains("fill=\"rgb(255,255,255)\""), "{s}");
-        let k = svg(&snapshot(), "t", false);
+        let k = svg(&snapshot(), "t", Colouring::Kinetic);
         assert_eq!(k.matches("<line").count(), 0);
         // The most energetic disc is darkest; one 1000 times weaker sits 3/4 down the scale.
         assert!(k.contains("fill=\"rgb(128,0,38)\""), "{k}");

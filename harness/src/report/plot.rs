@@ -40,9 +40,24 @@ pub fn code_colour(code: &str) -> RGBColor {
         "lammps" => RGBColor(214, 39, 40),
         "yade" => RGBColor(44, 160, 44),
         "liggghts-hysteresis" => RGBColor(23, 190, 207),
-        "engine kinetic" => RGBColor(0, 0, 0),
-        "engine elastic" => RGBColor(255, 127, 14),
-        _ => RGBColor(148, 103, 189),
+        "engine kinetic" | "engine axial" | "engine k̂2" => RGBColor(0, 0, 0),
+        "engine elastic" | "engine lateral" | "engine kc" => RGBColor(255, 127, 14),
+        "engine k1" => RGBColor(148, 103, 189),
+        // Further curves of one code (a staged case's stages): a fixed colour per name.
+        other => {
+            const PALETTE: [RGBColor; 6] = [
+                RGBColor(148, 103, 189),
+                RGBColor(140, 86, 75),
+                RGBColor(227, 119, 194),
+                RGBColor(188, 189, 34),
+                RGBColor(255, 127, 14),
+                RGBColor(127, 127, 127),
+            ];
+            let h = other
+                .bytes()
+                .fold(2166136261u32, |h, b| (h ^ b as u32).wrapping_mul(16777619));
+            PALETTE[h as usize % PALETTE.len()]
+        }
     }
 }
 
@@ -73,6 +88,16 @@ pub fn tick(v: f64) -> String {
         let s = format!("{v:.3e}");
         let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
         format!("{}e{exponent}", trim(mantissa))
+    }
+}
+
+/// A tick value that is zero but for the round-off of the axis' steps (3.5e-18 on an axis of
+/// 0.03) as 0.
+fn snap_zero(v: f64, (lo, hi): (f64, f64)) -> f64 {
+    if v.abs() < 1e-9 * (hi - lo).abs() {
+        0.0
+    } else {
+        v
     }
 }
 
@@ -130,8 +155,8 @@ pub fn line_plot(
         .y_desc(y_label)
         .x_labels(6)
         .y_labels(6)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| tick(snap_zero(*v, x)))
+        .y_label_formatter(&|v| tick(snap_zero(*v, y)))
         .draw()
         .map_err(|e| err(&e))?;
     for c in curves {
@@ -201,6 +226,142 @@ fn all_series(case: &Case) -> Vec<(String, Series)> {
         .collect()
 }
 
+/// A plot: file tag, title, x and y labels, curves.
+type Plot = (&'static str, String, &'static str, &'static str, Vec<Curve>);
+
+/// The plots of a staged case: density, stresses, stiffness and temperature against time, and
+/// the stress–strain curve of every stage that drives the axial wall (the stage's strain of its
+/// own start), each named after its stage.
+fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>) {
+    let names: Vec<String> = crate::case::load(&case.path)
+        .map(|c| c.file.stages.iter().map(|s| s.name.clone()).collect())
+        .unwrap_or_default();
+    let driven: Vec<bool> = crate::case::load(&case.path)
+        .map(|c| {
+            c.file
+                .stages
+                .iter()
+                .map(|s| {
+                    s.walls.iter().any(|(w, spec)| {
+                        w == "top"
+                            && matches!(spec, crate::case::schema::WallControlSpec::Strain { .. })
+                    })
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let per_code = |f: &Extract| -> Vec<Curve> {
+        series
+            .iter()
+            .filter_map(|(code, s)| {
+                f(s).map(|points| Curve {
+                    code: code.clone(),
+                    points: thin(points),
+                })
+            })
+            .collect()
+    };
+    plots.push((
+        "solid-fraction",
+        "Solid fraction against time (shrinkage: it rises)".into(),
+        "t [s]",
+        "solid fraction",
+        per_code(&|s| columns(s, "t", "solid_fraction")),
+    ));
+    let engine = series.iter().find(|(c, _)| c == "engine").map(|(_, s)| s);
+    let named = |labels: &[(&str, &str)]| -> Vec<Curve> {
+        let Some(s) = engine else { return Vec::new() };
+        labels
+            .iter()
+            .filter_map(|(label, column)| {
+                Some(Curve {
+                    code: format!("engine {label}"),
+                    points: thin(columns(s, "t", column)?),
+                })
+            })
+            .collect()
+    };
+    plots.push((
+        "stresses",
+        "Wall stresses against time (compression positive)".into(),
+        "t [s]",
+        "σ [Pa]",
+        named(&[("axial", "axial_stress"), ("lateral", "lateral_stress")]),
+    ));
+    plots.push((
+        "stiffness",
+        "Mean contact stiffness against time (engine)".into(),
+        "t [s]",
+        "k [N/m]",
+        named(&[("k1", "mean_k1"), ("k̂2", "mean_k2"), ("kc", "mean_kc")]),
+    ));
+    if engine
+        .and_then(|s| s.column("temperature"))
+        .is_some_and(|t| t.iter().any(|v| *v > 0.0))
+    {
+        plots.push((
+            "temperature",
+            "Temperature program".into(),
+            "t [s]",
+            "T [K]",
+            named(&[("temperature", "temperature")]),
+        ));
+    }
+    plots.push((
+        "coordination",
+        "Coordination number against time (engine)".into(),
+        "t [s]",
+        "Z = 2C/N",
+        named(&[("coordination", "coordination")]),
+    ));
+    // σ_a against the stage's own strain, one curve per driven stage and code.
+    let mut curves = Vec::new();
+    for (code, s) in series {
+        let (Some(stage), Some(h), Some(sa)) = (
+            s.column("stage"),
+            s.column("height"),
+            s.column("axial_stress"),
+        ) else {
+            continue;
+        };
+        for (k, name) in names.iter().enumerate() {
+            if !driven.get(k).copied().unwrap_or(false) {
+                continue;
+            }
+            // The stage's rows, from the last row of the stage before.
+            let rows: Vec<usize> = (0..stage.len())
+                .filter(|&i| {
+                    stage[i] as usize == k
+                        || stage
+                            .get(i + 1)
+                            .is_some_and(|n| *n as usize == k && stage[i] as usize + 1 == k)
+                })
+                .collect();
+            let Some(&first) = rows.first() else { continue };
+            let points = rows
+                .iter()
+                .map(|&i| ((h[first] - h[i]) / h[first], sa[i]))
+                .collect();
+            let label = if code == "engine" {
+                format!("engine {name}")
+            } else {
+                format!("{code} {name}")
+            };
+            curves.push(Curve {
+                code: label,
+                points,
+            });
+        }
+    }
+    plots.push((
+        "stress-strain",
+        "Axial stress against each driven stage's strain (shortening positive, tension < 0)".into(),
+        "stage axial strain",
+        "σ_a [Pa]",
+        curves,
+    ));
+}
+
 /// A file-name stem for a case.
 pub fn stem(name: &str) -> String {
     name.chars()
@@ -257,6 +418,11 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
                     ))
                 }),
             ));
+        }
+        "staged" => {
+            staged_plots(case, &series, &mut plots);
+            out.figures
+                .extend(super::packing::snapshots(case, plots_dir)?);
         }
         "biaxial" => {
             let on = |y: &'static str| move |s: &Series| columns(s, "axial_strain", y);

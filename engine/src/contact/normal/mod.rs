@@ -70,6 +70,13 @@ pub trait NormalForce: Send + Sync {
         normal_force
     }
 
+    /// The contact's current (k1, k̂2, kc) [N/m] where they change in time (sintering), for
+    /// observers; `None` for a law whose stiffness is a parameter.
+    #[inline(always)]
+    fn contact_stiffness(_history: &Self::History) -> Option<[f64; 3]> {
+        None
+    }
+
     /// The elastic energy stored in a contact at overlap δ [J] (the work of the elastic part of
     /// the force from 0 to δ, on the loading branch for a hysteretic law).
     fn elastic_energy(&self, pair: &PairProperties, overlap: f64) -> f64;

@@ -20,6 +20,12 @@
 //! - **Temperature.** One program T(t) per case, piecewise linear between the points of
 //!   `temperature = [[t, T], …]`, held before the first and after the last; two points at the
 //!   same time are a jump (T takes the later value just after it).
+//! - **Adhesion.** An optional program a(t), `adhesion = [[t, a], …]` (piecewise linear like
+//!   T(t)), multiplies every kc target: kc(T, t) = a(t)·s_c(T)·kc. Raising it is healing: the
+//!   contacts' kc relaxes to the higher target by the same law and time scale t0 (Luding &
+//!   Suiker, Phil. Mag. 88 (2008) 3445: the damaged sample is sintered again, so that the
+//!   adhesion of its contacts grows). It acts on every contact, the existing ones and those that
+//!   form later (which start at the target).
 //! - **Time stepping.** Each evaluation advances k_i over its step Δt by the closed form with the
 //!   target at the step's midpoint T(t − Δt/2): exact while T is constant, second order in Δt
 //!   across a ramp.
@@ -128,20 +134,33 @@ impl Program {
             .map_or_else(|| self.at(t), |k| p[k][1])
     }
 
+    /// Checks a temperature program: finite times in order, temperatures above 0 K.
     fn validate(&self) -> Result<(), ParamError> {
+        self.validate_as("temperature", "a temperature in K above 0", |v| v > 0.0)
+    }
+
+    /// Checks a program named `field` whose values must satisfy `valid` (described by `what`).
+    fn validate_as(
+        &self,
+        field: &'static str,
+        what: &str,
+        valid: impl Fn(f64) -> bool,
+    ) -> Result<(), ParamError> {
         let p = self.points();
-        for (k, [t, temp]) in p.iter().enumerate() {
-            let valid = t.is_finite() && temp.is_finite() && *temp > 0.0;
-            if !valid {
+        for (k, [t, value]) in p.iter().enumerate() {
+            if !(t.is_finite() && value.is_finite() && valid(*value)) {
                 return Err(ParamError::new(
-                    "temperature",
-                    format!("row {}: expected a time in s and a temperature in K above 0, got [{t}, {temp}]", k + 1),
+                    field,
+                    format!(
+                        "row {}: expected a time in s and {what}, got [{t}, {value}]",
+                        k + 1
+                    ),
                 ));
             }
         }
         if let Some(k) = (1..p.len()).find(|&k| p[k][0] < p[k - 1][0]) {
             return Err(ParamError::new(
-                "temperature",
+                field,
                 format!(
                     "row {}: expected times in order, got {} after {}",
                     k + 1,
@@ -228,6 +247,9 @@ pub struct SinteringParams {
     pub stiffness: Targets,
     /// T(t): `[[t, T], …]`.
     pub temperature: Program,
+    /// a(t): `[[t, a], …]`, a factor on every kc target (healing raises it); 1 when absent.
+    #[serde(default)]
+    pub adhesion: Option<Program>,
 }
 
 impl SinteringParams {
@@ -249,6 +271,16 @@ impl SinteringParams {
         let s = self.stiffness.at(temperature);
         [s[0] * self.k1, s[1] * self.k2_max, s[2] * self.kc]
     }
+
+    /// The targets (k1, k̂2, a(t)·kc(T)) at time t [N/m].
+    #[inline(always)]
+    pub fn targets_at(&self, t: f64) -> [f64; 3] {
+        let mut k = self.targets(self.temperature.at(t));
+        if let Some(a) = &self.adhesion {
+            k[2] *= a.at(t);
+        }
+        k
+    }
 }
 
 /// One step of the relaxation: k after Δt at constant target K, by the closed form.
@@ -266,6 +298,9 @@ impl NormalParams for SinteringParams {
         self.luding_at([1.0; 3]).validate()?;
         param::positive("time_scale", self.time_scale, "sintering time t0 in s")?;
         self.temperature.validate()?;
+        if let Some(a) = &self.adhesion {
+            a.validate_as("adhesion", "a kc factor of 0 or more", |v| v >= 0.0)?;
+        }
         self.stiffness.validate()?;
         // k1 < k̂2 at every row makes it so between rows, where both are linear in T.
         for row in self.stiffness.rows() {
@@ -327,7 +362,7 @@ impl<S: Real> SinteringLuding<S> {
     fn advance(&self, context: &ContactContext<'_>, h: &mut SinteringHistory<S>) {
         let dt = context.dt();
         let p = &self.params;
-        let target = p.targets(p.temperature.at(context.time() - 0.5 * dt));
+        let target = p.targets_at(context.time() - 0.5 * dt);
         if h.stiffness[0] == 0.0 {
             h.stiffness = target;
             return;
@@ -387,14 +422,26 @@ impl<S: Real> NormalForce for SinteringLuding<S> {
         normal_force + S::of(h.stiffness[2]) * overlap
     }
 
-    /// The stiffest target over the table and the reference.
+    /// The contact's (k1, k̂2, kc) once it has formed.
+    fn contact_stiffness(h: &SinteringHistory<S>) -> Option<[f64; 3]> {
+        (h.stiffness[0] > 0.0).then_some(h.stiffness)
+    }
+
+    /// The stiffest target over the table and the reference, kc with the largest adhesion
+    /// factor.
     fn stiffness(&self, _: &PairProperties, _: f64) -> f64 {
         let p = &self.params;
+        let adhesion = p
+            .adhesion
+            .map_or(1.0, |a| a.points().iter().map(|q| q[1]).fold(1.0, f64::max));
         p.stiffness
             .rows()
             .iter()
-            .map(|r| p.targets(r[0]).into_iter().fold(0.0, f64::max))
-            .fold(p.k1.max(p.k2_max).max(p.kc), f64::max)
+            .map(|r| {
+                let [k1, k2, kc] = p.targets(r[0]);
+                k1.max(k2).max(adhesion * kc)
+            })
+            .fold(p.k1.max(p.k2_max).max(adhesion * p.kc), f64::max)
     }
 
     /// ½·k1·δ² with the reference k1 (an estimate: the contact's k1 moves with T).
@@ -420,6 +467,7 @@ mod tests {
             time_scale: 1.0,
             stiffness: Targets::new(&[[300.0, 1.0, 1.0, 1.0], [900.0, 2.0, 2.0, 4.0]]).unwrap(),
             temperature: Program::new(temperature).unwrap(),
+            adhesion: None,
         }
     }
 
@@ -496,6 +544,55 @@ mod tests {
         }
     }
 
+    /// Healing: the adhesion factor jumps from 1 to 3 at t = 1 while T holds; the contact's kc
+    /// relaxes from kc to 3·kc by the closed form, k1 and k̂2 stay.
+    #[test]
+    fn raised_adhesion_relaxes_kc_alone() {
+        let mut p = params(&[[0.0, 300.0]]);
+        p.adhesion = Some(Program::new(&[[0.0, 1.0], [1.0, 1.0], [1.0, 3.0]]).unwrap());
+        let law = SinteringLuding::<f64>::new(p);
+        let pair = PairProperties {
+            reduced_mass: 1.0,
+            reduced_radius: 0.5,
+            partner_a: 0,
+            partner_b: 0,
+            frictionless: false,
+        };
+        let mut h = SinteringHistory::default();
+        let dt = 1e-3;
+        for n in 0..=4000 {
+            let step = StepContext::at(n as f64 * dt, dt);
+            let ctx = ContactContext {
+                step: &step,
+                a: 0,
+                b: Some(1),
+            };
+            law.force(&pair, 0.01, 0.0, &ctx, &mut h);
+            // The step ending at t has its midpoint after the jump from n = 1001 on.
+            let t = n as f64 * dt - 1.0;
+            let kc = if n <= 1000 {
+                0.5
+            } else {
+                let (k0, target) = (0.5, 1.5);
+                target + (k0 - target) / (1.0 + (target - k0) * t / (target * 1.0))
+            };
+            assert_eq!(h.stiffness[..2], [1.0, 2.0], "n = {n}");
+            assert!(
+                (h.stiffness[2] / kc - 1.0).abs() < 1e-12,
+                "n = {n}: {:?} {kc}",
+                h.stiffness
+            );
+        }
+        // The time-step estimate sees the raised kc: 3 × kc × 4 (the 900 K row's factor).
+        assert_eq!(law.stiffness(&pair, 0.0), 6.0);
+        let mut strong = p;
+        strong.adhesion = Some(Program::new(&[[0.0, 10.0]]).unwrap());
+        assert_eq!(
+            SinteringLuding::<f64>::new(strong).stiffness(&pair, 0.0),
+            20.0
+        );
+    }
+
     #[test]
     fn bad_tables_name_the_field() {
         let field = |p: SinteringParams| p.validate().unwrap_err().field;
@@ -512,6 +609,9 @@ mod tests {
         // k1 above k̂2 at a row.
         p.stiffness = Targets::new(&[[300.0, 3.0, 1.0, 1.0]]).unwrap();
         assert_eq!(field(p), "stiffness");
+        let mut p = params(&[[0.0, 300.0]]);
+        p.adhesion = Some(Program::new(&[[0.0, 1.0], [1.0, -1.0]]).unwrap());
+        assert_eq!(field(p), "adhesion");
         assert!(Program::new(&[]).is_err());
         assert!(params(&[[0.0, 300.0]]).validate().is_ok());
     }

@@ -7,11 +7,14 @@
 //!
 //! - [`particles`]: the packing, the particles and lattices, their initial overlaps.
 //! - [`walls`]: the walls, their controls and the biaxial box.
+//! - [`stages`]: the stages of a staged case, and the programs they make.
 
 mod particles;
+mod stages;
 mod walls;
 
 pub use particles::packing_path;
+pub use stages::Stage;
 pub use walls::{face_spans, opposite_wall};
 
 use super::load::{Case, CaseError};
@@ -41,6 +44,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step"],
         CaseKind::Loop => &["loop_force_error"],
         CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
+        CaseKind::Staged => &["pressure_held", "wall_stress_balance"],
         CaseKind::Motion => &[
             "slip_deceleration",
             "slip_duration",
@@ -72,6 +76,8 @@ pub struct BuiltCase {
     pub advice: Option<TimeStepAdvice>,
     /// Also write VTK files of the engine run (`--vtk`).
     pub vtk: bool,
+    /// The stages of a staged case, in order; empty otherwise.
+    pub stages: Vec<Stage>,
 }
 
 fn positive(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
@@ -276,24 +282,36 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         packing,
     } = particles::build(case, &materials, dimension)?;
     let (walls, elastic) = walls::build(case, &materials, packing.as_ref(), dimension)?;
-    let wall_controls = walls::controls(case, &walls, dimension)?;
+    let mut wall_controls = walls::controls(case, &walls, dimension)?;
+    let staged = stages::build(case, &walls, dimension)?;
     check_kind(case, &particles, &walls)?;
     particles::check_initial_overlaps(case, &particles, &walls, &origins)?;
     if f.case.kind == CaseKind::Biaxial {
         walls::check_biaxial_box(case, &walls, &wall_controls, dimension)?;
     }
 
-    let steps = (f.time.duration / f.time.dt).round() as u64;
+    let mut steps = (f.time.duration / f.time.dt).round() as u64;
+    let mut law = f.contact;
+    let mut wall_stages = Vec::new();
+    let mut stage_list = Vec::new();
+    if let Some(s) = staged {
+        stages::apply_programs(case, &s.stages, &mut law.normal)?;
+        wall_controls = s.first;
+        wall_stages = s.later;
+        steps = s.steps;
+        stage_list = s.stages;
+    }
     let scene = Scene {
         particles,
         walls,
         wall_controls,
+        wall_stages,
         dimension,
         elastic,
         gravity,
         dt: f.time.dt,
         steps,
-        law: f.contact,
+        law,
         skin: f.scene.skin,
         max_overlap_fraction: f.scene.max_overlap_fraction,
         integrator: f.time.integrator.into(),
@@ -321,6 +339,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         origins,
         advice,
         vtk: false,
+        stages: stage_list,
     })
 }
 
@@ -374,7 +393,7 @@ fn check_kind(
         CaseKind::Collision => bodies == (2, 0) || bodies == (1, 1),
         CaseKind::Loop => bodies == (2, 0),
         CaseKind::Motion => bodies == (1, 1),
-        CaseKind::Bulk | CaseKind::Biaxial => true,
+        CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => true,
     };
     if !bodies_ok {
         let expected = match f.case.kind {

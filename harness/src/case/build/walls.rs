@@ -107,125 +107,149 @@ pub(super) fn controls(
     dimension: Dimension,
 ) -> Result<Vec<WallControl>, CaseError> {
     let f = &case.file;
+    f.walls
+        .iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let field = format!("wall[{k}].control");
+            control(
+                case,
+                walls,
+                dimension,
+                k,
+                &w.control,
+                field,
+                f.time.duration,
+            )
+        })
+        .collect()
+}
+
+/// The control of wall k from its table (`field` names it in errors); a strain's profile runs
+/// over `default_duration` unless the table gives its own.
+pub(super) fn control(
+    case: &Case,
+    walls: &[PlaneWall],
+    dimension: Dimension,
+    k: usize,
+    spec: &WallControlSpec,
+    field: String,
+    default_duration: f64,
+) -> Result<WallControl, CaseError> {
     let path = &case.path;
-    let mut out = Vec::new();
-    for (k, w) in f.walls.iter().enumerate() {
-        let field = format!("wall[{k}].control");
-        let control = match &w.control {
-            WallControlSpec::Fixed => WallControl::Fixed,
-            WallControlSpec::Strain {
-                profile,
-                strain,
-                displacement,
+    let control = match spec {
+        WallControlSpec::Fixed => WallControl::Fixed,
+        WallControlSpec::Strain {
+            profile,
+            strain,
+            displacement,
+            duration,
+        } => {
+            let duration = duration.unwrap_or(default_duration);
+            positive(
+                case,
+                &format!("{field}.duration"),
                 duration,
-            } => {
-                let duration = duration.unwrap_or(f.time.duration);
-                positive(
-                    case,
-                    &format!("{field}.duration"),
-                    duration,
-                    "duration in s",
-                )?;
-                let displacement = match (strain, displacement) {
-                    (Some(e), None) => {
-                        let Some(o) = opposite_wall(walls, k) else {
-                            return Err(CaseError::new(
-                                path,
-                                format!("{field}.strain"),
-                                "a strain needs an opposite wall (antiparallel normal) to measure                                  the distance; give `displacement` in m instead",
-                            ));
-                        };
-                        let span = (walls[o].point - walls[k].point).dot(&walls[k].normal);
-                        e * span
-                    }
-                    (None, Some(d)) => *d,
-                    _ => {
+                "duration in s",
+            )?;
+            let displacement = match (strain, displacement) {
+                (Some(e), None) => {
+                    let Some(o) = opposite_wall(walls, k) else {
                         return Err(CaseError::new(
                             path,
-                            field,
-                            "expected exactly one of `strain` and `displacement`",
-                        ))
-                    }
-                };
-                if !displacement.is_finite() {
+                            format!("{field}.strain"),
+                            "a strain needs an opposite wall (antiparallel normal) to measure the distance; give `displacement` in m instead",
+                        ));
+                    };
+                    let span = (walls[o].point - walls[k].point).dot(&walls[k].normal);
+                    e * span
+                }
+                (None, Some(d)) => *d,
+                _ => {
                     return Err(CaseError::new(
                         path,
                         field,
-                        "expected a finite displacement",
-                    ));
+                        "expected exactly one of `strain` and `displacement`",
+                    ))
                 }
-                WallControl::Prescribed(match profile {
-                    StrainProfile::Cosine => WallMotion::Cosine {
-                        displacement,
-                        duration,
-                    },
-                    StrainProfile::Ramp => WallMotion::Ramp {
-                        velocity: displacement / duration,
-                        duration,
-                    },
-                })
+            };
+            if !displacement.is_finite() {
+                return Err(CaseError::new(
+                    path,
+                    field,
+                    "expected a finite displacement",
+                ));
             }
-            WallControlSpec::Stress {
+            WallControl::Prescribed(match profile {
+                StrainProfile::Cosine => WallMotion::Cosine {
+                    displacement,
+                    duration,
+                },
+                StrainProfile::Ramp => WallMotion::Ramp {
+                    velocity: displacement / duration,
+                    duration,
+                },
+            })
+        }
+        WallControlSpec::Stress {
+            pressure,
+            pressure_end,
+            ramp,
+            mass,
+            damping,
+        } => {
+            non_negative(
+                case,
+                &format!("{field}.pressure"),
+                *pressure,
+                "pressure in Pa",
+            )?;
+            positive(case, &format!("{field}.mass"), *mass, "wall mass in kg")?;
+            non_negative(
+                case,
+                &format!("{field}.damping"),
+                *damping,
+                "damping in kg/s",
+            )?;
+            let pressure = match (pressure_end, ramp) {
+                (None, None) => Pressure::Constant(*pressure),
+                (Some(to), Some(t)) => {
+                    positive(case, &format!("{field}.ramp"), *t, "ramp time in s")?;
+                    Pressure::Ramp {
+                        from: *pressure,
+                        to: *to,
+                        duration: *t,
+                    }
+                }
+                _ => {
+                    return Err(CaseError::new(
+                        path,
+                        field,
+                        "expected both `pressure_end` and `ramp`, or neither",
+                    ))
+                }
+            };
+            let spans = walls[k].axis()
+                .and_then(|a| face_spans(walls, a, dimension))
+                .ok_or_else(|| {
+                    CaseError::new(
+                        path,
+                        field.clone(),
+                        "a stress-controlled wall needs an axis-aligned normal and a pair of opposite axis-aligned walls across each other box axis, to measure the area the pressure acts on",
+                    )
+                })?;
+            WallControl::Stress(StressControl {
                 pressure,
-                pressure_end,
-                ramp,
-                mass,
-                damping,
-            } => {
-                non_negative(
-                    case,
-                    &format!("{field}.pressure"),
-                    *pressure,
-                    "pressure in Pa",
-                )?;
-                positive(case, &format!("{field}.mass"), *mass, "wall mass in kg")?;
-                non_negative(
-                    case,
-                    &format!("{field}.damping"),
-                    *damping,
-                    "damping in kg/s",
-                )?;
-                let pressure = match (pressure_end, ramp) {
-                    (None, None) => Pressure::Constant(*pressure),
-                    (Some(to), Some(t)) => {
-                        positive(case, &format!("{field}.ramp"), *t, "ramp time in s")?;
-                        Pressure::Ramp {
-                            from: *pressure,
-                            to: *to,
-                            duration: *t,
-                        }
-                    }
-                    _ => {
-                        return Err(CaseError::new(
-                            path,
-                            field,
-                            "expected both `pressure_end` and `ramp`, or neither",
-                        ))
-                    }
-                };
-                let spans = walls[k].axis()
-                    .and_then(|a| face_spans(walls, a, dimension))
-                    .ok_or_else(|| {
-                        CaseError::new(
-                            path,
-                            field.clone(),
-                            "a stress-controlled wall needs an axis-aligned normal and a pair of                              opposite axis-aligned walls across each other box axis, to measure                              the area the pressure acts on",
-                        )
-                    })?;
-                WallControl::Stress(StressControl {
-                    pressure,
-                    mass: *mass,
-                    damping: *damping,
-                    area: WallArea::Spans {
-                        pairs: spans,
-                        depth: 1.0,
-                    },
-                })
-            }
-        };
-        out.push(control);
-    }
-    Ok(out)
+                mass: *mass,
+                damping: *damping,
+                area: WallArea::Spans {
+                    pairs: spans,
+                    depth: 1.0,
+                },
+            })
+        }
+    };
+    Ok(control)
 }
 
 /// A biaxial case needs a closed axis-aligned box (4 walls in 2D, 6 in 3D) with one
@@ -263,7 +287,7 @@ pub(super) fn check_biaxial_box(
             &case.path,
             "wall",
             format!(
-                "a biaxial case needs one strain-controlled wall (the axial one) and at least one                  stress-controlled wall; got {strain} and {stress}"
+                "a biaxial case needs one strain-controlled wall (the axial one) and at least one stress-controlled wall; got {strain} and {stress}"
             ),
         ));
     }
