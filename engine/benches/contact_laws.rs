@@ -65,6 +65,7 @@ fn bench_law<L: Law>(c: &mut Criterion, name: &str, law: L) {
         partner_a: 0,
         partner_b: 0,
         frictionless: false,
+        wall: false,
     };
     let step = StepContext::at(0.0, DT);
     let context = ContactContext {
@@ -100,6 +101,7 @@ fn luding<S: Real>() -> LudingHysteretic<S> {
         damping: 1.0e-3,
         constant_k2: false,
         limit_force: false,
+        wall_contacts: Default::default(),
     })
 }
 

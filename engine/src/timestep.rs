@@ -71,6 +71,7 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
                     partner_a: a,
                     partner_b: b,
                     frictionless: false,
+                    wall: false,
                 });
             }
         }
@@ -79,10 +80,11 @@ fn advise_with<L: Law>(scene: &Scene, law: &L) -> Option<TimeStepAdvice> {
         for &a in &materials {
             candidates.push(PairProperties {
                 reduced_mass: masses[0],
-                reduced_radius: r_max,
+                reduced_radius: r_max * wall.reduced_radius_factor,
                 partner_a: a,
                 partner_b: wall.partner,
                 frictionless: wall.frictionless,
+                wall: true,
             });
         }
     }

@@ -34,6 +34,7 @@ fn luding(damping: f64) -> LudingParams {
         damping,
         constant_k2: false,
         limit_force: false,
+        wall_contacts: Default::default(),
     }
 }
 
@@ -202,6 +203,7 @@ fn rigid_rotation_builds_no_friction() {
         partner_a: 0,
         partner_b: 0,
         frictionless: false,
+        wall: false,
     };
     let mut rng = Rng(11);
     for _ in 0..5 {

@@ -516,13 +516,13 @@ fn bad_stages_and_sintering_tables() {
             "walls.lid = { mode = \"strain\"",
             1,
         ),
-        "stage[5].walls.lid",
+        "stage[6].walls.lid",
         "no wall of that name; the walls are left, right, bottom, top",
     );
     check(
-        base.replacen("duration = 0.95", "duration = 1.0", 1),
+        base.replacen("duration = 1.05", "duration = 1.1", 1),
         "time.duration",
-        "expected the stages' total, 0.95 s",
+        "expected the stages' total, 1.05 s",
     );
     check(
         base.replacen("temperature = 900.0", "temperature = -900.0", 1),
@@ -570,6 +570,15 @@ fn bad_stages_and_sintering_tables() {
         luding,
         "stage[1].temperature",
         "needs [contact.normal] model = \"sintering\"",
+    );
+    check(
+        base.replacen(
+            "walls.top = { mode = \"stress\", pressure = 120.0",
+            "walls.bottom = { mode = \"stress\", pressure = 120.0",
+            1,
+        ),
+        "stage[5].vibration",
+        "a vibration test needs the top wall stress-controlled",
     );
     check(
         base.replacen("kind = \"staged\"", "kind = \"biaxial\"", 1),

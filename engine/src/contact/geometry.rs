@@ -113,6 +113,8 @@ pub struct PairProperties<S: Real = f64> {
     pub partner_b: usize,
     /// No friction parts act on this contact (a frictionless wall).
     pub frictionless: bool,
+    /// The second body is a wall.
+    pub wall: bool,
 }
 
 impl PairProperties<f64> {
@@ -125,6 +127,7 @@ impl PairProperties<f64> {
             partner_a: self.partner_a,
             partner_b: self.partner_b,
             frictionless: self.frictionless,
+            wall: self.wall,
         }
     }
 
@@ -137,6 +140,7 @@ impl PairProperties<f64> {
             partner_a: s.material[a],
             partner_b: s.material[b],
             frictionless: false,
+            wall: false,
         }
     }
 
@@ -145,10 +149,11 @@ impl PairProperties<f64> {
     pub fn of_wall(s: &crate::state::ParticleState, i: usize, wall: &PlaneWall) -> Self {
         PairProperties {
             reduced_mass: s.mass[i],
-            reduced_radius: s.radius[i],
+            reduced_radius: s.radius[i] * wall.reduced_radius_factor,
             partner_a: s.material[i],
             partner_b: wall.partner,
             frictionless: wall.frictionless,
+            wall: true,
         }
     }
 }

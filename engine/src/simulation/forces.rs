@@ -245,10 +245,11 @@ impl<L: Law> Simulation<'_, L> {
                                 Some(kin) => {
                                     let pair = PairProperties {
                                         reduced_mass: m[i],
-                                        reduced_radius: r[i],
+                                        reduced_radius: r[i] * wall.reduced_radius_factor,
                                         partner_a: mat[i],
                                         partner_b: wall.partner,
                                         frictionless: wall.frictionless,
+                                        wall: true,
                                     };
                                     let context = ContactContext {
                                         step,

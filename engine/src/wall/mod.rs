@@ -30,6 +30,10 @@ pub struct PlaneWall {
     pub velocity: Vec3,
     /// A frictionless wall takes only the normal part of the contact law.
     pub frictionless: bool,
+    /// R* of a contact with this wall as a fraction of the particle's radius: 1 (the limit of
+    /// R1·R2/(R1 + R2) for R2 → ∞, the engine's, LIGGGHTS's and LAMMPS's), or ½ (YADE's walls,
+    /// which give the sphere's radius to both bodies of the contact geometry).
+    pub reduced_radius_factor: f64,
 }
 
 impl PlaneWall {
@@ -46,6 +50,7 @@ impl PlaneWall {
             partner,
             velocity: Vec3::zeros(),
             frictionless: false,
+            reduced_radius_factor: 1.0,
         })
     }
 

@@ -35,10 +35,6 @@ pub const SINTERING_ENGINE_ONLY: &str =
 pub const STAGED_NOT_IN_LIGGGHTS: &str = "staged cases are not mapped to LIGGGHTS: its deck \
      runs one wall servo for the whole run, and tension needs adhesive walls";
 
-/// Why YADE runs no staged case yet.
-pub const STAGED_NOT_IN_YADE: &str = "staged cases are not yet written for YADE (its Luding \
-     law has kc; the stage script is the next step of issue 14)";
-
 /// Why a code runs no loop case: the overlap path is prescribed, not integrated.
 pub const LOOPS_ENGINE_ONLY: &str = "prescribed-overlap loops are engine-only";
 
@@ -98,6 +94,18 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
     let law = &built.scene.law;
     if built.scene.dimension == engine::dimension::Dimension::Two {
         return Err("2D discs are engine-only here (not mapped to a 2D deck)".into());
+    }
+    if built
+        .scene
+        .walls
+        .iter()
+        .any(|w| w.reduced_radius_factor != 1.0)
+    {
+        return Err(
+            "the code takes R* = r against a wall; the case asks for [scene] \
+             wall_reduced_radius = \"half_radius\" (YADE's walls)"
+                .into(),
+        );
     }
     let spin = law.rolling.is_some() || law.torsion.is_some();
     if spin && friction == Friction::Plain {

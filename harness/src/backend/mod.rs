@@ -30,6 +30,7 @@ pub mod liggghts_biaxial;
 pub mod liggghts_hysteresis;
 pub mod yade;
 pub mod yade_biaxial;
+pub mod yade_staged;
 
 pub use external::{CaseWriter, ExternalCode};
 

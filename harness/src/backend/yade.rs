@@ -335,6 +335,23 @@ pub fn read_rows(dir: &Path) -> Result<Rows, String> {
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Why Luding's law with walls maps to YADE only with elastic wall contacts.
+pub const LUDING_WALLS: &str =
+    "YADE's Luding law takes a12 = 0 against a wall (its radii come from \
+     Sphere shapes), so its wall contacts are elastic with k̂2 and not adhesive; the case maps \
+     with [contact.normal] wall_contacts = \"elastic\"";
+
+/// Whether a Luding law's wall contacts are YADE's: elastic.
+pub fn luding_walls_map(normal: &NormalModel) -> bool {
+    matches!(
+        normal,
+        NormalModel::Luding(LudingParams {
+            wall_contacts: engine::contact::normal::luding::WallContacts::Elastic,
+            ..
+        })
+    )
+}
+
 /// What every YADE script needs of the case: spheres, one friction coefficient, axis-aligned
 /// walls.
 pub fn supports_friction(built: &BuiltCase) -> Result<(), String> {
@@ -413,12 +430,13 @@ impl CaseWriter for Script {
                 if law.sliding().is_some() {
                     return Err("YADE's Mindlin tangential stiffness is not a constant k_t".into());
                 }
-                if !scene.walls.is_empty() {
+                if scene.walls.iter().any(|w| w.reduced_radius_factor != 0.5) {
                     // Measured: a sphere on a YADE wall gives exactly the sphere–sphere δ_max,
                     // F_max and t_c, i.e. R* = r/2 with E* of a rigid wall.
                     return Err(
                         "YADE's Mindlin law takes R* = r/2 against a wall (the engine, LIGGGHTS \
-                         and LAMMPS take r)"
+                         and LAMMPS take r; [scene] wall_reduced_radius = \"half_radius\" \
+                         takes YADE's)"
                             .into(),
                     );
                 }
@@ -429,6 +447,9 @@ impl CaseWriter for Script {
                 }
                 if law.sliding().is_some() {
                     return Err("friction with YADE's Luding law is not mapped".into());
+                }
+                if !scene.walls.is_empty() && !luding_walls_map(&law.normal) {
+                    return Err(LUDING_WALLS.into());
                 }
             }
             NormalModel::Sintering(_) => return Err(family::SINTERING_ENGINE_ONLY.into()),
@@ -499,7 +520,7 @@ impl ExternalCode for Yade {
             CaseKind::Biaxial => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
             CaseKind::Motion => Ok(&Script),
-            CaseKind::Staged => Err(family::STAGED_NOT_IN_YADE),
+            CaseKind::Staged => Ok(&super::yade_staged::Script),
         }
     }
 

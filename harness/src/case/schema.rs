@@ -310,6 +310,30 @@ pub struct SceneSpec {
     /// Initial overlaps above this fraction of the smaller radius are rejected.
     #[serde(default = "default_initial_overlap_tolerance")]
     pub initial_overlap_tolerance: f64,
+    /// R* of a particle–wall contact: the particle's radius (default) or half of it (YADE's
+    /// walls).
+    #[serde(default)]
+    pub wall_reduced_radius: WallReducedRadius,
+}
+
+/// `[scene] wall_reduced_radius`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum WallReducedRadius {
+    /// R* = r: the limit of R1·R2/(R1 + R2) for a wall of infinite radius (LIGGGHTS, LAMMPS).
+    #[default]
+    Radius,
+    /// R* = r/2: YADE's walls give the sphere's radius to both bodies.
+    HalfRadius,
+}
+
+impl WallReducedRadius {
+    pub fn factor(self) -> f64 {
+        match self {
+            WallReducedRadius::Radius => 1.0,
+            WallReducedRadius::HalfRadius => 0.5,
+        }
+    }
 }
 
 fn default_dimension() -> u8 {
@@ -332,6 +356,7 @@ impl Default for SceneSpec {
             skin: None,
             max_overlap_fraction: default_max_overlap_fraction(),
             initial_overlap_tolerance: default_initial_overlap_tolerance(),
+            wall_reduced_radius: WallReducedRadius::default(),
         }
     }
 }
@@ -456,6 +481,10 @@ pub struct StageSpec {
     /// The factor on every contact's kc target from the stage's start (the sintering law's
     /// `adhesion`); kept when absent.
     pub adhesion: Option<f64>,
+    /// A vibration test: the top wall is stress-controlled and its load differs from the stage
+    /// before; its free oscillation (frequency and damping ratio) is measured.
+    #[serde(default)]
+    pub vibration: bool,
 }
 
 /// The time profile of a strain-controlled wall.

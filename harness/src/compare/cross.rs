@@ -190,8 +190,14 @@ pub fn checks(
 ) -> Vec<Check> {
     let mut out = Vec::new();
     let biaxial = case.file.case.kind == crate::case::CaseKind::Biaxial;
+    let staged = case.file.case.kind == crate::case::CaseKind::Staged;
     for (q, e) in engine {
         if biaxial && !BIAXIAL_COMPARED.contains(&q.as_str()) {
+            continue;
+        }
+        // A staged case compares what its [compare] tables give a tolerance for (set from the
+        // sample's measured divergence): its chaotic bulk has no default.
+        if staged && !has_tolerance(case, code, q) {
             continue;
         }
         let Some(m) = other(q) else { continue };
@@ -211,20 +217,34 @@ pub fn checks(
             }
         }
     } else if let Some((e, o)) = curves {
+        // A staged case's first row is the shared initial state, before any step: what a code
+        // reports there is how it starts its contacts, not the response (YADE's Luding wall
+        // contacts carry no force in their first step).
+        let (e, o) = if staged {
+            (after_start(e), after_start(o))
+        } else {
+            (e.clone(), o.clone())
+        };
+        let (e, o) = (&e, &o);
         let (x, columns) = if biaxial {
             ("axial_strain", ["deviatoric_stress", "volumetric_strain"])
+        } else if staged {
+            ("t", ["axial_stress", "solid_fraction"])
         } else {
             ("t", ["normal_force", "overlap"])
         };
         for column in columns {
             if let Some((max, rms)) = curve_difference_on(e, o, x, column) {
-                let short = if biaxial {
+                let short = if biaxial || staged {
                     column.split('_').next().unwrap_or(column)
                 } else {
                     column.split('_').next_back().unwrap_or(column)
                 };
                 for (name, value) in [("max", max), ("rms", rms)] {
                     let q = format!("{short}_curve_{name}");
+                    if staged && !has_tolerance(case, code, &q) {
+                        continue;
+                    }
                     let tol = tolerance(case, code, &q);
                     out.push(Check::new(&q, 0.0, value, tol, "engine curve"));
                 }
@@ -232,6 +252,30 @@ pub fn checks(
         }
     }
     out
+}
+
+/// The rows of a series after t = 0.
+fn after_start(s: &Series) -> Series {
+    let t = s.index("t");
+    Series {
+        columns: s.columns.clone(),
+        rows: s
+            .rows
+            .iter()
+            .filter(|r| t.is_none_or(|k| r[k] > 0.0))
+            .cloned()
+            .collect(),
+    }
+}
+
+/// Whether the case's `[compare]` tables name a tolerance for this quantity (for every code or
+/// for this one).
+fn has_tolerance(case: &Case, code: &str, quantity: &str) -> bool {
+    let c = &case.file.compare;
+    c.contains_key(quantity)
+        || c.get(code)
+            .and_then(|t| t.as_table())
+            .is_some_and(|t| t.contains_key(quantity))
 }
 
 #[cfg(test)]

@@ -12,25 +12,31 @@
 //!   direction of loading (compressive stress in compression, tensile in tension, both
 //!   positive), `name.strain_at_peak` (|ε| there) and `name.initial_modulus` [Pa], the slope
 //!   dσ/dε over |ε| ≤ [`INITIAL_STRAIN`] from the stage's start;
-//! - `name.shrinkage`: the relative change of the box volume over the stage, (V_s − V_e)/V_s.
+//! - `name.shrinkage`: the relative change of the box volume over the stage, (V_s − V_e)/V_s;
+//! - a vibration stage (`vibration = true`, the top wall stress-controlled at a new load):
+//!   `name.frequency` [Hz] and `name.damping_ratio` of the top wall's free oscillation about
+//!   its new rest ([`ring_down`]): the sample's stiffness and dissipation against the wall's
+//!   mass, including the wall's own dashpot.
 //!
 //! And over the whole run, the checks, each a mean over a stage's rows (without the row it
 //! starts from):
-//! - `pressure_held`: the largest |⟨σ_wall − p(t)⟩|/p_max of a stress-controlled wall (p_max,
-//!   the stage's largest pressure, > 0). The wall's equation of motion makes the mean force
-//!   p·A − M·Δṡ/T − γ·Δs/T: the servo holds the pressure on average up to the wall's inertia
-//!   and damping over the stage;
+//! - `pressure_held`: the largest |⟨σ_wall⟩/p − 1| of a stress-controlled wall over the part of
+//!   its stage where its pressure p > 0 holds (after a ramp). The wall's equation of motion makes
+//!   the mean force p·A − M·Δṡ/T − γ·Δs/T: the servo holds the pressure on average up to the
+//!   wall's inertia and damping. (Along a ramp the packing cannot follow at once: a sample
+//!   released from 100 kPa in 5 ms lags the falling pressure by 4 % of it, a dynamic response,
+//!   not a servo error.)
 //! - `wall_stress_balance`: the largest |⟨σ_c − σ_wall⟩|, axial and lateral, relative to the
 //!   stage's largest |σ_wall|; σ_c is the contact stress tensor. The two differ at any instant
 //!   by the virial of the particles' accelerations, (1/V)Σm·a⊗x, whose mean over a stage that
 //!   starts and ends at rest is small: the check is of quasi-static equilibrium, stage by
-//!   stage, not of every instant.
+//!   stage, not of every instant (and not of a vibration stage).
 
 use super::biaxial::{BiaxialBox, INITIAL_STRAIN};
 use crate::case::build::Stage;
 use crate::series::Series;
 use engine::simulation::Scene;
-use engine::wall::WallControl;
+use engine::wall::{Pressure, WallControl};
 use std::collections::BTreeMap;
 
 /// The further columns the engine writes for a staged case.
@@ -201,6 +207,13 @@ pub fn measure(
                 out.insert(name("initial_modulus"), e);
             }
         }
+        if s.vibration {
+            let (tt, hh): (Vec<f64>, Vec<f64>) = rows.iter().map(|&k| (t[k], height[k])).unzip();
+            if let Some((f, zeta)) = ring_down(&tt, &hh) {
+                out.insert(name("frequency"), f);
+                out.insert(name("damping_ratio"), zeta);
+            }
+        }
         // The stage's own rows.
         let tail: Vec<usize> = rows.iter().copied().filter(|&k| t[k] > t0 + eps).collect();
         let n = tail.len().max(1) as f64;
@@ -208,8 +221,16 @@ pub fn measure(
             let WallControl::Stress(c) = c else {
                 continue;
             };
-            let p_max = c.pressure.at(0.0).max(c.pressure.at(t1 - t0));
-            if p_max <= 0.0 {
+            let (held_from, p) = match c.pressure {
+                Pressure::Constant(p) => (0.0, p),
+                Pressure::Ramp { to, duration, .. } => (duration, to),
+            };
+            let held: Vec<usize> = tail
+                .iter()
+                .copied()
+                .filter(|&k| t[k] - t0 >= held_from - eps)
+                .collect();
+            if p <= 0.0 || held.is_empty() {
                 continue;
             }
             // The walls with a stress column: the axial and the lateral one.
@@ -220,16 +241,12 @@ pub fn measure(
             } else {
                 continue;
             };
-            let gap = (tail
-                .iter()
-                .map(|&k| stress[k] - c.pressure.at(t[k] - t0))
-                .sum::<f64>()
-                / n
-                / p_max)
-                .abs();
+            let mean = held.iter().map(|&k| stress[k]).sum::<f64>() / held.len() as f64;
+            let gap = (mean / p - 1.0).abs();
             pressure_held = Some(pressure_held.map_or(gap, |g: f64| g.max(gap)));
         }
-        if let (Some(ca), Some(cl)) = (&ca, &cl) {
+        // A vibration stage is dynamic by design: no quasi-static balance to check.
+        if let (Some(ca), Some(cl), false) = (&ca, &cl, s.vibration) {
             let scale = rows
                 .iter()
                 .map(|&k| sa[k].abs().max(sl[k].abs()))
@@ -252,6 +269,72 @@ pub fn measure(
     Ok(out)
 }
 
+/// The free oscillation of a wall after a load step (a stage with `vibration = true`): its
+/// damped frequency f_d [Hz] and damping ratio ζ, from the extrema of x(t).
+///
+/// The extrema of x_∞ + A·e^(−ζω_n·t)·cos(ω_d·t + φ) are T_d/2 apart and alternate in sign
+/// about x_∞; the swings between successive extrema, s_k = |x_{k+1} − x_k|, fall by
+/// exp(−ζω_n·T_d/2) each, whatever x_∞ is. So the logarithmic decrement per period is
+/// δ = 2·⟨ln(s_k/s_{k+1})⟩ and ζ = δ/√(4π² + δ²); T_d is twice the mean spacing of the extrema.
+/// Each extremum is refined by a parabola through its three samples; swings are used while
+/// they exceed 5 % of the first (below, the packing's own noise); at least three are needed.
+/// A slow drift of the rest (a sample still creeping from the stage before) is taken out
+/// first: the least-squares line through x(t) over the stage's second half.
+pub fn ring_down(t: &[f64], x: &[f64]) -> Option<(f64, f64)> {
+    let n = x.len();
+    if n < 8 || t.len() != n {
+        return None;
+    }
+    let drift = slope(&t[n / 2..], &x[n / 2..]).unwrap_or(0.0);
+    let x: Vec<f64> = t.iter().zip(x).map(|(t, x)| x - drift * t).collect();
+    // Alternating extrema (time, value, +1 for a maximum, −1 for a minimum).
+    let mut extrema: Vec<(f64, f64, f64)> = Vec::new();
+    for k in 1..n - 1 {
+        let (a, b, c) = (x[k - 1], x[k], x[k + 1]);
+        let kind = if b > a && b >= c {
+            1.0
+        } else if b < a && b <= c {
+            -1.0
+        } else {
+            continue;
+        };
+        let curvature = a - 2.0 * b + c;
+        let offset = if curvature != 0.0 {
+            0.5 * (a - c) / curvature
+        } else {
+            0.0
+        };
+        let value = b - 0.25 * (a - c) * offset;
+        let time = t[k] + offset * (t[k + 1] - t[k]);
+        match extrema.last_mut() {
+            // Two maxima (or minima) in a row: keep the more extreme.
+            Some(last) if last.2 == kind => {
+                if kind * value > kind * last.1 {
+                    *last = (time, value, kind);
+                }
+            }
+            _ => extrema.push((time, value, kind)),
+        }
+    }
+    let swings: Vec<(f64, f64)> = extrema
+        .windows(2)
+        .map(|w| (w[1].0, (w[1].1 - w[0].1).abs()))
+        .collect();
+    let first = swings.first()?.1;
+    let used: Vec<(f64, f64)> = swings
+        .into_iter()
+        .take_while(|s| s.1 > 0.05 * first)
+        .collect();
+    if used.len() < 3 {
+        return None;
+    }
+    let m = (used.len() - 1) as f64;
+    let half_period = (used[used.len() - 1].0 - used[0].0) / m;
+    let decrement = 2.0 * used.windows(2).map(|w| (w[0].1 / w[1].1).ln()).sum::<f64>() / m;
+    let zeta = decrement / (4.0 * std::f64::consts::PI.powi(2) + decrement * decrement).sqrt();
+    Some((1.0 / (2.0 * half_period), zeta))
+}
+
 /// The stage a time belongs to: the last stage that has started (a stage's end row belongs to
 /// it).
 pub fn stage_at(stages: &[Stage], dt: f64, t: f64) -> usize {
@@ -259,4 +342,40 @@ pub fn stage_at(stages: &[Stage], dt: f64, t: f64) -> usize {
         .iter()
         .rposition(|s| s.span(dt).0 < t - 1e-9 * dt)
         .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A damped oscillator's free response x = x_∞ + A·e^(−ζω_n·t)·cos(ω_d·t) gives back its f_d
+    /// and ζ, for light and for stronger damping.
+    #[test]
+    fn ring_down_of_a_damped_oscillator() {
+        for (f_d, zeta) in [(50.0, 0.02), (120.0, 0.15)] {
+            let omega_d = 2.0 * std::f64::consts::PI * f_d;
+            let omega_n = omega_d / (1.0f64 - zeta * zeta).sqrt();
+            let (t, x): (Vec<f64>, Vec<f64>) = (0..20_000)
+                .map(|k| {
+                    let t = k as f64 * 2e-5;
+                    let x = 0.03 + 1e-5 * (-zeta * omega_n * t).exp() * (omega_d * t).cos();
+                    (t, x)
+                })
+                .unzip();
+            let (f, z) = ring_down(&t, &x).unwrap();
+            assert!((f / f_d - 1.0).abs() < 1e-4, "{f} against {f_d}");
+            assert!((z / zeta - 1.0).abs() < 1e-3, "{z} against {zeta}");
+            // The same on a rest that drifts by 2e-5 m/s (several amplitudes over the record).
+            let drifting: Vec<f64> = t.iter().zip(&x).map(|(t, x)| x + 2e-5 * t).collect();
+            let (f, z) = ring_down(&t, &drifting).unwrap();
+            assert!((f / f_d - 1.0).abs() < 1e-3, "drifting: {f} against {f_d}");
+            assert!(
+                (z / zeta - 1.0).abs() < 1e-2,
+                "drifting: {z} against {zeta}"
+            );
+        }
+        // No oscillation, no measure.
+        let t: Vec<f64> = (0..100).map(|k| k as f64).collect();
+        assert_eq!(ring_down(&t, &vec![1.0; 100]), None);
+    }
 }

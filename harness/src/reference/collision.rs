@@ -88,7 +88,8 @@ pub fn pair(file: &CaseFile) -> Result<Pair, String> {
             };
             Ok(Pair {
                 reduced_mass: mass(a)?,
-                reduced_radius: a.radius,
+                // R* = r, or r/2 where the case takes YADE's wall convention.
+                reduced_radius: a.radius * file.scene.wall_reduced_radius.factor(),
                 effective_modulus: modulus,
                 speed: -Vec3::from(a.velocity).dot(&n),
             })

@@ -207,6 +207,7 @@ mod tests {
             damping: 0.0,
             constant_k2: true,
             limit_force: false,
+            wall_contacts: Default::default(),
         }
     }
 

@@ -77,14 +77,14 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
         CaseKind::Staged => Ok(vec![
             reference(
                 "pressure_held",
-                "each stress-controlled wall's force balance at the end of its stage: \
-                 σ_wall = p, as the largest |⟨σ_wall⟩/p − 1| over the stage's last fifth",
+                "each stress-controlled wall's force balance where its pressure holds: \
+                 σ_wall = p, as the largest |⟨σ_wall⟩/p − 1| over a stage's rows after its ramp",
             ),
             reference(
                 "wall_stress_balance",
-                "quasi-static equilibrium at the end of every stage: the contact stress \
+                "quasi-static equilibrium, stage by stage: the contact stress \
                  (1/V)Σf⊗l equals the wall stresses F/A, as the largest |⟨σ_c − σ_wall⟩| over \
-                 the stage's last fifth, relative to the stage's largest wall stress",
+                 a stage's rows, relative to the stage's largest wall stress",
             ),
         ]),
     }

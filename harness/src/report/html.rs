@@ -325,5 +325,16 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
         }
         page.table(&CHECK_HEADER, rows).end_section();
     }
+    // Figures across cases (families of staged cases), after the cases.
+    for f in figures
+        .iter()
+        .filter(|f| !v.cases.iter().any(|c| c.name == f.case))
+    {
+        page.section(&stem(&f.case), &f.case);
+        for fig in &f.figures {
+            page.figure(&fig.file, WIDTH, HEIGHT, &fig.caption);
+        }
+        page.end_section();
+    }
     page.finish()
 }

@@ -31,6 +31,7 @@ pub fn write(run_dir: &Path) -> Result<PathBuf, String> {
     for case in &run.verify.cases {
         figures.push(plot::case_figures(case, &plots_dir)?);
     }
+    figures.extend(plot::family_figures(&run.verify.cases, &plots_dir)?);
     let index = run_dir.join("index.html");
     std::fs::write(&index, html::page(&run, &figures))
         .map_err(|e| format!("{}: {e}", index.display()))?;

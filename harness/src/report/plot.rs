@@ -227,7 +227,7 @@ fn all_series(case: &Case) -> Vec<(String, Series)> {
 }
 
 /// A plot: file tag, title, x and y labels, curves.
-type Plot = (&'static str, String, &'static str, &'static str, Vec<Curve>);
+type Plot = (String, String, &'static str, &'static str, Vec<Curve>);
 
 /// The plots of a staged case: density, stresses, stiffness and temperature against time, and
 /// the stress–strain curve of every stage that drives the axial wall (the stage's strain of its
@@ -262,7 +262,7 @@ fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>)
             .collect()
     };
     plots.push((
-        "solid-fraction",
+        "solid-fraction".into(),
         "Solid fraction against time (shrinkage: it rises)".into(),
         "t [s]",
         "solid fraction",
@@ -282,14 +282,14 @@ fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>)
             .collect()
     };
     plots.push((
-        "stresses",
+        "stresses".into(),
         "Wall stresses against time (compression positive)".into(),
         "t [s]",
         "σ [Pa]",
         named(&[("axial", "axial_stress"), ("lateral", "lateral_stress")]),
     ));
     plots.push((
-        "stiffness",
+        "stiffness".into(),
         "Mean contact stiffness against time (engine)".into(),
         "t [s]",
         "k [N/m]",
@@ -300,7 +300,7 @@ fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>)
         .is_some_and(|t| t.iter().any(|v| *v > 0.0))
     {
         plots.push((
-            "temperature",
+            "temperature".into(),
             "Temperature program".into(),
             "t [s]",
             "T [K]",
@@ -308,26 +308,26 @@ fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>)
         ));
     }
     plots.push((
-        "coordination",
+        "coordination".into(),
         "Coordination number against time (engine)".into(),
         "t [s]",
         "Z = 2C/N",
         named(&[("coordination", "coordination")]),
     ));
-    // σ_a against the stage's own strain, one curve per driven stage and code.
-    let mut curves = Vec::new();
-    for (code, s) in series {
-        let (Some(stage), Some(h), Some(sa)) = (
-            s.column("stage"),
-            s.column("height"),
-            s.column("axial_stress"),
-        ) else {
+    // σ_a against the stage's own strain: one plot per driven stage, one curve per code.
+    for (k, name) in names.iter().enumerate() {
+        if !driven.get(k).copied().unwrap_or(false) {
             continue;
-        };
-        for (k, name) in names.iter().enumerate() {
-            if !driven.get(k).copied().unwrap_or(false) {
+        }
+        let mut curves = Vec::new();
+        for (code, s) in series {
+            let (Some(stage), Some(h), Some(sa)) = (
+                s.column("stage"),
+                s.column("height"),
+                s.column("axial_stress"),
+            ) else {
                 continue;
-            }
+            };
             // The stage's rows, from the last row of the stage before.
             let rows: Vec<usize> = (0..stage.len())
                 .filter(|&i| {
@@ -338,28 +338,24 @@ fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>)
                 })
                 .collect();
             let Some(&first) = rows.first() else { continue };
-            let points = rows
-                .iter()
-                .map(|&i| ((h[first] - h[i]) / h[first], sa[i]))
-                .collect();
-            let label = if code == "engine" {
-                format!("engine {name}")
-            } else {
-                format!("{code} {name}")
-            };
             curves.push(Curve {
-                code: label,
-                points,
+                code: code.clone(),
+                points: rows
+                    .iter()
+                    .map(|&i| ((h[first] - h[i]) / h[first], sa[i]))
+                    .collect(),
             });
         }
+        plots.push((
+            format!("stress-strain-{}", stem(name)),
+            format!(
+                "Axial stress against the strain of stage `{name}` (shortening positive, tension < 0)"
+            ),
+            "stage axial strain",
+            "σ_a [Pa]",
+            curves,
+        ));
     }
-    plots.push((
-        "stress-strain",
-        "Axial stress against each driven stage's strain (shortening positive, tension < 0)".into(),
-        "stage axial strain",
-        "σ_a [Pa]",
-        curves,
-    ));
 }
 
 /// A file-name stem for a case.
@@ -380,7 +376,7 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
         return Ok(out);
     }
     let kind = case.kind.map_or("", |k| k.as_str());
-    let mut plots: Vec<(&str, String, &str, &str, Vec<Curve>)> = Vec::new();
+    let mut plots: Vec<Plot> = Vec::new();
     let curves = |f: &Extract| -> Vec<Curve> {
         series
             .iter()
@@ -395,14 +391,14 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
     match kind {
         "bulk" => {
             plots.push((
-                "energy",
+                "energy".into(),
                 "Kinetic energy".into(),
                 "t [s]",
                 "E_kin [J]",
                 curves(&|s| columns(s, "t", "kinetic_energy")),
             ));
             plots.push((
-                "elastic-energy",
+                "elastic-energy".into(),
                 "Kinetic plus elastic energy".into(),
                 "t [s]",
                 "E_kin + E_el [J]",
@@ -427,21 +423,21 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
         "biaxial" => {
             let on = |y: &'static str| move |s: &Series| columns(s, "axial_strain", y);
             plots.push((
-                "deviatoric",
+                "deviatoric".into(),
                 "Deviatoric stress q = (σ_a − σ_l)/2 against axial strain".into(),
                 "axial strain ε_a",
                 "q [Pa]",
                 curves(&on("deviatoric_stress")),
             ));
             plots.push((
-                "volumetric",
+                "volumetric".into(),
                 "Volumetric strain against axial strain (dilatancy: ε_v < 0)".into(),
                 "axial strain ε_a",
                 "ε_v",
                 curves(&on("volumetric_strain")),
             ));
             plots.push((
-                "friction",
+                "friction".into(),
                 "Mobilised friction sin φ = q/p against axial strain".into(),
                 "axial strain ε_a",
                 "q/p",
@@ -455,21 +451,21 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
                 }),
             ));
             plots.push((
-                "lateral",
+                "lateral".into(),
                 "Lateral (stress-controlled) wall stress".into(),
                 "axial strain ε_a",
                 "σ_l [Pa]",
                 curves(&on("lateral_stress")),
             ));
             plots.push((
-                "coordination",
+                "coordination".into(),
                 "Coordination number (engine)".into(),
                 "axial strain ε_a",
                 "Z = 2C/N",
                 curves(&on("coordination")),
             ));
             plots.push((
-                "energies",
+                "energies".into(),
                 "Kinetic (translation + rotation) and elastic energy (engine)".into(),
                 "axial strain ε_a",
                 "E [J]",
@@ -495,7 +491,7 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
                 .collect(),
             ));
             plots.push((
-                "rotation",
+                "rotation".into(),
                 "Mean absolute particle rotation about y (engine)".into(),
                 "axial strain ε_a",
                 "⟨|θ_y|⟩ [rad]",
@@ -506,14 +502,14 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
         }
         _ => {
             plots.push((
-                "force-time",
+                "force-time".into(),
                 "Normal force against time".into(),
                 "t [s]",
                 "f_n [N]",
                 curves(&|s| columns(s, "t", "normal_force")),
             ));
             plots.push((
-                "force-overlap",
+                "force-overlap".into(),
                 "Normal force against overlap".into(),
                 "overlap δ [m]",
                 "f_n [N]",
@@ -524,14 +520,14 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
             ));
             if kind != "loop" {
                 plots.push((
-                    "speed",
+                    "speed".into(),
                     "Speed of body 1".into(),
                     "t [s]",
                     "|v₁| [m/s]",
                     curves(&|s| magnitude(s, "v1")),
                 ));
                 plots.push((
-                    "spin",
+                    "spin".into(),
                     "Angular speed of body 1".into(),
                     "t [s]",
                     "|ω₁| [rad/s]",
@@ -586,6 +582,84 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
         out.figures.push(Figure {
             file,
             caption: title,
+        });
+    }
+    Ok(out)
+}
+
+/// Comparison figures across staged cases of one family: the cases whose names share all but
+/// their last `-part` (`staged/healing-2d-none`, `-early`, `-late`), two or more of them. One
+/// plot per family: the engine's σ_a against the axial strain since the start of each case's
+/// first driven stage (the top wall strain-controlled), one curve per case.
+pub fn family_figures(cases: &[Case], plots_dir: &Path) -> Result<Vec<CaseFigures>, String> {
+    let mut families: std::collections::BTreeMap<String, Vec<&Case>> = Default::default();
+    for c in cases {
+        if c.kind != Some(crate::case::CaseKind::Staged) {
+            continue;
+        }
+        if let Some((family, _)) = c.name.rsplit_once('-') {
+            families.entry(family.to_string()).or_default().push(c);
+        }
+    }
+    let mut out = Vec::new();
+    for (family, members) in families.into_iter().filter(|(_, m)| m.len() >= 2) {
+        let mut curves = Vec::new();
+        for c in &members {
+            let Some(s) = input::series(c, "engine") else {
+                continue;
+            };
+            let Ok(file) = crate::case::load(&c.path) else {
+                continue;
+            };
+            let Some(first) = file.file.stages.iter().position(|s| {
+                s.walls.iter().any(|(w, spec)| {
+                    w == "top"
+                        && matches!(spec, crate::case::schema::WallControlSpec::Strain { .. })
+                })
+            }) else {
+                continue;
+            };
+            let (Some(stage), Some(h), Some(sa)) = (
+                s.column("stage"),
+                s.column("height"),
+                s.column("axial_stress"),
+            ) else {
+                continue;
+            };
+            // From the last row before the first driven stage.
+            let Some(k0) = (0..stage.len()).find(|&i| stage[i] as usize >= first) else {
+                continue;
+            };
+            let k0 = k0.saturating_sub(1);
+            let points = (k0..stage.len())
+                .map(|i| ((h[k0] - h[i]) / h[k0], sa[i]))
+                .collect();
+            let label = c.name.rsplit_once('-').map_or(c.name.as_str(), |(_, l)| l);
+            curves.push(Curve {
+                code: format!("engine {label}"),
+                points: thin(points),
+            });
+        }
+        if curves.len() < 2 {
+            continue;
+        }
+        let name = format!("{}-compared.svg", stem(&family));
+        let title = format!(
+            "{family}-*: axial stress against the strain since the first driven stage (engine)"
+        );
+        line_plot(
+            &plots_dir.join(&name),
+            &title,
+            "axial strain since the first driven stage",
+            "σ_a [Pa]",
+            &curves,
+        )?;
+        out.push(CaseFigures {
+            case: format!("{family}-* compared"),
+            figures: vec![Figure {
+                file: format!("plots/{name}"),
+                caption: title,
+            }],
         });
     }
     Ok(out)

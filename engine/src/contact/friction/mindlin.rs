@@ -223,6 +223,7 @@ mod tests {
             partner_a: 0,
             partner_b: 1,
             frictionless: false,
+            wall: false,
         };
         let s = StepContext::at(0.0, 1.0e-3);
         let context = ContactContext {

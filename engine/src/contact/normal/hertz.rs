@@ -180,6 +180,7 @@ mod tests {
             partner_a: 0,
             partner_b: 1,
             frictionless: false,
+            wall: false,
         };
         let d: f64 = 1.0e-5;
         let e_star = 5.0e7 / 1.82;

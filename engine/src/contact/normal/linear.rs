@@ -193,6 +193,7 @@ mod tests {
             partner_a: 0,
             partner_b: 0,
             frictionless: false,
+            wall: false,
         }
     }
 

@@ -25,6 +25,9 @@
 //!   (WooDEM's Luding law, physics.md §2.3): an adhesive contact resists sliding even at zero
 //!   net normal force.
 //!
+//! - With `wall_contacts = "elastic"` a particle–wall contact is elastic, f = k̂2·δ + γ0·δ̇,
+//!   with neither plasticity nor adhesion: YADE's Luding law against a wall ([`WallContacts`]).
+//!
 //! Requires k1 < k̂2. physics.md §2.1.
 
 use super::{NormalForce, NormalParams};
@@ -56,6 +59,23 @@ pub struct LudingParams {
     /// Clamp the normal force at zero.
     #[serde(default)]
     pub limit_force: bool,
+    /// How contacts with walls behave: by this law (default), or elastic.
+    #[serde(default)]
+    pub wall_contacts: WallContacts,
+}
+
+/// `wall_contacts`: what a particle–wall contact of Luding's law does.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum WallContacts {
+    /// The law itself, with a12 = 2R*.
+    #[default]
+    Luding,
+    /// Elastic: f = k̂2·δ + γ0·δ̇, no plasticity and no adhesion. This is what YADE's
+    /// `Law2_ScGeom_LudingPhys_Basic` does against a wall: its `Ip2` takes the radii from the
+    /// bodies' `Sphere` shapes, so a wall gets a12 = 0, δ*_max = δ0,max = 0, and the contact
+    /// sits on the limit branch k̂2·(δ − 0) from its first touch.
+    Elastic,
 }
 
 impl NormalParams for LudingParams {
@@ -109,6 +129,8 @@ pub struct LudingHysteretic<S: Real = f64> {
     pub damping: S,
     /// k̂2/(k̂2 − k1)·φ_f, so that δ*_max = this·a12; zero keeps k2 = k̂2.
     plastic_limit_factor: S,
+    /// Wall contacts are elastic ([`WallContacts::Elastic`]).
+    elastic_walls: bool,
 }
 
 /// The state of one Luding contact.
@@ -132,6 +154,7 @@ impl<S: Real> LudingHysteretic<S> {
             } else {
                 p.k2_max / (p.k2_max - p.k1) * p.phi_f
             }),
+            elastic_walls: p.wall_contacts == WallContacts::Elastic,
         }
     }
 
@@ -156,6 +179,7 @@ impl<S: Real> LudingHysteretic<S> {
             } else {
                 k2_max / (k2_max - k1) * phi_f
             },
+            elastic_walls: false,
         }
     }
 
@@ -195,6 +219,9 @@ impl<S: Real> NormalForce for LudingHysteretic<S> {
         _: &ContactContext<'_>,
         h: &mut LudingHistory<S>,
     ) -> S {
+        if self.elastic_walls && pair.wall {
+            return self.k2_max * overlap + self.damping * approach_speed;
+        }
         let a12 = S::of(2.0) * pair.reduced_radius;
         let limit = self.plastic_limit(a12);
         let limited = limit > S::of(0.0);
@@ -250,6 +277,7 @@ mod tests {
             partner_a: 0,
             partner_b: 0,
             frictionless: false,
+            wall: false,
         }
     }
 
@@ -262,6 +290,7 @@ mod tests {
             damping: 0.0,
             constant_k2,
             limit_force: false,
+            wall_contacts: Default::default(),
         }
     }
 

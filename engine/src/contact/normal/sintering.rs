@@ -263,6 +263,7 @@ impl SinteringParams {
             damping: self.damping,
             constant_k2: self.constant_k2,
             limit_force: self.limit_force,
+            wall_contacts: Default::default(),
         }
     }
 
@@ -523,6 +524,7 @@ mod tests {
             partner_a: 0,
             partner_b: 0,
             frictionless: false,
+            wall: false,
         };
         let mut h = SinteringHistory::default();
         let (dt, delta) = (1e-3, 0.01);
@@ -557,6 +559,7 @@ mod tests {
             partner_a: 0,
             partner_b: 0,
             frictionless: false,
+            wall: false,
         };
         let mut h = SinteringHistory::default();
         let dt = 1e-3;

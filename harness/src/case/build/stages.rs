@@ -1,15 +1,17 @@
 //! The `[[stage]]`s of a staged case: each stage's step range and wall controls, and the
 //! temperature and adhesion programs they make for the sintering law.
 //!
-//! - Stage k runs steps [s_k, s_k + n_k) with n_k = round(duration_k/Δt), s_0 = 0 and
-//!   s_{k+1} = s_k + n_k; `[time] duration` must be their total.
+//! - Stage k ends at T_k = duration_0 + … + duration_k and runs steps [s_k, s_{k+1}) with
+//!   s_k = round(T_{k−1}/Δt) (s_0 = 0): the rounding does not accumulate; `[time] duration` must
+//!   be the stages' total T (to 1e-9), and the run has round(T/Δt) steps.
 //! - Its walls: the named ones take their control (a strain's profile runs over the stage, a
 //!   pressure program restarts at its start); the others are fixed. The engine starts every
 //!   profile from where the wall is ([`engine::wall::WallStage`]).
 //! - Temperature: T_k at the stage's end, reached linearly over the stage from T_{k−1}
 //!   (T_{−1} is `[contact.normal] temperature`, one row); held where a stage gives none. The
 //!   program is the polyline through (0, T_{−1}) and every (t_end_k, T_k).
-//! - Adhesion: a_k from the stage's start (a jump), kept where a stage gives none; a_{−1} = 1.
+//! - Adhesion: a_k from the stage's start (a jump), kept where a stage gives none; a_{−1} = 1,
+//!   and the first stage's a_0 holds from t = 0 on, so that the contacts form at it.
 
 use super::walls;
 use super::{non_negative, positive};
@@ -27,6 +29,8 @@ pub struct Stage {
     /// The steps before the stage starts, and the stage's own steps.
     pub start_step: u64,
     pub steps: u64,
+    /// A vibration test: the axial wall's ring-down is measured.
+    pub vibration: bool,
 }
 
 impl Stage {
@@ -87,9 +91,15 @@ pub(super) fn build(
         }
     }
     let dt = f.time.dt;
+    // The axial wall: the upper z wall (normal −z), as the measures take it.
+    let top = walls
+        .iter()
+        .position(|w| w.axis() == Some(2) && w.normal.z < 0.0)
+        .unwrap_or(usize::MAX);
     let mut stages = Vec::new();
     let mut controls = Vec::new();
     let mut start = 0u64;
+    let mut end_time = 0.0;
     for (k, s) in f.stages.iter().enumerate() {
         let field = |name: &str| format!("stage[{k}].{name}");
         if s.name.trim().is_empty() || stages.iter().any(|o: &Stage| o.name == s.name) {
@@ -107,8 +117,10 @@ pub(super) fn build(
             ));
         };
         positive(case, &field("duration"), duration, "duration in s")?;
-        let steps = (duration / dt).round();
-        if steps < 1.0 || steps > u64::MAX as f64 / 4.0 {
+        end_time += duration;
+        let end = (end_time / dt).round();
+        let steps = end - start as f64;
+        if steps < 1.0 || end > u64::MAX as f64 / 4.0 {
             return Err(CaseError::new(
                 path,
                 field("duration"),
@@ -142,23 +154,29 @@ pub(super) fn build(
         if let Some(a) = s.adhesion {
             non_negative(case, &field("adhesion"), a, "kc factor")?;
         }
+        if s.vibration && !matches!(stage_controls.get(top), Some(WallControl::Stress(_))) {
+            return Err(CaseError::new(
+                path,
+                field("vibration"),
+                "a vibration test needs the top wall stress-controlled in its stage \
+                 (walls.top = { mode = \"stress\", ... })",
+            ));
+        }
         stages.push(Stage {
             name: s.name.clone(),
             start_step: start,
             steps,
+            vibration: s.vibration,
         });
         controls.push(stage_controls);
-        start = start
-            .checked_add(steps)
-            .ok_or_else(|| CaseError::new(path, field("duration"), "the stages' steps overflow"))?;
+        start += steps;
     }
-    let total = start as f64 * dt;
-    if (f.time.duration - total).abs() > 1e-9 * total {
+    if (f.time.duration - end_time).abs() > 1e-9 * end_time {
         return Err(CaseError::new(
             path,
             "time.duration",
             format!(
-                "expected the stages' total, {total} s ({start} steps of {dt:e} s), got {} s",
+                "expected the stages' total, {end_time} s ({start} steps of {dt:e} s), got {} s",
                 f.time.duration
             ),
         ));
@@ -249,9 +267,10 @@ pub(super) fn apply_programs(
                 ),
             ));
         }
-        let mut points = vec![[0.0, 1.0]];
-        let mut current = 1.0;
-        for (s, spec) in stages.iter().zip(&f.stages) {
+        // The first stage's factor holds from the start (contacts form at it); a later one jumps.
+        let mut current = f.stages[0].adhesion.unwrap_or(1.0);
+        let mut points = vec![[0.0, current]];
+        for (s, spec) in stages.iter().zip(&f.stages).skip(1) {
             if let Some(a) = spec.adhesion.filter(|a| *a != current) {
                 let t = s.span(dt).0;
                 points.push([t, current]);

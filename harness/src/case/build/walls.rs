@@ -65,6 +65,7 @@ pub(super) fn build(
             ));
         }
         wall.frictionless = w.frictionless;
+        wall.reduced_radius_factor = f.scene.wall_reduced_radius.factor();
         walls.push(wall);
     }
     Ok((walls, elastic))
