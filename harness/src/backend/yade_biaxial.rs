@@ -43,6 +43,19 @@ impl CaseWriter for Script {
     }
 }
 
+/// Appends the particles as one `utils.sphere` each, of `material`, from a list of
+/// `(x, y, z, r)` lines.
+pub fn append_spheres(py: &mut String, s: &engine::state::ParticleState, material: &str) {
+    py.push_str("for (x, y, z, r) in [\n");
+    for (x, r) in s.position.iter().zip(&s.radius) {
+        let _ = writeln!(py, "  ({:?}, {:?}, {:?}, {r:?}),", x.x, x.y, x.z);
+    }
+    let _ = writeln!(
+        py,
+        "]:\n    O.bodies.append(utils.sphere((x, y, z), r, material={material}))"
+    );
+}
+
 /// The script text, or why the case cannot be written for YADE.
 pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
     let scene = &built.scene;
@@ -76,16 +89,7 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
         material(translate::yade_friction_angle(mu))
     );
     let _ = writeln!(py, "mw_smooth = O.materials.append({})", material(0.0));
-    py.push_str("for (x, y, z, r) in [\n");
-    for i in 0..s.len() {
-        let x = s.position[i];
-        let _ = writeln!(
-            py,
-            "  ({:?}, {:?}, {:?}, {:?}),",
-            x.x, x.y, x.z, s.radius[i]
-        );
-    }
-    py.push_str("]:\n    O.bodies.append(utils.sphere((x, y, z), r, material=mp))\n");
+    append_spheres(&mut py, s, "mp");
     py.push_str("wall_ids = []\n");
     for w in &scene.walls {
         let (axis, c, sign) = super::lammps_family::axis_plane(&w.normal, &w.point)

@@ -166,7 +166,8 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
     if !super::yade::luding_walls_map(&law.normal) {
         return Err(super::yade::LUDING_WALLS.into());
     }
-    let g = staged_box(scene)?;
+    // A closed axis-aligned box, as the series needs.
+    staged_box(scene)?;
     let s = &scene.particles;
     let density = s.mass[0] / engine::dimension::Dimension::Three.particle_volume(s.radius[0]);
     let mut py = String::from(
@@ -179,16 +180,7 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
          density={density:?}, frictionAngle=0.0))",
         p.k1, p.k2_max, p.kc, p.phi_f, p.damping
     );
-    py.push_str("for (x, y, z, r) in [\n");
-    for i in 0..s.len() {
-        let x = s.position[i];
-        let _ = writeln!(
-            py,
-            "  ({:?}, {:?}, {:?}, {:?}),",
-            x.x, x.y, x.z, s.radius[i]
-        );
-    }
-    py.push_str("]:\n    O.bodies.append(utils.sphere((x, y, z), r, material=mat))\n");
+    super::yade_biaxial::append_spheres(&mut py, s, "mat");
     py.push_str("walls = []  # (body, axis, sense)\n");
     for w in &scene.walls {
         let (axis, c, sign) = super::lammps_family::axis_plane(&w.normal, &w.point)
@@ -285,6 +277,5 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
         dt = scene.dt,
         steps = scene.steps,
     );
-    let _ = g;
     Ok(py)
 }

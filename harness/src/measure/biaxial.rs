@@ -49,6 +49,15 @@ pub const ENGINE_COLUMNS: [&str; 10] = [
     "coordination",
 ];
 
+/// The engine's column of the contact stress tensor's diagonal component along an axis.
+pub fn contact_stress_column(axis: usize) -> &'static str {
+    [
+        "contact_stress_xx",
+        "contact_stress_yy",
+        "contact_stress_zz",
+    ][axis]
+}
+
 /// The "large strain" window, as fractions of the largest axial strain: late in the run, but
 /// before a cosine-driven wall slows down to rest (where the stress relaxes).
 pub const LARGE_STRAIN: [f64; 2] = [0.6, 0.9];
@@ -178,7 +187,7 @@ impl BiaxialBox {
 }
 
 /// Least-squares slope of y against x.
-fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
+pub(crate) fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
     let n = x.len() as f64;
     if x.len() < 3 {
         return None;
@@ -267,15 +276,7 @@ pub fn measure(series: &Series, geometry: &BiaxialBox) -> Result<BTreeMap<String
         let mean = held.iter().map(|&k| sl[k]).sum::<f64>() / held.len().max(1) as f64;
         out.insert("lateral_pressure".into(), (mean / pressure - 1.0).abs());
         // The engine's contact stress against the wall stresses (quasi-static equilibrium).
-        let contact = |axis: usize| {
-            series.column(
-                [
-                    "contact_stress_xx",
-                    "contact_stress_yy",
-                    "contact_stress_zz",
-                ][axis],
-            )
-        };
+        let contact = |axis: usize| series.column(contact_stress_column(axis));
         if let (Some(ca), Some(cl), Some(sa)) = (
             contact(geometry.axial_axis),
             contact(geometry.lateral_axis),

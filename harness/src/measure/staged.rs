@@ -32,7 +32,7 @@
 //!   starts and ends at rest is small: the check is of quasi-static equilibrium, stage by
 //!   stage, not of every instant (and not of a vibration stage).
 
-use super::biaxial::{BiaxialBox, INITIAL_STRAIN};
+use super::biaxial::{self, slope, BiaxialBox, INITIAL_STRAIN};
 use crate::case::build::Stage;
 use crate::series::Series;
 use engine::simulation::Scene;
@@ -116,18 +116,6 @@ fn stage_controls(scene: &Scene, stages: &[Stage]) -> Vec<Vec<WallControl>> {
     out
 }
 
-/// Least-squares slope of y against x.
-fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
-    if x.len() < 3 {
-        return None;
-    }
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
-    (sxx > 0.0).then(|| sxy / sxx)
-}
-
 /// The measurements of a staged series (see the module docs).
 pub fn measure(
     series: &Series,
@@ -139,15 +127,7 @@ pub fn measure(
     let t = col("t")?;
     let (width, depth, height) = (col("width")?, col("depth")?, col("height")?);
     let (sa, sl) = (col("axial_stress")?, col("lateral_stress")?);
-    let contact = |axis: usize| {
-        series.column(
-            [
-                "contact_stress_xx",
-                "contact_stress_yy",
-                "contact_stress_zz",
-            ][axis],
-        )
-    };
+    let contact = |axis: usize| series.column(biaxial::contact_stress_column(axis));
     let (ca, cl) = (contact(geometry.axial_axis), contact(geometry.lateral_axis));
     let coordination = series.column("coordination");
     let solid = solid_volume(scene);

@@ -226,6 +226,53 @@ fn all_series(case: &Case) -> Vec<(String, Series)> {
         .collect()
 }
 
+/// One curve per code that has the points `f` takes, thinned to the plot's resolution or not.
+fn code_curves(series: &[(String, Series)], f: &Extract, thinned: bool) -> Vec<Curve> {
+    series
+        .iter()
+        .filter_map(|(code, s)| {
+            f(s).map(|points| Curve {
+                code: code.clone(),
+                points: if thinned { thin(points) } else { points },
+            })
+        })
+        .collect()
+}
+
+/// σ_a against the axial strain since the last row before `stage` (shortening positive): that
+/// stage's rows, or (`through_end`) every row from it to the end of the run.
+fn axial_response(s: &Series, stage: usize, through_end: bool) -> Option<Vec<(f64, f64)>> {
+    let (index, h, sa) = (
+        s.column("stage")?,
+        s.column("height")?,
+        s.column("axial_stress")?,
+    );
+    let start = index.iter().position(|k| *k as usize >= stage)?;
+    let k0 = start.saturating_sub(1);
+    let end = if through_end {
+        index.len()
+    } else {
+        index
+            .iter()
+            .position(|k| *k as usize > stage)
+            .unwrap_or(index.len())
+    };
+    Some((k0..end).map(|i| ((h[k0] - h[i]) / h[k0], sa[i])).collect())
+}
+
+/// Whether each stage of a case drives the top wall (strain control): the stages whose
+/// stress–strain response is plotted.
+fn driven_stages(file: &crate::case::schema::CaseFile) -> Vec<bool> {
+    file.stages
+        .iter()
+        .map(|s| {
+            s.walls.iter().any(|(w, spec)| {
+                w == "top" && matches!(spec, crate::case::schema::WallControlSpec::Strain { .. })
+            })
+        })
+        .collect()
+}
+
 /// A plot: file tag, title, x and y labels, curves.
 type Plot = (String, String, &'static str, &'static str, Vec<Curve>);
 
@@ -237,30 +284,9 @@ fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>)
         .map(|c| c.file.stages.iter().map(|s| s.name.clone()).collect())
         .unwrap_or_default();
     let driven: Vec<bool> = crate::case::load(&case.path)
-        .map(|c| {
-            c.file
-                .stages
-                .iter()
-                .map(|s| {
-                    s.walls.iter().any(|(w, spec)| {
-                        w == "top"
-                            && matches!(spec, crate::case::schema::WallControlSpec::Strain { .. })
-                    })
-                })
-                .collect()
-        })
+        .map(|c| driven_stages(&c.file))
         .unwrap_or_default();
-    let per_code = |f: &Extract| -> Vec<Curve> {
-        series
-            .iter()
-            .filter_map(|(code, s)| {
-                f(s).map(|points| Curve {
-                    code: code.clone(),
-                    points: thin(points),
-                })
-            })
-            .collect()
-    };
+    let per_code = |f: &Extract| code_curves(series, f, true);
     plots.push((
         "solid-fraction".into(),
         "Solid fraction against time (shrinkage: it rises)".into(),
@@ -319,33 +345,15 @@ fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>)
         if !driven.get(k).copied().unwrap_or(false) {
             continue;
         }
-        let mut curves = Vec::new();
-        for (code, s) in series {
-            let (Some(stage), Some(h), Some(sa)) = (
-                s.column("stage"),
-                s.column("height"),
-                s.column("axial_stress"),
-            ) else {
-                continue;
-            };
-            // The stage's rows, from the last row of the stage before.
-            let rows: Vec<usize> = (0..stage.len())
-                .filter(|&i| {
-                    stage[i] as usize == k
-                        || stage
-                            .get(i + 1)
-                            .is_some_and(|n| *n as usize == k && stage[i] as usize + 1 == k)
+        let curves = series
+            .iter()
+            .filter_map(|(code, s)| {
+                Some(Curve {
+                    code: code.clone(),
+                    points: axial_response(s, k, false)?,
                 })
-                .collect();
-            let Some(&first) = rows.first() else { continue };
-            curves.push(Curve {
-                code: code.clone(),
-                points: rows
-                    .iter()
-                    .map(|&i| ((h[first] - h[i]) / h[first], sa[i]))
-                    .collect(),
-            });
-        }
+            })
+            .collect();
         plots.push((
             format!("stress-strain-{}", stem(name)),
             format!(
@@ -377,17 +385,7 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
     }
     let kind = case.kind.map_or("", |k| k.as_str());
     let mut plots: Vec<Plot> = Vec::new();
-    let curves = |f: &Extract| -> Vec<Curve> {
-        series
-            .iter()
-            .filter_map(|(code, s)| {
-                f(s).map(|points| Curve {
-                    code: code.clone(),
-                    points,
-                })
-            })
-            .collect()
-    };
+    let curves = |f: &Extract| code_curves(&series, f, false);
     match kind {
         "bulk" => {
             plots.push((
@@ -611,29 +609,12 @@ pub fn family_figures(cases: &[Case], plots_dir: &Path) -> Result<Vec<CaseFigure
             let Ok(file) = crate::case::load(&c.path) else {
                 continue;
             };
-            let Some(first) = file.file.stages.iter().position(|s| {
-                s.walls.iter().any(|(w, spec)| {
-                    w == "top"
-                        && matches!(spec, crate::case::schema::WallControlSpec::Strain { .. })
-                })
-            }) else {
+            let Some(first) = driven_stages(&file.file).iter().position(|d| *d) else {
                 continue;
             };
-            let (Some(stage), Some(h), Some(sa)) = (
-                s.column("stage"),
-                s.column("height"),
-                s.column("axial_stress"),
-            ) else {
+            let Some(points) = axial_response(&s, first, true) else {
                 continue;
             };
-            // From the last row before the first driven stage.
-            let Some(k0) = (0..stage.len()).find(|&i| stage[i] as usize >= first) else {
-                continue;
-            };
-            let k0 = k0.saturating_sub(1);
-            let points = (k0..stage.len())
-                .map(|i| ((h[k0] - h[i]) / h[k0], sa[i]))
-                .collect();
             let label = c.name.rsplit_once('-').map_or(c.name.as_str(), |(_, l)| l);
             curves.push(Curve {
                 code: format!("engine {label}"),

@@ -456,6 +456,17 @@ mod tests {
     use super::*;
     use crate::contact::context::StepContext;
 
+    fn pair() -> PairProperties {
+        PairProperties {
+            reduced_mass: 1.0,
+            reduced_radius: 0.5,
+            partner_a: 0,
+            partner_b: 0,
+            frictionless: false,
+            wall: false,
+        }
+    }
+
     fn params(temperature: &[[f64; 2]]) -> SinteringParams {
         SinteringParams {
             k1: 1.0,
@@ -518,14 +529,7 @@ mod tests {
     fn a_held_contact_follows_its_stiffness() {
         let p = params(&[[0.0, 300.0], [0.0, 900.0]]);
         let law = SinteringLuding::<f64>::new(p);
-        let pair = PairProperties {
-            reduced_mass: 1.0,
-            reduced_radius: 0.5,
-            partner_a: 0,
-            partner_b: 0,
-            frictionless: false,
-            wall: false,
-        };
+        let pair = pair();
         let mut h = SinteringHistory::default();
         let (dt, delta) = (1e-3, 0.01);
         for n in 0..=2000 {
@@ -553,14 +557,7 @@ mod tests {
         let mut p = params(&[[0.0, 300.0]]);
         p.adhesion = Some(Program::new(&[[0.0, 1.0], [1.0, 1.0], [1.0, 3.0]]).unwrap());
         let law = SinteringLuding::<f64>::new(p);
-        let pair = PairProperties {
-            reduced_mass: 1.0,
-            reduced_radius: 0.5,
-            partner_a: 0,
-            partner_b: 0,
-            frictionless: false,
-            wall: false,
-        };
+        let pair = pair();
         let mut h = SinteringHistory::default();
         let dt = 1e-3;
         for n in 0..=4000 {
