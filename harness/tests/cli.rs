@@ -586,3 +586,42 @@ fn bad_stages_and_sintering_tables() {
         "only a kind = \"staged\" case has stages",
     );
 }
+
+/// Sizes are checked before anything runs (issue 20): steps, particles (with checked
+/// arithmetic) and series rows, each naming its field and the limit that can be raised.
+#[test]
+fn sizes_are_checked_before_anything_runs() {
+    let (e, _) = rejected(&EXAMPLE.replace("duration = 1.5e-4", "duration = 1.0e300"));
+    assert!(e.contains("field `time.duration`"), "{e}");
+    assert!(
+        e.contains("expected at most 1000000000 time steps (scene.max_steps)"),
+        "{e}"
+    );
+    let lattice = |count: &str| {
+        EXAMPLE.replacen(
+            "[[particle]]",
+            &format!(
+                "[[lattice]]\nmaterial = \"glass\"\nradius = 5.0e-4\norigin = [0.0, 0.0, 0.0]\n\
+                 spacing = 1.2e-3\ncount = {count}\n\n[[particle]]"
+            ),
+            1,
+        )
+    };
+    let (e, _) = rejected(&lattice("[1000, 1000, 1000]"));
+    assert!(e.contains("field `lattice[0].count`"), "{e}");
+    assert!(e.contains("got 1000000000 from [1000, 1000, 1000]"), "{e}");
+    let (e, _) = rejected(&lattice("[4294967296, 4294967296, 1]"));
+    assert!(e.contains("got 2^64 or more"), "{e}");
+    // A collision writes every step: 1.5e7 rows are too many, unless asked for.
+    let long = EXAMPLE.replace("duration = 1.5e-4", "duration = 1.5");
+    let (e, _) = rejected(&long);
+    assert!(e.contains("field `output.every`"), "{e}");
+    assert!(
+        e.contains("15000001 rows, expected at most 10000000"),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let raised = long.replace("[time]", "[scene]\nmax_rows = 20000000\n\n[time]");
+    let path = write_case(dir.path(), "raised.toml", &raised);
+    dembench().arg("check").arg(&path).assert().success();
+}

@@ -314,6 +314,26 @@ pub struct SceneSpec {
     /// walls).
     #[serde(default)]
     pub wall_reduced_radius: WallReducedRadius,
+    /// Limits a case is checked against before anything runs (raise them to mean it): the
+    /// particles, the time steps and the rows of the series.
+    #[serde(default = "default_max_particles")]
+    pub max_particles: u64,
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+    #[serde(default = "default_max_rows")]
+    pub max_rows: u64,
+}
+
+fn default_max_particles() -> u64 {
+    10_000_000
+}
+
+fn default_max_steps() -> u64 {
+    1_000_000_000
+}
+
+fn default_max_rows() -> u64 {
+    10_000_000
 }
 
 /// `[scene] wall_reduced_radius`.
@@ -357,6 +377,9 @@ impl Default for SceneSpec {
             max_overlap_fraction: default_max_overlap_fraction(),
             initial_overlap_tolerance: default_initial_overlap_tolerance(),
             wall_reduced_radius: WallReducedRadius::default(),
+            max_particles: default_max_particles(),
+            max_steps: default_max_steps(),
+            max_rows: default_max_rows(),
         }
     }
 }

@@ -223,6 +223,18 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     }
     positive(case, "time.dt", f.time.dt, "time step in s")?;
     positive(case, "time.duration", f.time.duration, "duration in s")?;
+    let steps = f.time.duration / f.time.dt;
+    if !(steps <= f.scene.max_steps as f64) {
+        return Err(CaseError::new(
+            path,
+            "time.duration",
+            format!(
+                "expected at most {} time steps (scene.max_steps), got {steps:.4e} ({:e} s at dt = \
+                 {:e} s); raise [scene] max_steps if you mean it",
+                f.scene.max_steps, f.time.duration, f.time.dt
+            ),
+        ));
+    }
     let gravity = finite3(case, "scene.gravity", &f.scene.gravity)?;
     let dimension = match f.scene.dimension {
         2 => Dimension::Two,
@@ -300,6 +312,18 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         wall_stages = s.later;
         steps = s.steps;
         stage_list = s.stages;
+    }
+    let rows = steps / crate::backend::series_every(case, steps) + 1;
+    if rows > f.scene.max_rows {
+        return Err(CaseError::new(
+            path,
+            "output.every",
+            format!(
+                "the series would have {rows} rows, expected at most {} (scene.max_rows); write \
+                 fewer (a larger `every`) or raise [scene] max_rows if you mean it",
+                f.scene.max_rows
+            ),
+        ));
     }
     let scene = Scene {
         particles,

@@ -123,6 +123,24 @@ pub(super) fn build(
                 format!("expected three positive counts, got {:?}", l.count),
             ));
         }
+        let in_lattice = l
+            .count
+            .iter()
+            .try_fold(1u64, |n, c| n.checked_mul(*c as u64));
+        let total = in_lattice.and_then(|n| n.checked_add(particles.len() as u64));
+        if total.is_none_or(|n| n > f.scene.max_particles) {
+            return Err(CaseError::new(
+                path,
+                format!("lattice[{k}].count"),
+                format!(
+                    "expected at most {} particles in all (scene.max_particles), got {} from {:?}; \
+                     raise [scene] max_particles if you mean it",
+                    f.scene.max_particles,
+                    in_lattice.map_or("2^64 or more".to_string(), |n| n.to_string()),
+                    l.count
+                ),
+            ));
+        }
         finite3(case, &format!("lattice[{k}].origin"), &l.origin)?;
         if !(l.velocity_jitter >= 0.0 && l.velocity_jitter.is_finite()) {
             return Err(CaseError::new(
