@@ -245,7 +245,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     let series_path = dir.join("series.csv");
     let writer = SeriesWriter::create(&series_path, &columns)
         .map_err(|e| format!("{}: {e}", series_path.display()))?;
-    let every = super::series_every(case, scene.steps);
+    let every = case.series_every(scene.steps);
     let progress = (std::io::stderr().is_terminal() && scene.steps >= 20_000).then(|| {
         let p = ProgressBar::new(scene.steps);
         p.set_style(

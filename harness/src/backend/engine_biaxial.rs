@@ -148,11 +148,7 @@ impl BiaxialRecorder {
             .row(view.time, view.walls, view.wall_forces, &self.spans0);
         row.extend(self.extra_columns(view));
         if let Some(extras) = &self.staged {
-            let stage = extras
-                .stages
-                .iter()
-                .rposition(|s| s.start_step < view.step)
-                .unwrap_or(0);
+            let stage = Stage::index_at(&extras.stages, view.step);
             let spans = self.geometry.spans(view.walls);
             let volume: f64 = spans.iter().product();
             let (mut sum, mut n) = ([0.0; 3], 0usize);

@@ -30,11 +30,6 @@ pub fn axis_plane(normal: &Vec3, point: &Vec3) -> Option<(usize, f64, f64)> {
 pub const SINTERING_ENGINE_ONLY: &str =
     "no peer code has a time- and temperature-dependent stiffness: sintering is engine-only";
 
-/// Why LIGGGHTS runs no staged case yet: its biaxial deck has one servo per wall for the whole
-/// run, and a tension stage needs walls that hold the particles (kc at the walls).
-pub const STAGED_NOT_IN_LIGGGHTS: &str = "staged cases are not mapped to LIGGGHTS: its deck \
-     runs one wall servo for the whole run, and tension needs adhesive walls";
-
 /// Why a code runs no loop case: the overlap path is prescribed, not integrated.
 pub const LOOPS_ENGINE_ONLY: &str = "prescribed-overlap loops are engine-only";
 
@@ -460,7 +455,7 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             d.push_str("thermo_modify   norm no\n");
         }
         _ => {
-            d += &dump_lines(super::series_every(case, scene.steps), liggghts);
+            d += &dump_lines(case.series_every(scene.steps), liggghts);
             d.push_str("thermo          1000\n");
         }
     }

@@ -26,6 +26,11 @@ use std::fmt::Write;
 use std::path::Path;
 use std::process::Command;
 
+/// Why LIGGGHTS runs no staged case yet: its biaxial deck has one servo per wall for the whole
+/// run, and a tension stage needs walls that hold the particles (kc at the walls).
+pub const STAGED_NOT_IN_LIGGGHTS: &str = "staged cases are not mapped to LIGGGHTS: its deck \
+     runs one wall servo for the whole run, and tension needs adhesive walls";
+
 /// The LIGGGHTS backend.
 pub struct Liggghts;
 
@@ -350,7 +355,7 @@ impl ExternalCode for Liggghts {
             CaseKind::Biaxial => Ok(&liggghts_biaxial::Deck),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),
-            CaseKind::Staged => Err(family::STAGED_NOT_IN_LIGGGHTS),
+            CaseKind::Staged => Err(STAGED_NOT_IN_LIGGGHTS),
         }
     }
 

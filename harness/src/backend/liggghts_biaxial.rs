@@ -86,7 +86,7 @@ impl CaseWriter for Deck {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        prepare(built, super::series_every(case, built.scene.steps), dir)
+        prepare(built, case.series_every(built.scene.steps), dir)
     }
 
     fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {

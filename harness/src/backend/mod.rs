@@ -139,17 +139,3 @@ pub fn on_path(binary: &str) -> bool {
         })
     })
 }
-
-/// Steps between the rows of a case's series: `[output] every`, else every step for a
-/// two-body case, 1/400 of the run for bulk and biaxial cases, 1/4000 for a motion case.
-pub fn series_every(case: &Case, steps: u64) -> u64 {
-    case.file
-        .output
-        .every
-        .unwrap_or(match case.file.case.kind {
-            CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => (steps / 400).max(1),
-            CaseKind::Motion => (steps / 4000).max(1),
-            _ => 1,
-        })
-        .max(1)
-}

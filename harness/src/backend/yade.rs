@@ -279,7 +279,7 @@ pub fn script(case: &Case, scene: &Scene) -> String {
     let g = scene.gravity;
     let (every, record) = match case.file.case.kind {
         CaseKind::Bulk => ((scene.steps / 20).max(1), "bulk"),
-        _ => (super::series_every(case, scene.steps), "bodies"),
+        _ => (case.series_every(scene.steps), "bodies"),
     };
     let _ = write!(
         py,

@@ -30,11 +30,11 @@ pub struct Script;
 impl CaseWriter for Script {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
         super::yade::supports_friction(built)?;
-        script(built, super::series_every(case, built.scene.steps)).map(|_| ())
+        script(built, case.series_every(built.scene.steps)).map(|_| ())
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        let text = script(built, super::series_every(case, built.scene.steps))?;
+        let text = script(built, case.series_every(built.scene.steps))?;
         std::fs::write(dir.join("script.py"), text).map_err(|e| format!("script.py: {e}"))
     }
 

@@ -44,11 +44,11 @@ pub struct Script;
 
 impl CaseWriter for Script {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
-        script(built, super::series_every(case, built.scene.steps)).map(|_| ())
+        script(built, case.series_every(built.scene.steps)).map(|_| ())
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        let text = script(built, super::series_every(case, built.scene.steps))?;
+        let text = script(built, case.series_every(built.scene.steps))?;
         std::fs::write(dir.join("script.py"), text).map_err(|e| format!("script.py: {e}"))
     }
 
@@ -91,11 +91,7 @@ pub fn series(built: &BuiltCase, rows: &[Vec<f64>]) -> Result<Series, String> {
         }
         let mut row = g.row(r[0], &walls, &forces, &spans0);
         let step = (r[0] / scene.dt).round() as u64;
-        let stage = built
-            .stages
-            .iter()
-            .rposition(|s| s.start_step < step)
-            .unwrap_or(0);
+        let stage = crate::case::build::Stage::index_at(&built.stages, step);
         let volume: f64 = g.spans(&walls).iter().product();
         row.extend([stage as f64, solid / volume]);
         series.rows.push(row);

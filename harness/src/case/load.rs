@@ -13,6 +13,22 @@ pub struct Case {
 }
 
 impl Case {
+    /// Steps between the rows of the case's series: `[output] every`, else every step for a
+    /// two-body case, 1/400 of the run for bulk, biaxial and staged cases, 1/4000 for a motion
+    /// case.
+    pub fn series_every(&self, steps: u64) -> u64 {
+        use super::schema::CaseKind;
+        self.file
+            .output
+            .every
+            .unwrap_or(match self.file.case.kind {
+                CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => (steps / 400).max(1),
+                CaseKind::Motion => (steps / 4000).max(1),
+                _ => 1,
+            })
+            .max(1)
+    }
+
     pub fn name(&self) -> &str {
         &self.file.case.name
     }

@@ -315,15 +315,6 @@ pub fn ring_down(t: &[f64], x: &[f64]) -> Option<(f64, f64)> {
     Some((1.0 / (2.0 * half_period), zeta))
 }
 
-/// The stage a time belongs to: the last stage that has started (a stage's end row belongs to
-/// it).
-pub fn stage_at(stages: &[Stage], dt: f64, t: f64) -> usize {
-    stages
-        .iter()
-        .rposition(|s| s.span(dt).0 < t - 1e-9 * dt)
-        .unwrap_or(0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -280,11 +280,11 @@ type Plot = (String, String, &'static str, &'static str, Vec<Curve>);
 /// the stress–strain curve of every stage that drives the axial wall (the stage's strain of its
 /// own start), each named after its stage.
 fn staged_plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>) {
-    let names: Vec<String> = crate::case::load(&case.path)
-        .map(|c| c.file.stages.iter().map(|s| s.name.clone()).collect())
-        .unwrap_or_default();
-    let driven: Vec<bool> = crate::case::load(&case.path)
-        .map(|c| driven_stages(&c.file))
+    let (names, driven): (Vec<String>, Vec<bool>) = crate::case::load(&case.path)
+        .map(|c| {
+            let names = c.file.stages.iter().map(|s| s.name.clone()).collect();
+            (names, driven_stages(&c.file))
+        })
         .unwrap_or_default();
     let per_code = |f: &Extract| code_curves(series, f, true);
     plots.push((

@@ -313,7 +313,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         steps = s.steps;
         stage_list = s.stages;
     }
-    let rows = steps / crate::backend::series_every(case, steps) + 1;
+    let rows = steps / case.series_every(steps) + 1;
     if rows > f.scene.max_rows {
         return Err(CaseError::new(
             path,

@@ -34,6 +34,15 @@ pub struct Stage {
 }
 
 impl Stage {
+    /// The index of the stage the state after `step` steps belongs to: the last one started
+    /// before it (a stage's end state is its own).
+    pub fn index_at(stages: &[Stage], step: u64) -> usize {
+        stages
+            .iter()
+            .rposition(|s| s.start_step < step)
+            .unwrap_or(0)
+    }
+
     /// The stage's start and end times [s].
     pub fn span(&self, dt: f64) -> (f64, f64) {
         (
