@@ -4,6 +4,7 @@
 //! - [`input`]: what a report reads back from a run directory.
 //! - [`plot`]: the SVG plots (plotters' SVG backend: text is drawn by the browser, so no font
 //!   library is needed on the machine that writes the report).
+//! - [`staged`]: the plots of staged cases and the overlays across a family of them.
 //! - [`packing`]: pictures of 2D packings (discs by rotation or kinetic energy, force chains).
 //! - [`page`]: the one HTML writer every page uses (verify, sweeps, bench).
 //! - [`html`], [`markdown`]: the two documents of a verify run; [`text`] the terminal table.
@@ -17,6 +18,7 @@ pub mod markdown;
 pub mod packing;
 pub mod page;
 pub mod plot;
+pub mod staged;
 pub mod text;
 
 use std::path::{Path, PathBuf};
@@ -31,7 +33,7 @@ pub fn write(run_dir: &Path) -> Result<PathBuf, String> {
     for case in &run.verify.cases {
         figures.push(plot::case_figures(case, &plots_dir)?);
     }
-    figures.extend(plot::family_figures(&run.verify.cases, &plots_dir)?);
+    figures.extend(staged::family_figures(&run.verify.cases, &plots_dir)?);
     let index = run_dir.join("index.html");
     std::fs::write(&index, html::page(&run, &figures))
         .map_err(|e| format!("{}: {e}", index.display()))?;

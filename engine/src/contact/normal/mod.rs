@@ -13,6 +13,7 @@ pub mod hertz;
 pub mod linear;
 pub mod luding;
 pub mod sintering;
+pub mod sintering_tables;
 
 pub use hertz::{Hertz, HertzParams};
 pub use linear::{LinearDamping, LinearParams, LinearSpringDashpot};
