@@ -8,6 +8,7 @@
 //! - [`state`]: particle state as structure-of-arrays.
 //! - [`material`]: materials and the mixing rules for E*, R* and m*.
 //! - [`dimension`]: 2D (discs in the x–z plane) or 3D (spheres).
+//! - [`boundary`]: periodic boxes (the minimum-image convention).
 //! - [`wall`]: infinite planar walls, and how they move ([`wall::control`]: fixed,
 //!   strain-controlled, stress-controlled).
 //! - [`neighbor`]: the cell list and the Verlet neighbour list.
@@ -125,6 +126,7 @@
 // `!(x > 0.0)` is used on purpose: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod boundary;
 pub mod contact;
 pub mod dimension;
 pub mod integrate;

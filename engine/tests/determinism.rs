@@ -96,7 +96,23 @@ fn scene(steps: u64) -> Scene {
         integrator: Default::default(),
         precision: Default::default(),
         spatial_sort: Default::default(),
+        periodic: None,
     }
+}
+
+/// The same column made periodic along y, shifted by half the box so that its rows meet across
+/// the y faces (the engine brings the shifted positions back into the box at its first list).
+fn periodic_scene(steps: u64) -> Scene {
+    let mut s = scene(steps);
+    for x in &mut s.particles.position {
+        x.y += 0.0066;
+    }
+    s.periodic = Some(engine::boundary::PeriodicBox::new(
+        Vec3::zeros(),
+        Vec3::repeat(0.0132),
+        [false, true, false],
+    ));
+    s
 }
 
 struct Final(Vec<Vec3>, Vec<Vec3>, Vec3);
@@ -112,11 +128,14 @@ impl Observer for Final {
 }
 
 fn final_state(threads: usize) -> Final {
+    final_state_of(threads, scene(3000))
+}
+
+fn final_state_of(threads: usize, scene: Scene) -> Final {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
-    let scene = scene(3000);
     pool.install(|| {
         let mut f = Final(Vec::new(), Vec::new(), Vec3::zeros());
         let stats = run(&scene, &mut f).unwrap();
@@ -140,6 +159,33 @@ fn trajectories_are_bitwise_identical_on_one_and_two_threads() {
         "the stress-controlled wall moved in: {}",
         one.2.x
     );
+}
+
+/// The same in a box periodic along y, with pairs across its faces.
+#[test]
+fn periodic_trajectories_are_bitwise_identical_on_one_and_two_threads() {
+    let (one, two) = (
+        final_state_of(1, periodic_scene(3000)),
+        final_state_of(2, periodic_scene(3000)),
+    );
+    assert_eq!(one.0, two.0);
+    assert_eq!(one.1, two.1);
+    // Wrapped at each rebuild: in the box, or out by less than half the skin (0.1 mm).
+    assert!(one.0.iter().all(|x| (-1.0e-4..0.0133).contains(&x.y)));
+    // Sorting the particles in space changes nothing here either.
+    let run = |sort: engine::simulation::SpatialSort| {
+        let mut scene = periodic_scene(3000);
+        scene.spatial_sort = sort;
+        scene
+            .with_law(Reordered {
+                scene: &scene,
+                at: u64::MAX,
+                order: None,
+            })
+            .unwrap()
+    };
+    use engine::simulation::SpatialSort;
+    assert_eq!(run(SpatialSort::Never), run(SpatialSort::Always));
 }
 
 /// Without walls and gravity, the total momentum is conserved to round-off: every pair force,

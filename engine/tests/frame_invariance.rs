@@ -112,6 +112,7 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
         integrator: Default::default(),
         precision: Default::default(),
         spatial_sort: Default::default(),
+        periodic: None,
     }
 }
 

@@ -56,6 +56,7 @@ fn scene(precision: Precision) -> Scene {
         integrator: Default::default(),
         precision,
         spatial_sort: Default::default(),
+        periodic: None,
     }
 }
 

@@ -85,6 +85,7 @@ fn a_sphere_under_its_weight_follows_its_stiffening_contact() {
         integrator: Default::default(),
         precision: Default::default(),
         spatial_sort: Default::default(),
+        periodic: None,
     };
     let mut seen = Overlaps(Vec::new());
     run(&scene, &mut seen).unwrap();

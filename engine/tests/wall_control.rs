@@ -59,6 +59,7 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
         integrator: Default::default(),
         precision: Default::default(),
         spatial_sort: Default::default(),
+        periodic: None,
     }
 }
 

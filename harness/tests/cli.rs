@@ -625,3 +625,70 @@ fn sizes_are_checked_before_anything_runs() {
     let path = write_case(dir.path(), "raised.toml", &raised);
     dembench().arg("check").arg(&path).assert().success();
 }
+
+/// Bad `[scene.periodic]` and `[gas]` tables get one line naming the field.
+#[test]
+fn bad_periodic_boxes_and_gases() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let base = std::fs::read_to_string(root.join("cases/cooling/haff-3d.toml")).unwrap();
+    let check = |text: String, field: &str, says: &str| {
+        let (e, _) = rejected(&text);
+        assert!(e.contains(&format!("field `{field}`")), "{field}: {e}");
+        assert!(e.contains(says), "{field}: {e}");
+    };
+    check(
+        base.replacen("y = [0.0, 0.0276]", "y = [0.0276, 0.0]", 1),
+        "scene.periodic.y",
+        "expected [lo, hi] in m with lo < hi",
+    );
+    // Longer than twice the reach 2·(2r + skin) = 2.4 mm, but too crowded for 2000 spheres.
+    check(
+        base.replacen("z = [0.0, 0.0276]", "z = [0.0, 0.0025]", 1),
+        "gas",
+        "too dense for random sequential addition",
+    );
+    check(
+        base.replacen("z = [0.0, 0.0276]", "z = [0.0, 0.0023]", 1)
+            .replacen("count = 2000", "count = 10", 1),
+        "scene.periodic.z",
+        "not above twice the reach",
+    );
+    check(
+        base.replacen("z = [0.0, 0.0276]\n", "", 1),
+        "gas",
+        "a gas fills a box periodic along x, y, z",
+    );
+    check(
+        base.replacen("temperature = 1.0", "temperature = -1.0", 1),
+        "gas.temperature",
+        "expected a positive temperature in m²/s²",
+    );
+    check(
+        base.replacen("count = 2000", "count = 0", 1),
+        "gas.count",
+        "expected 1 to",
+    );
+    check(
+        base.replacen(
+            "[scene.periodic]",
+            "[scene]\ngravity = [0.0, 0.0, -9.81]\n\n[scene.periodic]",
+            1,
+        ),
+        "scene.gravity",
+        "expected none in a cooling case",
+    );
+    check(
+        base.replacen(
+            "[scene.periodic]",
+            "[scene]\ndimension = 2\n\n[scene.periodic]",
+            1,
+        ),
+        "scene.periodic.y",
+        "expected no y in 2D",
+    );
+    check(
+        base.replacen("[gas]", "[[particle]]\nmaterial = \"glass\"\nradius = 5.0e-4\nposition = [0.03, 0.01, 0.01]\n\n[gas]", 1),
+        "particle[0]",
+        "outside the periodic box [0, 0.0276) of scene.periodic.x",
+    );
+}

@@ -181,8 +181,20 @@ impl<'a> BodyState<'a> {
 /// Sphere–sphere kinematics, or `None` when the spheres are farther apart than r_a + r_b + range.
 #[inline(always)]
 pub fn sphere_sphere(a: BodyState<'_>, b: BodyState<'_>, range: f64) -> Option<ContactKinematics> {
-    let (xa, xb, ra, rb) = (a.position, b.position, a.radius, b.radius);
-    let d = xb - xa;
+    sphere_sphere_at(b.position - a.position, a, b, range)
+}
+
+/// Sphere–sphere kinematics for the separation d = x_b − x_a given (in a periodic box, through
+/// the nearest image): seen from the other body, −d gives the same contact mirrored, bit for
+/// bit.
+#[inline(always)]
+pub fn sphere_sphere_at(
+    d: Vec3,
+    a: BodyState<'_>,
+    b: BodyState<'_>,
+    range: f64,
+) -> Option<ContactKinematics> {
+    let (ra, rb) = (a.radius, b.radius);
     let dist2 = d.norm_squared();
     let reach = ra + rb + range;
     if dist2 >= reach * reach {

@@ -1,9 +1,11 @@
-//! A uniform grid of cubic cells over the particles' bounding box.
+//! A uniform grid of cells over the particles' bounding box.
 //!
 //! Particles are binned by a counting sort into a compressed layout (`start`/`items`), so a
 //! rebuild reuses its buffers. Any two particles closer than the cell size lie in the same or in
-//! adjacent cells.
+//! adjacent cells. Along a periodic axis the grid spans the box exactly (the cells may then be
+//! longer than wide) and the cells of one face neighbour those of the opposite face.
 
+use crate::boundary::PeriodicBox;
 use crate::Vec3;
 
 /// The largest number of cells per particle before the cell size is enlarged; this bounds the
@@ -14,8 +16,10 @@ const MAX_CELLS_PER_PARTICLE: usize = 8;
 #[derive(Clone, Debug, Default)]
 pub struct CellList {
     origin: Vec3,
-    cell_size: f64,
+    /// The cell's edge along each axis [m].
+    size: Vec3,
     dims: [usize; 3],
+    periodic: [bool; 3],
     /// `start[c]..start[c + 1]` indexes `items` for cell c.
     start: Vec<u32>,
     items: Vec<u32>,
@@ -23,25 +27,59 @@ pub struct CellList {
 }
 
 impl CellList {
-    /// Bins the positions into cells no smaller than `min_cell_size`.
-    pub fn build(&mut self, positions: &[Vec3], min_cell_size: f64) {
+    /// Bins the positions into cells no smaller than `min_cell_size`; along the periodic axes of
+    /// `periodic` the grid spans its box, whose positions must lie in [lo, hi).
+    pub fn build(
+        &mut self,
+        positions: &[Vec3],
+        min_cell_size: f64,
+        periodic: Option<&PeriodicBox>,
+    ) {
         let n = positions.len();
-        let (lo, hi) = positions.iter().fold(
+        let (mut lo, hi) = positions.iter().fold(
             (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
             |(lo, hi), x| (lo.inf(x), hi.sup(x)),
         );
-        let extent = if n == 0 { Vec3::zeros() } else { hi - lo };
+        let mut extent = if n == 0 { Vec3::zeros() } else { hi - lo };
+        self.periodic = [false; 3];
+        if let Some(b) = periodic {
+            for k in (0..3).filter(|&k| b.periodic[k]) {
+                self.periodic[k] = true;
+                lo[k] = b.lo[k];
+                extent[k] = b.length(k);
+            }
+        }
         let mut cell = min_cell_size.max(f64::MIN_POSITIVE);
         let max_cells = MAX_CELLS_PER_PARTICLE * n + 64;
+        let dims_for = |cell: f64| {
+            [0, 1, 2].map(|k| {
+                if self.periodic[k] {
+                    // Whole cells over the box, each at least `cell` long.
+                    ((extent[k] / cell).floor() as usize).max(1)
+                } else {
+                    (extent[k] / cell).floor() as usize + 1
+                }
+            })
+        };
         let dims = loop {
-            let d = [0, 1, 2].map(|k| (extent[k] / cell).floor() as usize + 1);
+            let d = dims_for(cell);
             if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= max_cells {
                 break d;
             }
             cell *= 1.5;
         };
-        self.origin = if n == 0 { Vec3::zeros() } else { lo };
-        self.cell_size = cell;
+        self.origin = if n == 0 && periodic.is_none() {
+            Vec3::zeros()
+        } else {
+            lo
+        };
+        self.size = Vec3::from_fn(|k, _| {
+            if self.periodic[k] {
+                extent[k] / dims[k] as f64
+            } else {
+                cell
+            }
+        });
         self.dims = dims;
         let cells = dims[0] * dims[1] * dims[2];
         self.start.clear();
@@ -68,7 +106,7 @@ impl CellList {
     /// Integer cell coordinates of a point, clamped into the grid.
     pub fn coords(&self, x: &Vec3) -> [usize; 3] {
         [0, 1, 2].map(|k| {
-            let c = ((x[k] - self.origin[k]) / self.cell_size).floor();
+            let c = ((x[k] - self.origin[k]) / self.size[k]).floor();
             (c.max(0.0) as usize).min(self.dims[k] - 1)
         })
     }
@@ -83,13 +121,43 @@ impl CellList {
         &self.items[self.start[i] as usize..self.start[i + 1] as usize]
     }
 
-    /// Calls `f` with the particles of every cell adjacent to (or equal to) the cell of `x`.
+    /// The cell coordinates next to (and equal to) `c` along axis k, each once: across the box
+    /// along a periodic axis, clipped at the grid's edge along another.
+    fn neighbours(&self, c: [usize; 3], k: usize) -> ([usize; 3], usize) {
+        let d = self.dims[k];
+        let mut out = [c[k]; 3];
+        let mut len = 1;
+        if self.periodic[k] {
+            for o in [d - 1, 1] {
+                let j = (c[k] + o) % d;
+                if !out[..len].contains(&j) {
+                    out[len] = j;
+                    len += 1;
+                }
+            }
+        } else {
+            if c[k] > 0 {
+                out[len] = c[k] - 1;
+                len += 1;
+            }
+            if c[k] + 1 < d {
+                out[len] = c[k] + 1;
+                len += 1;
+            }
+        }
+        (out, len)
+    }
+
+    /// Calls `f` with the particles of every cell adjacent to (or equal to) the cell of `x`,
+    /// each cell once.
     pub fn for_each_near(&self, x: &Vec3, mut f: impl FnMut(&[u32])) {
         let c = self.coords(x);
-        let range = |k: usize| c[k].saturating_sub(1)..=(c[k] + 1).min(self.dims[k] - 1);
-        for cz in range(2) {
-            for cy in range(1) {
-                for cx in range(0) {
+        let (xs, nx) = self.neighbours(c, 0);
+        let (ys, ny) = self.neighbours(c, 1);
+        let (zs, nz) = self.neighbours(c, 2);
+        for &cz in &zs[..nz] {
+            for &cy in &ys[..ny] {
+                for &cx in &xs[..nx] {
                     f(self.cell([cx, cy, cz]));
                 }
             }
@@ -102,9 +170,9 @@ impl CellList {
         &self.items
     }
 
-    /// The cell edge length [m].
-    pub fn cell_size(&self) -> f64 {
-        self.cell_size
+    /// The cell edge lengths [m].
+    pub fn cell_size(&self) -> Vec3 {
+        self.size
     }
 }
 
@@ -121,7 +189,7 @@ mod tests {
             })
             .collect();
         let mut cells = CellList::default();
-        cells.build(&positions, 0.2);
+        cells.build(&positions, 0.2, None);
         let mut seen = vec![0; positions.len()];
         for (i, x) in positions.iter().enumerate() {
             let mut found = false;
@@ -140,7 +208,7 @@ mod tests {
     fn a_far_particle_does_not_blow_up_the_grid() {
         let positions = vec![Vec3::zeros(), Vec3::new(1.0e6, 1.0e6, 1.0e6)];
         let mut cells = CellList::default();
-        cells.build(&positions, 1.0e-3);
+        cells.build(&positions, 1.0e-3, None);
         assert!(cells.start.len() <= MAX_CELLS_PER_PARTICLE * 2 + 65);
     }
 }

@@ -7,6 +7,7 @@
 //! threads nor on the order of the particles in memory.
 
 use super::CellList;
+use crate::boundary::PeriodicBox;
 use crate::Vec3;
 use rayon::prelude::*;
 
@@ -71,19 +72,32 @@ impl NeighborList {
     /// The particles in a spatial order (cell by cell, see [`CellList::items`]), for particles
     /// at these positions: the order a rebuild may sort them into, so that neighbours in space
     /// are near in memory.
-    pub fn spatial_order(&mut self, positions: &[Vec3], radii: &[f64]) -> Vec<usize> {
+    pub fn spatial_order(
+        &mut self,
+        positions: &[Vec3],
+        radii: &[f64],
+        periodic: Option<&PeriodicBox>,
+    ) -> Vec<usize> {
         let r_max = radii.iter().copied().fold(0.0, f64::max);
         self.cells
-            .build(positions, 2.0 * r_max + self.range + self.skin);
+            .build(positions, 2.0 * r_max + self.range + self.skin, periodic);
         self.cells.items().iter().map(|&i| i as usize).collect()
     }
 
-    /// Rebuilds the pair list for the given positions, radii and particle ids.
-    pub fn build(&mut self, positions: &[Vec3], radii: &[f64], ids: &[u32]) {
+    /// Rebuilds the pair list for the given positions, radii and particle ids; with a
+    /// periodic box (positions in [lo, hi) along its periodic axes), pairs meet through their
+    /// nearest images.
+    pub fn build(
+        &mut self,
+        positions: &[Vec3],
+        radii: &[f64],
+        ids: &[u32],
+        periodic: Option<&PeriodicBox>,
+    ) {
         let r_max = radii.iter().copied().fold(0.0, f64::max);
         // With range 0 the sums below are the exact contact-law reach, r_i + r_j + skin.
         let skin = self.range + self.skin;
-        self.cells.build(positions, 2.0 * r_max + skin);
+        self.cells.build(positions, 2.0 * r_max + skin, periodic);
         let cells = &self.cells;
         let per_particle: Vec<Vec<u32>> = positions
             .par_iter()
@@ -95,7 +109,11 @@ impl NeighborList {
                         let j_us = j as usize;
                         if j_us > i {
                             let reach = radii[i] + radii[j_us] + skin;
-                            if (positions[j_us] - xi).norm_squared() < reach * reach {
+                            let d = match periodic {
+                                Some(b) => b.separation(xi, &positions[j_us]),
+                                None => positions[j_us] - xi,
+                            };
+                            if d.norm_squared() < reach * reach {
                                 near.push(j);
                             }
                         }
@@ -173,7 +191,7 @@ mod tests {
         let radii: Vec<f64> = (0..n).map(|_| 4.0e-4 + 6.0e-4 * rnd()).collect();
         let mut list = NeighborList::new(2.0e-4);
         let ids: Vec<u32> = (0..n as u32).collect();
-        list.build(&positions, &radii, &ids);
+        list.build(&positions, &radii, &ids, None);
         let mut brute = Vec::new();
         for i in 0..n {
             for j in i + 1..n {
@@ -193,12 +211,12 @@ mod tests {
         assert!(!list.needs_rebuild(&positions));
         // A law's range widens the reach as the skin does.
         let mut ranged = NeighborList::with_range(1.0e-4, 1.0e-4);
-        ranged.build(&positions, &radii, &ids);
+        ranged.build(&positions, &radii, &ids, None);
         assert_eq!(ranged.pairs, brute);
         // With other ids, each particle's entries follow its partners' ids.
         let reversed: Vec<u32> = (0..n as u32).rev().collect();
         let mut by_id = NeighborList::new(2.0e-4);
-        by_id.build(&positions, &radii, &reversed);
+        by_id.build(&positions, &radii, &reversed, None);
         for i in 0..n {
             let partners: Vec<u32> = by_id
                 .incident(i)
@@ -210,5 +228,46 @@ mod tests {
         let mut moved = positions.clone();
         moved[7].x += 1.01e-4;
         assert!(list.needs_rebuild(&moved));
+    }
+
+    /// Across periodic faces the list holds exactly the pairs whose nearest images are within
+    /// reach, for boxes of one, two and many cells along an axis.
+    #[test]
+    fn periodic_pairs_match_a_nearest_image_search() {
+        let mut state = 777u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (r, skin) = (5.0e-4, 2.0e-4);
+        // Lengths of 2.2, 4.5 and 30 reaches: one, two and many cells.
+        for (lx, ly, lz) in [
+            (2.7e-3, 2.7e-3, 2.7e-3),
+            (5.4e-3, 3.0e-2, 2.7e-3),
+            (3.6e-2, 1.0e-2, 5.4e-3),
+        ] {
+            let b = PeriodicBox::new(Vec3::zeros(), Vec3::new(lx, ly, lz), [true, true, true]);
+            let n = 300;
+            let positions: Vec<Vec3> = (0..n)
+                .map(|_| Vec3::new(rnd() * lx, rnd() * ly, rnd() * lz))
+                .collect();
+            let radii = vec![r; n];
+            let ids: Vec<u32> = (0..n as u32).collect();
+            let mut list = NeighborList::new(skin);
+            list.build(&positions, &radii, &ids, Some(&b));
+            let reach = 2.0 * r + skin;
+            let mut brute = Vec::new();
+            for i in 0..n {
+                for j in i + 1..n {
+                    if b.separation(&positions[i], &positions[j]).norm() < reach {
+                        brute.push([i as u32, j as u32]);
+                    }
+                }
+            }
+            assert!(!brute.is_empty());
+            assert_eq!(list.pairs, brute, "box {lx} × {ly} × {lz}");
+        }
     }
 }

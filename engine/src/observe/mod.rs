@@ -10,6 +10,7 @@
 pub mod energy;
 pub mod stress;
 
+use crate::boundary::PeriodicBox;
 use crate::state::ParticleState;
 use crate::wall::PlaneWall;
 use crate::Vec3;
@@ -82,6 +83,11 @@ pub struct StepView<'a> {
     pub wall_stride: usize,
     /// The current index of the particle with each id (the scene's index).
     pub index_of: &'a [u32],
+    /// The periodic box, if the scene has one.
+    pub periodic: Option<&'a PeriodicBox>,
+    /// In a periodic box, the box lengths each particle (current index) has crossed (see
+    /// [`StepView::unwrapped`]); empty otherwise.
+    pub image: &'a [[i32; 3]],
     /// Σ m·v after the step [kg·m/s].
     pub momentum: Vec3,
     /// The total force of the walls on the particles at the last evaluation [N].
@@ -100,6 +106,27 @@ impl StepView<'_> {
     #[inline]
     pub fn index(&self, k: usize) -> usize {
         self.index_of[k] as usize
+    }
+
+    /// The branch vector from particle a to particle b (current indices): x_b − x_a, through
+    /// the nearest image in a periodic box.
+    #[inline]
+    pub fn separation(&self, a: usize, b: usize) -> Vec3 {
+        let x = &self.state.position;
+        match self.periodic {
+            Some(p) => p.separation(&x[a], &x[b]),
+            None => x[b] - x[a],
+        }
+    }
+
+    /// Particle i's position (current index) as if no periodic face had brought it back: it
+    /// moves continuously, so displacements and potential energies can be taken from it.
+    #[inline]
+    pub fn unwrapped(&self, i: usize) -> Vec3 {
+        match (self.periodic, self.image.get(i)) {
+            (Some(p), Some(image)) => p.unwrapped(&self.state.position[i], image),
+            _ => self.state.position[i],
+        }
     }
 
     /// Every contact that interacts now (touches, or is within the law's range):

@@ -85,7 +85,28 @@ impl<L: Law> Simulation<'_, L> {
     }
 
     fn mechanical_energy(&self) -> f64 {
-        energy::kinetic(&self.state) + energy::gravitational(&self.state, &self.scene.gravity)
+        let gravity = &self.scene.gravity;
+        let potential = match &self.scene.periodic {
+            // From the unwrapped positions: a wrap is no fall.
+            Some(b) => -self
+                .state
+                .mass
+                .iter()
+                .zip(&self.state.position)
+                .zip(&self.image)
+                .map(|((m, x), image)| m * gravity.dot(&b.unwrapped(x, image)))
+                .sum::<f64>(),
+            None => energy::gravitational(&self.state, gravity),
+        };
+        energy::kinetic(&self.state) + potential
+    }
+
+    /// Whether gravity pulls along a periodic axis: a chute, whose particles may fall without
+    /// end, so the energy bound below does not apply.
+    fn falls_without_end(&self) -> bool {
+        self.scene
+            .periodic
+            .is_some_and(|b| (0..3).any(|k| b.periodic[k] && self.scene.gravity[k] != 0.0))
     }
 
     /// The energy a run may release at most: the initial kinetic energy, the elastic energy of
@@ -108,6 +129,9 @@ impl<L: Law> Simulation<'_, L> {
     }
 
     pub(super) fn check_energy(&self) -> Result<(), Instability> {
+        if self.falls_without_end() {
+            return Ok(());
+        }
         let e = self.mechanical_energy();
         let bound = self.energy0
             + self.wall_work.max(0.0)

@@ -13,9 +13,10 @@
 //! keep their ids' order this is exactly the chunk-by-chunk sum).
 
 use super::step::Simulation;
-use crate::contact::geometry::{sphere_sphere, sphere_wall, BodyState};
+use crate::boundary::PeriodicBox;
+use crate::contact::geometry::{sphere_sphere_at, sphere_wall, BodyState};
 use crate::contact::{ContactContext, Law, PairProperties, StepContext};
-use crate::integrate::{all_finite, KickReport};
+use crate::integrate::KickReport;
 use crate::observe::PairResult;
 use crate::Vec3;
 use rayon::prelude::*;
@@ -46,6 +47,38 @@ fn prefetch<T>(x: &T) {
 
 /// Pairs per block of the pair pass.
 const PAIR_BLOCK: usize = 512;
+
+/// The fewest blocks of the pair pass, and chunks of the particle pass, that a thread is handed
+/// at once: a pass over less runs on the calling thread alone. Waking the other worker costs
+/// 10–30 µs (README, Performance), more than a small pass takes: in `cooling/haff-3d` (2000
+/// spheres, few contacts) the particle pass took 45 µs a step split into its 8 chunks.
+const PAIR_BLOCKS_PER_JOB: usize = 8;
+const PARTICLE_CHUNKS_PER_JOB: usize = 16;
+
+/// The separation of a pair's second body from its first: x_b − x_a in an open scene, through
+/// the nearest image in a periodic box, (x_b − x_a) − L·round((x_b − x_a)/L). Both are exactly
+/// antisymmetric, so a pair seen from its other body (after particles are reordered) computes
+/// the mirrored contact bit for bit. The open case is zero-sized and adds nothing to the loop.
+trait Images: Sync {
+    fn separation(&self, xa: &Vec3, xb: &Vec3) -> Vec3;
+}
+
+/// No periodic axis.
+struct Open;
+
+impl Images for Open {
+    #[inline(always)]
+    fn separation(&self, xa: &Vec3, xb: &Vec3) -> Vec3 {
+        xb - xa
+    }
+}
+
+impl Images for PeriodicBox {
+    #[inline(always)]
+    fn separation(&self, xa: &Vec3, xb: &Vec3) -> Vec3 {
+        PeriodicBox::separation(self, xa, xb)
+    }
+}
 
 /// What one chunk of the particle pass found besides the particles' forces. Aligned to two
 /// cache lines, so that the threads writing neighbouring chunks share none.
@@ -84,7 +117,10 @@ impl<L: Law> Simulation<'_, L> {
             temperature: &temperature,
         };
         let t0 = Instant::now();
-        let (pair_fraction, pair_contacts) = self.pair_pass(&step);
+        let (pair_fraction, pair_contacts) = match self.scene.periodic {
+            Some(b) => self.pair_pass(&step, &b),
+            None => self.pair_pass(&step, &Open),
+        };
         let t1 = Instant::now();
         self.particle_pass(&step, half_kick);
         let t2 = Instant::now();
@@ -117,7 +153,7 @@ impl<L: Law> Simulation<'_, L> {
     /// The pair forces; returns the largest δ/min(r) and the number of interacting pairs.
     /// Pairs go in fixed blocks, each a plain loop; the blocks' maxima and counts are
     /// order-independent.
-    fn pair_pass(&mut self, step: &StepContext<'_>) -> (f64, usize) {
+    fn pair_pass(&mut self, step: &StepContext<'_>, images: &impl Images) -> (f64, usize) {
         let law = &self.law;
         let range = law.range();
         let s = &self.state;
@@ -129,15 +165,17 @@ impl<L: Law> Simulation<'_, L> {
             .zip(self.pair_history.par_chunks_mut(PAIR_BLOCK))
             .zip(self.pair_active.par_chunks_mut(PAIR_BLOCK))
             .enumerate()
+            .with_min_len(PAIR_BLOCKS_PER_JOB)
             .map(|(block, ((res, hist), active))| {
                 let base = block * PAIR_BLOCK;
                 let (mut fraction, mut contacts, mut nan) = (0.0f64, 0, false);
                 for k in 0..res.len() {
                     let [a, b] = pairs[base + k];
                     let (a, b) = (a as usize, b as usize);
+                    let d = images.separation(&x[a], &x[b]);
                     let body_a = BodyState::new(&x[a], &v[a], &w[a], r[a]);
                     let body_b = BodyState::new(&x[b], &v[b], &w[b], r[b]);
-                    match sphere_sphere(body_a, body_b, range) {
+                    match sphere_sphere_at(d, body_a, body_b, range) {
                         Some(kin) => {
                             let context = ContactContext {
                                 step,
@@ -210,12 +248,16 @@ impl<L: Law> Simulation<'_, L> {
             .zip(self.wall_active.par_chunks_mut(wall_rows))
             .zip(self.chunks.par_iter_mut())
             .enumerate()
+            .with_min_len(PARTICLE_CHUNKS_PER_JOB)
             .for_each(
                 |(c, (((((((fs, ts), vs), ws), wress), whists), wacts), sums))| {
                     sums.walls.clear();
                     // Locals, written into the chunk's sums once at its end.
                     let (mut contacts, mut max_fraction) = (0, 0.0f64);
-                    let (mut finite, mut momentum) = (true, Vec3::zeros());
+                    // Σ(x + v + ω) over the chunk is finite unless some component is not (or the
+                    // numbers are near f64::MAX, unstable anyway): one add per particle on the
+                    // critical path instead of a nine-term sum and a test.
+                    let (mut finite_sum, mut momentum) = (Vec3::zeros(), Vec3::zeros());
                     for j in 0..fs.len() {
                         let i = c * PARTICLE_CHUNK + j;
                         let wres = &mut wress[j * stride..(j + 1) * stride];
@@ -285,13 +327,13 @@ impl<L: Law> Simulation<'_, L> {
                         if half_kick {
                             vs[j] += (h / m[i]) * fs[j];
                             ws[j] += (h / inertia[i]) * ts[j];
-                            finite &= all_finite(&x[i], &vs[j], &ws[j]);
+                            finite_sum += x[i] + vs[j] + ws[j];
                             momentum += m[i] * vs[j];
                         }
                     }
                     sums.contacts = contacts;
                     sums.max_fraction = max_fraction;
-                    sums.finite = finite;
+                    sums.finite = finite_sum.iter().all(|c| c.is_finite());
                     sums.momentum = momentum;
                 },
             );

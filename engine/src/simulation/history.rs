@@ -28,9 +28,12 @@ impl<L: Law> Simulation<'_, L> {
         } else {
             Vec::new()
         };
+        self.wrap_positions();
         if self.scene.spatial_sort.applies(self.state.len()) {
             let s = &self.state;
-            let order = self.neighbors.spatial_order(&s.position, &s.radius);
+            let order =
+                self.neighbors
+                    .spatial_order(&s.position, &s.radius, self.scene.periodic.as_ref());
             self.permute_particles(&order);
         }
         self.rebuild_with(&carried);
@@ -41,8 +44,20 @@ impl<L: Law> Simulation<'_, L> {
     /// the wall forces are summed in id order (`forces`).
     pub fn reorder(&mut self, order: &[usize]) {
         let carried = self.carry_out();
+        self.wrap_positions();
         self.permute_particles(order);
         self.rebuild_with(&carried);
+    }
+
+    /// Brings every position into the periodic box, counting the crossings (a list rebuild is
+    /// the only time positions jump: between rebuilds the list's displacements stay honest).
+    fn wrap_positions(&mut self) {
+        let Some(b) = &self.scene.periodic else {
+            return;
+        };
+        for (x, image) in self.state.position.iter_mut().zip(&mut self.image) {
+            b.wrap(x, image);
+        }
     }
 
     /// Moves every per-particle array to the new order.
@@ -57,6 +72,9 @@ impl<L: Law> Simulation<'_, L> {
         permute(&mut self.wall_history, &rows);
         permute(&mut self.wall_results, &rows);
         permute(&mut self.wall_active, &rows);
+        if !self.image.is_empty() {
+            permute(&mut self.image, order);
+        }
         for (k, &id) in self.state.id.iter().enumerate() {
             self.index_of[id as usize] = k as u32;
         }
@@ -87,7 +105,8 @@ impl<L: Law> Simulation<'_, L> {
         std::mem::swap(&mut self.pair_history, &mut self.old_history);
         std::mem::swap(&mut self.pair_results, &mut self.old_results);
         let s = &self.state;
-        self.neighbors.build(&s.position, &s.radius, &s.id);
+        self.neighbors
+            .build(&s.position, &s.radius, &s.id, self.scene.periodic.as_ref());
         let n_pairs = self.neighbors.pairs.len();
         self.pair_history.clear();
         self.pair_history.resize(n_pairs, L::History::default());

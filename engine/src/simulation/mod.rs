@@ -23,6 +23,7 @@ pub mod step;
 
 pub use step::Simulation;
 
+use crate::boundary::PeriodicBox;
 use crate::contact::real::Precision;
 use crate::contact::{with_law, Law, LawSpec, LawVisitor};
 use crate::dimension::Dimension;
@@ -64,6 +65,8 @@ pub struct Scene {
     pub precision: Precision,
     /// Whether the particles are sorted in space at each neighbour-list rebuild.
     pub spatial_sort: SpatialSort,
+    /// The box that repeats along its periodic axes; `None` for an open scene.
+    pub periodic: Option<PeriodicBox>,
 }
 
 /// Sorting the particles in space at each neighbour-list rebuild, so that neighbours are near in
@@ -113,6 +116,7 @@ impl Scene {
             integrator: IntegratorKind::default(),
             precision: Precision::default(),
             spatial_sort: SpatialSort::default(),
+            periodic: None,
         }
     }
 
@@ -162,6 +166,15 @@ impl Scene {
                     "wall stage {k}: starts at step {}, not after the stage before it",
                     stage.start_step
                 )));
+            }
+        }
+        if let Some(b) = &self.periodic {
+            if self.dimension == Dimension::Two && b.periodic[1] {
+                return Err(RunError::InvalidScene(
+                    "periodic box along y in 2D: discs move in the x–z plane; make x or z \
+                     periodic"
+                        .into(),
+                ));
             }
         }
         let n = self.particles.len();

@@ -56,6 +56,9 @@ pub struct Simulation<'a, L: Law> {
     pub(super) wall_stride: usize,
     /// The current index of the particle with each id.
     pub(super) index_of: Vec<u32>,
+    /// In a periodic box, the box lengths each particle has crossed along each axis (empty
+    /// otherwise): its unwrapped position is x + image·L.
+    pub(super) image: Vec<[i32; 3]>,
     pub(super) step: u64,
     pub(super) energy0: f64,
     pub(super) energy_budget: f64,
@@ -84,6 +87,10 @@ impl<'a, L: Law> Simulation<'a, L> {
         controls.resize(walls.len(), WallControl::Fixed);
         let drive = WallDrive::staged(&walls, &controls, &scene.wall_stages);
         let range = law.range();
+        if let Some(b) = &scene.periodic {
+            b.check_reach(2.0 * r_max + range + skin)
+                .map_err(RunError::InvalidScene)?;
+        }
         Ok(Simulation {
             scene,
             law,
@@ -109,6 +116,11 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_active: vec![false; n * wall_stride],
             wall_stride,
             index_of: (0..n as u32).collect(),
+            image: if scene.periodic.is_some() {
+                vec![[0; 3]; n]
+            } else {
+                Vec::new()
+            },
             step: 0,
             energy0: 0.0,
             energy_budget: 0.0,
@@ -287,6 +299,8 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_active: &self.wall_active,
             wall_stride: self.wall_stride,
             index_of: &self.index_of,
+            periodic: self.scene.periodic.as_ref(),
+            image: &self.image,
             momentum: self.momentum,
             wall_force: self.wall_force,
             contacts: self.contacts,

@@ -8,7 +8,8 @@
 use engine::simulation::Scene;
 use std::fmt::Write;
 
-/// The simulation box: the particles' extent, the wall points, and a margin of ten radii.
+/// The simulation box: the particles' extent, the wall points, and a margin of ten radii; the
+/// periodic box itself along its periodic axes.
 pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
     let s = &scene.particles;
     let r_max = s.radius.iter().copied().fold(0.0, f64::max);
@@ -24,7 +25,22 @@ pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
         }
     }
     let m = margin_radii * r_max;
-    b.map(|(lo, hi)| (lo - m, hi + m))
+    let mut b = b.map(|(lo, hi)| (lo - m, hi + m));
+    if let Some(p) = &scene.periodic {
+        for k in (0..3).filter(|&k| p.periodic[k]) {
+            b[k] = (p.lo[k], p.hi[k]);
+        }
+    }
+    b
+}
+
+/// The deck's `boundary` line: `p` along the periodic axes, `f` along the others.
+pub fn boundary_line(scene: &Scene) -> String {
+    let flag = |k: usize| match &scene.periodic {
+        Some(p) if p.periodic[k] => "p",
+        _ => "f",
+    };
+    format!("boundary        {} {} {}\n", flag(0), flag(1), flag(2))
 }
 
 /// The number of atom types: one per material and one per wall.

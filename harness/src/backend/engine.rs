@@ -6,11 +6,13 @@ use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::measure::collision::{self, TwoBodies};
+use crate::measure::cooling;
 use crate::measure::motion;
 use crate::measure::staged;
 use crate::outcome::{BulkSummary, Failure, Phases, Summary};
 use crate::series::{Series, SeriesWriter};
 use engine::contact::NormalModel;
+use engine::dimension::Dimension;
 use engine::observe::{Body, Observer, StepView};
 use engine::simulation::{self, RunError};
 use engine::Vec3;
@@ -64,6 +66,10 @@ struct Recorder {
     last_external: Vec3,
     biaxial: Option<BiaxialRecorder>,
     vtk: Option<crate::vtk::VtkWriter>,
+    /// A cooling gas: Σ m|v| at the start, and the largest |P − P₀| since.
+    gas_momentum_scale: f64,
+    gas_momentum_drift: f64,
+    dimension: Dimension,
 }
 
 impl Recorder {
@@ -101,6 +107,28 @@ impl Recorder {
         row
     }
 
+    /// t, T = Σm|v − v_cm|²/(D·M), T_rot = ΣI|ω|²/(D_rot·M), the two kinetic energies and
+    /// the contacts.
+    fn cooling_row(view: &StepView<'_>, dimension: Dimension) -> Vec<f64> {
+        let s = view.state;
+        let mass: f64 = s.mass.iter().sum();
+        let (dim, dim_rot) = match dimension {
+            Dimension::Two => (2.0, 1.0),
+            Dimension::Three => (3.0, 3.0),
+        };
+        let (translational, rotational) = (s.translational_energy(), s.rotational_energy());
+        let v_cm = view.momentum / mass;
+        let peculiar = translational - 0.5 * mass * v_cm.norm_squared();
+        vec![
+            view.time,
+            2.0 * peculiar / (dim * mass),
+            2.0 * rotational / (dim_rot * mass),
+            translational,
+            rotational,
+            view.contacts as f64,
+        ]
+    }
+
     fn bulk_row(view: &StepView<'_>) -> Vec<f64> {
         let s = view.state;
         let max_overlap = view.contacts().map(|c| c.overlap).fold(0.0f64, f64::max);
@@ -127,6 +155,20 @@ impl Recorder {
 
 impl Observer for Recorder {
     fn observe(&mut self, view: &StepView<'_>) {
+        if self.kind == CaseKind::Cooling {
+            if view.step == 0 {
+                self.momentum0 = view.momentum;
+                let s = view.state;
+                self.gas_momentum_scale = s
+                    .mass
+                    .iter()
+                    .zip(&s.velocity)
+                    .map(|(m, v)| m * v.norm())
+                    .sum();
+            }
+            let drift = (view.momentum - self.momentum0).norm();
+            self.gas_momentum_drift = self.gas_momentum_drift.max(drift);
+        }
         if self.kind == CaseKind::Bulk {
             if view.step == 0 {
                 self.total_mass = view.state.mass.iter().sum();
@@ -159,6 +201,7 @@ impl Observer for Recorder {
             let row = match (&self.biaxial, self.kind) {
                 (Some(b), _) => b.row(view),
                 (None, CaseKind::Bulk) => Self::bulk_row(view),
+                (None, CaseKind::Cooling) => Self::cooling_row(view, self.dimension),
                 _ => Self::two_body_row(view),
             };
             self.push(row);
@@ -229,6 +272,11 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     }
     let columns = match kind {
         CaseKind::Bulk => BULK_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        CaseKind::Cooling => cooling::COLUMNS
+            .iter()
+            .chain(&["contacts"])
+            .map(|s| s.to_string())
+            .collect(),
         CaseKind::Biaxial => biaxial::COLUMNS
             .iter()
             .chain(&biaxial::ENGINE_COLUMNS)
@@ -294,6 +342,9 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             let frames = case.file.output.vtk_frames.unwrap_or(20).max(1);
             crate::vtk::VtkWriter::new(&dir.join("vtk"), (scene.steps / frames).max(1))
         }),
+        gas_momentum_scale: 0.0,
+        gas_momentum_drift: 0.0,
+        dimension: scene.dimension,
     };
     let heap0 = crate::alloc::reset_peak();
     let cpu0 = crate::cpu::process_seconds();
@@ -355,7 +406,13 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         peak_memory_bytes,
     };
     match summarize(case, built, "engine", &recorder.series, timing, bulk) {
-        Ok(summary) => {
+        Ok(mut summary) => {
+            if kind == CaseKind::Cooling {
+                summary.measured.insert(
+                    "momentum_balance".into(),
+                    recorder.gas_momentum_drift / recorder.gas_momentum_scale.max(1e-300),
+                );
+            }
             write_summary(&dir, &summary)?;
             Ok(RunStatus::Finished(Box::new(summary)))
         }
@@ -442,6 +499,9 @@ pub fn summarize(
         }
         CaseKind::Staged => {
             measured = staged::measure(series, scene, &built.stages)?;
+        }
+        CaseKind::Cooling => {
+            measured = cooling::measure(series, case.file.cooling.fit_until)?;
         }
         CaseKind::Loop => {
             let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));

@@ -454,6 +454,17 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             let _ = writeln!(d, "thermo          {every}");
             d.push_str("thermo_modify   norm no\n");
         }
+        CaseKind::Cooling => {
+            // The energies and the centre-of-mass velocity, from which the harness takes the
+            // temperatures (not from the codes' own `temp`, which is in kelvin).
+            d.push_str("compute         tke all ke\ncompute         rke all erotate/sphere\n");
+            for axis in ["x", "y", "z"] {
+                let _ = writeln!(d, "variable        vcm{axis} equal vcm(all,{axis})");
+            }
+            d.push_str("thermo_style    custom step atoms c_tke c_rke v_vcmx v_vcmy v_vcmz\n");
+            let _ = writeln!(d, "thermo          {}", case.series_every(scene.steps));
+            d.push_str("thermo_modify   norm no format float %.15g\n");
+        }
         _ => {
             d += &dump_lines(case.series_every(scene.steps), liggghts);
             d.push_str("thermo          1000\n");
@@ -461,6 +472,26 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     }
     let _ = writeln!(d, "run             {}", scene.steps);
     d
+}
+
+/// A cooling case's series from the thermo table (`step atoms c_tke c_rke v_vcmx v_vcmy
+/// v_vcmz`): T = 2(E − ½M|v_cm|²)/(3M), T_rot = 2E_rot/(3M) (the codes run 3D only).
+pub fn cooling_series(log: &Path, scene: &Scene) -> Result<Series, String> {
+    let rows = thermo_rows(log, 7)?;
+    let mass: f64 = scene.particles.mass.iter().sum();
+    let mut series = Series::new(&crate::measure::cooling::COLUMNS);
+    for v in rows {
+        let v_cm = Vec3::new(v[4], v[5], v[6]);
+        let peculiar = v[2] - 0.5 * mass * v_cm.norm_squared();
+        series.rows.push(vec![
+            v[0] * scene.dt,
+            2.0 * peculiar / (3.0 * mass),
+            2.0 * v[3] / (3.0 * mass),
+            v[2],
+            v[3],
+        ]);
+    }
+    Ok(series)
 }
 
 /// Writes the data file and the deck into `dir`.
@@ -483,6 +514,7 @@ pub fn command(binary: &str) -> std::process::Command {
 pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
     match case.file.case.kind {
         CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),
+        CaseKind::Cooling => cooling_series(&dir.join("log.txt"), &built.scene),
         CaseKind::Loop => loop_series(&dump::read(&dir.join("dump.txt"))?, case, &built.scene),
         _ => {
             let frames = dump::read(&dir.join("dump.txt"))?;
@@ -493,8 +525,17 @@ pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, Strin
 
 /// The thermo table (`step atoms c_tke c_rke`) of a log as a bulk series.
 pub fn thermo_series(log: &Path, dt: f64) -> Result<Series, String> {
-    let text = std::fs::read_to_string(log).map_err(|e| format!("{}: {e}", log.display()))?;
     let mut series = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
+    for v in thermo_rows(log, 4)? {
+        series.rows.push(vec![v[0] * dt, v[2], v[3]]);
+    }
+    Ok(series)
+}
+
+/// The rows of a log's thermo tables with at least `columns` numbers each.
+fn thermo_rows(log: &Path, columns: usize) -> Result<Vec<Vec<f64>>, String> {
+    let text = std::fs::read_to_string(log).map_err(|e| format!("{}: {e}", log.display()))?;
+    let mut rows = Vec::new();
     let mut in_table = false;
     for line in text.lines() {
         let words: Vec<&str> = line.split_whitespace().collect();
@@ -508,15 +549,15 @@ pub fn thermo_series(log: &Path, dt: f64) -> Result<Series, String> {
                 .map(|w| w.parse::<f64>())
                 .collect::<Result<Vec<_>, _>>()
             {
-                Ok(v) if v.len() >= 4 => series.rows.push(vec![v[0] * dt, v[2], v[3]]),
+                Ok(v) if v.len() >= columns => rows.push(v),
                 _ => in_table = false,
             }
         }
     }
-    if series.rows.is_empty() {
+    if rows.is_empty() {
         return Err(format!("{}: no thermo table", log.display()));
     }
-    Ok(series)
+    Ok(rows)
 }
 
 /// The main-loop seconds from a log.

@@ -209,9 +209,19 @@ pub fn script(case: &Case, scene: &Scene) -> String {
             material(scene, k, density)
         );
     }
+    // YADE's periodic cell starts at the origin: positions go in shifted by the box's lo.
+    let offset = periodic_offset(scene);
+    if let Some(p) = &scene.periodic {
+        let l = p.hi - p.lo;
+        let _ = writeln!(
+            py,
+            "O.periodic = True\nO.cell.setBox({:?}, {:?}, {:?})",
+            l.x, l.y, l.z
+        );
+    }
     py.push_str("bodies = []\nfor (x, y, z, r, m, vx, vy, vz, wx, wy, wz) in [\n");
     for i in 0..s.len() {
-        let (x, v, w) = (s.position[i], s.velocity[i], s.angular_velocity[i]);
+        let (x, v, w) = (s.position[i] - offset, s.velocity[i], s.angular_velocity[i]);
         let _ = writeln!(
             py,
             "  ({:?}, {:?}, {:?}, {:?}, m{}, {:?}, {:?}, {:?}, {:?}, {:?}, {:?}),",
@@ -279,16 +289,18 @@ pub fn script(case: &Case, scene: &Scene) -> String {
     let g = scene.gravity;
     let (every, record) = match case.file.case.kind {
         CaseKind::Bulk => ((scene.steps / 20).max(1), "bulk"),
+        CaseKind::Cooling => (case.series_every(scene.steps), "cooling"),
         _ => (case.series_every(scene.steps), "bodies"),
     };
     let _ = write!(
         py,
         "rows = []\n\
          def record():\n    \
-             if '{record}' == 'bulk':\n        \
+             if '{record}' in ('bulk', 'cooling'):\n        \
                  ke = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in bodies)\n        \
                  rke = sum(0.5 * O.bodies[i].state.inertia[0] * O.bodies[i].state.angVel.squaredNorm() for i in bodies)\n        \
-                 rows.append([O.iter, ke, rke])\n        \
+                 p = sum((O.bodies[i].state.mass * O.bodies[i].state.vel for i in bodies), Vector3.Zero)\n        \
+                 rows.append([O.iter, ke, rke, p[0], p[1], p[2]])\n        \
                  return\n    \
              for i in bodies:\n        \
                  b = O.bodies[i]; f = O.forces.f(i); p = b.state.pos; v = b.state.vel; w = b.state.angVel\n        \
@@ -318,6 +330,12 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         },
     );
     py
+}
+
+/// The shift of positions into YADE's periodic cell, which starts at the origin: the box's lo
+/// (zero for an open scene).
+fn periodic_offset(scene: &Scene) -> Vec3 {
+    scene.periodic.map_or(Vec3::zeros(), |p| p.lo)
 }
 
 /// What a YADE script writes: its rows and the seconds of its main loop.
@@ -359,6 +377,9 @@ pub fn supports_friction(built: &BuiltCase) -> Result<(), String> {
     let law = &scene.law;
     if scene.dimension == engine::dimension::Dimension::Two {
         return Err("YADE has no discs: 2D cases are engine-only".into());
+    }
+    if scene.periodic.is_some_and(|p| p.periodic != [true; 3]) {
+        return Err("YADE's periodic cell repeats along x, y and z at once".into());
     }
     if law.rolling.is_some() || law.torsion.is_some() {
         cohfrict_maps(scene)?;
@@ -466,6 +487,26 @@ impl CaseWriter for Script {
     fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
         let rows = read_rows(dir)?;
         let dt = built.scene.dt;
+        if rows.kind == "cooling" {
+            let mass: f64 = built.scene.particles.mass.iter().sum();
+            let mut s = Series::new(&crate::measure::cooling::COLUMNS);
+            s.rows = rows
+                .rows
+                .iter()
+                .map(|r| {
+                    let p = Vec3::new(r[3], r[4], r[5]);
+                    let peculiar = r[1] - 0.5 * p.norm_squared() / mass;
+                    vec![
+                        r[0] * dt,
+                        2.0 * peculiar / (3.0 * mass),
+                        2.0 * r[2] / (3.0 * mass),
+                        r[1],
+                        r[2],
+                    ]
+                })
+                .collect();
+            return Ok(s);
+        }
         if rows.kind == "bulk" {
             let mut s = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
             s.rows = rows
@@ -482,7 +523,7 @@ impl CaseWriter for Script {
                 .iter()
                 .map(|r| Atom {
                     id: r[1] as usize,
-                    x: Vec3::new(r[2], r[3], r[4]),
+                    x: Vec3::new(r[2], r[3], r[4]) + periodic_offset(&built.scene),
                     v: Vec3::new(r[5], r[6], r[7]),
                     f: Vec3::new(r[8], r[9], r[10]),
                     w: Vec3::new(r[11], r[12], r[13]),
@@ -516,7 +557,7 @@ impl ExternalCode for Yade {
 
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
-            CaseKind::Collision | CaseKind::Bulk => Ok(&Script),
+            CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Script),
             CaseKind::Biaxial => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
             CaseKind::Motion => Ok(&Script),

@@ -4,8 +4,10 @@
 //! - [`load`]: reading a file, with errors that name the file, the field and what was expected.
 //! - [`build`]: validation and the translation into an engine [`engine::simulation::Scene`].
 //! - [`lattice`]: the seeded particle generator for bulk scenes.
+//! - [`gas`]: the seeded random gas of a periodic box.
 
 pub mod build;
+pub mod gas;
 pub mod lattice;
 pub mod load;
 pub mod packing;

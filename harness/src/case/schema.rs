@@ -5,6 +5,7 @@
 //! [time]            dt [s], duration [s], integrator, precision = "f64" | "f32", unstable_dt
 //! [scene]           dimension = 3 | 2 (discs in the x–z plane), gravity [m/s²], skin [m],
 //!                   max_overlap_fraction, initial_overlap_tolerance
+//!   [scene.periodic]  x, y, z = [lo, hi] [m]: the axes along which the box repeats
 //! [[material]]      name, density [kg/m³], youngs_modulus [Pa], poisson_ratio
 //! [contact]         the engine's `LawSpec`: each table is the parameter struct of its part
 //!   [contact.normal]     model = "linear" | "hertz" | "luding", and that law's parameters
@@ -16,6 +17,9 @@
 //!                   "torsion_resistance" (kind = "motion")
 //! [[particle]]      material, radius [m], position [m], velocity [m/s], angular_velocity [rad/s]
 //! [[lattice]]       material, radius, origin, spacing, count, velocity_jitter, seed
+//! [gas]             material, radius, count, temperature [m²/s²], spin_temperature, seed: a
+//!                   random gas filling the periodic box (kind = "cooling")
+//! [cooling]         fit_until: the T/T₀ down to which Haff's law is fitted
 //! [[wall]]          name, point [m] (or from the packing), normal, material (optional; rigid
 //!                   without), control = { mode = "fixed" | "strain" | "stress", ... }
 //! [packing]         file (a packing written by `dembench prepare`), material (kind = "biaxial")
@@ -49,6 +53,11 @@ pub struct CaseFile {
     pub particles: Vec<ParticleSpec>,
     #[serde(rename = "lattice", default)]
     pub lattices: Vec<LatticeSpec>,
+    /// `[gas]`: a random gas filling the periodic box.
+    pub gas: Option<GasSpec>,
+    /// `[cooling]`: how a cooling case is measured.
+    #[serde(default)]
+    pub cooling: CoolingSpec,
     #[serde(rename = "wall", default)]
     pub walls: Vec<WallSpec>,
     #[serde(default)]
@@ -104,6 +113,9 @@ pub enum CaseKind {
     /// A box of particles taken through `[[stage]]`s (pressure, sintering, relaxation,
     /// compression, tension, healing); measures each stage's end state and response.
     Staged,
+    /// A granular gas cooling freely in a periodic box; measures its temperature's decay
+    /// against Haff's law.
+    Cooling,
 }
 
 impl CaseKind {
@@ -115,6 +127,7 @@ impl CaseKind {
             CaseKind::Motion => "motion",
             CaseKind::Biaxial => "biaxial",
             CaseKind::Staged => "staged",
+            CaseKind::Cooling => "cooling",
         }
     }
 }
@@ -322,6 +335,24 @@ pub struct SceneSpec {
     pub max_steps: u64,
     #[serde(default = "default_max_rows")]
     pub max_rows: u64,
+    /// `[scene.periodic]`: the box repeats along the axes given.
+    pub periodic: Option<PeriodicSpec>,
+}
+
+/// `[scene.periodic]`: [lo, hi] [m] of each axis along which the box repeats.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicSpec {
+    pub x: Option<[f64; 2]>,
+    pub y: Option<[f64; 2]>,
+    pub z: Option<[f64; 2]>,
+}
+
+impl PeriodicSpec {
+    /// The [lo, hi] of each axis, `None` where the axis is not periodic.
+    pub fn axes(&self) -> [Option<[f64; 2]>; 3] {
+        [self.x, self.y, self.z]
+    }
 }
 
 fn default_max_particles() -> u64 {
@@ -380,6 +411,7 @@ impl Default for SceneSpec {
             max_particles: default_max_particles(),
             max_steps: default_max_steps(),
             max_rows: default_max_rows(),
+            periodic: None,
         }
     }
 }
@@ -437,6 +469,47 @@ pub struct LatticeSpec {
 
 fn default_seed() -> u64 {
     12345
+}
+
+/// `[gas]`: equal spheres (or discs) placed at random without overlap in the periodic box
+/// (random sequential addition), with Maxwellian velocities of zero mean scaled to the
+/// temperature exactly.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GasSpec {
+    pub material: String,
+    /// r [m].
+    pub radius: f64,
+    pub count: usize,
+    /// T₀ = ⟨c²⟩/D [m²/s²]: the granular temperature per translational degree of freedom,
+    /// mass-free (c = v − ⟨v⟩).
+    pub temperature: f64,
+    /// T_rot,0 = I⟨ω²⟩/(D_rot·m) [m²/s²] (D_rot = 3 in 3D, 1 in 2D); 0 when absent.
+    #[serde(default)]
+    pub spin_temperature: f64,
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+}
+
+/// `[cooling]`
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CoolingSpec {
+    /// Haff's law is fitted while T/T₀ is at least this (default 0.1).
+    #[serde(default = "default_fit_until")]
+    pub fit_until: f64,
+}
+
+fn default_fit_until() -> f64 {
+    0.1
+}
+
+impl Default for CoolingSpec {
+    fn default() -> Self {
+        CoolingSpec {
+            fit_until: default_fit_until(),
+        }
+    }
 }
 
 /// `[[wall]]`

@@ -44,6 +44,11 @@ enum Command {
         /// ParaView.
         #[arg(long)]
         vtk: bool,
+        /// Move the scene's particle N by 1e-12 m along x before running, in every code: the
+        /// chaos probe. The spread of a bulk case's results over a few nudged reruns is its
+        /// own noise floor, from which its cross-code tolerances are set.
+        #[arg(long, value_name = "N")]
+        nudge: Option<usize>,
     },
     /// Make the packing a biaxial case starts from: a seeded loose packing compressed
     /// isotropically to the case's [preparation] pressure, written to its [packing] file.
@@ -149,7 +154,8 @@ pub fn main() -> ExitCode {
             out,
             codes,
             vtk,
-        } => run::run(&case, &out, codes, vtk),
+            nudge,
+        } => run::run(&case, &out, codes, vtk, nudge),
         Command::Prepare { case, out } => prepare::run(&case, out.as_deref()),
         Command::Check { cases } => check::run(&cases),
         Command::Verify {

@@ -7,7 +7,16 @@ use harness::runner;
 use std::path::Path;
 use std::process::ExitCode;
 
-pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, vtk: bool) -> ExitCode {
+/// How far `--nudge` moves a particle [m].
+const NUDGE: f64 = 1.0e-12;
+
+pub fn run(
+    path: &Path,
+    out: &Path,
+    codes: Option<Vec<String>>,
+    vtk: bool,
+    nudge: Option<usize>,
+) -> ExitCode {
     let codes = select_codes(codes);
     let case = match case::load(path) {
         Ok(c) => c,
@@ -18,6 +27,21 @@ pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, vtk: bool) -> Ex
         Err(e) => return bad_input(e),
     };
     built.vtk = vtk;
+    if let Some(k) = nudge {
+        let n = built.scene.particles.len();
+        let Some(x) = built.scene.particles.position.get_mut(k) else {
+            eprintln!(
+                "error: --nudge {k}: the case has particles 0 to {}, expected one of them",
+                n.saturating_sub(1)
+            );
+            return ExitCode::from(2);
+        };
+        x.x += NUDGE;
+        eprintln!(
+            "nudged particle {k} ({}) by {NUDGE:e} m along x",
+            built.origins[k]
+        );
+    }
     if let Some(a) = built.advice {
         if built.scene.dt > a.recommended {
             eprintln!(

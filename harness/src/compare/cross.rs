@@ -16,6 +16,11 @@
 //!   ε_v(ε_a) on the engine's axial strains (`deviatoric_curve_*`, `volumetric_curve_*`): many-body
 //!   trajectories diverge between codes, so the macroscopic response is what can agree.
 //!
+//! - Cooling cases: only the quantities and curves with a tolerance in `[compare]` (set from the
+//!   gas's own chaos), and the temperature curves as relative differences point by point,
+//!   |T_code/T_engine − 1| (`temperature_curve_*`, `rotational_curve_*`): the temperature falls
+//!   by decades, so a difference relative to T₀ would see the start only.
+//!
 //! Tolerances come from the case's `[compare]` table: a quantity under `[compare.<code>]`, else
 //! that table's `tolerance`, else the quantity at the top level, else the top-level
 //! `tolerance`, else a default by normal law.
@@ -147,6 +152,30 @@ pub fn largest_length(series: &Series, prefix: &str) -> f64 {
     })
 }
 
+/// Max and RMS of |other/engine − 1| of `column` on the engine's times (where the engine's
+/// value is not zero).
+pub fn relative_curve_difference(
+    engine: &Series,
+    other: &Series,
+    column: &str,
+) -> Option<(f64, f64)> {
+    let (te, ye) = (engine.column("t")?, engine.column(column)?);
+    let (to, yo) = (other.column("t")?, other.column(column)?);
+    let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
+    for (t, y) in te.iter().zip(&ye) {
+        if *y == 0.0 {
+            continue;
+        }
+        if let Some(v) = interpolate(&to, &yo, *t) {
+            let d = (v / y - 1.0).abs();
+            max = max.max(d);
+            sum += d * d;
+            n += 1;
+        }
+    }
+    (n > 0).then(|| (max, (sum / n as f64).sqrt()))
+}
+
 /// Max and RMS length of the difference of the vector columns `prefix`x, y, z of `other`
 /// against `engine` on the engine's times, relative to `scale`.
 pub fn vector_curve_difference(
@@ -191,20 +220,36 @@ pub fn checks(
     let mut out = Vec::new();
     let biaxial = case.file.case.kind == crate::case::CaseKind::Biaxial;
     let staged = case.file.case.kind == crate::case::CaseKind::Staged;
+    let cooling = case.file.case.kind == crate::case::CaseKind::Cooling;
     for (q, e) in engine {
         if biaxial && !BIAXIAL_COMPARED.contains(&q.as_str()) {
             continue;
         }
         // A staged case compares what its [compare] tables give a tolerance for (set from the
         // sample's measured divergence): its chaotic bulk has no default.
-        if staged && !has_tolerance(case, code, q) {
+        if (staged || cooling) && !has_tolerance(case, code, q) {
             continue;
         }
         let Some(m) = other(q) else { continue };
         out.push(Check::new(q, *e, m, tolerance(case, code, q), "engine"));
     }
     let motion = case.file.case.kind == crate::case::CaseKind::Motion;
-    if let (Some((e, o)), true) = (curves, motion) {
+    if let (Some((e, o)), true) = (curves, cooling) {
+        for (column, short) in [
+            ("temperature", "temperature"),
+            ("rotational_temperature", "rotational"),
+        ] {
+            if let Some((max, rms)) = relative_curve_difference(e, o, column) {
+                for (name, value) in [("max", max), ("rms", rms)] {
+                    let q = format!("{short}_curve_{name}");
+                    if has_tolerance(case, code, &q) {
+                        let tol = tolerance(case, code, &q);
+                        out.push(Check::new(&q, 0.0, value, tol, "engine curve"));
+                    }
+                }
+            }
+        }
+    } else if let (Some((e, o)), true) = (curves, motion) {
         let r = case.file.particles.first().map_or(1.0, |p| p.radius);
         let speed = largest_length(e, "v1").max(r * largest_length(e, "w1"));
         for (prefix, short, scale) in [("v1", "velocity", speed), ("w1", "spin", speed / r)] {

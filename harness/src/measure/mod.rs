@@ -2,5 +2,6 @@
 
 pub mod biaxial;
 pub mod collision;
+pub mod cooling;
 pub mod motion;
 pub mod staged;

@@ -12,12 +12,14 @@
 //! - [`loops`]: a loop case's law along its overlap path.
 //! - [`sintering`]: the sintering law's stiffness in time (closed form, RK4 on its ODE).
 //! - [`motion`]: a sphere sliding, rolling and spinning on a wall.
+//! - [`haff`]: Haff's law for a cooling gas, with the Enskog collision rate.
 //! - [`collision`]: the references of a collision case, chosen from its law.
 //!
 //! [`of_case`] gives the references of any case, by its kind.
 
 pub mod collision;
 pub mod gamma;
+pub mod haff;
 pub mod hertz;
 pub mod linear_dashpot;
 pub mod loops;
@@ -63,6 +65,7 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
             "the case's law evaluated independently along the same path (Luding's in clamp form)",
         )]),
         CaseKind::Motion => motion::references(&case.file),
+        CaseKind::Cooling => haff::references(&case.file),
         CaseKind::Biaxial => Ok(vec![
             reference(
                 "lateral_pressure",

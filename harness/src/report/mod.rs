@@ -11,6 +11,7 @@
 //!
 //! Every code keeps one colour throughout ([`plot::code_colour`]).
 
+pub mod cooling;
 pub mod html;
 pub mod input;
 pub mod junit;

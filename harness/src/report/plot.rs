@@ -43,6 +43,7 @@ pub fn code_colour(code: &str) -> RGBColor {
         "engine kinetic" | "engine axial" | "engine k̂2" => RGBColor(0, 0, 0),
         "engine elastic" | "engine lateral" | "engine kc" => RGBColor(255, 127, 14),
         "engine k1" => RGBColor(148, 103, 189),
+        super::cooling::HAFF => RGBColor(127, 127, 127),
         // Further curves of one code (a staged case's stages): a fixed colour per name.
         other => {
             const PALETTE: [RGBColor; 6] = [
@@ -289,6 +290,15 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
                 }),
             ));
         }
+        "cooling" => {
+            super::cooling::plots(case, &series, &mut plots);
+            out.figures.extend(super::cooling::log_figure(
+                case,
+                &series,
+                plots_dir,
+                &stem(&case.name),
+            )?);
+        }
         "staged" => {
             super::staged::plots(case, &series, &mut plots);
             out.figures
@@ -461,7 +471,11 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
     Ok(out)
 }
 
-/// Draws curves on log–log axes (for convergence and cost plots), with a marker at each point.
+/// The most points a log–log curve has for its points to be marked.
+const MARKED_POINTS: usize = 40;
+
+/// Draws curves on log–log axes (for convergence and cost plots), with a marker at each point
+/// of a curve of a few points.
 pub fn log_plot(
     path: &Path,
     title: &str,
@@ -512,9 +526,10 @@ pub fn log_plot(
         .draw()
         .map_err(|e| err(&e))?;
     // Codes in their fixed colours when every curve is one code; else a palette.
-    let by_code = curves
-        .iter()
-        .all(|c| crate::backend::all_code_names().contains(&c.code.as_str()));
+    let by_code = curves.iter().all(|c| {
+        crate::backend::all_code_names().contains(&c.code.as_str())
+            || c.code == super::cooling::HAFF
+    });
     for (k, c) in curves.iter().enumerate() {
         let colour = if by_code {
             code_colour(&c.code).to_rgba()
@@ -537,9 +552,13 @@ pub fn log_plot(
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });
-        chart
-            .draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))
-            .map_err(|e| err(&e))?;
+        // Markers where a curve is a few measured points (a convergence study), not on a
+        // sampled curve.
+        if points.len() <= MARKED_POINTS {
+            chart
+                .draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))
+                .map_err(|e| err(&e))?;
+        }
     }
     chart
         .configure_series_labels()

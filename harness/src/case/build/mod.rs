@@ -10,6 +10,7 @@
 //! - [`stages`]: the stages of a staged case, and the programs they make.
 
 mod particles;
+mod periodic;
 mod stages;
 mod walls;
 
@@ -45,6 +46,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         CaseKind::Loop => &["loop_force_error"],
         CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
         CaseKind::Staged => &["pressure_held", "wall_stress_balance"],
+        CaseKind::Cooling => &["cooling_time", "momentum_balance"],
         CaseKind::Motion => &[
             "slip_deceleration",
             "slip_duration",
@@ -288,16 +290,30 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
 
     let materials = Materials::check(case)?;
     check_law(case, dimension)?;
+    let domain = periodic::domain(case, dimension)?;
     let particles::Particles {
         state: particles,
         origins,
         packing,
-    } = particles::build(case, &materials, dimension)?;
+    } = particles::build(case, &materials, dimension, domain.as_ref())?;
+    if let Some(b) = &domain {
+        periodic::check(case, b, &particles, &origins)?;
+    }
+    if f.case.kind == CaseKind::Cooling {
+        periodic::gas_domain(case, domain.as_ref(), dimension)?;
+        if gravity != Vec3::zeros() {
+            return Err(CaseError::new(
+                path,
+                "scene.gravity",
+                "expected none in a cooling case: a homogeneous gas cools without gravity",
+            ));
+        }
+    }
     let (walls, elastic) = walls::build(case, &materials, packing.as_ref(), dimension)?;
     let mut wall_controls = walls::controls(case, &walls, dimension)?;
     let staged = stages::build(case, &walls, dimension)?;
     check_kind(case, &particles, &walls)?;
-    particles::check_initial_overlaps(case, &particles, &walls, &origins)?;
+    particles::check_initial_overlaps(case, &particles, &walls, &origins, domain.as_ref())?;
     if f.case.kind == CaseKind::Biaxial {
         walls::check_biaxial_box(case, &walls, &wall_controls, dimension)?;
     }
@@ -341,6 +357,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         integrator: f.time.integrator.into(),
         precision: f.time.precision.into(),
         spatial_sort: Default::default(),
+        periodic: domain,
     };
     let advice =
         timestep::advise(&scene).map_err(|e| CaseError::new(path, "contact", e.to_string()))?;
@@ -418,11 +435,13 @@ fn check_kind(
         CaseKind::Loop => bodies == (2, 0),
         CaseKind::Motion => bodies == (1, 1),
         CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => true,
+        CaseKind::Cooling => bodies.1 == 0,
     };
     if !bodies_ok {
         let expected = match f.case.kind {
             CaseKind::Collision => "two particles, or one particle and one wall",
             CaseKind::Loop => "two particles and no wall",
+            CaseKind::Cooling => "particles and no wall (a gas in a periodic box)",
             _ => "one particle and one wall",
         };
         return Err(CaseError::new(

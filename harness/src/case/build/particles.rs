@@ -5,6 +5,7 @@ use super::{finite3, positive, Materials};
 use crate::case::lattice;
 use crate::case::load::{Case, CaseError};
 use crate::case::packing::Packing;
+use engine::boundary::PeriodicBox;
 use engine::dimension::Dimension;
 use engine::neighbor::NeighborList;
 use engine::state::{ParticleInit, ParticleState};
@@ -24,6 +25,7 @@ pub(super) fn build(
     case: &Case,
     materials: &Materials<'_>,
     dimension: Dimension,
+    domain: Option<&PeriodicBox>,
 ) -> Result<Particles, CaseError> {
     let f = &case.file;
     let path = &case.path;
@@ -169,11 +171,47 @@ pub(super) fn build(
             origins.push(format!("lattice[{k}] sphere {n}"));
         }
     }
+    if let Some(g) = &f.gas {
+        super::periodic::check_gas(case)?;
+        let material = lookup("gas.material".into(), &g.material)?;
+        let domain = super::periodic::gas_domain(case, domain, dimension)?;
+        let total = (particles.len() as u64).saturating_add(g.count as u64);
+        if total > f.scene.max_particles {
+            return Err(CaseError::new(
+                path,
+                "gas.count",
+                format!(
+                    "expected at most {} particles in all (scene.max_particles), got {total}",
+                    f.scene.max_particles
+                ),
+            ));
+        }
+        let inertia_per_mass = match dimension {
+            Dimension::Two => 0.5 * g.radius * g.radius,
+            Dimension::Three => 0.4 * g.radius * g.radius,
+        };
+        let gas = crate::case::gas::generate(g, &domain, dimension, inertia_per_mass)
+            .map_err(|e| CaseError::new(path, "gas", e))?;
+        for (n, p) in gas.into_iter().enumerate() {
+            push(
+                &mut particles,
+                ParticleInit {
+                    position: p.position,
+                    velocity: p.velocity,
+                    angular_velocity: p.angular_velocity,
+                    radius: g.radius,
+                    density: f.materials[material].density,
+                    material,
+                },
+            );
+            origins.push(format!("gas particle {n}"));
+        }
+    }
     if particles.is_empty() {
         return Err(CaseError::new(
             path,
             "particle",
-            "expected at least one [[particle]] or [[lattice]]",
+            "expected at least one [[particle]], [[lattice]] or [gas]",
         ));
     }
 
@@ -207,14 +245,21 @@ pub(super) fn check_initial_overlaps(
     particles: &ParticleState,
     walls: &[PlaneWall],
     origins: &[String],
+    domain: Option<&PeriodicBox>,
 ) -> Result<(), CaseError> {
     let tol = case.file.scene.initial_overlap_tolerance;
     let mut list = NeighborList::new(0.0);
-    list.build(&particles.position, &particles.radius, &particles.id);
+    list.build(
+        &particles.position,
+        &particles.radius,
+        &particles.id,
+        domain,
+    );
     let (x, r) = (&particles.position, &particles.radius);
     for [a, b] in &list.pairs {
         let (a, b) = (*a as usize, *b as usize);
-        let overlap = r[a] + r[b] - (x[b] - x[a]).norm();
+        let d = domain.map_or(x[b] - x[a], |p| p.separation(&x[a], &x[b]));
+        let overlap = r[a] + r[b] - d.norm();
         let smaller = r[a].min(r[b]);
         if overlap > tol * smaller {
             return Err(CaseError::new(
