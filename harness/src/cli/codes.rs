@@ -7,12 +7,14 @@ use harness::case::{self, build, CaseKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const KINDS: [CaseKind; 5] = [
+const KINDS: [CaseKind; 7] = [
     CaseKind::Collision,
     CaseKind::Bulk,
     CaseKind::Loop,
     CaseKind::Motion,
     CaseKind::Biaxial,
+    CaseKind::Staged,
+    CaseKind::Cooling,
 ];
 
 pub fn run(cases: Option<PathBuf>) -> ExitCode {

@@ -30,6 +30,8 @@ pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
         // (applications.md §1.3); a gas of 1000 spheres adds its own noise.
         (CaseKind::Cooling, _, "cooling_time") => 3e-2,
         (CaseKind::Cooling, _, "momentum_balance") => 1e-12,
+        // A yes-or-no: 1 for a gas that leaves Haff's law, 0 for one that does not.
+        (CaseKind::Cooling, _, "leaves_haff") => 0.0,
         (CaseKind::Cooling, _, _) => 1e-2,
     }
 }

@@ -18,7 +18,8 @@
 //! - `fit_end_time` [s]: where the window ends;
 //! - `rotational_ratio`: ⟨T_rot/T⟩ over the second half of the window, where the gas spins;
 //! - `departure_time`: t/τ from which T stays more than 10 % above the fitted law to the end of
-//!   the run (clusters and vortices cool more slowly than a homogeneous gas), where it does.
+//!   the run (clusters and vortices cool more slowly than a homogeneous gas), where it does;
+//! - `leaves_haff`: 1 where it does, 0 where not.
 
 use crate::series::Series;
 use std::collections::BTreeMap;
@@ -92,11 +93,19 @@ pub fn measure(series: &Series, fit_until: f64) -> Result<BTreeMap<String, f64>,
     let last_on_law = (0..t.len())
         .rev()
         .find(|&k| !(temp[k] > (1.0 + DEPARTURE) * fitted(k)));
-    if let Some(k) = last_on_law {
-        if k + 1 < t.len() && k + 1 >= end {
-            out.insert("departure_time".into(), t[k + 1] / tau);
-        }
+    let departure = match last_on_law {
+        Some(k) if k + 1 < t.len() && k + 1 >= end => Some(t[k + 1] / tau),
+        Some(_) => None,
+        // Above the law from the first row past the window: it left at once.
+        None => Some(t[end.min(t.len() - 1)] / tau),
+    };
+    if let Some(d) = departure {
+        out.insert("departure_time".into(), d);
     }
+    out.insert(
+        "leaves_haff".into(),
+        if departure.is_some() { 1.0 } else { 0.0 },
+    );
     Ok(out)
 }
 
@@ -128,6 +137,7 @@ mod tests {
             m["fit_end_time"]
         );
         assert!(!m.contains_key("departure_time"));
+        assert_eq!(m["leaves_haff"], 0.0);
     }
 
     #[test]
@@ -140,6 +150,7 @@ mod tests {
             r[1] = held;
         }
         let m = measure(&s, 0.1).unwrap();
+        assert_eq!(m["leaves_haff"], 1.0);
         let d = m["departure_time"] * 0.02;
         // T is held at T_H(t_h), t_h the first row at 0.2 s or after; it is 10 % above the law
         // from (1 + t/τ) = √1.1·(1 + t_h/τ) on, and the rows are 0.3/399 s apart.

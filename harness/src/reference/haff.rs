@@ -19,6 +19,13 @@
 //! A soft-sphere gas follows this while its contacts are short against the free flight,
 //! t_c·ω_E ≪ 1: [`contact_fraction`] is that product, the case's own measure of how far it is
 //! from the hard-sphere limit.
+//!
+//! And while it stays homogeneous: the homogeneous cooling state is unstable to shear modes
+//! longer than L_c = 2π/k⊥, to leading order (Navier–Stokes shear mode with the dilute
+//! viscosity; applications.md §1.5, after Goldhirsch & Zanetti, PRL 70 (1993) 1619):
+//! L_c = 10.8·ℓ/√(1 − e²), ℓ = 1/(√2·π·n·d²) in 3D; L_c = 2.78·d/(ν·√(1 − e²)) in 2D
+//! ([`critical_length`]). A box shorter than L_c is checked against Haff's τ; in a longer one
+//! vortices and clusters grow and the gas must leave the law (`leaves_haff`).
 
 use super::Reference;
 use crate::case::CaseFile;
@@ -48,6 +55,19 @@ pub fn cooling_time(nu: f64, diameter: f64, e: f64, t0: f64, dimension: u8) -> f
     2.0 * d / ((1.0 - e * e) * collision_frequency(nu, diameter, t0, dimension))
 }
 
+/// L_c [m], the shortest periodic box in which the homogeneous cooling state is unstable.
+pub fn critical_length(nu: f64, diameter: f64, e: f64, dimension: u8) -> f64 {
+    let pi = std::f64::consts::PI;
+    let dissipation = (1.0 - e * e).sqrt();
+    if dimension == 2 {
+        2.0 * pi * pi.sqrt() / 4.0 * diameter / (nu * dissipation)
+    } else {
+        let n = 6.0 * nu / (pi * diameter.powi(3));
+        let mean_free_path = 1.0 / (2f64.sqrt() * pi * n * diameter * diameter);
+        2.0 * pi * mean_free_path * (15.0 * pi / 16.0).sqrt() / dissipation
+    }
+}
+
 /// t_c·ω_E(T₀): the fraction of its time a particle spends in contact at the start.
 pub fn contact_fraction(contact_duration: f64, nu: f64, diameter: f64, t0: f64, dim: u8) -> f64 {
     contact_duration * collision_frequency(nu, diameter, t0, dim)
@@ -63,6 +83,8 @@ pub struct Gas {
     pub restitution: f64,
     pub contact_duration: f64,
     pub dimension: u8,
+    /// The shortest periodic length of the box [m].
+    pub box_length: f64,
 }
 
 impl Gas {
@@ -76,6 +98,11 @@ impl Gas {
         let dimension = file.scene.dimension;
         let length = |a: Option<[f64; 2]>| a.map_or(f64::NAN, |[lo, hi]| hi - lo);
         let pi = std::f64::consts::PI;
+        let box_length = if dimension == 2 {
+            length(p.x).min(length(p.z))
+        } else {
+            length(p.x).min(length(p.y)).min(length(p.z))
+        };
         let solid_fraction = if dimension == 2 {
             g.count as f64 * pi * g.radius.powi(2) / (length(p.x) * length(p.z))
         } else {
@@ -156,7 +183,17 @@ impl Gas {
             restitution,
             contact_duration,
             dimension,
+            box_length,
         })
+    }
+
+    pub fn critical_length(&self) -> f64 {
+        critical_length(
+            self.solid_fraction,
+            self.diameter,
+            self.restitution,
+            self.dimension,
+        )
     }
 
     pub fn cooling_time(&self) -> f64 {
@@ -180,27 +217,52 @@ impl Gas {
     }
 }
 
-/// The references of a cooling case.
+/// The references of a cooling case: Haff's τ for smooth particles, and the momentum.
+/// Friction takes energy from the translation into the spins and dissipates more: Haff's law
+/// for smooth spheres then does not apply, and the rough gas is checked across codes only.
 pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
+    let momentum = Reference {
+        quantity: "momentum_balance".into(),
+        value: 0.0,
+        source: "Σ m·v conserved: pair forces cancel (Newton's third law), no walls".into(),
+    };
+    let c = &file.contact;
+    if c.tangential.is_some() || c.rolling.is_some() || c.torsion.is_some() {
+        return Ok(vec![momentum]);
+    }
     let gas = Gas::of(file)?;
+    let (l, l_c) = (gas.box_length, gas.critical_length());
+    if l >= l_c {
+        return Ok(vec![
+            Reference {
+                quantity: "leaves_haff".into(),
+                value: 1.0,
+                source: format!(
+                    "the shear instability: in a box of L = {:.1} d ≥ L_c = {:.1} d vortices and \
+                     clusters grow, and T must end more than 10 % above Haff's law (1 if it \
+                     does, 0 if not)",
+                    l / gas.diameter,
+                    l_c / gas.diameter
+                ),
+            },
+            momentum,
+        ]);
+    }
     Ok(vec![
         Reference {
             quantity: "cooling_time".into(),
             value: gas.cooling_time(),
             source: format!(
                 "Haff's law with the Enskog rate (Carnahan–Starling/Henderson g): ν = {:.4}, \
-                 e = {:.4}, T₀ = {} m²/s², t_c·ω_E = {:.3}",
+                 e = {:.4}, T₀ = {} m²/s², t_c·ω_E = {:.3}, L = {:.2} L_c",
                 gas.solid_fraction,
                 gas.restitution,
                 gas.temperature,
-                gas.contact_fraction()
+                gas.contact_fraction(),
+                l / l_c
             ),
         },
-        Reference {
-            quantity: "momentum_balance".into(),
-            value: 0.0,
-            source: "Σ m·v conserved: pair forces cancel (Newton's third law), no walls".into(),
-        },
+        momentum,
     ])
 }
 
@@ -224,6 +286,23 @@ mod tests {
         }
         assert!((contact_value(0.1, 3) - 1.303).abs() < 1e-3);
         assert!((contact_value(0.1, 2) - 1.181).abs() < 1e-3);
+    }
+
+    /// The critical lengths of applications.md §1.5's table (L_c/d for ν and e).
+    #[test]
+    fn critical_lengths_match_the_tabulated_values() {
+        for (nu, e, d3, d2) in [
+            (0.05, 0.9, 58.0, 128.0),
+            (0.10, 0.8, 21.0, 46.0),
+            (0.02, 0.9, 146.0, 319.0),
+        ] {
+            let (l3, l2) = (
+                critical_length(nu, 1.0, e, 3),
+                critical_length(nu, 1.0, e, 2),
+            );
+            assert!((l3 / d3 - 1.0).abs() < 0.01, "3D ν = {nu}, e = {e}: {l3}");
+            assert!((l2 / d2 - 1.0).abs() < 0.01, "2D ν = {nu}, e = {e}: {l2}");
+        }
     }
 
     /// τ = 2D/((1 − e²)ω_E): the per-collision loss (1 − e²)/D of T, twice over for the pair.

@@ -46,7 +46,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         CaseKind::Loop => &["loop_force_error"],
         CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
         CaseKind::Staged => &["pressure_held", "wall_stress_balance"],
-        CaseKind::Cooling => &["cooling_time", "momentum_balance"],
+        CaseKind::Cooling => &["cooling_time", "momentum_balance", "leaves_haff"],
         CaseKind::Motion => &[
             "slip_deceleration",
             "slip_duration",
