@@ -173,19 +173,11 @@ fn periodic_trajectories_are_bitwise_identical_on_one_and_two_threads() {
     // Wrapped at each rebuild: in the box, or out by less than half the skin (0.1 mm).
     assert!(one.0.iter().all(|x| (-1.0e-4..0.0133).contains(&x.y)));
     // Sorting the particles in space changes nothing here either.
-    let run = |sort: engine::simulation::SpatialSort| {
-        let mut scene = periodic_scene(3000);
-        scene.spatial_sort = sort;
-        scene
-            .with_law(Reordered {
-                scene: &scene,
-                at: u64::MAX,
-                order: None,
-            })
-            .unwrap()
-    };
     use engine::simulation::SpatialSort;
-    assert_eq!(run(SpatialSort::Never), run(SpatialSort::Always));
+    assert_eq!(
+        sorted(periodic_scene(3000), SpatialSort::Never),
+        sorted(periodic_scene(3000), SpatialSort::Always)
+    );
 }
 
 /// Without walls and gravity, the total momentum is conserved to round-off: every pair force,
@@ -332,17 +324,18 @@ fn reordering_the_particles_mid_run_changes_nothing() {
 #[test]
 fn spatial_sorting_changes_nothing() {
     use engine::simulation::SpatialSort;
-    let run = |sort: SpatialSort| {
-        let mut scene = scene(3000);
-        scene.spatial_sort = sort;
-        scene
-            .with_law(Reordered {
-                scene: &scene,
-                at: u64::MAX,
-                order: None,
-            })
-            .unwrap()
-    };
-    let (never, always) = (run(SpatialSort::Never), run(SpatialSort::Always));
-    assert_eq!(never, always);
+    let never = sorted(scene(3000), SpatialSort::Never);
+    assert_eq!(never, sorted(scene(3000), SpatialSort::Always));
+}
+
+/// The final state, by id, of a scene run with the given spatial sorting.
+fn sorted(mut scene: Scene, sort: engine::simulation::SpatialSort) -> ById {
+    scene.spatial_sort = sort;
+    scene
+        .with_law(Reordered {
+            scene: &scene,
+            at: u64::MAX,
+            order: None,
+        })
+        .unwrap()
 }

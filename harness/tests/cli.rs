@@ -691,4 +691,22 @@ fn bad_periodic_boxes_and_gases() {
         "particle[0]",
         "outside the periodic box [0, 0.0276) of scene.periodic.x",
     );
+    // Two spheres 0.4 mm apart through the x faces (27.2 mm inside the box): 0.6 mm deep.
+    let pair = "[[particle]]\nmaterial = \"glass\"\nradius = 5.0e-4\nposition = [0.0002, 0.01, \
+                0.01]\n\n[[particle]]\nmaterial = \"glass\"\nradius = 5.0e-4\nposition = \
+                [0.0274, 0.01, 0.01]\n\n[gas]";
+    check(
+        base.replacen("[gas]", pair, 1),
+        "particle[1]",
+        "initial overlap with particle[0] is 6.0000e-4 m",
+    );
+    check(
+        base.replacen(
+            "[gas]",
+            "[[wall]]\nname = \"side\"\npoint = [0.0, 0.0, 0.0]\nnormal = [1.0, 0.0, 0.0]\n\n[gas]",
+            1,
+        ),
+        "wall[0].normal",
+        "faces along x, which is periodic",
+    );
 }

@@ -310,6 +310,9 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         }
     }
     let (walls, elastic) = walls::build(case, &materials, packing.as_ref(), dimension)?;
+    if let Some(b) = &domain {
+        periodic::check_walls(case, b, &walls)?;
+    }
     let mut wall_controls = walls::controls(case, &walls, dimension)?;
     let staged = stages::build(case, &walls, dimension)?;
     check_kind(case, &particles, &walls)?;

@@ -5,6 +5,7 @@ use crate::case::load::{Case, CaseError};
 use engine::boundary::PeriodicBox;
 use engine::dimension::Dimension;
 use engine::state::ParticleState;
+use engine::wall::PlaneWall;
 use engine::Vec3;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -130,6 +131,29 @@ pub(super) fn check_gas(case: &Case) -> Result<(), CaseError> {
                 case.file.scene.max_particles, g.count
             ),
         ));
+    }
+    Ok(())
+}
+
+/// No wall across a periodic direction: a plane whose normal has a component along a periodic
+/// axis would cut the box that repeats (a floor under a box periodic in x and y is fine).
+pub(super) fn check_walls(
+    case: &Case,
+    domain: &PeriodicBox,
+    walls: &[PlaneWall],
+) -> Result<(), CaseError> {
+    for (i, w) in walls.iter().enumerate() {
+        if let Some(k) = (0..3).find(|&k| domain.periodic[k] && w.normal[k].abs() > 1e-12) {
+            return Err(CaseError::new(
+                &case.path,
+                format!("wall[{i}].normal"),
+                format!(
+                    "wall `{}` faces along {}, which is periodic in [scene.periodic]: expected a \
+                     normal with no {} component (a wall cannot cut a direction that repeats)",
+                    w.name, AXES[k], AXES[k]
+                ),
+            ));
+        }
     }
     Ok(())
 }
