@@ -129,7 +129,10 @@ pub fn two_body_series(frames: &[Frame], scene: &Scene) -> Result<Series, String
                 )
             }
             None => {
-                let d = a[1].x - a[0].x;
+                // Through the nearest image in a periodic box (the codes dump wrapped positions).
+                let d = scene
+                    .periodic
+                    .map_or(a[1].x - a[0].x, |p| p.separation(&a[0].x, &a[1].x));
                 let overlap = s.radius[0] + s.radius[1] - d.norm();
                 let n = d.normalize();
                 (

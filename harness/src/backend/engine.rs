@@ -88,7 +88,7 @@ impl Recorder {
         let (p0, p1) = (view.index(0), view.index(1 % s.len()));
         let overlap = match view.walls.first() {
             Some(w) => s.radius[p0] - w.distance(&s.position[p0]),
-            None => s.radius[p0] + s.radius[p1] - (s.position[p1] - s.position[p0]).norm(),
+            None => s.radius[p0] + s.radius[p1] - view.separation(p0, p1).norm(),
         };
         let force = view
             .contacts()
@@ -460,6 +460,7 @@ pub fn summarize(
                 mass: scene.particles.mass.clone(),
                 inertia: scene.particles.inertia.clone(),
                 wall_normal: scene.walls.first().map(|w| w.normal),
+                periodic: scene.periodic,
             };
             collision_summary = Some(collision::measure(series, &bodies)?);
         }

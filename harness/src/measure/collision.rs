@@ -25,6 +25,16 @@ pub struct TwoBodies {
     pub inertia: Vec<f64>,
     /// For a sphere–wall case, the wall normal pointing at the sphere.
     pub wall_normal: Option<Vec3>,
+    /// The periodic box the two spheres meet in, if any: their separation goes through the
+    /// nearest image.
+    pub periodic: Option<engine::boundary::PeriodicBox>,
+}
+
+impl TwoBodies {
+    /// x₂ − x₁, through the nearest image in a periodic box.
+    fn separation(&self, x1: &Vec3, x2: &Vec3) -> Vec3 {
+        self.periodic.map_or(x2 - x1, |p| p.separation(x1, x2))
+    }
 }
 
 fn vec_at(series: &Series, row: usize, names: [&str; 3]) -> Result<Vec3, String> {
@@ -97,7 +107,8 @@ fn kinetic_energy(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64
 /// |L_end − L_0| / scale for two spheres (see `CollisionSummary::angular_momentum_balance`);
 /// NaN with a wall.
 fn angular_momentum_balance(series: &Series, bodies: &TwoBodies) -> Result<f64, String> {
-    if bodies.wall_normal.is_some() || series.rows.len() < 2 {
+    // Σ x × m·v has no meaning across periodic faces.
+    if bodies.wall_normal.is_some() || bodies.periodic.is_some() || series.rows.len() < 2 {
         return Ok(f64::NAN);
     }
     let at = |row: usize| -> Result<(Vec3, f64), String> {
@@ -124,7 +135,7 @@ fn approach_speed(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64
             let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
             let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
             let v2 = vec_at(series, row, names(&body(2, 'v', true)))?;
-            Ok((v1 - v2).dot(&(x2 - x1).normalize()))
+            Ok((v1 - v2).dot(&bodies.separation(&x1, &x2).normalize()))
         }
     }
 }
@@ -137,7 +148,7 @@ fn tangential_speed(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f
         None => {
             let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
             let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
-            (x2 - x1).normalize()
+            bodies.separation(&x1, &x2).normalize()
         }
     };
     Ok((v1 - v1.dot(&n) * n).norm())

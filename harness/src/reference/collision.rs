@@ -63,7 +63,7 @@ pub fn pair(file: &CaseFile) -> Result<Pair, String> {
     match (file.particles.as_slice(), file.walls.as_slice()) {
         ([a, b], []) => {
             let (ma, mb) = (mass(a)?, mass(b)?);
-            let n = (Vec3::from(b.position) - Vec3::from(a.position)).normalize();
+            let n = separation(file, a, b).normalize();
             let speed = (Vec3::from(a.velocity) - Vec3::from(b.velocity)).dot(&n);
             let modulus = match (compliance(&a.material)?, compliance(&b.material)?) {
                 (Some(ca), Some(cb)) => Some(1.0 / (ca + cb)),
@@ -114,7 +114,7 @@ fn central(file: &CaseFile) -> bool {
         .iter()
         .any(|p| Vec3::from(p.angular_velocity).norm() > 0.0);
     let normal = match (file.particles.as_slice(), file.walls.as_slice()) {
-        ([a, b], []) => (Vec3::from(b.position) - Vec3::from(a.position)).normalize(),
+        ([a, b], []) => separation(file, a, b).normalize(),
         (_, [w]) => Vec3::from(w.normal).normalize(),
         _ => return false,
     };
@@ -355,4 +355,22 @@ fn references_of_law(file: &CaseFile, p: &Pair) -> Result<Vec<Reference>, String
         other => return Err(format!("no closed form for the {} law", other.name())),
     }
     Ok(refs)
+}
+/// x_b − x_a of two particles of the file, through the nearest image along the axes of
+/// `[scene.periodic]` (written here again, apart from the engine's).
+fn separation(
+    file: &CaseFile,
+    a: &crate::case::schema::ParticleSpec,
+    b: &crate::case::schema::ParticleSpec,
+) -> Vec3 {
+    let mut d = Vec3::from(b.position) - Vec3::from(a.position);
+    if let Some(p) = file.scene.periodic {
+        for (k, axis) in p.axes().into_iter().enumerate() {
+            if let Some([lo, hi]) = axis {
+                let l = hi - lo;
+                d[k] -= l * (d[k] / l).round();
+            }
+        }
+    }
+    d
 }
