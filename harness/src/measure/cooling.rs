@@ -20,6 +20,8 @@
 //! - `departure_time`: t/τ from which T stays more than 10 % above the fitted law to the end of
 //!   the run (clusters and vortices cool more slowly than a homogeneous gas), where it does;
 //! - `leaves_haff`: 1 where it does, 0 where not.
+//!
+//! A gas that does not cool (elastic) has no τ, and none of the quantities that hang on it.
 
 use crate::series::Series;
 use std::collections::BTreeMap;
@@ -65,20 +67,7 @@ pub fn measure(series: &Series, fit_until: f64) -> Result<BTreeMap<String, f64>,
     let b = slope_through_origin(&x, &y).ok_or(format!(
         "{end} rows with T/T₀ ≥ {fit_until}: too few to fit Haff's law"
     ))?;
-    if !(b > 0.0) {
-        return Err(format!(
-            "the gas does not cool (slope of √(T₀/T) = {b:e} 1/s)"
-        ));
-    }
-    let tau = 1.0 / b;
-    let fitted = |k: usize| t0 / (1.0 + b * (t[k] - t[0])).powi(2);
-    let deviation = (0..end)
-        .map(|k| (temp[k] / fitted(k) - 1.0).abs())
-        .fold(0.0, f64::max);
     let mut out = BTreeMap::new();
-    out.insert("cooling_time".into(), tau);
-    out.insert("haff_deviation".into(), deviation);
-    out.insert("fit_end_time".into(), t[end - 1]);
     if let Some(rot) = series.column("rotational_temperature") {
         if rot.iter().any(|&r| r > 0.0) {
             let half = end / 2;
@@ -89,6 +78,18 @@ pub fn measure(series: &Series, fit_until: f64) -> Result<BTreeMap<String, f64>,
             );
         }
     }
+    // An elastic gas does not cool: it has no τ.
+    if !(b > 0.0) {
+        return Ok(out);
+    }
+    let tau = 1.0 / b;
+    let fitted = |k: usize| t0 / (1.0 + b * (t[k] - t[0])).powi(2);
+    let deviation = (0..end)
+        .map(|k| (temp[k] / fitted(k) - 1.0).abs())
+        .fold(0.0, f64::max);
+    out.insert("cooling_time".into(), tau);
+    out.insert("haff_deviation".into(), deviation);
+    out.insert("fit_end_time".into(), t[end - 1]);
     // From the last row that is not above the law by DEPARTURE, onwards.
     let last_on_law = (0..t.len())
         .rev()
@@ -163,11 +164,16 @@ mod tests {
     }
 
     #[test]
-    fn a_gas_that_does_not_cool_is_reported() {
+    fn a_gas_that_does_not_cool_has_no_cooling_time() {
         let mut s = Series::new(&COLUMNS);
         for k in 0..10 {
-            s.rows.push(vec![k as f64, 1.0, 0.0, 0.0, 0.0]);
+            s.rows
+                .push(vec![k as f64, 1.0 + 1e-3 * (k % 2) as f64, 0.0, 0.0, 0.0]);
         }
-        assert!(measure(&s, 0.1).unwrap_err().contains("does not cool"));
+        let m = measure(&s, 0.1).unwrap();
+        assert!(
+            !m.contains_key("cooling_time") && !m.contains_key("leaves_haff"),
+            "{m:?}"
+        );
     }
 }

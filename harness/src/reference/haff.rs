@@ -27,9 +27,12 @@
 //! ([`critical_length`]). A box shorter than L_c is checked against Haff's τ; in a longer one
 //! vortices and clusters grow and the gas must leave the law (`leaves_haff`).
 
+use super::linear_dashpot::{self, LinearImpact};
 use super::Reference;
+use crate::case::schema::MaterialSpec;
 use crate::case::CaseFile;
 use engine::contact::normal::calibrate::RestitutionRule;
+use engine::contact::normal::{HertzParams, LinearParams};
 use engine::contact::NormalModel;
 
 /// The contact value of the pair correlation: Carnahan–Starling (3D) or Henderson (2D).
@@ -109,72 +112,30 @@ impl Gas {
             g.count as f64 * 4.0 / 3.0 * pi * g.radius.powi(3)
                 / (length(p.x) * length(p.y) * length(p.z))
         };
-        let NormalModel::Linear(law) = file.contact.normal else {
-            return Err(format!(
-                "Haff's law is referenced with the linear law's constant e, not `{}`",
-                file.contact.normal.name()
-            ));
-        };
-        let density = file
+        let material = file
             .materials
             .iter()
             .find(|m| m.name == g.material)
-            .ok_or("the gas's material is unknown")?
-            .density;
+            .ok_or("the gas's material is unknown")?;
         let mass = if dimension == 2 {
-            density * pi * g.radius.powi(2)
+            material.density * pi * g.radius.powi(2)
         } else {
-            density * 4.0 / 3.0 * pi * g.radius.powi(3)
+            material.density * 4.0 / 3.0 * pi * g.radius.powi(3)
         };
-        let impact = super::linear_dashpot::LinearImpact {
-            stiffness: law.stiffness,
-            damping: 0.0,
-            reduced_mass: 0.5 * mass,
-            speed: 1.0,
-        };
-        let (restitution, damping) = match (law.restitution, law.damping) {
-            (Some(e), _)
-                if law.restitution_rule == RestitutionRule::Realised || !law.limit_force =>
-            {
-                let gamma = if law.limit_force {
-                    super::linear_dashpot::clamped_damping_for_restitution(
-                        law.stiffness,
-                        0.5 * mass,
-                        e,
-                    )
-                } else {
-                    super::linear_dashpot::damping_for_restitution(law.stiffness, 0.5 * mass, e)
-                };
-                (e, gamma)
+        let (restitution, contact_duration) = match file.contact.normal {
+            NormalModel::Linear(law) => linear_contact(&law, 0.5 * mass),
+            NormalModel::Hertz(law) if dimension == 3 => {
+                // A typical impact: V = √(2T₀), the rms relative speed along one axis.
+                let speed = (2.0 * g.temperature).sqrt();
+                hertz_contact(&law, material, g.radius, 0.5 * mass, speed)?
             }
-            (Some(e), _) => {
-                // The free contact's dashpot, clamped: it rebounds as Schwager & Pöschel say.
-                let gamma =
-                    super::linear_dashpot::damping_for_restitution(law.stiffness, 0.5 * mass, e);
-                let i = super::linear_dashpot::LinearImpact {
-                    damping: gamma,
-                    ..impact
-                };
-                (i.force_zero_restitution(), gamma)
+            other => {
+                return Err(format!(
+                    "Haff's law is referenced with a constant e: the linear law, or Hertz's \
+                     calibrated to a restitution in 3D; not `{}` here",
+                    other.name()
+                ))
             }
-            (None, gamma) => {
-                let i = super::linear_dashpot::LinearImpact {
-                    damping: gamma.unwrap_or(0.0),
-                    ..impact
-                };
-                let e = if law.limit_force {
-                    i.force_zero_restitution()
-                } else {
-                    i.restitution()
-                };
-                (e, gamma.unwrap_or(0.0))
-            }
-        };
-        let contact = super::linear_dashpot::LinearImpact { damping, ..impact };
-        let contact_duration = if law.limit_force {
-            contact.clamped_contact_duration()
-        } else {
-            contact.contact_duration()
         };
         Ok(Gas {
             solid_fraction,
@@ -217,6 +178,88 @@ impl Gas {
     }
 }
 
+/// The realised e and the contact duration of the linear law between two particles of reduced
+/// mass m*: the calibrated e itself (clamped or not), or the e of its dashpot.
+fn linear_contact(law: &LinearParams, reduced_mass: f64) -> (f64, f64) {
+    let impact = LinearImpact {
+        stiffness: law.stiffness,
+        damping: 0.0,
+        reduced_mass,
+        speed: 1.0,
+    };
+    let (restitution, damping) = match (law.restitution, law.damping) {
+        (Some(e), _) if law.restitution_rule == RestitutionRule::Realised || !law.limit_force => {
+            let gamma = if law.limit_force {
+                linear_dashpot::clamped_damping_for_restitution(law.stiffness, reduced_mass, e)
+            } else {
+                linear_dashpot::damping_for_restitution(law.stiffness, reduced_mass, e)
+            };
+            (e, gamma)
+        }
+        (Some(e), _) => {
+            // The free contact's dashpot, clamped: it rebounds as Schwager & Pöschel say.
+            let gamma = linear_dashpot::damping_for_restitution(law.stiffness, reduced_mass, e);
+            let i = LinearImpact {
+                damping: gamma,
+                ..impact
+            };
+            (i.force_zero_restitution(), gamma)
+        }
+        (None, gamma) => {
+            let i = LinearImpact {
+                damping: gamma.unwrap_or(0.0),
+                ..impact
+            };
+            let e = if law.limit_force {
+                i.force_zero_restitution()
+            } else {
+                i.restitution()
+            };
+            (e, gamma.unwrap_or(0.0))
+        }
+    };
+    let contact = LinearImpact { damping, ..impact };
+    let duration = if law.limit_force {
+        contact.clamped_contact_duration()
+    } else {
+        contact.contact_duration()
+    };
+    (restitution, duration)
+}
+
+/// The realised e of Hertz's law calibrated to a restitution (the same at every impact speed:
+/// the damping scales with √(m*·S_n), so the impact is self-similar), and the elastic contact's
+/// duration at the speed V (the damped one differs by a factor near 1).
+fn hertz_contact(
+    law: &HertzParams,
+    material: &MaterialSpec,
+    radius: f64,
+    reduced_mass: f64,
+    speed: f64,
+) -> Result<(f64, f64), String> {
+    let e = match law.restitution {
+        Some(e) if law.restitution_rule == RestitutionRule::Realised || !law.limit_force => e,
+        Some(_) => {
+            return Err(
+                "Haff's law is referenced for Hertz's law with the realised restitution rule \
+                 when the force is clamped"
+                    .into(),
+            )
+        }
+        None => 1.0,
+    };
+    let (Some(young), Some(poisson)) = (material.youngs_modulus, material.poisson_ratio) else {
+        return Err("Hertz's law needs the gas material's E and ν".into());
+    };
+    let impact = super::hertz::HertzImpact {
+        effective_modulus: young / (2.0 * (1.0 - poisson * poisson)),
+        reduced_radius: 0.5 * radius,
+        reduced_mass,
+        speed,
+    };
+    Ok((e, impact.contact_duration()))
+}
+
 /// The references of a cooling case: Haff's τ for smooth particles, and the momentum.
 /// Friction takes energy from the translation into the spins and dissipates more: Haff's law
 /// for smooth spheres then does not apply, and the rough gas is checked across codes only.
@@ -230,7 +273,16 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
     if c.tangential.is_some() || c.rolling.is_some() || c.torsion.is_some() {
         return Ok(vec![momentum]);
     }
+    // Luding's plastic, adhesive law has no constant e (it depends on the impact speed, and
+    // particles stick): an agglomerating gas, checked across codes.
+    if matches!(c.normal, NormalModel::Luding(_) | NormalModel::Sintering(_)) {
+        return Ok(vec![momentum]);
+    }
     let gas = Gas::of(file)?;
+    // An elastic gas keeps its temperature: no τ, no instability.
+    if !(gas.restitution < 1.0) {
+        return Ok(vec![momentum]);
+    }
     let (l, l_c) = (gas.box_length, gas.critical_length());
     if l >= l_c {
         return Ok(vec![
@@ -313,5 +365,51 @@ mod tests {
         let rate = (1.0 - e * e) / 3.0 * w; // d ln T/dt at T₀
                                             // T = T₀/(1 + t/τ)² gives d ln T/dt = −2/τ at t = 0.
         assert!((cooling_time(nu, d, e, t0, 3) - 2.0 / rate).abs() < 1e-12);
+    }
+
+    fn case(name: &str, edit: impl Fn(String) -> String) -> CaseFile {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../cases/cooling")
+            .join(name);
+        toml::from_str(&edit(std::fs::read_to_string(path).unwrap())).unwrap()
+    }
+
+    fn quantities(file: &CaseFile) -> Vec<String> {
+        references(file)
+            .unwrap()
+            .into_iter()
+            .map(|r| r.quantity)
+            .collect()
+    }
+
+    /// Which check a gas gets: Haff's τ below L_c (the same for Hertz's law at the same e),
+    /// leaving the law beyond it, and none for an elastic or a rough gas.
+    #[test]
+    fn each_gas_gets_the_check_that_applies_to_it() {
+        let smooth = case("haff-3d.toml", |s| s);
+        assert_eq!(quantities(&smooth), ["cooling_time", "momentum_balance"]);
+        let tau = references(&smooth).unwrap()[0].value;
+        let nu = 2000.0 * 4.0 / 3.0 * std::f64::consts::PI * 5e-4f64.powi(3) / 0.0276f64.powi(3);
+        assert!((tau - cooling_time(nu, 1e-3, 0.9, 1.0, 3)).abs() < 1e-15);
+        let hertz = case("haff-3d.toml", |s| {
+            s.replace(
+                "density = 2000.0",
+                "density = 2000.0\nyoungs_modulus = 1e9\npoisson_ratio = 0.3",
+            )
+            .replace("model = \"linear\"\nstiffness = 3.0e4", "model = \"hertz\"")
+        });
+        assert_eq!(references(&hertz).unwrap()[0].value, tau);
+        let elastic = case("haff-3d.toml", |s| {
+            s.replace("restitution = 0.9", "restitution = 1.0")
+        });
+        assert_eq!(quantities(&elastic), ["momentum_balance"]);
+        assert_eq!(
+            quantities(&case("haff-rough-3d.toml", |s| s)),
+            ["momentum_balance"]
+        );
+        assert_eq!(
+            quantities(&case("clustering-2d.toml", |s| s)),
+            ["leaves_haff", "momentum_balance"]
+        );
     }
 }
