@@ -20,6 +20,13 @@ fn write_case(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 /// Runs `dembench check` on a bad case and returns its single stderr line.
+/// A case text that is refused with one line naming `field` and saying `says`.
+fn rejected_at(text: String, field: &str, says: &str) {
+    let (e, _) = rejected(&text);
+    assert!(e.contains(&format!("field `{field}`")), "{field}: {e}");
+    assert!(e.contains(says), "{field}: {e}");
+}
+
 fn rejected(text: &str) -> (String, String) {
     let dir = tempfile::tempdir().unwrap();
     let path = write_case(dir.path(), "bad.toml", text);
@@ -496,12 +503,7 @@ fn bad_stages_and_sintering_tables() {
     let base = std::fs::read_to_string(root.join("cases/staged/sintering-2d.toml"))
         .unwrap()
         .replace("../packings", &packings);
-    let check = |text: String, field: &str, says: &str| {
-        let (e, _) = rejected(&text);
-        assert!(e.contains(&format!("field `{field}`")), "{field}: {e}");
-        assert!(e.contains(says), "{field}: {e}");
-    };
-    check(
+    rejected_at(
         base.replacen(
             "duration = 0.1\ntemperature = 900.0",
             "temperature = 900.0",
@@ -510,7 +512,7 @@ fn bad_stages_and_sintering_tables() {
         "stage[1].duration",
         "missing: expected the stage's simulated time in s",
     );
-    check(
+    rejected_at(
         base.replacen(
             "walls.top = { mode = \"strain\"",
             "walls.lid = { mode = \"strain\"",
@@ -519,22 +521,22 @@ fn bad_stages_and_sintering_tables() {
         "stage[6].walls.lid",
         "no wall of that name; the walls are left, right, bottom, top",
     );
-    check(
+    rejected_at(
         base.replacen("duration = 1.05", "duration = 1.1", 1),
         "time.duration",
         "expected the stages' total, 1.05 s",
     );
-    check(
+    rejected_at(
         base.replacen("temperature = 900.0", "temperature = -900.0", 1),
         "stage[1].temperature",
         "expected a positive temperature in K",
     );
-    check(
+    rejected_at(
         base.replacen("time_scale = 2.0e-2", "time_scale = -2.0e-2", 1),
         "contact.normal.time_scale",
         "expected a positive sintering time t0 in s",
     );
-    check(
+    rejected_at(
         base.replacen(
             "temperature = [[0.0, 300.0]]",
             "temperature = [[1.0, 300.0], [0.5, 400.0]]",
@@ -543,12 +545,12 @@ fn bad_stages_and_sintering_tables() {
         "contact.normal.temperature",
         "expected times in order",
     );
-    check(
+    rejected_at(
         base.replacen("[900.0, 0.5, 1.0, 3.0]", "[900.0, 0.0, 1.0, 3.0]", 1),
         "contact.normal.stiffness",
         "k1 factor > 0",
     );
-    check(
+    rejected_at(
         base.replacen(
             "name = \"top\"\nnormal = [0.0, 0.0, -1.0]",
             "name = \"top\"\nnormal = [0.0, 0.0, -1.0]\ncontrol = { mode = \"strain\", strain = 0.1 }",
@@ -566,12 +568,12 @@ fn bad_stages_and_sintering_tables() {
             "name = \"relaxation\"\ntemperature = 600.0",
             1,
         );
-    check(
+    rejected_at(
         luding,
         "stage[1].temperature",
         "needs [contact.normal] model = \"sintering\"",
     );
-    check(
+    rejected_at(
         base.replacen(
             "walls.top = { mode = \"stress\", pressure = 120.0",
             "walls.bottom = { mode = \"stress\", pressure = 120.0",
@@ -580,7 +582,7 @@ fn bad_stages_and_sintering_tables() {
         "stage[5].vibration",
         "a vibration test needs the top wall stress-controlled",
     );
-    check(
+    rejected_at(
         base.replacen("kind = \"staged\"", "kind = \"biaxial\"", 1),
         "stage",
         "only a kind = \"staged\" case has stages",
@@ -631,44 +633,39 @@ fn sizes_are_checked_before_anything_runs() {
 fn bad_periodic_boxes_and_gases() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let base = std::fs::read_to_string(root.join("cases/cooling/haff-3d.toml")).unwrap();
-    let check = |text: String, field: &str, says: &str| {
-        let (e, _) = rejected(&text);
-        assert!(e.contains(&format!("field `{field}`")), "{field}: {e}");
-        assert!(e.contains(says), "{field}: {e}");
-    };
-    check(
+    rejected_at(
         base.replacen("y = [0.0, 0.0276]", "y = [0.0276, 0.0]", 1),
         "scene.periodic.y",
         "expected [lo, hi] in m with lo < hi",
     );
     // Longer than twice the reach 2·(2r + skin) = 2.4 mm, but too crowded for 2000 spheres.
-    check(
+    rejected_at(
         base.replacen("z = [0.0, 0.0276]", "z = [0.0, 0.0025]", 1),
         "gas",
         "too dense for random sequential addition",
     );
-    check(
+    rejected_at(
         base.replacen("z = [0.0, 0.0276]", "z = [0.0, 0.0023]", 1)
             .replacen("count = 2000", "count = 10", 1),
         "scene.periodic.z",
         "not above twice the reach",
     );
-    check(
+    rejected_at(
         base.replacen("z = [0.0, 0.0276]\n", "", 1),
         "gas",
         "a gas fills a box periodic along x, y, z",
     );
-    check(
+    rejected_at(
         base.replacen("temperature = 1.0", "temperature = -1.0", 1),
         "gas.temperature",
         "expected a positive temperature in m²/s²",
     );
-    check(
+    rejected_at(
         base.replacen("count = 2000", "count = 0", 1),
         "gas.count",
         "expected 1 to",
     );
-    check(
+    rejected_at(
         base.replacen(
             "[scene.periodic]",
             "[scene]\ngravity = [0.0, 0.0, -9.81]\n\n[scene.periodic]",
@@ -677,7 +674,7 @@ fn bad_periodic_boxes_and_gases() {
         "scene.gravity",
         "expected none in a cooling case",
     );
-    check(
+    rejected_at(
         base.replacen(
             "[scene.periodic]",
             "[scene]\ndimension = 2\n\n[scene.periodic]",
@@ -686,7 +683,7 @@ fn bad_periodic_boxes_and_gases() {
         "scene.periodic.y",
         "expected no y in 2D",
     );
-    check(
+    rejected_at(
         base.replacen("[gas]", "[[particle]]\nmaterial = \"glass\"\nradius = 5.0e-4\nposition = [0.03, 0.01, 0.01]\n\n[gas]", 1),
         "particle[0]",
         "outside the periodic box [0, 0.0276) of scene.periodic.x",
@@ -695,12 +692,12 @@ fn bad_periodic_boxes_and_gases() {
     let pair = "[[particle]]\nmaterial = \"glass\"\nradius = 5.0e-4\nposition = [0.0002, 0.01, \
                 0.01]\n\n[[particle]]\nmaterial = \"glass\"\nradius = 5.0e-4\nposition = \
                 [0.0274, 0.01, 0.01]\n\n[gas]";
-    check(
+    rejected_at(
         base.replacen("[gas]", pair, 1),
         "particle[1]",
         "initial overlap with particle[0] is 6.0000e-4 m",
     );
-    check(
+    rejected_at(
         base.replacen(
             "[gas]",
             "[[wall]]\nname = \"side\"\npoint = [0.0, 0.0, 0.0]\nnormal = [1.0, 0.0, 0.0]\n\n[gas]",

@@ -21,6 +21,10 @@ use engine::Vec3;
 /// How many draws per sphere before the generator gives up.
 const DRAWS_PER_SPHERE: usize = 10_000;
 
+/// How many failed draws in a row before it gives up: the box is then as full as random
+/// sequential addition gets it (a free place is hit less than once in 1e5 draws).
+const FAILED_IN_A_ROW: usize = 100_000;
+
 /// A generated particle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GasParticle {
@@ -84,13 +88,13 @@ pub fn generate(
     };
     let index = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
     let mut positions: Vec<Vec3> = Vec::with_capacity(spec.count);
-    let mut draws = 0usize;
+    let (mut draws, mut failed) = (0usize, 0usize);
     let limit = DRAWS_PER_SPHERE.saturating_mul(spec.count.max(1));
     while positions.len() < spec.count {
         draws += 1;
-        if draws > limit {
+        if draws > limit || failed > FAILED_IN_A_ROW {
             return Err(format!(
-                "placed {} of {} spheres in {limit} random draws: the gas is too dense for \
+                "placed {} of {} spheres in {draws} random draws: the gas is too dense for \
                  random sequential addition; make the box larger or the count smaller",
                 positions.len(),
                 spec.count
@@ -128,6 +132,9 @@ pub fn generate(
         if free {
             cells[index(c)].push(positions.len() as u32);
             positions.push(x);
+            failed = 0;
+        } else {
+            failed += 1;
         }
     }
     let velocities = thermal(&mut rng, spec.count, ax, spec.temperature);
