@@ -28,8 +28,10 @@ pub mod lammps_family;
 pub mod liggghts;
 pub mod liggghts_biaxial;
 pub mod liggghts_hysteresis;
+pub mod thermo;
 pub mod yade;
 pub mod yade_biaxial;
+pub mod yade_cohfrict;
 pub mod yade_staged;
 
 pub use external::{CaseWriter, ExternalCode};

@@ -12,6 +12,7 @@ pub mod lattice;
 pub mod load;
 pub mod packing;
 pub mod schema;
+mod schema_gas;
 
 pub use load::{load, Case, CaseError};
 pub use schema::{CaseFile, CaseKind};

@@ -1,6 +1,7 @@
 //! Measurements computed from a series, the same for every code.
 
 pub mod biaxial;
+pub mod bulk;
 pub mod collision;
 pub mod cooling;
 pub mod motion;
