@@ -1,12 +1,13 @@
 //! VTK output for ParaView (`--vtk`): particle snapshots as unstructured grids (`.vtu`, one vertex
-//! per particle with radius, velocity, angular velocity and force) and contact networks as poly
+//! per particle with radius, velocity, angular velocity, force, and the id and size of its cluster
+//! of touching particles) and contact networks as poly
 //! data (`.vtp`, one line per touching pair or particle–wall contact, with the normal force and
 //! the force vector as cell data). `particles.pvd` and `contacts.pvd` collect the frames with
 //! their times; they are rewritten after every frame, so a run that stops early leaves a
 //! readable series. ASCII VTK XML, format version 0.1.
 //!
 //! In ParaView: open `particles.pvd`, apply the Glyph filter (sphere, scale by `radius`, factor 2)
-//! and colour by `velocity`; open `contacts.pvd` and colour or Tube-scale by `normal_force`.
+//! and colour by `velocity` (or by `cluster_size` for an agglomerating gas); open `contacts.pvd` and colour or Tube-scale by `normal_force`.
 
 use engine::observe::{Body, StepView};
 use std::fmt::Write as _;
@@ -71,6 +72,15 @@ pub fn particles_vtu(view: &StepView<'_>) -> String {
     );
     data_array(&mut out, "force", 3, vec3(&s.force).into_iter());
     data_array(&mut out, "mass", 1, s.mass.iter().copied());
+    // The clusters of touching particles: an id per cluster (its smallest particle index in
+    // this frame) and its size.
+    let (labels, _) = crate::measure::clusters::label(&s.position, &s.radius, view.periodic);
+    let mut sizes = vec![0usize; n];
+    for &l in &labels {
+        sizes[l] += 1;
+    }
+    int_array(&mut out, "cluster", labels.iter().copied());
+    int_array(&mut out, "cluster_size", labels.iter().map(|&l| sizes[l]));
     out.push_str("      </PointData>\n      <Points>\n");
     data_array(&mut out, "points", 3, vec3(&s.position).into_iter());
     out.push_str("      </Points>\n      <Cells>\n");

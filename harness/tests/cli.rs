@@ -672,7 +672,7 @@ fn bad_periodic_boxes_and_gases() {
             1,
         ),
         "scene.gravity",
-        "expected none in a cooling case",
+        "expected none in a gas (cooling or agglomeration)",
     );
     rejected_at(
         base.replacen(

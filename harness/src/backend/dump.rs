@@ -34,7 +34,58 @@ pub const DUMP_COLUMNS: &str = "id x y z vx vy vz fx fy fz omegax omegay omegaz"
 
 /// Parses a dump file.
 pub fn read(path: &Path) -> Result<Vec<Frame>, String> {
+    let frames = read_columns(path, DUMP_COLUMNS, |v| Atom {
+        id: v[0] as usize,
+        x: Vec3::new(v[1], v[2], v[3]),
+        v: Vec3::new(v[4], v[5], v[6]),
+        f: Vec3::new(v[7], v[8], v[9]),
+        w: Vec3::new(v[10], v[11], v[12]),
+    })?;
+    Ok(frames
+        .into_iter()
+        .map(|(step, mut atoms)| {
+            atoms.sort_by_key(|a| a.id);
+            Frame { step, atoms }
+        })
+        .collect())
+}
+
+/// The columns of a positions-only dump (agglomeration frames).
+pub const POSITION_COLUMNS: &str = "id x y z";
+
+/// A dumped step of positions, in id order (index k is the scene's particle k).
+pub type Positions = (u64, Vec<Vec3>);
+
+/// Parses a positions-only dump of `count` atoms with ids 1..=count.
+pub fn read_positions(path: &Path, count: usize) -> Result<Vec<Positions>, String> {
+    let frames = read_columns(path, POSITION_COLUMNS, |v| {
+        (v[0] as usize, Vec3::new(v[1], v[2], v[3]))
+    })?;
+    frames
+        .into_iter()
+        .map(|(step, mut atoms)| {
+            atoms.sort_by_key(|a| a.0);
+            if atoms.len() != count || atoms.iter().enumerate().any(|(k, a)| a.0 != k + 1) {
+                return Err(format!(
+                    "{}: step {step}: expected the atoms 1 to {count}, found {}",
+                    path.display(),
+                    atoms.len()
+                ));
+            }
+            Ok((step, atoms.into_iter().map(|a| a.1).collect()))
+        })
+        .collect()
+}
+
+/// Parses the frames of a dump whose atoms have the columns `columns`, each atom's numbers
+/// made into a `T` by `atom`; frames sorted by step, a step dumped twice kept once.
+fn read_columns<T>(
+    path: &Path,
+    columns: &str,
+    atom: impl Fn(&[f64]) -> T,
+) -> Result<Vec<(u64, Vec<T>)>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let width = columns.split_whitespace().count();
     let mut frames = Vec::new();
     let mut lines = text.lines().enumerate();
     let bad = |n: usize, what: &str| format!("{}:{}: {what}", path.display(), n + 1);
@@ -64,8 +115,8 @@ pub fn read(path: &Path) -> Result<Vec<Frame>, String> {
             .trim_start_matches("ITEM: ATOMS")
             .split_whitespace()
             .collect();
-        if cols.join(" ") != DUMP_COLUMNS {
-            return Err(bad(n4, &format!("expected columns `{DUMP_COLUMNS}`")));
+        if cols.join(" ") != columns {
+            return Err(bad(n4, &format!("expected columns `{columns}`")));
         }
         let mut atoms = Vec::with_capacity(count);
         for _ in 0..count {
@@ -75,26 +126,68 @@ pub fn read(path: &Path) -> Result<Vec<Frame>, String> {
                 .map(|t| t.parse::<f64>())
                 .collect::<Result<_, _>>()
                 .map_err(|_| bad(na, "bad number"))?;
-            if v.len() != 13 {
-                return Err(bad(na, "expected 13 columns"));
+            if v.len() != width {
+                return Err(bad(na, &format!("expected {width} columns")));
             }
-            atoms.push(Atom {
-                id: v[0] as usize,
-                x: Vec3::new(v[1], v[2], v[3]),
-                v: Vec3::new(v[4], v[5], v[6]),
-                f: Vec3::new(v[7], v[8], v[9]),
-                w: Vec3::new(v[10], v[11], v[12]),
-            });
+            atoms.push(atom(&v));
         }
-        atoms.sort_by_key(|a| a.id);
-        frames.push(Frame { step, atoms });
+        frames.push((step, atoms));
     }
-    frames.sort_by_key(|f| f.step);
-    frames.dedup_by_key(|f| f.step);
+    frames.sort_by_key(|f| f.0);
+    frames.dedup_by_key(|f| f.0);
     if frames.is_empty() {
         return Err(format!("{}: no dumped steps", path.display()));
     }
     Ok(frames)
+}
+
+/// A cooling series with the clusters of each row's frame appended. A row without a frame
+/// (thermo prints the last step, a dump only multiples of its interval) is left out.
+pub fn with_clusters(
+    series: Series,
+    frames: &[Positions],
+    scene: &Scene,
+) -> Result<Series, String> {
+    let radii = &scene.particles.radius;
+    clusters_of_rows(series, frames, scene.dt, radii, scene.periodic.as_ref())
+}
+
+/// [`with_clusters`] for particles of `radii` in `periodic`, rows at steps t/Δt.
+fn clusters_of_rows(
+    series: Series,
+    frames: &[Positions],
+    dt: f64,
+    radii: &[f64],
+    periodic: Option<&engine::boundary::PeriodicBox>,
+) -> Result<Series, String> {
+    let t = series.column("t").ok_or("no column `t`")?;
+    let mut out = Series {
+        columns: series.columns.clone(),
+        rows: Vec::with_capacity(series.rows.len()),
+    };
+    out.columns.extend(
+        crate::measure::clusters::COLUMNS
+            .iter()
+            .map(|c| c.to_string()),
+    );
+    for (row, t) in series.rows.iter().zip(t) {
+        let step = (t / dt).round() as u64;
+        let Ok(k) = frames.binary_search_by_key(&step, |f| f.0) else {
+            continue;
+        };
+        let stats = crate::measure::clusters::stats(&frames[k].1, radii, periodic);
+        let mut row = row.clone();
+        row.extend(stats.row());
+        out.rows.push(row);
+    }
+    if out.rows.len() < 2 {
+        return Err(format!(
+            "{} of {} rows have dumped positions: too few to follow the clusters",
+            out.rows.len(),
+            series.rows.len()
+        ));
+    }
+    Ok(out)
 }
 
 /// The two-body series of dumped frames.
@@ -185,5 +278,32 @@ mod tests {
         assert_eq!(frames[0].atoms[0].f.z, -1e-5);
         let log = "x\nLoop time of 25.3214 on 1 procs for 20000 steps with 10000 atoms, finish time Mon\n";
         assert_eq!(loop_time(log), Some(25.3214));
+    }
+
+    #[test]
+    fn position_frames_give_each_row_its_clusters() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("frames.txt");
+        // Three spheres of radius 0.1 in a unit box; at step 10, 1 and 3 touch through x = 0.
+        let frame = |step: u64, x3: f64| {
+            format!(
+                "ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n\
+                 ITEM: ATOMS {POSITION_COLUMNS}\n3 {x3} 0.5 0.5\n1 0.05 0.5 0.5\n2 0.5 0.5 0.5\n"
+            )
+        };
+        std::fs::write(&path, frame(0, 0.75) + &frame(10, 0.9)).unwrap();
+        let frames = read_positions(&path, 3).unwrap();
+        assert_eq!(frames[1].1[2].x, 0.9, "sorted by id");
+        assert!(read_positions(&path, 4)
+            .unwrap_err()
+            .contains("expected the atoms 1 to 4"));
+        let unit = engine::boundary::PeriodicBox::new(Vec3::zeros(), Vec3::repeat(1.0), [true; 3]);
+        let mut cooling = Series::new(&["t", "temperature"]);
+        // Rows at steps 0, 10 and 11 (a thermo row with no frame, left out).
+        cooling.rows = vec![vec![0.0, 1.0], vec![1.0, 0.5], vec![1.1, 0.4]];
+        let s = clusters_of_rows(cooling, &frames, 0.1, &[0.1; 3], Some(&unit)).unwrap();
+        assert_eq!(s.rows.len(), 2);
+        assert_eq!(s.column("clusters").unwrap(), vec![3.0, 2.0]);
+        assert_eq!(s.column("largest_cluster").unwrap(), vec![1.0, 2.0]);
     }
 }

@@ -1,15 +1,16 @@
 //! The built-in engine as a backend: runs a case in-process and writes its series and summary.
 
 use super::engine_biaxial::{BiaxialRecorder, StagedExtras};
+use super::engine_clusters::ClusterRecorder;
 use super::{Code, RunStatus};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::measure::bulk::{energy_gain, total_energy};
 use crate::measure::collision::{self, TwoBodies};
-use crate::measure::cooling;
 use crate::measure::motion;
 use crate::measure::staged;
+use crate::measure::{agglomeration, clusters, cooling};
 use crate::outcome::{BulkSummary, Failure, Phases, Summary};
 use crate::series::{Series, SeriesWriter};
 use engine::contact::NormalModel;
@@ -67,6 +68,7 @@ struct Recorder {
     last_external: Vec3,
     biaxial: Option<BiaxialRecorder>,
     vtk: Option<crate::vtk::VtkWriter>,
+    clusters: Option<ClusterRecorder>,
     /// A cooling gas: Σ m|v| at the start, and the largest |P − P₀| since.
     gas_momentum_scale: f64,
     gas_momentum_drift: f64,
@@ -156,7 +158,7 @@ impl Recorder {
 
 impl Observer for Recorder {
     fn observe(&mut self, view: &StepView<'_>) {
-        if self.kind == CaseKind::Cooling {
+        if self.kind.is_gas() {
             if view.step == 0 {
                 self.momentum0 = view.momentum;
                 let s = view.state;
@@ -203,6 +205,22 @@ impl Observer for Recorder {
                 (Some(b), _) => b.row(view),
                 (None, CaseKind::Bulk) => Self::bulk_row(view),
                 (None, CaseKind::Cooling) => Self::cooling_row(view, self.dimension),
+                (None, CaseKind::Agglomeration) => {
+                    // The cooling row, the clusters, then the contacts.
+                    let mut row = Self::cooling_row(view, self.dimension);
+                    let contacts = row.pop();
+                    if let Some(c) = &mut self.clusters {
+                        match c.observe(view) {
+                            Ok(columns) => row.extend(columns),
+                            Err(e) => {
+                                self.io_error.get_or_insert(std::io::Error::other(e));
+                                row.extend([f64::NAN; 4]);
+                            }
+                        }
+                    }
+                    row.extend(contacts);
+                    row
+                }
                 _ => Self::two_body_row(view),
             };
             self.push(row);
@@ -278,6 +296,12 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             .chain(&["contacts"])
             .map(|s| s.to_string())
             .collect(),
+        CaseKind::Agglomeration => cooling::COLUMNS
+            .iter()
+            .chain(&clusters::COLUMNS)
+            .chain(&["contacts"])
+            .map(|s| s.to_string())
+            .collect(),
         CaseKind::Biaxial => biaxial::COLUMNS
             .iter()
             .chain(&biaxial::ENGINE_COLUMNS)
@@ -343,6 +367,8 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             let frames = case.file.output.vtk_frames.unwrap_or(20).max(1);
             crate::vtk::VtkWriter::new(&dir.join("vtk"), (scene.steps / frames).max(1))
         }),
+        clusters: (kind == CaseKind::Agglomeration)
+            .then(|| ClusterRecorder::new(&dir, scene.dimension)),
         gas_momentum_scale: 0.0,
         gas_momentum_drift: 0.0,
         dimension: scene.dimension,
@@ -408,7 +434,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     };
     match summarize(case, built, "engine", &recorder.series, timing, bulk) {
         Ok(mut summary) => {
-            if kind == CaseKind::Cooling {
+            if kind.is_gas() {
                 summary.measured.insert(
                     "momentum_balance".into(),
                     recorder.gas_momentum_drift / recorder.gas_momentum_scale.max(1e-300),
@@ -504,6 +530,9 @@ pub fn summarize(
         }
         CaseKind::Cooling => {
             measured = cooling::measure(series, case.file.cooling.fit_until)?;
+        }
+        CaseKind::Agglomeration => {
+            measured = agglomeration::measure(series, scene.particles.len())?;
         }
         CaseKind::Loop => {
             let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));

@@ -240,6 +240,10 @@ impl ExternalCode for Lammps {
                 "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
                  or shear)",
             ),
+            CaseKind::Agglomeration => Err(
+                "LAMMPS has no Luding law: pair granular's adhesive normal models (jkr, dmt) \
+                 are not elasto-plastic, and none is mapped",
+            ),
         }
     }
 

@@ -455,7 +455,7 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             let _ = writeln!(d, "thermo          {every}");
             d.push_str("thermo_modify   norm no\n");
         }
-        CaseKind::Cooling => {
+        kind @ (CaseKind::Cooling | CaseKind::Agglomeration) => {
             // The energies and the centre-of-mass velocity, from which the harness takes the
             // temperatures (not from the codes' own `temp`, which is in kelvin).
             d.push_str("compute         tke all ke\ncompute         rke all erotate/sphere\n");
@@ -465,6 +465,20 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             d.push_str("thermo_style    custom step atoms c_tke c_rke v_vcmx v_vcmy v_vcmz\n");
             let _ = writeln!(d, "thermo          {}", case.series_every(scene.steps));
             d.push_str("thermo_modify   norm no format float %.15g\n");
+            if kind == CaseKind::Agglomeration {
+                // The positions, from which the harness finds the clusters as for every code.
+                let _ = writeln!(
+                    d,
+                    "dump            d2 all custom {} frames.txt {}",
+                    case.series_every(scene.steps),
+                    dump::POSITION_COLUMNS
+                );
+                if liggghts {
+                    d.push_str("dump_modify     d2 sort id format \"%d %.17g %.17g %.17g\"\n");
+                } else {
+                    d.push_str("dump_modify     d2 sort id format float %.17g\n");
+                }
+            }
         }
         _ => {
             d += &dump_lines(case.series_every(scene.steps), liggghts);
@@ -496,6 +510,11 @@ pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, Strin
     match case.file.case.kind {
         CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),
         CaseKind::Cooling => cooling_series(&dir.join("log.txt"), &built.scene),
+        CaseKind::Agglomeration => {
+            let scene = &built.scene;
+            let frames = dump::read_positions(&dir.join("frames.txt"), scene.particles.len())?;
+            dump::with_clusters(cooling_series(&dir.join("log.txt"), scene)?, &frames, scene)
+        }
         CaseKind::Loop => loop_series(&dump::read(&dir.join("dump.txt"))?, case, &built.scene),
         _ => {
             let frames = dump::read(&dir.join("dump.txt"))?;

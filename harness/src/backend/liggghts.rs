@@ -353,6 +353,7 @@ impl ExternalCode for Liggghts {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Deck),
+            CaseKind::Agglomeration => Ok(&Deck),
             CaseKind::Biaxial => Ok(&liggghts_biaxial::Deck),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),
@@ -404,6 +405,26 @@ mod tests {
 
     /// `model luding` sets γ = √(4m*k1/(1 + (π/ln e)²)) (normal_model_luding.h): the e we give
     /// it must give back the engine's γ0.
+    /// An agglomeration deck runs `model luding` in a periodic box and dumps the positions
+    /// with every thermo row.
+    #[test]
+    fn an_agglomeration_deck_dumps_positions_with_its_thermo() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../cases/agglomeration/luding-3d.toml");
+        let case = crate::case::load::load(&path).unwrap();
+        let built = crate::case::build::build(&case).unwrap();
+        let d = super::deck(&case, &built.scene);
+        for line in [
+            "boundary        p p p",
+            "dump            d2 all custom 2500 frames.txt id x y z",
+            "dump_modify     d2 sort id format \"%d %.17g %.17g %.17g\"",
+            "thermo          2500",
+        ] {
+            assert!(d.contains(line), "{line}:\n{d}");
+        }
+        assert!(d.contains("model luding"), "{d}");
+    }
+
     #[test]
     fn the_luding_restitution_gives_back_the_dashpot() {
         let (k1, m) = (1000.0, 5.236e-7);

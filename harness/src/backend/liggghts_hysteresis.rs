@@ -184,6 +184,12 @@ impl ExternalCode for LiggghtsHysteresis {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Loop => Ok(&Deck),
+            CaseKind::Agglomeration => Err(
+                "model hooke/hysteresis resets δ_max on the tensile branch by its exact \
+                 k2(δ_max) line, not Luding's linear rule: the two part when a contact reloads \
+                 from tension (contact-mappings.md §1.4), which the bonds of an agglomerate do \
+                 all the time; the code `liggghts` runs it with model luding",
+            ),
             _ => Err("runs Luding's collisions and loops only (model hooke/hysteresis)"),
         }
     }

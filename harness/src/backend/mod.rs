@@ -22,6 +22,7 @@ pub mod data_file;
 pub mod dump;
 pub mod engine;
 pub mod engine_biaxial;
+pub mod engine_clusters;
 pub mod external;
 pub mod lammps;
 pub mod lammps_family;

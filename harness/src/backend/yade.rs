@@ -198,13 +198,16 @@ pub fn script(case: &Case, scene: &Scene) -> String {
     let (every, record) = match case.file.case.kind {
         CaseKind::Bulk => ((scene.steps / 20).max(1), "bulk"),
         CaseKind::Cooling => (case.series_every(scene.steps), "cooling"),
+        CaseKind::Agglomeration => (case.series_every(scene.steps), "agglomeration"),
         _ => (case.series_every(scene.steps), "bodies"),
     };
     let _ = write!(
         py,
-        "rows = []\n\
+        "rows = []\nframes = []\n\
          def record():\n    \
-             if '{record}' in ('bulk', 'cooling'):\n        \
+             if '{record}' == 'agglomeration':\n        \
+                 frames.append([c for i in bodies for c in O.bodies[i].state.pos])\n    \
+             if '{record}' in ('bulk', 'cooling', 'agglomeration'):\n        \
                  ke = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in bodies)\n        \
                  rke = sum(0.5 * O.bodies[i].state.inertia[0] * O.bodies[i].state.angVel.squaredNorm() for i in bodies)\n        \
                  p = sum((O.bodies[i].state.mass * O.bodies[i].state.vel for i in bodies), Vector3.Zero)\n        \
@@ -222,7 +225,7 @@ pub fn script(case: &Case, scene: &Scene) -> String {
          start = time.time()\n\
          O.run({}, True)\n\
          seconds = time.time() - start\n\
-         with open('rows.json', 'w') as out:\n    json.dump({{'kind': '{record}', 'rows': rows, 'loop_seconds': seconds}}, out)\n\
+         with open('rows.json', 'w') as out:\n    json.dump({{'kind': '{record}', 'rows': rows, 'frames': frames, 'loop_seconds': seconds}}, out)\n\
          print('RESULT done', seconds)\n",
         g.x,
         g.y,
@@ -251,7 +254,42 @@ fn periodic_offset(scene: &Scene) -> Vec3 {
 pub struct Rows {
     pub kind: String,
     pub rows: Vec<Vec<f64>>,
+    /// An agglomeration's positions at each row: x, y, z of each body in turn.
+    #[serde(default)]
+    pub frames: Vec<Vec<f64>>,
     pub loop_seconds: f64,
+}
+
+/// The positions of an agglomeration's rows, each at its row's step, in the scene's frame.
+fn position_frames(rows: &Rows, scene: &Scene) -> Result<Vec<dump::Positions>, String> {
+    let n = scene.particles.len();
+    if rows.frames.len() != rows.rows.len() {
+        return Err(format!(
+            "rows.json: {} frames of positions for {} rows",
+            rows.frames.len(),
+            rows.rows.len()
+        ));
+    }
+    let offset = periodic_offset(scene);
+    let mut frames = Vec::with_capacity(rows.frames.len());
+    for (row, flat) in rows.rows.iter().zip(&rows.frames) {
+        if flat.len() != 3 * n {
+            return Err(format!(
+                "rows.json: step {}: {} coordinates, expected {}",
+                row[0],
+                flat.len(),
+                3 * n
+            ));
+        }
+        let x = flat
+            .chunks(3)
+            .map(|c| Vec3::new(c[0], c[1], c[2]) + offset)
+            .collect();
+        frames.push((row[0] as u64, x));
+    }
+    frames.sort_by_key(|f: &dump::Positions| f.0);
+    frames.dedup_by_key(|f| f.0);
+    Ok(frames)
 }
 
 /// Reads `rows.json`.
@@ -395,7 +433,7 @@ impl CaseWriter for Script {
     fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
         let rows = read_rows(dir)?;
         let dt = built.scene.dt;
-        if rows.kind == "cooling" {
+        if rows.kind == "cooling" || rows.kind == "agglomeration" {
             let mass: f64 = built.scene.particles.mass.iter().sum();
             let mut s = Series::new(&crate::measure::cooling::COLUMNS);
             s.rows = rows
@@ -413,6 +451,10 @@ impl CaseWriter for Script {
                     ]
                 })
                 .collect();
+            if rows.kind == "agglomeration" {
+                let frames = position_frames(&rows, &built.scene)?;
+                return dump::with_clusters(s, &frames, &built.scene);
+            }
             return Ok(s);
         }
         if rows.kind == "bulk" {
@@ -466,6 +508,7 @@ impl ExternalCode for Yade {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Script),
+            CaseKind::Agglomeration => Ok(&Script),
             CaseKind::Biaxial => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
             CaseKind::Motion => Ok(&Script),
@@ -490,8 +533,38 @@ impl ExternalCode for Yade {
 
 #[cfg(test)]
 mod tests {
-    use super::{cohfrict, cohfrict_maps, Scene};
+    use super::{cohfrict, cohfrict_maps, position_frames, script, Rows, Scene};
     use crate::case::{build::build, load::load};
+
+    /// An agglomeration script records the positions with every row, and its frames must match
+    /// the rows and the bodies.
+    #[test]
+    fn an_agglomeration_script_records_positions_and_reads_them_back() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../cases/agglomeration/luding-3d.toml");
+        let case = load(&path).unwrap();
+        let scene = build(&case).unwrap().scene;
+        let py = script(&case, &scene);
+        assert!(py.contains("frames.append([c for i in bodies for c in O.bodies[i].state.pos])"));
+        assert!(py.contains("'frames': frames"));
+        assert!(py.contains("LudingMat(k1=10000.0, kp=50000.0, kc=50000.0, PhiF=0.005"));
+        assert!(py.contains("O.periodic = True"));
+        let n = scene.particles.len();
+        let rows = |frames: usize, coordinates: usize| Rows {
+            kind: "agglomeration".into(),
+            rows: vec![vec![0.0; 6], vec![2500.0; 6]],
+            frames: vec![vec![0.001; coordinates]; frames],
+            loop_seconds: 1.0,
+        };
+        assert_eq!(position_frames(&rows(2, 3 * n), &scene).unwrap().len(), 2);
+        let e = position_frames(&rows(1, 3 * n), &scene).unwrap_err();
+        assert!(e.contains("1 frames of positions for 2 rows"), "{e}");
+        let e = position_frames(&rows(2, 3 * n - 3), &scene).unwrap_err();
+        assert!(
+            e.contains(&format!("coordinates, expected {}", 3 * n)),
+            "{e}"
+        );
+    }
 
     fn scene(name: &str) -> Scene {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

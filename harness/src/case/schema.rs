@@ -18,7 +18,7 @@
 //! [[particle]]      material, radius [m], position [m], velocity [m/s], angular_velocity [rad/s]
 //! [[lattice]]       material, radius, origin, spacing, count, velocity_jitter, seed
 //! [gas]             material, radius, count, temperature [m²/s²], spin_temperature, seed: a
-//!                   random gas filling the periodic box (kind = "cooling")
+//!                   random gas filling the periodic box (kind = "cooling" or "agglomeration")
 //! [cooling]         fit_until: the T/T₀ down to which Haff's law is fitted
 //! [[wall]]          name, point [m] (or from the packing), normal, material (optional; rigid
 //!                   without), control = { mode = "fixed" | "strain" | "stress", ... }
@@ -117,6 +117,9 @@ pub enum CaseKind {
     /// A granular gas cooling freely in a periodic box; measures its temperature's decay
     /// against Haff's law.
     Cooling,
+    /// The same gas with an adhesive law: it cools, particles stick and clusters grow; measures
+    /// the cluster sizes, the coordination and the temperature against time.
+    Agglomeration,
 }
 
 impl CaseKind {
@@ -129,7 +132,13 @@ impl CaseKind {
             CaseKind::Biaxial => "biaxial",
             CaseKind::Staged => "staged",
             CaseKind::Cooling => "cooling",
+            CaseKind::Agglomeration => "agglomeration",
         }
+    }
+
+    /// A gas in a periodic box, without walls or gravity: cooling or agglomerating.
+    pub fn is_gas(&self) -> bool {
+        matches!(self, CaseKind::Cooling | CaseKind::Agglomeration)
     }
 }
 

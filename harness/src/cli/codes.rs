@@ -7,7 +7,7 @@ use harness::case::{self, build, CaseKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const KINDS: [CaseKind; 7] = [
+const KINDS: [CaseKind; 8] = [
     CaseKind::Collision,
     CaseKind::Bulk,
     CaseKind::Loop,
@@ -15,6 +15,7 @@ const KINDS: [CaseKind; 7] = [
     CaseKind::Biaxial,
     CaseKind::Staged,
     CaseKind::Cooling,
+    CaseKind::Agglomeration,
 ];
 
 pub fn run(cases: Option<PathBuf>) -> ExitCode {

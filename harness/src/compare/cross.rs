@@ -220,7 +220,8 @@ pub fn checks(
     let mut out = Vec::new();
     let biaxial = case.file.case.kind == crate::case::CaseKind::Biaxial;
     let staged = case.file.case.kind == crate::case::CaseKind::Staged;
-    let cooling = case.file.case.kind == crate::case::CaseKind::Cooling;
+    let cooling = case.file.case.kind.is_gas();
+    let agglomeration = case.file.case.kind == crate::case::CaseKind::Agglomeration;
     for (q, e) in engine {
         if biaxial && !BIAXIAL_COMPARED.contains(&q.as_str()) {
             continue;
@@ -246,6 +247,24 @@ pub fn checks(
                         let tol = tolerance(case, code, &q);
                         out.push(Check::new(&q, 0.0, value, tol, "engine curve"));
                     }
+                }
+            }
+        }
+        // The clusters against the engine's largest value: N for their number, the final
+        // S_max and Z for the others.
+        for (column, short) in [
+            ("clusters", "clusters"),
+            ("largest_cluster", "largest"),
+            ("coordination", "coordination"),
+        ] {
+            let Some((max, rms)) = curve_difference(e, o, column).filter(|_| agglomeration) else {
+                continue;
+            };
+            for (name, value) in [("max", max), ("rms", rms)] {
+                let q = format!("{short}_curve_{name}");
+                if has_tolerance(case, code, &q) {
+                    let tol = tolerance(case, code, &q);
+                    out.push(Check::new(&q, 0.0, value, tol, "engine curve"));
                 }
             }
         }

@@ -33,6 +33,8 @@ pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
         // A yes-or-no: 1 for a gas that leaves Haff's law, 0 for one that does not.
         (CaseKind::Cooling, _, "leaves_haff") => 0.0,
         (CaseKind::Cooling, _, _) => 1e-2,
+        (CaseKind::Agglomeration, _, "momentum_balance") => 1e-12,
+        (CaseKind::Agglomeration, _, _) => 1e-2,
     }
 }
 

@@ -27,6 +27,7 @@ pub mod luding;
 pub mod motion;
 pub mod ode;
 pub mod sintering;
+pub mod sticking;
 
 /// A reference value and where it comes from.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -66,6 +67,7 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
         )]),
         CaseKind::Motion => motion::references(&case.file),
         CaseKind::Cooling => haff::references(&case.file),
+        CaseKind::Agglomeration => sticking::references(&case.file),
         CaseKind::Biaxial => Ok(vec![
             reference(
                 "lateral_pressure",

@@ -5,12 +5,15 @@
 //! - [`plot`]: the SVG plots (plotters' SVG backend: text is drawn by the browser, so no font
 //!   library is needed on the machine that writes the report).
 //! - [`staged`]: the plots of staged cases and the overlays across a family of them.
+//! - [`cooling`], [`clusters`]: the plots of cooling and agglomerating gases (Haff's law, cluster
+//!   growth, 2D pictures coloured by cluster).
 //! - [`packing`]: pictures of 2D packings (discs by rotation or kinetic energy, force chains).
 //! - [`page`]: the one HTML writer every page uses (verify, sweeps, bench).
 //! - [`html`], [`markdown`]: the two documents of a verify run; [`text`] the terminal table.
 //!
 //! Every code keeps one colour throughout ([`plot::code_colour`]).
 
+pub mod clusters;
 pub mod cooling;
 pub mod html;
 pub mod input;

@@ -299,6 +299,14 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
                 &stem(&case.name),
             )?);
         }
+        "agglomeration" => {
+            let n = case.summary.as_ref().map_or(0, |s| s.particles);
+            super::clusters::plots(&series, n, &mut plots);
+            out.figures
+                .extend(super::clusters::log_figures(case, &series, plots_dir)?);
+            out.figures
+                .extend(super::clusters::snapshots(case, plots_dir)?);
+        }
         "staged" => {
             super::staged::plots(case, &series, &mut plots);
             out.figures

@@ -47,6 +47,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
         CaseKind::Staged => &["pressure_held", "wall_stress_balance"],
         CaseKind::Cooling => &["cooling_time", "momentum_balance", "leaves_haff"],
+        CaseKind::Agglomeration => &["momentum_balance"],
         CaseKind::Motion => &[
             "slip_deceleration",
             "slip_duration",
@@ -299,13 +300,13 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     if let Some(b) = &domain {
         periodic::check(case, b, &particles, &origins)?;
     }
-    if f.case.kind == CaseKind::Cooling {
+    if f.case.kind.is_gas() {
         periodic::gas_domain(case, domain.as_ref(), dimension)?;
         if gravity != Vec3::zeros() {
             return Err(CaseError::new(
                 path,
                 "scene.gravity",
-                "expected none in a cooling case: a homogeneous gas cools without gravity",
+                "expected none in a gas (cooling or agglomeration): it cools homogeneously without gravity",
             ));
         }
     }
@@ -438,13 +439,15 @@ fn check_kind(
         CaseKind::Loop => bodies == (2, 0),
         CaseKind::Motion => bodies == (1, 1),
         CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => true,
-        CaseKind::Cooling => bodies.1 == 0,
+        CaseKind::Cooling | CaseKind::Agglomeration => bodies.1 == 0,
     };
     if !bodies_ok {
         let expected = match f.case.kind {
             CaseKind::Collision => "two particles, or one particle and one wall",
             CaseKind::Loop => "two particles and no wall",
-            CaseKind::Cooling => "particles and no wall (a gas in a periodic box)",
+            CaseKind::Cooling | CaseKind::Agglomeration => {
+                "particles and no wall (a gas in a periodic box)"
+            }
             _ => "one particle and one wall",
         };
         return Err(CaseError::new(
