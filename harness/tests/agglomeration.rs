@@ -5,7 +5,7 @@ mod common;
 
 use harness::backend::{engine, RunStatus};
 use harness::case::{self, build};
-use harness::report::clusters::ClusterSnapshot;
+use harness::measure::clusters::ClusterSnapshot;
 use harness::series::Series;
 use std::path::Path;
 

@@ -3,8 +3,7 @@
 //! (`engine/clusters/snapshot-*.json`, [`ClusterSnapshot`]) when the number of clusters first falls to
 //! 80, 50 and 20 % of the particles, and at the end.
 
-use crate::measure::clusters;
-use crate::report::clusters::ClusterSnapshot;
+use crate::measure::clusters::{self, ClusterSnapshot};
 use engine::dimension::Dimension;
 use engine::observe::StepView;
 use engine::Vec3;

@@ -50,6 +50,20 @@ impl Stats {
     }
 }
 
+/// A 2D gas at one moment, for a picture coloured by cluster.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize, PartialEq)]
+pub struct ClusterSnapshot {
+    pub time: f64,
+    /// The periodic box: x and z extents [m] (lower corner, upper corner).
+    pub box_min: [f64; 2],
+    pub box_max: [f64; 2],
+    /// [x, z, r, cluster label] per disc, positions wrapped into the box; the label is the
+    /// smallest scene index in the disc's cluster.
+    pub discs: Vec<[f64; 4]>,
+    pub clusters: usize,
+    pub largest: usize,
+}
+
 /// Union–find with path halving and union by size.
 struct Forest {
     parent: Vec<u32>,

@@ -5,28 +5,14 @@
 //! - the weight-average cluster size ⟨s⟩_w = Σs²/Σs and the temperature T/T₀ against time on
 //!   log–log axes, where aggregation shows as power laws;
 //! - for 2D, the engine's discs at the moments N_c falls to 80, 50 and 20 % of N and at the end,
-//!   coloured by cluster (`engine/clusters/snapshot-*.json`, [`ClusterSnapshot`]).
+//!   coloured by cluster (`engine/clusters/snapshot-*.json`, [`crate::measure::clusters::ClusterSnapshot`]).
 
 use super::plot::{code_curves, log_plot, stem, thin, Extract, Figure, Plot};
+use crate::measure::clusters::ClusterSnapshot;
 use crate::outcome::CaseVerdict as Case;
 use crate::series::Series;
-use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 use std::path::Path;
-
-/// A 2D gas at one moment, for a picture coloured by cluster.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct ClusterSnapshot {
-    pub time: f64,
-    /// The periodic box: x and z extents [m] (lower corner, upper corner).
-    pub box_min: [f64; 2],
-    pub box_max: [f64; 2],
-    /// [x, z, r, cluster label] per disc, positions wrapped into the box; the label is the
-    /// smallest scene index in the disc's cluster.
-    pub discs: Vec<[f64; 4]>,
-    pub clusters: usize,
-    pub largest: usize,
-}
 
 /// (t, column/N) of a series of `n` particles.
 fn per_particle(s: &Series, column: &str, n: f64) -> Option<Vec<(f64, f64)>> {
