@@ -73,7 +73,9 @@ pub fn run_case(
     }
     // Bulk cases have no cross-code quantity (their trajectories diverge); `dembench bench`
     // runs them in every code.
-    if !codes.is_empty() && case.file.case.kind != CaseKind::Bulk {
+    // After a signal no further code starts.
+    let interrupted = crate::interrupt::received().is_some();
+    if !codes.is_empty() && case.file.case.kind != CaseKind::Bulk && !interrupted {
         verdict.codes = run_codes(case, built, out_dir, codes, &refs, verdict.summary.as_ref());
         if verdict.status == CaseStatus::Pass && verdict.codes.iter().any(|c| c.fails(in_ci())) {
             verdict.status = CaseStatus::Fail;
@@ -94,6 +96,7 @@ pub fn run_codes(
     let engine_series = Series::read_csv(&out_dir.join("engine/series.csv")).ok();
     codes
         .iter()
+        .take_while(|_| crate::interrupt::received().is_none())
         .map(|code| {
             let status = code.run(case, built, out_dir);
             let mut r = CodeResult {

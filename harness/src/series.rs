@@ -70,15 +70,25 @@ impl Series {
 
 /// Writes series rows to a CSV file as they come, so that a run that stops early keeps what it
 /// already produced.
+/// The header is on disk at once, and the rows at least once a second ([`FLUSH_EVERY`]): a run
+/// that is killed outright loses a second of rows at most.
 pub struct SeriesWriter {
     out: std::io::BufWriter<File>,
+    flushed: std::time::Instant,
 }
+
+/// How often the rows are flushed to disk.
+pub const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_secs(1);
 
 impl SeriesWriter {
     pub fn create(path: &Path, columns: &[String]) -> std::io::Result<Self> {
         let mut out = std::io::BufWriter::new(File::create(path)?);
         writeln!(out, "{}", columns.join(","))?;
-        Ok(SeriesWriter { out })
+        out.flush()?;
+        Ok(SeriesWriter {
+            out,
+            flushed: std::time::Instant::now(),
+        })
     }
 
     /// Appends a row; numbers are written with round-trip precision.
@@ -91,7 +101,12 @@ impl SeriesWriter {
             first = false;
             write!(self.out, "{v:e}")?;
         }
-        self.out.write_all(b"\n")
+        self.out.write_all(b"\n")?;
+        if self.flushed.elapsed() >= FLUSH_EVERY {
+            self.flushed = std::time::Instant::now();
+            self.out.flush()?;
+        }
+        Ok(())
     }
 
     pub fn flush(&mut self) -> std::io::Result<()> {

@@ -50,6 +50,48 @@ fn rejected(text: &str) -> (String, String) {
     (stderr, path.display().to_string())
 }
 
+/// Values that passed `check` before (issue 20, "values accepted without a check" and
+/// "diagnoses that blame the time step"): one line naming the field, from `check` and `run`.
+#[test]
+fn out_of_range_values_name_their_field() {
+    rejected_at(
+        EXAMPLE.to_string() + "\n[output]\nevery = 0\n",
+        "output.every",
+        "expected a positive number of steps between series rows, got 0",
+    );
+    rejected_at(
+        EXAMPLE.to_string() + "\n[compare]\ntolerance = -1.0\n",
+        "compare.tolerance",
+        "expected a tolerance ≥ 0, got -1",
+    );
+    rejected_at(
+        EXAMPLE.to_string() + "\n[compare.yade]\nrestitution = -0.1\n",
+        "compare.yade.restitution",
+        "expected a tolerance ≥ 0",
+    );
+    // A density whose reduced mass overflows is its fault, not the time step's.
+    rejected_at(
+        EXAMPLE.replacen("density = 2000.0", "density = 1e300", 1),
+        "material.density",
+        "expected finite values (an f64 overflow",
+    );
+    rejected_at(
+        EXAMPLE.replacen("radius = 5.0e-4", "radius = 1e300", 1),
+        "particle[0]",
+        "its mass (density × volume) is inf kg",
+    );
+    // Inside the tagged [contact.normal] table, the key itself and its line.
+    let (e, path) =
+        rejected(&EXAMPLE.replacen("stiffness = 1000.0", "stiffness = \"1000\"  # N/m", 1));
+    assert!(e.contains("field `contact.normal.stiffness`"), "{e}");
+    let line = EXAMPLE
+        .lines()
+        .position(|l| l.starts_with("stiffness = "))
+        .unwrap()
+        + 1;
+    assert!(e.contains(&format!("{path}:{line}:")), "{e}");
+}
+
 #[test]
 fn malformed_case() {
     let (e, _) = rejected(&EXAMPLE.replace("[contact.normal]", "[contact.normal"));

@@ -166,6 +166,12 @@ impl StepView<'_> {
 /// the thread pool.
 pub trait Observer: Send {
     fn observe(&mut self, view: &StepView<'_>);
+    /// Asked after every observation: `true` ends the run there, with the steps done so far
+    /// ([`crate::simulation::RunStats::steps`] below the scene's). An interrupted caller says
+    /// so here; the engine itself never stops early.
+    fn stop(&self) -> bool {
+        false
+    }
 }
 
 /// An observer that does nothing.

@@ -241,7 +241,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             self.start()?;
         }
         self.observe(observer);
-        while self.step < self.scene.steps {
+        while self.step < self.scene.steps && !observer.stop() {
             self.step()?;
             let t = Instant::now();
             self.observe(observer);

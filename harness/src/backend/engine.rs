@@ -157,6 +157,10 @@ impl Recorder {
 }
 
 impl Observer for Recorder {
+    fn stop(&self) -> bool {
+        crate::interrupt::received().is_some()
+    }
+
     fn observe(&mut self, view: &StepView<'_>) {
         if self.kind.is_gas() {
             if view.step == 0 {
@@ -409,6 +413,31 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         }
         Err(e @ RunError::InvalidScene(_)) => return Err(e.to_string()),
     };
+    if stats.steps < scene.steps {
+        // Stopped by a signal: the series up to here is flushed; the summary says so.
+        let signal = crate::interrupt::received().map_or("a signal".into(), crate::interrupt::name);
+        let path = dir.join("summary.json");
+        let marker = serde_json::json!({
+            "case": case.name(),
+            "code": "engine",
+            "incomplete": true,
+            "signal": signal,
+            "last_step": stats.steps,
+            "steps": scene.steps,
+        });
+        std::fs::write(&path, format!("{marker:#}\n"))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        return Ok(RunStatus::Failed {
+            failure: Failure::Interrupted,
+            message: format!(
+                "interrupted by {signal} after step {} of {}; the series up to it is in {}",
+                stats.steps,
+                scene.steps,
+                series_path.display()
+            ),
+            log: path,
+        });
+    }
 
     let bulk = (kind == CaseKind::Bulk).then(|| {
         let delta_p = recorder.momentum - recorder.momentum0;

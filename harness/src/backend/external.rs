@@ -12,12 +12,88 @@ use crate::case::{Case, CaseKind};
 use crate::outcome::Failure;
 use crate::reference::luding::AdhesiveUpdate;
 use crate::series::Series;
+use std::io::{Read, Write};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-/// The default time limit of one external run.
-pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(900);
+/// The time limit of a run with no particle-steps; each 1e6 particle-steps add
+/// [`SECONDS_PER_MEGA_STEP`].
+pub const BASE_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// Seconds of time limit per 1e6 particle-steps: the slowest code here (YADE on a contact-bound
+/// gas, 3.6e6 particle-steps per second) needs 0.3 s; the limit leaves ten times that.
+pub const SECONDS_PER_MEGA_STEP: f64 = 3.0;
+
+/// `--timeout`, when given: the limit of every external run instead of the default.
+static TIMEOUT: OnceLock<Duration> = OnceLock::new();
+
+/// Sets the time limit of every external run (`--timeout SECONDS`).
+pub fn set_timeout(limit: Duration) {
+    let _ = TIMEOUT.set(limit);
+}
+
+/// The time limit of an external run of a built case: `--timeout`, or
+/// [`BASE_TIMEOUT`] + [`SECONDS_PER_MEGA_STEP`] per 1e6 particle-steps.
+pub fn timeout_for(built: &BuiltCase) -> Duration {
+    if let Some(t) = TIMEOUT.get() {
+        return *t;
+    }
+    let particle_steps = built.scene.particles.len() as f64 * built.scene.steps as f64;
+    BASE_TIMEOUT + Duration::from_secs_f64(SECONDS_PER_MEGA_STEP * particle_steps / 1e6)
+}
+
+/// How much of each of a code's stdout and stderr is kept: 64 MB, or `DEMBENCH_OUTPUT_CAP`
+/// bytes. The rest is read and dropped, and a last line says how much.
+pub fn output_cap() -> u64 {
+    std::env::var("DEMBENCH_OUTPUT_CAP")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(64 << 20)
+}
+
+/// Copies `from` into `to` up to `cap` bytes, then drains the rest and notes its size.
+fn copy_capped(mut from: impl Read, to: std::fs::File, cap: u64) {
+    let mut to = std::io::BufWriter::new(to);
+    let (mut kept, mut dropped) = (0u64, 0u64);
+    let mut buf = [0u8; 64 * 1024];
+    loop {
+        let n = match from.read(&mut buf) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => n,
+        };
+        let keep = (cap.saturating_sub(kept) as usize).min(n);
+        if keep > 0 && to.write_all(&buf[..keep]).is_err() {
+            break;
+        }
+        kept += keep as u64;
+        dropped += (n - keep) as u64;
+    }
+    if dropped > 0 {
+        let _ = writeln!(
+            to,
+            "\n[dembench: output cut at {cap} bytes; {dropped} more bytes were dropped]"
+        );
+    }
+    let _ = to.flush();
+}
+
+/// Ends a process group: SIGTERM, then SIGKILL to whatever is left after `grace`.
+fn end_group(pgid: u32, grace: Duration) {
+    let group = -(pgid as libc::pid_t);
+    unsafe { libc::kill(group, libc::SIGTERM) };
+    let start = Instant::now();
+    while start.elapsed() < grace {
+        // kill(…, 0) fails once no process of the group is left.
+        if unsafe { libc::kill(group, 0) } != 0 {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    unsafe { libc::kill(group, libc::SIGKILL) };
+}
 
 /// An external code: how to find and start it, and which kinds of case it can take.
 pub trait ExternalCode: Sync {
@@ -89,7 +165,7 @@ impl<T: ExternalCode> Code for T {
     }
 
     fn run(&self, case: &Case, built: &BuiltCase, out: &Path) -> RunStatus {
-        run(self, case, built, out, DEFAULT_TIMEOUT)
+        run(self, case, built, out, timeout_for(built))
     }
 
     fn adhesive_update(&self) -> AdhesiveUpdate {
@@ -143,12 +219,14 @@ pub fn run(
         }
     };
     let start = Instant::now();
+    // Its own process group, so that a timeout or an interruption ends everything it started.
     let mut child = match code
         .command()
         .current_dir(&dir)
         .stdin(Stdio::null())
-        .stdout(stdout)
-        .stderr(stderr)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .process_group(0)
         .spawn()
     {
         Ok(c) => c,
@@ -159,30 +237,72 @@ pub fn run(
             )
         }
     };
+    let cap = output_cap();
+    let copiers: Vec<_> = [
+        child
+            .stdout
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+        child
+            .stderr
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    ]
+    .into_iter()
+    .zip([stdout, stderr])
+    .filter_map(|(pipe, file)| pipe.map(|p| std::thread::spawn(move || copy_capped(p, file, cap))))
+    .collect();
+    let pgid = child.id();
     // The peak resident set, read while the child runs (every 10 ms; it can only grow).
     let mut peak_rss = None;
-    let usage = loop {
+    let waited = loop {
         if let Some(b) = crate::cpu::peak_rss_bytes(child.id()) {
             peak_rss = Some(b);
         }
         match crate::cpu::try_wait_child(child.id()) {
-            Ok(Some(usage)) => break usage,
+            Ok(Some(usage)) => break Ok(usage),
             Ok(None) if start.elapsed() > timeout => {
-                let _ = child.kill();
-                let _ = child.wait();
-                return fail(
+                break Err((
                     Failure::TimedOut,
-                    format!("timed out after {} s", timeout.as_secs()),
-                );
+                    format!(
+                        "timed out after {} s (the limit scales with the particle-steps; \
+                         --timeout SECONDS sets it)",
+                        timeout.as_secs()
+                    ),
+                ))
+            }
+            Ok(None) if crate::interrupt::received().is_some() => {
+                let signal =
+                    crate::interrupt::received().map_or("a signal".into(), crate::interrupt::name);
+                break Err((
+                    Failure::Interrupted,
+                    format!(
+                        "interrupted by {signal}; {} and its children ended",
+                        code.binary()
+                    ),
+                ));
             }
             Ok(None) => std::thread::sleep(Duration::from_millis(10)),
             Err(e) => {
-                return fail(
+                break Err((
                     Failure::Crashed,
                     format!("cannot wait for {}: {e}", code.binary()),
-                )
+                ))
             }
         }
+    };
+    // Whatever the code left running in its group ends with it.
+    end_group(pgid, Duration::from_secs(2));
+    if waited.is_err() {
+        let _ = child.kill();
+        let _ = child.wait();
+    }
+    for c in copiers {
+        let _ = c.join();
+    }
+    let usage = match waited {
+        Ok(usage) => usage,
+        Err((failure, message)) => return fail(failure, message),
     };
     let wall = start.elapsed().as_secs_f64();
     let (status, cpu) = (usage.status, usage.cpu_seconds);

@@ -105,9 +105,33 @@ pub fn parse(path: &Path, source: &str) -> Result<Case, CaseError> {
                 format!("{field}.{missing}")
             };
         }
+        let mut line = inner.span().map(|s| line_of(source, s.start));
+        // Inside a tagged table (`[contact.normal] model = "…"`) the path and the span stop at
+        // the table: find the key whose value the message quotes, and name it.
+        if let (Some(span), Some(value)) = (inner.span(), quoted_value(inner.message())) {
+            // From the table's header to the next header.
+            let first = line_of(source, span.start);
+            let table = source
+                .lines()
+                .skip(first - 1)
+                .enumerate()
+                .take_while(|(k, l)| *k == 0 || !l.trim_start().starts_with('['))
+                .map(|(_, l)| l);
+            if let Some((k, key)) = table.enumerate().find_map(|(k, l)| {
+                let (key, rhs) = l.split_once('=')?;
+                // The value without a trailing comment.
+                let rhs = rhs.split(" #").next().unwrap_or(rhs);
+                (rhs.trim() == value).then(|| (k, key.trim().to_string()))
+            }) {
+                if field != "." && !field.ends_with(&key) {
+                    field = format!("{field}.{key}");
+                    line = Some(first + k);
+                }
+            }
+        }
         CaseError {
             file: path.to_path_buf(),
-            line: inner.span().map(|s| line_of(source, s.start)),
+            line,
             field: if field == "." { String::new() } else { field },
             message: inner.message().to_string(),
         }
@@ -116,6 +140,17 @@ pub fn parse(path: &Path, source: &str) -> Result<Case, CaseError> {
         path: path.to_path_buf(),
         file,
     })
+}
+
+/// The TOML text of the value an "invalid type" message quotes: `string "1000"` is `"1000"`,
+/// `integer \`5\`` is `5`.
+fn quoted_value(message: &str) -> Option<String> {
+    let rest = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "))?;
+    let (what, _) = rest.split_once(", expected")?;
+    let (_, value) = what.split_once(' ')?;
+    Some(value.trim_matches('`').to_string())
 }
 
 /// Reads and parses a case file.

@@ -7,7 +7,14 @@ use std::process::ExitCode;
 pub fn run(paths: &[PathBuf]) -> ExitCode {
     let mut code = ExitCode::SUCCESS;
     for path in paths {
-        let result = case::load(path).and_then(|c| build::build(&c).map(|b| (c, b)));
+        let result = case::load(path)
+            .and_then(|c| build::build(&c).map(|b| (c, b)))
+            .map_err(|e| e.to_string())
+            .and_then(|(c, b)| {
+                harness::compare::cross::validate(&c, &harness::backend::all_code_names())
+                    .map_err(|e| format!("{}: {e}", path.display()))
+                    .map(|_| (c, b))
+            });
         match result {
             Err(e) => {
                 eprintln!("error: {e}");

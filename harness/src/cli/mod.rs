@@ -26,6 +26,18 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The time limit of each external code's run [s]. Default: 120 s plus 3 s per 1e6
+    /// particle-steps of the case (ten times what the slowest code here needs).
+    #[arg(long, global = true, value_name = "SECONDS", value_parser = positive_seconds)]
+    timeout: Option<f64>,
+}
+
+/// A `--timeout`: positive, finite seconds.
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s > 0.0 && s.is_finite() => Ok(s),
+        _ => Err(format!("`{text}`: expected a positive number of seconds")),
+    }
 }
 
 #[derive(Subcommand)]
@@ -148,7 +160,12 @@ enum SweepKind {
 }
 
 pub fn main() -> ExitCode {
-    match Cli::parse().command {
+    let cli = Cli::parse();
+    harness::interrupt::install();
+    if let Some(t) = cli.timeout {
+        backend::external::set_timeout(std::time::Duration::from_secs_f64(t));
+    }
+    match cli.command {
         Command::Run {
             case,
             out,

@@ -26,6 +26,9 @@ pub fn run(
         Ok(b) => b,
         Err(e) => return bad_input(e),
     };
+    if let Err(e) = harness::compare::cross::validate(&case, &harness::backend::all_code_names()) {
+        return bad_input(format!("{}: {e}", path.display()));
+    }
     built.vtk = vtk;
     if let Some(k) = nudge {
         let n = built.scene.particles.len();
@@ -54,6 +57,15 @@ pub fn run(
         }
     }
     let verdict = runner::run_case(&case, &built, out, &codes);
+    if let Some(signal) = harness::interrupt::received() {
+        eprintln!(
+            "interrupted by {}: {}; what finished is in {}",
+            harness::interrupt::name(signal),
+            verdict.message.as_deref().unwrap_or("the run stopped"),
+            out.display()
+        );
+        return ExitCode::from(harness::interrupt::exit_code(signal));
+    }
     let Some(summary) = &verdict.summary else {
         eprintln!(
             "error: {}: {}",

@@ -46,6 +46,9 @@ pub fn run(
     }
     let mut verdicts = Vec::new();
     for path in &paths {
+        if harness::interrupt::received().is_some() {
+            break;
+        }
         let v = verify::verify_path(path, &out, &codes);
         let codes_line: Vec<String> = v
             .codes
@@ -61,7 +64,16 @@ pub fn run(
         verdicts.push(v);
     }
     print!("{}", text::table(&verdicts));
-    let report = verify::report(verdicts, &codes);
+    let ran = verdicts.len();
+    let mut report = verify::report(verdicts, &codes);
+    let signal = harness::interrupt::received();
+    if let Some(s) = signal {
+        report.interrupted = Some(format!(
+            "{} after {ran} of {} cases (the last may be cut short)",
+            harness::interrupt::name(s),
+            paths.len()
+        ));
+    }
     let json = out.join("verify.json");
     match serde_json::to_string_pretty(&report) {
         Ok(text) => {
@@ -97,6 +109,13 @@ pub fn run(
         report.errors,
         json.display()
     );
+    if let (Some(s), Some(what)) = (signal, &report.interrupted) {
+        eprintln!(
+            "interrupted by {what}; {} holds what finished",
+            json.display()
+        );
+        return ExitCode::from(harness::interrupt::exit_code(s));
+    }
     let mut unchanged = true;
     if let Some((dir, tolerance, base)) = &baseline {
         let comparison = harness::baseline::compare(&report, &out, base, dir, *tolerance);

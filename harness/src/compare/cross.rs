@@ -63,15 +63,10 @@ pub fn validate(case: &Case, codes: &[&str]) -> Result<(), String> {
     for (key, value) in &case.file.compare {
         match value {
             // `tolerance`, or a quantity's tolerance for every code.
-            toml::Value::Float(_) | toml::Value::Integer(_) => {}
+            toml::Value::Float(_) | toml::Value::Integer(_) => tolerance_value(key, value)?,
             toml::Value::Table(t) if codes.contains(&key.as_str()) => {
                 for (q, v) in t {
-                    if v.as_float()
-                        .or_else(|| v.as_integer().map(|i| i as f64))
-                        .is_none()
-                    {
-                        return Err(format!("compare.{key}.{q}: expected a number"));
-                    }
+                    tolerance_value(&format!("{key}.{q}"), v)?;
                 }
             }
             _ => {
@@ -83,6 +78,17 @@ pub fn validate(case: &Case, codes: &[&str]) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// A tolerance: a finite number ≥ 0.
+fn tolerance_value(field: &str, v: &toml::Value) -> Result<(), String> {
+    match v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) {
+        Some(t) if t >= 0.0 && t.is_finite() => Ok(()),
+        Some(t) => Err(format!(
+            "field `compare.{field}`: expected a tolerance ≥ 0, got {t}"
+        )),
+        None => Err(format!("field `compare.{field}`: expected a number")),
+    }
 }
 
 /// Linear interpolation of (t, y) at time x; None outside the range.

@@ -144,6 +144,8 @@ pub enum Failure {
     Unreadable,
     /// Inputs or outputs could not be written.
     Io,
+    /// Stopped by SIGINT or SIGTERM before the end.
+    Interrupted,
 }
 
 /// One code's result for one case.
@@ -234,6 +236,10 @@ pub struct VerifyReport {
     /// The machine the run ran on.
     #[serde(default)]
     pub machine: BTreeMap<String, String>,
+    /// Set when a signal stopped the run: what stopped it and how many cases were left
+    /// unrun; `cases` holds the ones that ran (the last possibly cut short).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interrupted: Option<String>,
 }
 
 impl VerifyReport {
@@ -250,6 +256,7 @@ impl VerifyReport {
             cases,
             versions,
             machine,
+            interrupted: None,
         }
     }
 

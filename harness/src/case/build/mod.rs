@@ -310,6 +310,20 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
             ));
         }
     }
+    // A density and a radius that are each finite can still make an infinite mass, which the
+    // time-step advice would then blame (recommended dt ≤ inf).
+    if let Some(k) =
+        (0..particles.len()).find(|&k| !(particles.mass[k] > 0.0 && particles.mass[k].is_finite()))
+    {
+        return Err(CaseError::new(
+            path,
+            origins[k].clone(),
+            format!(
+                "its mass (density × volume) is {:e} kg, expected a positive, finite mass:                  check the material's density and the radius ({:e} m)",
+                particles.mass[k], particles.radius[k]
+            ),
+        ));
+    }
     let (walls, elastic) = walls::build(case, &materials, packing.as_ref(), dimension)?;
     if let Some(b) = &domain {
         periodic::check_walls(case, b, &walls)?;
@@ -332,6 +346,13 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         wall_stages = s.later;
         steps = s.steps;
         stage_list = s.stages;
+    }
+    if f.output.every == Some(0) {
+        return Err(CaseError::new(
+            path,
+            "output.every",
+            "expected a positive number of steps between series rows, got 0",
+        ));
     }
     let rows = steps / case.series_every(steps) + 1;
     if rows > f.scene.max_rows {
@@ -366,6 +387,18 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     let advice =
         timestep::advise(&scene).map_err(|e| CaseError::new(path, "contact", e.to_string()))?;
     if let Some(a) = advice {
+        // An overflow upstream (a density of 1e300) is not the time step's fault.
+        if !(a.reduced_mass.is_finite() && a.stiffness.is_finite() && a.critical > 0.0) {
+            return Err(CaseError::new(
+                path,
+                "material.density",
+                format!(
+                    "the stiffest contact has m* = {:e} kg and k = {:e} N/m, expected finite \
+                     values (an f64 overflow: check the densities, radii and stiffnesses)",
+                    a.reduced_mass, a.stiffness
+                ),
+            ));
+        }
         if f.time.dt > a.critical && f.time.unstable_dt == UnstableDt::Error {
             return Err(CaseError::new(
                 path,

@@ -266,11 +266,11 @@ pub(super) fn check_initial_overlaps(
                 &case.path,
                 origins[b].clone(),
                 format!(
-                    "initial overlap with {} is {:.4e} m = {:.4} of the smaller radius, expected \
+                    "initial overlap with {} is {:.4e} m = {} of the smaller radius, expected \
                      at most scene.initial_overlap_tolerance = {tol}",
                     origins[a],
                     overlap,
-                    overlap / smaller
+                    ratio(overlap / smaller)
                 ),
             ));
         }
@@ -302,4 +302,13 @@ pub fn packing_path(case: &Case, file: &str) -> std::path::PathBuf {
         .parent()
         .unwrap_or(std::path::Path::new("."))
         .join(file)
+}
+
+/// A ratio as people write it: 0.0123, 2.5, or 3.1e+12 when it is huge.
+fn ratio(x: f64) -> String {
+    if x.abs() < 1e6 {
+        format!("{x:.4}")
+    } else {
+        format!("{x:.4e}")
+    }
 }
