@@ -69,6 +69,20 @@ fn out_of_range_values_name_their_field() {
         "compare.yade.restitution",
         "expected a tolerance ≥ 0",
     );
+    rejected_at(
+        EXAMPLE.replacen("divisions = [50.0", "divisions = [-50.0", 1),
+        "sweep.divisions[0]",
+        "expected a positive n of Δt = t_c/n, got -50",
+    );
+    rejected_at(
+        EXAMPLE.replacen(
+            "orders = { restitution = 1.0, contact_duration = 1.0 }\n",
+            "",
+            1,
+        ),
+        "sweep",
+        "expected `divisions` and `orders` together",
+    );
     // A density whose reduced mass overflows is its fault, not the time step's.
     rejected_at(
         EXAMPLE.replacen("density = 2000.0", "density = 1e300", 1),

@@ -61,6 +61,12 @@ pub fn run(
             v.name,
             codes_line.join(", ")
         );
+        // An error's reason on the console too, not only in verify.json.
+        if v.status == harness::outcome::CaseStatus::Error {
+            if let Some(m) = &v.message {
+                eprintln!("      {m}");
+            }
+        }
         verdicts.push(v);
     }
     print!("{}", text::table(&verdicts));
