@@ -83,6 +83,15 @@ fn out_of_range_values_name_their_field() {
         "sweep",
         "expected `divisions` and `orders` together",
     );
+    let biaxial =
+        std::fs::read_to_string(common::root().join("cases/biaxial/2d-p100-mu0.1.toml")).unwrap();
+    let packings = common::root().join("cases/packings");
+    let biaxial = biaxial.replacen("\"../packings", &format!("\"{}", packings.display()), 1);
+    let (e, _) = rejected(&biaxial.replacen("strain = 0.15", "strain = 2.0", 1));
+    assert!(
+        e.contains(".strain`") && e.contains("expected a strain below 1"),
+        "{e}"
+    );
     // A density whose reduced mass overflows is its fault, not the time step's.
     rejected_at(
         EXAMPLE.replacen("density = 2000.0", "density = 1e300", 1),

@@ -162,6 +162,18 @@ pub(super) fn control(
                             "a strain needs an opposite wall (antiparallel normal) to measure the distance; give `displacement` in m instead",
                         ));
                     };
+                    // A strain of 1 brings the wall onto the opposite one: the particles would
+                    // be crushed, and the run then fails blaming the time step.
+                    if !(*e < 1.0 && e.is_finite()) {
+                        return Err(CaseError::new(
+                            path,
+                            format!("{field}.strain"),
+                            format!(
+                                "expected a strain below 1 (1 brings the wall onto the opposite \
+                                 one), got {e}"
+                            ),
+                        ));
+                    }
                     let span = (walls[o].point - walls[k].point).dot(&walls[k].normal);
                     e * span
                 }
