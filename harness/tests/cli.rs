@@ -248,7 +248,11 @@ fn check_prints_the_time_step_advice() {
         .assert()
         .success()
         .stdout(predicate::str::contains("stability limit 2/ω"))
-        .stdout(predicate::str::contains("recommended ≤"));
+        .stdout(predicate::str::contains("recommended ≤"))
+        // Which tolerance the advice is for: stability, not the collision tolerances.
+        .stdout(predicate::str::contains(
+            "t_c/50 is stable with a margin, not accurate to the collision tolerances",
+        ));
 }
 
 #[test]

@@ -38,6 +38,13 @@ pub fn run(paths: &[PathBuf]) -> ExitCode {
                          (t_c/50; k = {:.4e} N/m, m* = {:.4e} kg, impact speed ≤ {:.3} m/s)",
                         a.critical, a.recommended, a.stiffness, a.reduced_mass, a.impact_speed
                     );
+                    println!(
+                        "  t_c/50 is stable with a margin, not accurate to the collision \
+                         tolerances: a damped collision's restitution is 1.5 % off there \
+                         (collision/linear-e0.5), first order in Δt; `dembench sweep dt {}` \
+                         finds the Δt a tolerance needs",
+                        path.display()
+                    );
                     if s.dt > a.recommended {
                         println!(
                             "  warning: dt = {:e} s is above the recommended {:.4e} s",
