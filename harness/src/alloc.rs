@@ -71,3 +71,8 @@ pub fn reset_peak() -> usize {
 pub fn peak_bytes_since_reset() -> Option<usize> {
     INSTALLED.load(Relaxed).then(|| PEAK.load(Relaxed))
 }
+
+/// The heap in use now [bytes], or `None` without the allocator.
+pub fn in_use_bytes() -> Option<usize> {
+    INSTALLED.load(Relaxed).then(|| IN_USE.load(Relaxed))
+}

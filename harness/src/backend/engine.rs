@@ -69,6 +69,9 @@ struct Recorder {
     biaxial: Option<BiaxialRecorder>,
     vtk: Option<crate::vtk::VtkWriter>,
     clusters: Option<ClusterRecorder>,
+    /// A bulk run's heap in use at a tenth of its steps and at its end.
+    heap_at_tenth: Option<usize>,
+    heap_at_end: Option<usize>,
     /// A cooling gas: Σ m|v| at the start, and the largest |P − P₀| since.
     gas_momentum_scale: f64,
     gas_momentum_drift: f64,
@@ -76,6 +79,17 @@ struct Recorder {
 }
 
 impl Recorder {
+    /// The heap the kept series rows take [bytes]: the outer vector's buffer and each row's.
+    fn rows_bytes(&self) -> usize {
+        self.series.rows.capacity() * std::mem::size_of::<Vec<f64>>()
+            + self
+                .series
+                .rows
+                .iter()
+                .map(|r| r.capacity() * std::mem::size_of::<f64>())
+                .sum::<usize>()
+    }
+
     fn push(&mut self, row: Vec<f64>) {
         if self.io_error.is_none() {
             if let Err(e) = self.writer.write(&row) {
@@ -193,6 +207,16 @@ impl Observer for Recorder {
             self.last_external = external;
             self.last_scale = external_scale;
             self.momentum = view.momentum;
+            // Less the recorder's own rows, which grow by design.
+            if view.step == view.total_steps / 10 || view.step == view.total_steps {
+                let heap =
+                    crate::alloc::in_use_bytes().map(|b| b.saturating_sub(self.rows_bytes()));
+                if view.step == view.total_steps {
+                    self.heap_at_end = heap;
+                } else {
+                    self.heap_at_tenth = heap;
+                }
+            }
         }
         if let Some(b) = &mut self.biaxial {
             if let Err(e) = b.observe(view) {
@@ -371,6 +395,8 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             let frames = case.file.output.vtk_frames.unwrap_or(20).max(1);
             crate::vtk::VtkWriter::new(&dir.join("vtk"), (scene.steps / frames).max(1))
         }),
+        heap_at_tenth: None,
+        heap_at_end: None,
         clusters: (kind == CaseKind::Agglomeration)
             .then(|| ClusterRecorder::new(&dir, scene.dimension)),
         gas_momentum_scale: 0.0,
@@ -450,6 +476,10 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             energy_gain: 0.0,
             energy_drift_per_step: 0.0,
             energy_drift_per_second: 0.0,
+            heap_growth: match (recorder.heap_at_tenth, recorder.heap_at_end) {
+                (Some(a), Some(b)) if a > 0 => Some((b as f64 - a as f64) / a as f64),
+                _ => None,
+            },
         }
     });
     let timing = Timing {
@@ -539,6 +569,7 @@ pub fn summarize(
                 energy_gain: 0.0,
                 energy_drift_per_step: 0.0,
                 energy_drift_per_second: 0.0,
+                heap_growth: None,
             });
             b.final_kinetic_energy = energy("kinetic_energy") + energy("rotational_energy");
             b.energy_gain = energy_gain(series, scene).unwrap_or(0.0);

@@ -162,6 +162,9 @@ enum SweepKind {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     harness::interrupt::install();
+    // A closed pipe (`dembench check … | head -1`) ends the process quietly, as for any Unix
+    // tool, instead of a panic in println!.
+    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
     if let Some(t) = cli.timeout {
         backend::external::set_timeout(std::time::Duration::from_secs_f64(t));
     }

@@ -69,6 +69,11 @@ pub struct BulkSummary {
     pub energy_drift_per_step: f64,
     #[serde(deserialize_with = "super::nan::or_null")]
     pub energy_drift_per_second: f64,
+    /// (heap at the end − heap at a tenth of the run)/heap at a tenth of the run: the engine
+    /// allocates only at neighbour-list rebuilds, so a steady run's heap stops growing once its
+    /// lists have their size. Engine only, with the counting allocator (`dembench`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heap_growth: Option<f64>,
 }
 
 /// The engine's wall seconds by phase of the step, as the engine measures them.
@@ -206,6 +211,7 @@ impl Summary {
             return match quantity {
                 "momentum_balance" => b.momentum_balance,
                 "energy_drift_per_step" => Some(b.energy_drift_per_step),
+                "heap_growth" => b.heap_growth,
                 _ => None,
             };
         }

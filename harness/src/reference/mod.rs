@@ -59,6 +59,14 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
                     "energy conservation of an elastic, frictionless scene",
                 ));
             }
+            // A soak asks that the heap stop growing.
+            if case.file.verify.contains_key("heap_growth") {
+                refs.push(reference(
+                    "heap_growth",
+                    "no allocation per step: the heap at the end against the heap at a tenth of \
+                     the run",
+                ));
+            }
             Ok(refs)
         }
         CaseKind::Loop => Ok(vec![reference(

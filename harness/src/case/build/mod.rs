@@ -42,7 +42,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
             "spin_after",
             "angular_momentum_balance",
         ],
-        CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step"],
+        CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step", "heap_growth"],
         CaseKind::Loop => &["loop_force_error"],
         CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
         CaseKind::Staged => &["pressure_held", "wall_stress_balance"],
