@@ -23,6 +23,7 @@ pub mod dump;
 pub mod engine;
 pub mod engine_biaxial;
 pub mod engine_clusters;
+pub mod engine_summary;
 pub mod external;
 pub mod lammps;
 pub mod lammps_family;
@@ -33,6 +34,7 @@ pub mod thermo;
 pub mod yade;
 pub mod yade_biaxial;
 pub mod yade_cohfrict;
+pub mod yade_rows;
 pub mod yade_staged;
 
 pub use external::{CaseWriter, ExternalCode};

@@ -23,6 +23,8 @@
 use super::dump::{self, Atom, Frame};
 use super::yade_cohfrict::cohfrict_maps;
 pub use super::yade_cohfrict::{cohfrict, CohFrict};
+use super::yade_rows::{periodic_offset, position_frames};
+pub use super::yade_rows::{read_rows, Rows};
 use super::{lammps_family as family, CaseWriter, ExternalCode};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
@@ -241,62 +243,6 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         },
     );
     py
-}
-
-/// The shift of positions into YADE's periodic cell, which starts at the origin: the box's lo
-/// (zero for an open scene).
-fn periodic_offset(scene: &Scene) -> Vec3 {
-    scene.periodic.map_or(Vec3::zeros(), |p| p.lo)
-}
-
-/// What a YADE script writes: its rows and the seconds of its main loop.
-#[derive(serde::Deserialize)]
-pub struct Rows {
-    pub kind: String,
-    pub rows: Vec<Vec<f64>>,
-    /// An agglomeration's positions at each row: x, y, z of each body in turn.
-    #[serde(default)]
-    pub frames: Vec<Vec<f64>>,
-    pub loop_seconds: f64,
-}
-
-/// The positions of an agglomeration's rows, each at its row's step, in the scene's frame.
-fn position_frames(rows: &Rows, scene: &Scene) -> Result<Vec<dump::Positions>, String> {
-    let n = scene.particles.len();
-    if rows.frames.len() != rows.rows.len() {
-        return Err(format!(
-            "rows.json: {} frames of positions for {} rows",
-            rows.frames.len(),
-            rows.rows.len()
-        ));
-    }
-    let offset = periodic_offset(scene);
-    let mut frames = Vec::with_capacity(rows.frames.len());
-    for (row, flat) in rows.rows.iter().zip(&rows.frames) {
-        if flat.len() != 3 * n {
-            return Err(format!(
-                "rows.json: step {}: {} coordinates, expected {}",
-                row[0],
-                flat.len(),
-                3 * n
-            ));
-        }
-        let x = flat
-            .chunks(3)
-            .map(|c| Vec3::new(c[0], c[1], c[2]) + offset)
-            .collect();
-        frames.push((row[0] as u64, x));
-    }
-    frames.sort_by_key(|f: &dump::Positions| f.0);
-    frames.dedup_by_key(|f| f.0);
-    Ok(frames)
-}
-
-/// Reads `rows.json`.
-pub fn read_rows(dir: &Path) -> Result<Rows, String> {
-    let path = dir.join("rows.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Why Luding's law with walls maps to YADE only with elastic wall contacts.
