@@ -517,7 +517,7 @@ fn a_rerun_never_reads_the_files_of_an_earlier_run() {
         .success();
     assert!(out.join("liggghts/dump.txt").exists());
     assert!(out.join("liggghts/summary.json").exists());
-    let path = fake_liggghts(dir.path(), "exit 0");
+    let path = common::fake_liggghts(dir.path(), "exit 0", false);
     dembench()
         .env("PATH", path)
         .args(["run", "--codes", "engine,liggghts", "--out"])
@@ -535,7 +535,7 @@ fn a_rerun_never_reads_the_files_of_an_earlier_run() {
 #[test]
 fn a_hanging_version_probe_is_cut_off() {
     let dir = tempfile::tempdir().unwrap();
-    let path = fake_liggghts(dir.path(), "exec sleep 600");
+    let path = common::fake_liggghts(dir.path(), "exec sleep 600", false);
     let start = std::time::Instant::now();
     dembench()
         .env("PATH", path)
@@ -547,21 +547,6 @@ fn a_hanging_version_probe_is_cut_off() {
         .stdout(predicate::str::is_match(r"(?m)^liggghts +yes +\?$").unwrap());
     // Two probes (liggghts and liggghts-hysteresis) of 1 s each, and the rest of the table.
     assert!(start.elapsed() < std::time::Duration::from_secs(60));
-}
-
-/// A PATH whose first entry holds a fake `liggghts`, a shell script running `body`.
-fn fake_liggghts(dir: &Path, body: &str) -> String {
-    use std::os::unix::fs::PermissionsExt;
-    let bin = dir.join("bin");
-    std::fs::create_dir_all(&bin).unwrap();
-    let fake = bin.join("liggghts");
-    std::fs::write(&fake, format!("#!/bin/sh\n{body}\n")).unwrap();
-    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
-    format!(
-        "{}:{}",
-        bin.display(),
-        std::env::var("PATH").unwrap_or_default()
-    )
 }
 
 /// The staged cases' and the sintering law's bad input: one line naming the field.

@@ -9,22 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A PATH whose first entry holds a fake `liggghts` (a shell script running `body`) that
-/// answers the version probe.
 fn fake_liggghts(dir: &Path, body: &str) -> String {
-    use std::os::unix::fs::PermissionsExt;
-    let bin = dir.join("bin");
-    std::fs::create_dir_all(&bin).unwrap();
-    let fake = bin.join("liggghts");
-    let script =
-        format!("#!/bin/sh\ncase \"$*\" in *-h*) echo 'LIGGGHTS (fake)'; exit 0;; esac\n{body}\n");
-    std::fs::write(&fake, script).unwrap();
-    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
-    format!(
-        "{}:{}",
-        bin.display(),
-        std::env::var("PATH").unwrap_or_default()
-    )
+    common::fake_liggghts(dir, body, true)
 }
 
 /// A fake that starts a background grandchild (its pid in `grandchild.pid`) and hangs.
@@ -94,6 +80,18 @@ fn case(name: &str) -> PathBuf {
     common::root().join("cases").join(name)
 }
 
+/// `dembench run` of `collision/linear-e0.9` in the engine and the fake LIGGGHTS of `path_env`.
+fn spawn_collision_run(out: &Path, extra: &[&str], path_env: &str) -> Child {
+    let (out, case) = (
+        out.display().to_string(),
+        case("collision/linear-e0.9.toml"),
+    );
+    let case = case.display().to_string();
+    let mut args = vec!["run", "--codes", "engine,liggghts", "--out", &out, &case];
+    args.extend_from_slice(extra);
+    spawn(&args, Some(path_env))
+}
+
 /// `--timeout 2` ends a hanging code and the grandchild it started: the run says "timed out"
 /// and exits 1, and no process is left behind.
 #[test]
@@ -101,19 +99,7 @@ fn a_timed_out_code_is_ended_with_its_children() {
     let dir = tempfile::tempdir().unwrap();
     let path = fake_liggghts(dir.path(), HANGS);
     let out = dir.path().join("out");
-    let child = spawn(
-        &[
-            "run",
-            "--codes",
-            "engine,liggghts",
-            "--timeout",
-            "2",
-            "--out",
-            out.to_str().unwrap(),
-            case("collision/linear-e0.9.toml").to_str().unwrap(),
-        ],
-        Some(&path),
-    );
+    let child = spawn_collision_run(&out, &["--timeout", "2"], &path);
     let (code, stdout, _) = finish(child, Duration::from_secs(120));
     assert_eq!(code, Some(1), "{stdout}");
     assert!(stdout.contains("timed out after 2 s"), "{stdout}");
@@ -153,17 +139,7 @@ fn sigterm_ends_an_external_run_and_its_process_group() {
     let dir = tempfile::tempdir().unwrap();
     let path = fake_liggghts(dir.path(), HANGS);
     let out = dir.path().join("out");
-    let child = spawn(
-        &[
-            "run",
-            "--codes",
-            "engine,liggghts",
-            "--out",
-            out.to_str().unwrap(),
-            case("collision/linear-e0.9.toml").to_str().unwrap(),
-        ],
-        Some(&path),
-    );
+    let child = spawn_collision_run(&out, &[], &path);
     let pid = grandchild(&out.join("liggghts"));
     unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
     let (code, _, stderr) = finish(child, Duration::from_secs(30));

@@ -199,20 +199,8 @@ pub fn svg(s: &ClusterSnapshot, title: &str) -> String {
 /// Draws the engine's cluster snapshots of a 2D case.
 pub(super) fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
     let dir = case.out_dir.join("engine").join("clusters");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        return Ok(Vec::new());
-    };
-    let mut files: Vec<_> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    files.sort();
     let mut out = Vec::new();
-    for path in files {
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let snap: ClusterSnapshot =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    for (path, snap) in super::input::json_files::<ClusterSnapshot>(&dir)? {
         let tag = path.file_stem().unwrap_or_default().to_string_lossy();
         let name = format!("{}-{tag}.svg", stem(&case.name));
         let caption = format!(

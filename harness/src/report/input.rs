@@ -37,6 +37,31 @@ pub fn cheapest(case: &CaseVerdict) -> Option<Vec<Cheapest>> {
         .map(|f| f.cheapest)
 }
 
+/// Every `*.json` file of a folder, in name order, each read as a `T`: the engine's snapshots.
+/// A folder that does not exist holds none.
+pub fn json_files<T: serde::de::DeserializeOwned>(
+    dir: &Path,
+) -> Result<Vec<(std::path::PathBuf, T)>, String> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(Vec::new());
+    };
+    let mut files: Vec<_> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|path| {
+            let text =
+                std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let value =
+                serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+            Ok((path, value))
+        })
+        .collect()
+}
+
 /// The series of one code for one case, when it was written.
 pub fn series(case: &CaseVerdict, code: &str) -> Option<crate::series::Series> {
     crate::series::Series::read_csv(&case.out_dir.join(code).join("series.csv")).ok()

@@ -179,20 +179,8 @@ pub fn svg(s: &Snapshot, title: &str, colouring: Colouring) -> String {
 /// Draws the pictures of every snapshot of a 2D case's engine run.
 pub fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
     let dir = case.out_dir.join("engine").join("snapshots");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        return Ok(Vec::new());
-    };
-    let mut files: Vec<_> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    files.sort();
     let mut out = Vec::new();
-    for path in files {
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let snap: Snapshot =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    for (path, snap) in super::input::json_files::<Snapshot>(&dir)? {
         if snap.dimension != 2 {
             continue;
         }

@@ -45,3 +45,24 @@ pub fn order(dts: &[f64], errors: &[f64]) -> f64 {
     let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
     sxy / sxx
 }
+
+/// A PATH whose first entry holds a fake `liggghts`: a shell script running `body`, answering
+/// the version probe (`-h`) first when `answers_probe`.
+pub fn fake_liggghts(dir: &Path, body: &str, answers_probe: bool) -> String {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let fake = bin.join("liggghts");
+    let probe = if answers_probe {
+        "case \"$*\" in *-h*) echo 'LIGGGHTS (fake)'; exit 0;; esac\n"
+    } else {
+        ""
+    };
+    std::fs::write(&fake, format!("#!/bin/sh\n{probe}{body}\n")).unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    )
+}
