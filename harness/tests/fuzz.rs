@@ -129,7 +129,7 @@ fn judge(path: &std::path::Path, text: &str) -> Result<(), TestCaseError> {
 
 proptest! {
     // No regression files beside the sources: a failure prints its minimal input.
-    #![proptest_config(ProptestConfig { cases: 600, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 600, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(2026), ..ProptestConfig::default() })]
 
     #[test]
     fn mutated_shipped_cases_are_refused_cleanly(k in any::<usize>(), m in mutation()) {

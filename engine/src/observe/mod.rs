@@ -167,7 +167,7 @@ impl StepView<'_> {
 pub trait Observer: Send {
     fn observe(&mut self, view: &StepView<'_>);
     /// Asked after every observation: `true` ends the run there, with the steps done so far
-    /// ([`crate::simulation::RunStats::steps`] below the scene's). An interrupted caller says
+    /// (the run's step count then falls short of the scene's). An interrupted caller says
     /// so here; the engine itself never stops early.
     fn stop(&self) -> bool {
         false

@@ -67,10 +67,13 @@ pub fn generate(
     let mut rng = SplitMix64::new(spec.seed);
     let d = 2.0 * spec.radius;
     let ax = axes(dimension);
-    // Cells at least one diameter wide: an overlapping sphere is in a neighbouring cell.
+    // Cells at least one diameter wide: an overlapping sphere is in a neighbouring cell. At
+    // most about 8 per sphere (wider cells stay correct), so that a tiny radius cannot ask for
+    // more cells than memory, or overflow their count.
+    let per_axis = (8.0 * spec.count.max(1) as f64).powf(1.0 / ax.len() as f64) + 1.0;
     let dims: [usize; 3] = [0, 1, 2].map(|k| {
         if ax.contains(&k) {
-            ((domain.length(k) / d).floor() as usize).max(1)
+            (domain.length(k) / d).floor().clamp(1.0, per_axis) as usize
         } else {
             1
         }

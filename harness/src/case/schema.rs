@@ -135,11 +135,6 @@ impl CaseKind {
             CaseKind::Agglomeration => "agglomeration",
         }
     }
-
-    /// A gas in a periodic box, without walls or gravity: cooling or agglomerating.
-    pub fn is_gas(&self) -> bool {
-        matches!(self, CaseKind::Cooling | CaseKind::Agglomeration)
-    }
 }
 
 /// `[loop]`: the prescribed overlap δ(t), piecewise linear through the points.

@@ -58,3 +58,10 @@ impl Default for CoolingSpec {
         }
     }
 }
+
+impl super::schema::CaseKind {
+    /// A gas in a periodic box, without walls or gravity: cooling or agglomerating.
+    pub fn is_gas(&self) -> bool {
+        matches!(self, Self::Cooling | Self::Agglomeration)
+    }
+}

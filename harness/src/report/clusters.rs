@@ -23,7 +23,7 @@ fn per_particle(s: &Series, column: &str, n: f64) -> Option<Vec<(f64, f64)>> {
 }
 
 /// The linear-axes plots of an agglomeration case of `n` particles.
-pub(super) fn plots(series: &[(String, Series)], n: usize, plots: &mut Vec<Plot>) {
+fn plots(series: &[(String, Series)], n: usize, plots: &mut Vec<Plot>) {
     let n = n.max(1) as f64;
     let per_code = |f: &Extract| code_curves(series, f, false);
     plots.push((
@@ -49,8 +49,24 @@ pub(super) fn plots(series: &[(String, Series)], n: usize, plots: &mut Vec<Plot>
     ));
 }
 
+/// Every plot and figure of an agglomeration case: the linear plots into `plots`, the log–log
+/// figures and the 2D snapshots into `out`.
+pub(super) fn figures(
+    case: &Case,
+    series: &[(String, Series)],
+    plots_dir: &Path,
+    plots: &mut Vec<Plot>,
+    out: &mut super::plot::CaseFigures,
+) -> Result<(), String> {
+    let n = case.summary.as_ref().map_or(0, |s| s.particles);
+    self::plots(series, n, plots);
+    out.figures.extend(log_figures(case, series, plots_dir)?);
+    out.figures.extend(snapshots(case, plots_dir)?);
+    Ok(())
+}
+
 /// The log–log figures: ⟨s⟩_w and T/T₀ against t.
-pub(super) fn log_figures(
+fn log_figures(
     case: &Case,
     series: &[(String, Series)],
     plots_dir: &Path,
@@ -197,7 +213,7 @@ pub fn svg(s: &ClusterSnapshot, title: &str) -> String {
 }
 
 /// Draws the engine's cluster snapshots of a 2D case.
-pub(super) fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
+fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
     let dir = case.out_dir.join("engine").join("clusters");
     let mut out = Vec::new();
     for (path, snap) in super::input::json_files::<ClusterSnapshot>(&dir)? {

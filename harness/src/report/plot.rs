@@ -1,8 +1,7 @@
-//! The report's plots, as SVG files: force–time, force–overlap, velocities, energies.
-//!
-//! plotters' SVG backend writes text as SVG `<text>` elements that the browser renders, so no
-//! font library is needed where the report is written (rust-crates.md). Every code keeps one
-//! colour in every plot, and every plot has axis labels with units and a legend by code.
+//! The report's plots, as SVG files: force–time, force–overlap, velocities, energies. plotters'
+//! SVG backend writes text as SVG `<text>` elements that the browser renders, so no font library
+//! is needed where the report is written (rust-crates.md). Every code keeps one colour in every
+//! plot, and every plot has axis labels with units and a legend by code.
 
 use super::input;
 use crate::outcome::CaseVerdict as Case;
@@ -300,12 +299,7 @@ pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String
             )?);
         }
         "agglomeration" => {
-            let n = case.summary.as_ref().map_or(0, |s| s.particles);
-            super::clusters::plots(&series, n, &mut plots);
-            out.figures
-                .extend(super::clusters::log_figures(case, &series, plots_dir)?);
-            out.figures
-                .extend(super::clusters::snapshots(case, plots_dir)?);
+            super::clusters::figures(case, &series, plots_dir, &mut plots, &mut out)?
         }
         "staged" => {
             super::staged::plots(case, &series, &mut plots);
