@@ -127,9 +127,65 @@ fn judge(path: &std::path::Path, text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// The fuzzer's seed: fixed, so that CI sees the same 856 cases every run; set
+/// `DEMBENCH_FUZZ_SEED=random` (with `PROPTEST_CASES=20000`, say) to explore, or a number to
+/// replay one exploration.
+fn seed() -> proptest::test_runner::RngSeed {
+    use proptest::test_runner::RngSeed;
+    match std::env::var("DEMBENCH_FUZZ_SEED").as_deref() {
+        Ok("random") => RngSeed::Random,
+        Ok(n) => RngSeed::Fixed(n.parse().expect("DEMBENCH_FUZZ_SEED: a number or `random`")),
+        Err(_) => RngSeed::Fixed(2026),
+    }
+}
+
+/// The shipped case at `path` (under cases/) with the first line starting `key =` replaced.
+fn shipped_with(path: &str, key: &str, value: &str) -> (PathBuf, String) {
+    let (p, text) = shipped()
+        .iter()
+        .find(|(p, _)| p.ends_with(path))
+        .unwrap_or_else(|| panic!("{path} is shipped"));
+    let mut done = false;
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if !done && l.starts_with(&format!("{key} =")) {
+                done = true;
+                format!("{key} = {value}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    assert!(done, "{path} has a `{key} =` line");
+    (p.clone(), lines.join("\n") + "\n")
+}
+
+/// What random seeds found, kept as fixed cases: a lattice spread over 1e302 m overflowed the
+/// cell count (an index out of bounds in the engine's cell list), and 10 000 spheres that all
+/// overlap took seconds to list their n² pairs before the first overlap was reported.
+#[test]
+fn what_random_seeds_found_is_refused_cleanly() {
+    for (path, key, value) in [
+        ("bench/disc-10k.toml", "spacing", "1e300"),
+        ("stability/energy-drift-hertz.toml", "spacing", "1e300"),
+        ("bench/luding-10k.toml", "radius", "4294967296"),
+        ("bench/hertz-10k.toml", "radius", "4294967296"),
+    ] {
+        let (p, text) = shipped_with(path, key, value);
+        judge(&p, &text).unwrap();
+    }
+    // A 300-digit ratio once filled the wall-overlap message.
+    let (p, text) = shipped_with("bench/disc-10k.toml", "spacing", "1e300");
+    let e = build::build(&load::parse(&p, &text).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 400, "{e}");
+}
+
 proptest! {
     // No regression files beside the sources: a failure prints its minimal input.
-    #![proptest_config(ProptestConfig { cases: 600, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(2026), ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 600, failure_persistence: None, rng_seed: seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn mutated_shipped_cases_are_refused_cleanly(k in any::<usize>(), m in mutation()) {

@@ -53,17 +53,21 @@ impl CellList {
         let max_cells = MAX_CELLS_PER_PARTICLE * n + 64;
         let dims_for = |cell: f64| {
             [0, 1, 2].map(|k| {
+                // `as usize` saturates (a spread of 1e300 m, or NaN for an infinite one), so
+                // the sums saturate too and the loop below enlarges the cell until they fit.
+                let whole = (extent[k] / cell).floor() as usize;
                 if self.periodic[k] {
                     // Whole cells over the box, each at least `cell` long.
-                    ((extent[k] / cell).floor() as usize).max(1)
+                    whole.max(1)
                 } else {
-                    (extent[k] / cell).floor() as usize + 1
+                    whole.saturating_add(1)
                 }
             })
         };
         let dims = loop {
             let d = dims_for(cell);
-            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= max_cells {
+            // An infinite cell is one cell along every finite axis: the loop ends.
+            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= max_cells || cell.is_infinite() {
                 break d;
             }
             cell *= 1.5;
@@ -210,5 +214,28 @@ mod tests {
         let mut cells = CellList::default();
         cells.build(&positions, 1.0e-3, None);
         assert!(cells.start.len() <= MAX_CELLS_PER_PARTICLE * 2 + 65);
+    }
+
+    #[test]
+    fn spreads_past_usize_and_infinity_give_a_small_grid() {
+        // 1e302 m over 1 mm cells is more cells than usize holds; an infinite spread has no
+        // finite cell at all. Both once overflowed the count (an index out of bounds).
+        for far in [1.0e302, f64::INFINITY] {
+            let positions = vec![
+                Vec3::zeros(),
+                Vec3::new(far, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+            ];
+            let mut cells = CellList::default();
+            cells.build(&positions, 1.0e-3, None);
+            assert!(cells.start.len() <= MAX_CELLS_PER_PARTICLE * 3 + 65);
+            let binned: usize = (0..positions.len())
+                .map(|i| cells.cell(cells.coords(&positions[i])).len())
+                .sum();
+            assert!(
+                binned >= positions.len(),
+                "{far}: every particle is in a cell"
+            );
+        }
     }
 }

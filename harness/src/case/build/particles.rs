@@ -7,7 +7,7 @@ use crate::case::load::{Case, CaseError};
 use crate::case::packing::Packing;
 use engine::boundary::PeriodicBox;
 use engine::dimension::Dimension;
-use engine::neighbor::NeighborList;
+use engine::neighbor::CellList;
 use engine::state::{ParticleInit, ParticleState};
 use engine::wall::PlaneWall;
 use engine::Vec3;
@@ -248,20 +248,29 @@ pub(super) fn check_initial_overlaps(
     domain: Option<&PeriodicBox>,
 ) -> Result<(), CaseError> {
     let tol = case.file.scene.initial_overlap_tolerance;
-    let mut list = NeighborList::new(0.0);
-    list.build(
-        &particles.position,
-        &particles.radius,
-        &particles.id,
-        domain,
-    );
     let (x, r) = (&particles.position, &particles.radius);
-    for [a, b] in &list.pairs {
-        let (a, b) = (*a as usize, *b as usize);
-        let d = domain.map_or(x[b] - x[a], |p| p.separation(&x[a], &x[b]));
-        let overlap = r[a] + r[b] - d.norm();
-        let smaller = r[a].min(r[b]);
-        if overlap > tol * smaller {
+    // Cells scanned particle by particle, stopping at the first overlap: a case whose particles
+    // all overlap (a radius far past the spacing) fails at once instead of listing n² pairs.
+    let mut cells = CellList::default();
+    let r_max = r.iter().copied().fold(0.0, f64::max);
+    cells.build(x, 2.0 * r_max, domain);
+    for b in 0..x.len() {
+        let mut first: Option<(usize, f64)> = None;
+        cells.for_each_near(&x[b], |items| {
+            for &a in items {
+                let a = a as usize;
+                if a >= b || first.is_some_and(|(f, _)| f < a) {
+                    continue;
+                }
+                let d = domain.map_or(x[b] - x[a], |p| p.separation(&x[a], &x[b]));
+                let overlap = r[a] + r[b] - d.norm();
+                if overlap > tol * r[a].min(r[b]) {
+                    first = Some((a, overlap));
+                }
+            }
+        });
+        if let Some((a, overlap)) = first {
+            let smaller = r[a].min(r[b]);
             return Err(CaseError::new(
                 &case.path,
                 origins[b].clone(),
@@ -283,11 +292,11 @@ pub(super) fn check_initial_overlaps(
                     &case.path,
                     origins[i].clone(),
                     format!(
-                        "initial overlap with wall[{k}] `{}` is {:.4e} m = {:.4} of the radius, \
+                        "initial overlap with wall[{k}] `{}` is {:.4e} m = {} of the radius, \
                          expected at most scene.initial_overlap_tolerance = {tol}",
                         w.name,
                         overlap,
-                        overlap / r[i]
+                        ratio(overlap / r[i])
                     ),
                 ));
             }
