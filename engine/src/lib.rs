@@ -36,7 +36,8 @@
 //! harness's backends answer "unsupported" until a mapping is written; its closed form, where it
 //! has one, goes into the harness's `reference/`. Friction parts
 //! ([`contact::friction::FrictionPart`]) compose the same way, and both say what their history
-//! does when the pair's bodies swap places (`swap_bodies`).
+//! does when the pair's bodies swap places (`swap_bodies`). A history derives serde's
+//! `Serialize` and `Deserialize`, so that a checkpoint carries it ([`simulation::checkpoint`]).
 //!
 //! A law runs before it is registered: compose it by hand and hand it to
 //! [`simulation::run_with`]. Here a spring that stiffens with the contact's temperature,
@@ -127,6 +128,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod boundary;
+pub mod checkpoint;
 pub mod contact;
 pub mod dimension;
 pub mod integrate;

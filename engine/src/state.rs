@@ -8,7 +8,7 @@
 use crate::Vec3;
 
 /// The state of every particle in a scene.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct ParticleState {
     /// A stable identifier per particle; contact history is keyed by it.
     pub id: Vec<u32>,

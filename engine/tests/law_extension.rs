@@ -16,7 +16,7 @@ struct GrowingAttraction {
     tau: f64,
 }
 
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 struct Since {
     born: bool,
     t0: f64,

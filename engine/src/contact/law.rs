@@ -46,7 +46,15 @@ impl<S: Real> ContactForce<S> {
 /// A complete contact law, as the time step sees it: in f64, whatever type the law computes in.
 pub trait Law: Send + Sync {
     /// Per-contact history, created at first touch and dropped when the contact ends.
-    type History: Copy + Default + Send + Sync + std::fmt::Debug + 'static;
+    /// Serialisable for checkpoints ([`crate::simulation::checkpoint`]).
+    type History: Copy
+        + Default
+        + Send
+        + Sync
+        + std::fmt::Debug
+        + serde::Serialize
+        + serde::de::DeserializeOwned
+        + 'static;
 
     /// Evaluates the contact; only called while the bodies interact (δ > −range).
     fn evaluate(
@@ -77,7 +85,7 @@ pub trait Law: Send + Sync {
 }
 
 /// The history of a composed law: one field per part (zero-sized for parts that are off).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactHistory<HN, HT, HR, HO> {
     pub normal: HN,
     pub sliding: HT,

@@ -12,7 +12,17 @@ use crate::contact::{ContactKinematics, PairProperties};
 use nalgebra::{RealField, Vector3};
 
 /// A floating-point type the contact laws can run in.
-pub trait Real: RealField + Copy + Default + Send + Sync + std::fmt::Debug + 'static {
+pub trait Real:
+    RealField
+    + Copy
+    + Default
+    + Send
+    + Sync
+    + std::fmt::Debug
+    + serde::Serialize
+    + serde::de::DeserializeOwned
+    + 'static
+{
     /// The number, rounded to this type.
     fn of(x: f64) -> Self;
     /// The number, widened to f64.

@@ -17,7 +17,7 @@ use crate::Vec3;
 const ALPHA: [f64; 5] = [19.0 / 120.0, 0.75, 1.0, 0.5, 1.0 / 12.0];
 
 /// The higher scaled derivatives the predictor carries, for translation and rotation.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct GearState {
     /// r2, r3, r4 of the position, and of the rotation (of ω: r1 = Δt·ω, so the rotation keeps
     /// r2.. of the angle's series).
@@ -102,6 +102,14 @@ impl Integrator for GearState {
                 permute(v, order);
             }
         }
+    }
+
+    fn saved(&self) -> Option<GearState> {
+        Some(self.clone())
+    }
+
+    fn restore(&mut self, state: GearState) {
+        *self = state;
     }
 }
 

@@ -55,6 +55,15 @@ pub trait Integrator: Send {
     /// Reorders the integrator's own per-particle state like the particles (see
     /// [`ParticleState::permute`]).
     fn permute(&mut self, _order: &[usize]) {}
+
+    /// The integrator's own state beyond the particles', for a checkpoint: Gear's higher
+    /// derivatives; `None` for a scheme that keeps none.
+    fn saved(&self) -> Option<gear::GearState> {
+        None
+    }
+
+    /// Takes back what [`saved`](Self::saved) gave.
+    fn restore(&mut self, _state: gear::GearState) {}
 }
 
 /// What the pass after the forces saw.

@@ -133,6 +133,21 @@ impl NeighborList {
         self.rebuilds += 1;
     }
 
+    /// A list as an earlier [`build`](Self::build) left it (its pairs, the positions it was
+    /// built at, the rebuilds so far), for particles with these ids: a checkpoint's list.
+    pub fn restore(
+        &mut self,
+        pairs: Vec<[u32; 2]>,
+        reference: Vec<Vec3>,
+        rebuilds: u64,
+        ids: &[u32],
+    ) {
+        self.pairs = pairs;
+        self.build_incidence(ids.len(), ids);
+        self.reference = reference;
+        self.rebuilds = rebuilds;
+    }
+
     fn build_incidence(&mut self, n: usize, ids: &[u32]) {
         self.incidence_start.clear();
         self.incidence_start.resize(n + 1, 0);

@@ -16,7 +16,7 @@ use crate::wall::PlaneWall;
 use crate::Vec3;
 
 /// The outcome of a candidate pair (or a particle–wall pair) at the last force evaluation.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairResult {
     /// Force on the pair's first body [N]; the second body gets its negative.
     pub force_on_a: Vec3,
@@ -172,6 +172,15 @@ pub trait Observer: Send {
     fn stop(&self) -> bool {
         false
     }
+    /// Asked after each observation (`stopping`: the run is about to end on [`stop`]): `true`
+    /// hands [`checkpoint`](Self::checkpoint) the state after this step.
+    ///
+    /// [`stop`]: Self::stop
+    fn checkpoint_due(&self, _step: u64, _stopping: bool) -> bool {
+        false
+    }
+    /// Receives the state after a step that [`checkpoint_due`](Self::checkpoint_due) asked for.
+    fn checkpoint(&mut self, _checkpoint: crate::checkpoint::Checkpoint) {}
 }
 
 /// An observer that does nothing.

@@ -15,12 +15,15 @@
 //! - `forces`: the two force passes.
 //! - `history`: neighbour-list rebuilds, contact history carried by particle ids, reordering.
 //! - `checks`: the diagnostics of a run that goes unstable, and the energy bound.
+//! - [`checkpoint`]: the whole state after a step, and a run continued from it bit for bit.
 
+pub mod checkpoint;
 mod checks;
 mod forces;
 mod history;
 pub mod step;
 
+pub use checkpoint::{resume, Checkpoint};
 pub use step::Simulation;
 
 use crate::boundary::PeriodicBox;
@@ -189,7 +192,7 @@ impl Scene {
 }
 
 /// Counters of a finished run.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunStats {
     pub steps: u64,
     pub wall_seconds: f64,

@@ -28,7 +28,7 @@ pub struct Simulation<'a, L: Law> {
     pub(super) controls: Vec<WallControl>,
     pub(super) drive: WallDrive,
     /// The next entry of the scene's wall stages to start.
-    next_stage: usize,
+    pub(super) next_stage: usize,
     /// The force the particles exert on each wall at the last evaluation [N].
     pub(super) wall_forces: Vec<Vec3>,
     /// The work the walls have done on the particles, ∫ F·v_w dt [J].
@@ -70,7 +70,9 @@ pub struct Simulation<'a, L: Law> {
     pub(super) contacts: usize,
     /// The largest δ / min(r) of any contact at the last force evaluation.
     pub(super) max_overlap_fraction: f64,
-    started: bool,
+    pub(super) started: bool,
+    /// Whether the simulation continues a checkpoint: its first state was seen before.
+    pub(super) resumed: bool,
 }
 
 impl<'a, L: Law> Simulation<'a, L> {
@@ -131,6 +133,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             contacts: 0,
             max_overlap_fraction: 0.0,
             started: false,
+            resumed: false,
         })
     }
 
@@ -240,15 +243,28 @@ impl<'a, L: Law> Simulation<'a, L> {
         if !self.started {
             self.start()?;
         }
-        self.observe(observer);
-        while self.step < self.scene.steps && !observer.stop() {
+        // A resumed run's observer saw the checkpoint's state before the stop.
+        if !std::mem::take(&mut self.resumed) {
+            self.observe(observer);
+        }
+        while self.step < self.scene.steps {
+            if observer.stop() {
+                if observer.checkpoint_due(self.step, true) {
+                    observer.checkpoint(self.checkpoint());
+                }
+                break;
+            }
             self.step()?;
             let t = Instant::now();
             self.observe(observer);
+            if self.step < self.scene.steps && observer.checkpoint_due(self.step, false) {
+                observer.checkpoint(self.checkpoint());
+            }
             self.stats.phases.observe += t.elapsed().as_secs_f64();
         }
         self.stats.steps = self.step;
-        self.stats.wall_seconds = start.elapsed().as_secs_f64();
+        // A resumed run's counters hold the time before its checkpoint.
+        self.stats.wall_seconds += start.elapsed().as_secs_f64();
         self.stats.neighbor_rebuilds = self.neighbors.rebuilds;
         Ok(self.stats.clone())
     }

@@ -27,7 +27,7 @@ use super::PlaneWall;
 use crate::Vec3;
 
 /// A prescribed displacement s(t) along the wall normal.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum WallMotion {
     /// s(t) = s_f/2·(1 − cos(πt/T)) for t ≤ T, s_f after.
     Cosine { displacement: f64, duration: f64 },
@@ -75,7 +75,7 @@ impl WallMotion {
 }
 
 /// The pressure p(t) on a stress-controlled wall.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Pressure {
     /// p [Pa].
     Constant(f64),
@@ -96,7 +96,7 @@ impl Pressure {
 }
 
 /// The area a pressure acts on.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum WallArea {
     /// A [m²].
     Constant(f64),
@@ -118,7 +118,7 @@ impl WallArea {
 }
 
 /// A stress-controlled wall.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StressControl {
     pub pressure: Pressure,
     /// M [kg].
@@ -129,7 +129,7 @@ pub struct StressControl {
 }
 
 /// How one wall moves.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum WallControl {
     #[default]
     Fixed,
@@ -148,7 +148,7 @@ pub struct WallStage {
 }
 
 /// The moving state of the walls of a running simulation.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct WallDrive {
     /// Initial points p₀.
     origin: Vec<Vec3>,

@@ -17,7 +17,7 @@ pub use control::{
 use crate::Vec3;
 
 /// An infinite plane wall.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PlaneWall {
     pub name: String,
     /// A point on the plane [m].

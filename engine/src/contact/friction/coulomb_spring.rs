@@ -75,7 +75,9 @@ pub fn validate_coefficients(mu_static: f64, mu_dynamic: f64) -> Result<(), Para
 }
 
 /// The per-contact state of one Coulomb spring.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+// Real is serialisable: no further bound.
+#[serde(bound = "")]
 pub struct SpringState<S: Real = f64> {
     /// The spring's elongation ξ [m] (for rolling and torsion, the arc length a·θ).
     pub elongation: Vector3<S>,

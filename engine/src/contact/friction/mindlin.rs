@@ -94,7 +94,9 @@ pub struct MindlinFriction<S: Real = f64> {
 }
 
 /// The state of one Mindlin contact.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+// Real is serialisable: no further bound.
+#[serde(bound = "")]
 pub struct MindlinState<S: Real = f64> {
     /// ξ [m] under the displacement rule, the elastic force [N] under the force rule.
     pub spring: Vector3<S>,

@@ -134,7 +134,9 @@ pub struct LudingHysteretic<S: Real = f64> {
 }
 
 /// The state of one Luding contact.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+// Real is serialisable: no further bound.
+#[serde(bound = "")]
 pub struct LudingHistory<S: Real = f64> {
     /// δ_max [m].
     pub max_overlap: S,

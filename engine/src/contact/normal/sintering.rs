@@ -169,7 +169,9 @@ pub struct SinteringLuding<S: Real = f64> {
 }
 
 /// The state of one sintering contact.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+// Real is serialisable: no further bound.
+#[serde(bound = "")]
 pub struct SinteringHistory<S: Real = f64> {
     /// δ_max [m].
     pub max_overlap: S,
