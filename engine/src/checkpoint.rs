@@ -18,6 +18,6 @@ pub struct Checkpoint {
     pub law: String,
     /// Δt [s] of the run.
     pub dt: f64,
-    /// The state, CBOR-encoded.
+    /// The state, encoded with postcard.
     pub state: Vec<u8>,
 }

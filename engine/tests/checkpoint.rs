@@ -171,9 +171,8 @@ fn assert_resumes_bitwise(scene: &Scene, at: u64) {
     };
     let stats = run(scene, &mut first).unwrap();
     assert_eq!(stats.steps, at);
-    let mut bytes = Vec::new();
-    ciborium::into_writer(first.checkpoint.as_ref().unwrap(), &mut bytes).unwrap();
-    let checkpoint: Checkpoint = ciborium::from_reader(bytes.as_slice()).unwrap();
+    let bytes = postcard::to_stdvec(first.checkpoint.as_ref().unwrap()).unwrap();
+    let checkpoint: Checkpoint = postcard::from_bytes(&bytes).unwrap();
     let mut rest = Record::default();
     let stats = resume(scene, &checkpoint, &mut rest).unwrap();
     assert_eq!(stats.steps, STEPS);

@@ -30,7 +30,8 @@ pub fn run_case(
         }
     };
     // The case's folder holds this run only: no code's earlier results stay beside it.
-    if let Err(e) = backend::clear_code_dirs(out_dir) {
+    let keep = built.checkpoints.resume.then_some("engine");
+    if let Err(e) = backend::clear_code_dirs(out_dir, keep) {
         verdict.message = Some(e);
         return verdict;
     }

@@ -174,6 +174,16 @@ impl VtkWriter {
         }
     }
 
+    /// The frames written so far (time [s], particles file, contacts file), for a checkpoint.
+    pub fn frames(&self) -> &[(f64, String, String)] {
+        &self.frames
+    }
+
+    /// Continues from a checkpoint's frames.
+    pub fn resume(&mut self, frames: Vec<(f64, String, String)>) {
+        self.frames = frames;
+    }
+
     /// Writes a frame at step 0, every `every` steps and at the last step.
     pub fn observe(&mut self, view: &StepView<'_>) -> std::io::Result<()> {
         if !(view.step.is_multiple_of(self.every) || view.step == view.total_steps) {

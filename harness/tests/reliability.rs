@@ -4,9 +4,11 @@
 
 mod common;
 
+use common::{finish, spawn, wait_for};
+
 use assert_cmd::cargo::CommandCargoExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 fn fake_liggghts(dir: &Path, body: &str) -> String {
@@ -26,14 +28,6 @@ fn gone(pid: i32) -> bool {
     }
 }
 
-fn wait_for(path: &Path, limit: Duration) {
-    let start = Instant::now();
-    while !path.exists() {
-        assert!(start.elapsed() < limit, "{} never appeared", path.display());
-        std::thread::sleep(Duration::from_millis(50));
-    }
-}
-
 fn grandchild(dir: &Path) -> i32 {
     let file = dir.join("grandchild.pid");
     wait_for(&file, Duration::from_secs(60));
@@ -44,35 +38,6 @@ fn grandchild(dir: &Path) -> i32 {
         }
         assert!(start.elapsed() < Duration::from_secs(10));
         std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-fn spawn(args: &[&str], path_env: Option<&str>) -> Child {
-    let mut c = Command::cargo_bin("dembench").unwrap();
-    c.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
-    if let Some(p) = path_env {
-        c.env("PATH", p);
-    }
-    c.spawn().unwrap()
-}
-
-/// Waits for a child with a limit; returns its exit code, stdout and stderr.
-fn finish(child: Child, limit: Duration) -> (Option<i32>, String, String) {
-    let pid = child.id() as i32;
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(child.wait_with_output());
-    });
-    match rx.recv_timeout(limit) {
-        Ok(Ok(out)) => (
-            out.status.code(),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        ),
-        _ => {
-            unsafe { libc::kill(pid, libc::SIGKILL) };
-            panic!("dembench did not finish within {limit:?}");
-        }
     }
 }
 

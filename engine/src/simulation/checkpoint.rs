@@ -9,9 +9,9 @@
 //! energy bound and the run's counters. What a step recomputes before reading (the per-chunk
 //! sums, the m*, R* of each pair) is rebuilt, not kept.
 //!
-//! The state is encoded in CBOR (ciborium: each f64 is written exactly, or in a shorter float
-//! only where that is lossless) into [`Checkpoint::state`]; the engine does no I/O, the caller
-//! stores the bytes. A checkpoint resumes only the law type and Δt that wrote it.
+//! The state is encoded with postcard (serde's compact binary form: a struct is its fields in
+//! order, each f64 its 8 bytes, exactly) into [`Checkpoint::state`]; the engine does no I/O,
+//! the caller stores the bytes. A checkpoint resumes only the law type and Δt that wrote it.
 
 pub use crate::checkpoint::Checkpoint;
 
@@ -89,8 +89,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             contacts: self.contacts,
             max_overlap_fraction: self.max_overlap_fraction,
         };
-        let mut state = Vec::new();
-        ciborium::into_writer(&saved, &mut state).expect("encoding into memory cannot fail");
+        let state = postcard::to_stdvec(&saved).expect("encoding into memory cannot fail");
         Checkpoint {
             step: if self.started { self.step } else { 0 },
             particles: self.state.len(),
@@ -135,7 +134,7 @@ impl<'a, L: Law> Simulation<'a, L> {
         if checkpoint.step == 0 {
             return Ok(sim);
         }
-        let s: Saved<L::History> = ciborium::from_reader(checkpoint.state.as_slice())
+        let s: Saved<L::History> = postcard::from_bytes(&checkpoint.state)
             .map_err(|e| RunError::InvalidScene(format!("checkpoint: cannot decode: {e}")))?;
         let n = sim.state.len();
         let rows = n * sim.wall_stride;

@@ -1,5 +1,7 @@
 //! The built-in engine as a backend: runs a case in-process and writes its series and summary.
 
+pub mod checkpoint;
+
 use super::engine_biaxial::{BiaxialRecorder, StagedExtras};
 use super::engine_clusters::ClusterRecorder;
 pub use super::engine_summary::{summarize, Timing};
@@ -72,6 +74,7 @@ struct Recorder {
     gas_momentum_scale: f64,
     gas_momentum_drift: f64,
     dimension: Dimension,
+    checkpoints: Option<checkpoint::Writer>,
 }
 
 impl Recorder {
@@ -169,6 +172,16 @@ impl Recorder {
 impl Observer for Recorder {
     fn stop(&self) -> bool {
         crate::interrupt::received().is_some()
+    }
+
+    fn checkpoint_due(&self, step: u64, stopping: bool) -> bool {
+        self.checkpoints
+            .as_ref()
+            .is_some_and(|w| w.due(step, stopping))
+    }
+
+    fn checkpoint(&mut self, checkpoint: engine::checkpoint::Checkpoint) {
+        self.save_checkpoint(checkpoint);
     }
 
     fn observe(&mut self, view: &StepView<'_>) {
@@ -293,9 +306,26 @@ impl Code for Engine {
 /// Runs a built case in the engine, writing `out/engine/series.csv` and `summary.json`.
 pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, String> {
     let dir = out.join("engine");
-    super::fresh_dir(&dir)?;
     let scene = &built.scene;
     let kind = case.file.case.kind;
+    let resume = if built.checkpoints.resume {
+        if kind == CaseKind::Loop {
+            return Err("a loop case has no checkpoints: it is a prescribed path, rerun it".into());
+        }
+        let cp = checkpoint::read(out, case, built.checkpoints.nudge)?;
+        // This run's results replace the earlier ones; the snapshots and VTK frames written
+        // before the checkpoint stay, those after it are written again.
+        for stale in ["summary.json", "error.txt"] {
+            let path = dir.join(stale);
+            if path.exists() {
+                std::fs::remove_file(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            }
+        }
+        Some(cp)
+    } else {
+        super::fresh_dir(&dir)?;
+        None
+    };
     if kind == CaseKind::Loop {
         return run_loop(case, built, &dir);
     }
@@ -384,10 +414,22 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         gas_momentum_scale: 0.0,
         gas_momentum_drift: 0.0,
         dimension: scene.dimension,
+        checkpoints: Some(checkpoint::Writer::new(case, &dir, &built.checkpoints)?),
     };
     let heap0 = crate::alloc::reset_peak();
     let cpu0 = crate::cpu::process_seconds();
-    let result = simulation::run(scene, &mut recorder);
+    let result = match resume {
+        Some(cp) => {
+            recorder
+                .resume_from(cp.recorder)
+                .map_err(|e| format!("{}: {e}", series_path.display()))?;
+            if let Some(p) = &recorder.progress {
+                p.set_position(cp.engine.step);
+            }
+            simulation::resume(scene, &cp.engine, &mut recorder)
+        }
+        None => simulation::run(scene, &mut recorder),
+    };
     let cpu_seconds = crate::cpu::process_seconds() - cpu0;
     let peak_memory_bytes =
         crate::alloc::peak_bytes_since_reset().map(|p| p.saturating_sub(heap0) as u64);
@@ -422,31 +464,13 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         Err(e @ RunError::InvalidScene(_)) => return Err(e.to_string()),
     };
     if stats.steps < scene.steps {
-        // Stopped by a signal: the series up to here is flushed; the summary says so.
-        let signal = crate::interrupt::received().map_or("a signal".into(), crate::interrupt::name);
-        let path = dir.join("summary.json");
-        let marker = serde_json::json!({
-            "case": case.name(),
-            "code": "engine",
-            "incomplete": true,
-            "signal": signal,
-            "last_step": stats.steps,
-            "steps": scene.steps,
-        });
-        std::fs::write(&path, format!("{marker:#}\n"))
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        return Ok(RunStatus::Failed {
-            failure: Failure::Interrupted,
-            message: format!(
-                "interrupted by {signal} after step {} of {}; the series up to it is in {}",
-                stats.steps,
-                scene.steps,
-                series_path.display()
-            ),
-            log: path,
-        });
+        let written = recorder.checkpoints.as_ref().and_then(|w| w.written);
+        return checkpoint::interrupted(case, out, [stats.steps, scene.steps], written);
     }
 
+    if let Some(w) = &recorder.checkpoints {
+        w.remove()?;
+    }
     let bulk = (kind == CaseKind::Bulk).then(|| {
         let delta_p = recorder.momentum - recorder.momentum0;
         BulkSummary {

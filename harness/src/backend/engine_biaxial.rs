@@ -63,6 +63,15 @@ impl StagedExtras {
     }
 }
 
+/// What a biaxial recording has gathered so far, for a checkpoint.
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct BiaxialProgress {
+    spans0: [f64; 3],
+    rotation: Vec<f64>,
+    pending: Vec<f64>,
+    written: Vec<PathBuf>,
+}
+
 /// The per-run state of a biaxial recording.
 pub struct BiaxialRecorder {
     pub geometry: BiaxialBox,
@@ -95,6 +104,22 @@ impl BiaxialRecorder {
         let mut r = BiaxialRecorder::new(geometry, &[], dir);
         r.staged = Some(extras);
         r
+    }
+
+    /// What it has gathered, for a checkpoint.
+    pub fn progress(&self) -> BiaxialProgress {
+        BiaxialProgress {
+            spans0: self.spans0,
+            rotation: self.rotation.clone(),
+            pending: self.pending.clone(),
+            written: self.written.clone(),
+        }
+    }
+
+    /// Continues from a checkpoint's progress.
+    pub fn resume(&mut self, p: BiaxialProgress) {
+        (self.spans0, self.rotation) = (p.spans0, p.rotation);
+        (self.pending, self.written) = (p.pending, p.written);
     }
 
     /// Called after every step: integrates the rotations, and writes a snapshot when the axial

@@ -27,6 +27,16 @@ impl ClusterRecorder {
         }
     }
 
+    /// The shares still to snapshot, for a checkpoint.
+    pub fn pending(&self) -> &[f64] {
+        &self.pending
+    }
+
+    /// Continues from a checkpoint's pending shares.
+    pub fn resume(&mut self, pending: Vec<f64>) {
+        self.pending = pending;
+    }
+
     /// The cluster columns of the view's row, writing a snapshot where one is due.
     pub fn observe(&mut self, view: &StepView<'_>) -> Result<[f64; 4], String> {
         let s = view.state;

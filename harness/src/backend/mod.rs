@@ -123,10 +123,11 @@ pub fn fresh_dir(dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))
 }
 
-/// Removes every code's folder under a case's output folder, so that it holds this run's codes
-/// only (a code not asked for, or that cannot run the case, leaves no earlier results behind).
-pub fn clear_code_dirs(out: &Path) -> Result<(), String> {
-    for name in all_code_names() {
+/// Removes every code's folder under a case's output folder but `keep`'s, so that it holds this
+/// run's codes only (a code not asked for, or that cannot run the case, leaves no earlier results
+/// behind). A resumed engine run keeps its folder.
+pub fn clear_code_dirs(out: &Path, keep: Option<&str>) -> Result<(), String> {
+    for name in all_code_names().into_iter().filter(|n| Some(*n) != keep) {
         let dir = out.join(name);
         if dir.exists() {
             std::fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;

@@ -61,6 +61,14 @@ enum Command {
         /// own noise floor, from which its cross-code tolerances are set.
         #[arg(long, value_name = "N")]
         nudge: Option<usize>,
+        /// Write the engine's whole state to DIR/engine/checkpoint.bin after every N-th step
+        /// (an interrupted run writes one after its last step in any case).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+        checkpoint_every: Option<u64>,
+        /// Continue the engine run whose output folder is DIR from its checkpoint: the result is
+        /// bitwise the run that never stopped. The engine only; DIR replaces --out.
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        resume: Option<PathBuf>,
     },
     /// Make the packing a biaxial case starts from: a seeded loose packing compressed
     /// isotropically to the case's [preparation] pressure, written to its [packing] file.
@@ -175,7 +183,19 @@ pub fn main() -> ExitCode {
             codes,
             vtk,
             nudge,
-        } => run::run(&case, &out, codes, vtk, nudge),
+            checkpoint_every,
+            resume,
+        } => run::run(
+            &case,
+            &out,
+            codes,
+            run::Options {
+                vtk,
+                nudge,
+                checkpoint_every,
+                resume,
+            },
+        ),
         Command::Prepare { case, out } => prepare::run(&case, out.as_deref()),
         Command::Check { cases } => check::run(&cases),
         Command::Verify {

@@ -1,23 +1,43 @@
 //! `dembench run CASE`: one case in the engine and the chosen codes.
 
 use super::{bad_input, select_codes};
-use harness::case::{self, build};
+use harness::case;
+use harness::case::build::{self, Checkpoints};
 use harness::report::text;
 use harness::runner;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// How far `--nudge` moves a particle [m].
 const NUDGE: f64 = 1.0e-12;
 
-pub fn run(
-    path: &Path,
-    out: &Path,
-    codes: Option<Vec<String>>,
-    vtk: bool,
-    nudge: Option<usize>,
-) -> ExitCode {
-    let codes = select_codes(codes);
+/// What `dembench run` does beyond running the case.
+pub struct Options {
+    pub vtk: bool,
+    pub nudge: Option<usize>,
+    pub checkpoint_every: Option<u64>,
+    /// The output folder of the run to continue.
+    pub resume: Option<PathBuf>,
+}
+
+pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, options: Options) -> ExitCode {
+    let Options {
+        vtk,
+        nudge,
+        checkpoint_every,
+        resume,
+    } = options;
+    let out = resume.as_deref().unwrap_or(out);
+    let codes = match (&resume, codes) {
+        (None, codes) => select_codes(codes),
+        (Some(_), Some(c)) if c.iter().any(|c| c != "engine") => {
+            return bad_input(format!(
+                "--resume continues the engine's run only, expected --codes engine, got --codes {}",
+                c.join(",")
+            ))
+        }
+        (Some(_), _) => Vec::new(),
+    };
     let case = match case::load(path) {
         Ok(c) => c,
         Err(e) => return bad_input(e),
@@ -30,6 +50,25 @@ pub fn run(
         return bad_input(format!("{}: {e}", path.display()));
     }
     built.vtk = vtk;
+    built.checkpoints = Checkpoints {
+        every: checkpoint_every,
+        resume: resume.is_some(),
+        nudge,
+    };
+    let loop_case = case.file.case.kind == harness::case::CaseKind::Loop;
+    if loop_case && (checkpoint_every.is_some() || resume.is_some()) {
+        return bad_input(format!(
+            "{}: a loop case is a prescribed overlap path with no checkpoints, expected no \
+             --checkpoint-every or --resume",
+            path.display()
+        ));
+    }
+    if resume.is_some() {
+        // Refused before anything in the folder changes.
+        if let Err(e) = harness::backend::engine::checkpoint::read(out, &case, nudge) {
+            return bad_input(e);
+        }
+    }
     if let Some(k) = nudge {
         let n = built.scene.particles.len();
         let Some(x) = built.scene.particles.position.get_mut(k) else {

@@ -2,10 +2,13 @@
 
 #![allow(dead_code)]
 
+use assert_cmd::cargo::CommandCargoExt;
 use harness::backend::{engine, RunStatus};
 use harness::case::{self, build, Case};
 use harness::outcome::Summary;
 use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
 
 /// The workspace root.
 pub fn root() -> PathBuf {
@@ -65,4 +68,43 @@ pub fn fake_liggghts(dir: &Path, body: &str, answers_probe: bool) -> String {
         bin.display(),
         std::env::var("PATH").unwrap_or_default()
     )
+}
+
+/// Waits until a file exists, failing past `limit`.
+pub fn wait_for(path: &Path, limit: Duration) {
+    let start = Instant::now();
+    while !path.exists() {
+        assert!(start.elapsed() < limit, "{} never appeared", path.display());
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// Starts `dembench` with `args` (and `PATH` set to `path_env`), its output piped.
+pub fn spawn(args: &[&str], path_env: Option<&str>) -> Child {
+    let mut c = Command::cargo_bin("dembench").unwrap();
+    c.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
+    if let Some(p) = path_env {
+        c.env("PATH", p);
+    }
+    c.spawn().unwrap()
+}
+
+/// Waits for a child with a limit; returns its exit code, stdout and stderr.
+pub fn finish(child: Child, limit: Duration) -> (Option<i32>, String, String) {
+    let pid = child.id() as i32;
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(child.wait_with_output());
+    });
+    match rx.recv_timeout(limit) {
+        Ok(Ok(out)) => (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        ),
+        _ => {
+            unsafe { libc::kill(pid, libc::SIGKILL) };
+            panic!("dembench did not finish within {limit:?}");
+        }
+    }
 }

@@ -9,11 +9,13 @@
 //! - [`walls`]: the walls, their controls and the biaxial box.
 //! - [`stages`]: the stages of a staged case, and the programs they make.
 
+mod checkpoints;
 mod particles;
 mod periodic;
 mod stages;
 mod walls;
 
+pub use checkpoints::Checkpoints;
 pub use particles::packing_path;
 pub use stages::Stage;
 pub use walls::{face_spans, opposite_wall};
@@ -81,6 +83,8 @@ pub struct BuiltCase {
     pub vtk: bool,
     /// The stages of a staged case, in order; empty otherwise.
     pub stages: Vec<Stage>,
+    /// Checkpoints of the engine run (`dembench run --checkpoint-every`, `--resume`).
+    pub checkpoints: Checkpoints,
 }
 
 fn positive(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
@@ -459,6 +463,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         advice,
         vtk: false,
         stages: stage_list,
+        checkpoints: Checkpoints::default(),
     })
 }
 
