@@ -3,6 +3,8 @@
 //! sliding and rolling springs), a stress-controlled wall and a staged one, Gear's integrator,
 //! and a periodic box whose particles are sorted in space at every rebuild.
 
+mod common;
+
 use engine::boundary::PeriodicBox;
 use engine::contact::friction::CoulombParams;
 use engine::contact::normal::{LinearParams, LudingParams};
@@ -41,29 +43,7 @@ fn luding() -> NormalModel {
 /// A polydisperse column of 6 × 6 × 12 spheres falling onto a floor, between a fixed wall and a
 /// stress-controlled one whose pressure steps up at step 1500.
 fn scene(normal: NormalModel) -> Scene {
-    let mut particles = ParticleState::default();
-    let mut seed = 7u64;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    for k in 0..12 {
-        for j in 0..6 {
-            for i in 0..6 {
-                particles.push_sphere(ParticleInit {
-                    position: Vec3::new(i as f64, j as f64, k as f64) * 1.05e-3
-                        + Vec3::repeat(6.0e-4),
-                    velocity: Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 0.4,
-                    angular_velocity: Vec3::new(rnd(), rnd(), rnd()) * 50.0,
-                    radius: 4.0e-4 + 1.0e-4 * rnd(),
-                    density: 2000.0,
-                    material: 0,
-                });
-            }
-        }
-    }
+    let particles = common::sphere_column([6, 6, 12], 7, Some(50.0));
     let wall = |name: &str, p: Vec3, n: Vec3, k| PlaneWall::new(name, p, n, k).unwrap();
     let servo = |p: f64| {
         WallControl::Stress(StressControl {

@@ -3,41 +3,21 @@
 //! wall forces, summed over particles, move it: their summation order must not depend on the
 //! threads or the particles' order either.
 
+mod common;
+
 use engine::contact::friction::CoulombParams;
 use engine::contact::normal::LinearParams;
 use engine::contact::{Law, LawSpec, LawVisitor, NormalModel, TangentialModel};
 use engine::observe::{NoObserver, Observer, StepView};
 use engine::simulation::{run, Scene, Simulation};
-use engine::state::{ParticleInit, ParticleState};
+
 use engine::wall::PlaneWall;
 use engine::wall::{Pressure, StressControl, WallArea, WallControl};
 use engine::Vec3;
 
 /// A dense, polydisperse column of spheres falling into a box.
 fn scene(steps: u64) -> Scene {
-    let mut particles = ParticleState::default();
-    let mut seed = 99u64;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    for k in 0..12 {
-        for j in 0..12 {
-            for i in 0..12 {
-                particles.push_sphere(ParticleInit {
-                    position: Vec3::new(i as f64, j as f64, k as f64) * 1.05e-3
-                        + Vec3::repeat(6.0e-4),
-                    velocity: Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 0.4,
-                    angular_velocity: Vec3::zeros(),
-                    radius: 4.0e-4 + 1.0e-4 * rnd(),
-                    density: 2000.0,
-                    material: 0,
-                });
-            }
-        }
-    }
+    let particles = common::sphere_column([12, 12, 12], 99, None);
     let wall = |name: &str, p: Vec3, n: Vec3, k| PlaneWall::new(name, p, n, k).unwrap();
     Scene {
         particles,

@@ -49,6 +49,7 @@ fn record(code: &str, built: &BuiltCase, threads: Option<usize>, status: RunStat
         particles: built.scene.particles.len(),
         steps: built.scene.steps,
         threads,
+        ranks: None,
         wall_seconds: None,
         cpu_seconds: None,
         particle_steps_per_second: None,
@@ -68,6 +69,10 @@ fn record(code: &str, built: &BuiltCase, threads: Option<usize>, status: RunStat
             r.final_kinetic_energy = s.bulk.map(|b| b.final_kinetic_energy);
             r.phases = s.phases;
             r.peak_memory_bytes = s.peak_memory_bytes;
+            r.ranks = s.ranks;
+            if r.threads.is_none() && s.ranks.is_none() && s.threads > 1 {
+                r.threads = Some(s.threads);
+            }
         }
         RunStatus::Failed { message, log, .. } => {
             r.message = Some(format!("{message} (log: {})", log.display()))
@@ -338,12 +343,12 @@ fn number(x: Option<f64>, f: &dyn Fn(f64) -> String) -> String {
 pub fn table(report: &BenchReport) -> String {
     let mut phases = Vec::new();
     let mut s = format!(
-        "{}: {} particles, {} steps\n{:<19} {:>3} {:>12} {:>14} {:>11} {:>10} {:>9}  status\n",
+        "{}: {} particles, {} steps\n{:<19} {:>6} {:>12} {:>14} {:>11} {:>10} {:>9}  status\n",
         report.case,
         report.results.first().map_or(0, |r| r.particles),
         report.results.first().map_or(0, |r| r.steps),
         "code",
-        "thr",
+        "thr/rk",
         "p-steps/s",
         "p-steps/CPU-s",
         "engine/wall",
@@ -366,9 +371,13 @@ pub fn table(report: &BenchReport) -> String {
             ));
         }
         s.push_str(&format!(
-            "{:<19} {:>3} {:>12} {:>14} {:>11} {:>10} {:>9}  {}{}\n",
+            "{:<19} {:>6} {:>12} {:>14} {:>11} {:>10} {:>9}  {}{}\n",
             r.code,
-            r.threads.map_or("-".into(), |t| t.to_string()),
+            match (r.ranks, r.threads) {
+                (Some(n), _) => format!("{n} rk"),
+                (None, Some(t)) => t.to_string(),
+                (None, None) => "-".into(),
+            },
             number(r.particle_steps_per_second, &|v| format!("{v:.3e}")),
             number(r.particle_steps_per_cpu_second, &|v| format!("{v:.3e}")),
             number(r.engine_ratio_wall, &|v| format!("{v:.3}")),

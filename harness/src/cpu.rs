@@ -40,6 +40,37 @@ pub fn peak_rss_bytes(pid: u32) -> Option<u64> {
     Some(kb * 1024)
 }
 
+/// The live processes (zombies left out) of the session `sid`: a code's whole tree, whatever
+/// process groups it makes (mpirun puts each rank in one of its own).
+pub fn session_processes(sid: u32) -> Vec<u32> {
+    let Ok(dir) = std::fs::read_dir("/proc") else {
+        return Vec::new();
+    };
+    dir.filter_map(|e| e.ok()?.file_name().to_str()?.parse::<u32>().ok())
+        .filter(|&pid| {
+            // After the command: state, ppid, pgrp, session.
+            let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else {
+                return false;
+            };
+            let Some((_, rest)) = stat.rsplit_once(')') else {
+                return false;
+            };
+            let fields: Vec<&str> = rest.split_whitespace().take(4).collect();
+            fields.len() == 4 && fields[0] != "Z" && fields[3].parse() == Ok(sid)
+        })
+        .collect()
+}
+
+/// The peak resident set of every process of the session `sid` but `except` (an MPI run's
+/// ranks, without their launcher): `(pid, bytes)` of each one alive now.
+pub fn session_peak_rss(sid: u32, except: u32) -> Vec<(u32, u64)> {
+    session_processes(sid)
+        .into_iter()
+        .filter(|&pid| pid != except)
+        .filter_map(|pid| Some((pid, peak_rss_bytes(pid)?)))
+        .collect()
+}
+
 /// Reaps the child `pid` if it has ended (`wait4` with `WNOHANG`): `Ok(None)` while it runs.
 pub fn try_wait_child(pid: u32) -> std::io::Result<Option<ChildUsage>> {
     use std::os::unix::process::ExitStatusExt;

@@ -3,8 +3,8 @@
 //! [`install`] replaces the default action (die at once, leaving an empty series and no
 //! summary) by a handler that only records the signal. Everything that loops polls
 //! [`received`]: the engine's observer stops the simulation after the current step (the series
-//! is flushed and a summary marked incomplete is written), an external code's process group is
-//! ended, and `verify` writes the verify.json of what finished. The process then exits with
+//! is flushed and a summary marked incomplete is written), an external code's session (every
+//! process it started) is ended, and `verify` writes the verify.json of what finished. The process then exits with
 //! 128 + the signal number (130 for SIGINT, 143 for SIGTERM), as a shell expects. A second
 //! signal while the first is being handled exits at once, with the same code.
 

@@ -120,23 +120,12 @@ fn sigterm_ends_an_external_run_and_its_process_group() {
 fn sigint_stops_the_engine_with_its_series_and_an_incomplete_summary() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let child = spawn(
-        &[
-            "run",
-            "--codes",
-            "engine",
-            "--out",
-            out.to_str().unwrap(),
-            case("bench/settle-10k.toml").to_str().unwrap(),
-        ],
-        None,
-    );
-    let series = out.join("engine/series.csv");
-    wait_for(&series, Duration::from_secs(60));
+    let case = case("bench/settle-10k.toml");
     // Past the first flush of rows (once a second).
-    std::thread::sleep(Duration::from_millis(2500));
-    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    let (code, _, stderr) = finish(child, Duration::from_secs(60));
+    let after = Duration::from_millis(2500);
+    let (code, stderr) =
+        common::signal_engine_run(case.to_str().unwrap(), &out, &[], libc::SIGINT, after);
+    let series = out.join("engine/series.csv");
     assert_eq!(code, Some(130), "{stderr}");
     assert!(
         stderr.contains("interrupted by SIGINT after step"),

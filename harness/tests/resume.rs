@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{finish, root, spawn, wait_for};
+use common::{finish, root, signal_engine_run, spawn, wait_for};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -88,6 +88,27 @@ fn assert_resumed_as(case: &str, out: &Path, straight: &Straight) {
     );
 }
 
+/// `dembench run` of `case` into `out` with `--checkpoint-every every`, killed outright
+/// (SIGKILL) as soon as its first checkpoint is on disk.
+fn killed_after_a_checkpoint(case: &str, out: &Path, every: &str) {
+    let out_arg = out.to_str().unwrap();
+    let args = [
+        "run",
+        "--codes",
+        "engine",
+        "--checkpoint-every",
+        every,
+        "--out",
+        out_arg,
+        case,
+    ];
+    let child = spawn(&args, None);
+    wait_for(&out.join("engine/checkpoint.bin"), Duration::from_secs(120));
+    unsafe { libc::kill(child.id() as i32, libc::SIGKILL) };
+    let (code, _, stderr) = finish(child, Duration::from_secs(60));
+    assert_eq!(code, None, "the run ended before it was killed: {stderr}");
+}
+
 /// The 2D biaxial box (servo wall, cosine strain drive, Luding's law with sliding friction,
 /// snapshots at chosen strains), shortened to 50 000 steps, killed outright (SIGKILL) once its
 /// first checkpoint is on disk, and resumed from it.
@@ -101,23 +122,7 @@ fn a_killed_biaxial_run_resumes_from_its_last_checkpoint_bitwise() {
     );
     let reference = straight(&case, dir.path());
     let out = dir.path().join("killed");
-    let child = spawn(
-        &[
-            "run",
-            "--codes",
-            "engine",
-            "--checkpoint-every",
-            "5000",
-            "--out",
-            out.to_str().unwrap(),
-            &case,
-        ],
-        None,
-    );
-    wait_for(&out.join("engine/checkpoint.bin"), Duration::from_secs(120));
-    unsafe { libc::kill(child.id() as i32, libc::SIGKILL) };
-    let (code, _, stderr) = finish(child, Duration::from_secs(60));
-    assert_eq!(code, None, "the run ended before it was killed: {stderr}");
+    killed_after_a_checkpoint(&case, &out, "5000");
     assert!(!out.join("engine/summary.json").exists());
     assert_resumed_as(&case, &out, &reference);
     let snapshots = |d: &Path| {
@@ -153,21 +158,8 @@ fn a_sigint_luding_run_resumes_bitwise() {
     );
     let reference = straight(&case, dir.path());
     let out = dir.path().join("stopped");
-    let child = spawn(
-        &[
-            "run",
-            "--codes",
-            "engine",
-            "--out",
-            out.to_str().unwrap(),
-            &case,
-        ],
-        None,
-    );
-    wait_for(&out.join("engine/series.csv"), Duration::from_secs(60));
-    std::thread::sleep(Duration::from_millis(1500));
-    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    let (code, _, stderr) = finish(child, Duration::from_secs(60));
+    let after = Duration::from_millis(1500);
+    let (code, stderr) = signal_engine_run(&case, &out, &[], libc::SIGINT, after);
     assert_eq!(code, Some(130), "the run ended before the signal: {stderr}");
     assert!(stderr.contains("--resume"), "{stderr}");
     let marker: serde_json::Value =
@@ -188,23 +180,7 @@ fn a_checkpoint_of_another_case_is_refused() {
         &[("count = [20, 20, 25]", "count = [10, 10, 10]")],
     );
     let out = dir.path().join("killed");
-    let child = spawn(
-        &[
-            "run",
-            "--codes",
-            "engine",
-            "--checkpoint-every",
-            "2000",
-            "--out",
-            out.to_str().unwrap(),
-            &case,
-        ],
-        None,
-    );
-    wait_for(&out.join("engine/checkpoint.bin"), Duration::from_secs(60));
-    unsafe { libc::kill(child.id() as i32, libc::SIGKILL) };
-    let (code, _, stderr) = finish(child, Duration::from_secs(60));
-    assert_eq!(code, None, "the run ended before it was killed: {stderr}");
+    killed_after_a_checkpoint(&case, &out, "2000");
     let series = std::fs::read(out.join("engine/series.csv")).unwrap();
     let (code, stderr) = dembench(&[
         "run",

@@ -46,15 +46,7 @@ impl<S: Real> ContactForce<S> {
 /// A complete contact law, as the time step sees it: in f64, whatever type the law computes in.
 pub trait Law: Send + Sync {
     /// Per-contact history, created at first touch and dropped when the contact ends.
-    /// Serialisable for checkpoints ([`crate::simulation::checkpoint`]).
-    type History: Copy
-        + Default
-        + Send
-        + Sync
-        + std::fmt::Debug
-        + serde::Serialize
-        + serde::de::DeserializeOwned
-        + 'static;
+    type History: super::History;
 
     /// Evaluates the contact; only called while the bodies interact (δ > −range).
     fn evaluate(

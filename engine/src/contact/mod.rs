@@ -25,3 +25,31 @@ pub use geometry::{ContactKinematics, PairProperties};
 pub use law::{ContactForce, ContactHistory, ContactLaw, Law};
 pub use param::ParamError;
 pub use select::{with_law, FrictionLoad, LawSpec, LawVisitor, NormalModel, TangentialModel};
+
+/// What a contact's history must be, for a whole law and for each of its parts: plain data,
+/// copied into the slot of a contact that survives a neighbour-list rebuild, shared across
+/// threads, and serialisable for checkpoints ([`crate::simulation::checkpoint`]). Implemented
+/// for every type that is all of these.
+pub trait History:
+    Copy
+    + Default
+    + Send
+    + Sync
+    + std::fmt::Debug
+    + serde::Serialize
+    + serde::de::DeserializeOwned
+    + 'static
+{
+}
+
+impl<T> History for T where
+    T: Copy
+        + Default
+        + Send
+        + Sync
+        + std::fmt::Debug
+        + serde::Serialize
+        + serde::de::DeserializeOwned
+        + 'static
+{
+}

@@ -496,6 +496,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         contact_steps: stats.contact_steps,
         phases: Some(stats.phases),
         peak_memory_bytes,
+        ranks: None,
     };
     match summarize(case, built, "engine", &recorder.series, timing, bulk) {
         Ok(mut summary) => {
@@ -555,6 +556,7 @@ fn run_loop(case: &Case, built: &BuiltCase, dir: &Path) -> Result<RunStatus, Str
         contact_steps: samples.iter().filter(|p| p.overlap > 0.0).count() as u64,
         phases: None,
         peak_memory_bytes: None,
+        ranks: None,
     };
     let summary = summarize(case, built, "engine", &series, timing, None)?;
     write_summary(dir, &summary)?;

@@ -40,6 +40,8 @@ pub struct Timing {
     /// The memory the run took: the engine's peak heap during the run above what was in use
     /// before it, or an external code's peak resident set.
     pub peak_memory_bytes: Option<u64>,
+    /// The MPI ranks of a code run under mpirun.
+    pub ranks: Option<usize>,
 }
 
 /// Measures a series of any code into a summary, by the case's kind. `bulk` carries what only
@@ -138,6 +140,7 @@ pub fn summarize(
         particle_steps_per_second: particle_steps / timing.wall_seconds.max(1e-12),
         particle_steps_per_cpu_second: particle_steps / timing.cpu_seconds.max(1e-12),
         threads: timing.threads,
+        ranks: timing.ranks,
         neighbor_rebuilds: timing.neighbor_rebuilds,
         contact_steps: timing.contact_steps,
         phases: timing.phases,

@@ -6,6 +6,7 @@
 //! Every failure (not installed, unsupported, crash, timeout, unreadable output) becomes a
 //! status with a message and the path of the log; nothing already written is removed.
 
+use super::parallel::{self, Parallel};
 use super::{on_path, Code, RunStatus};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
@@ -80,19 +81,26 @@ fn copy_capped(mut from: impl Read, to: std::fs::File, cap: u64) {
     let _ = to.flush();
 }
 
-/// Ends a process group: SIGTERM, then SIGKILL to whatever is left after `grace`.
-fn end_group(pgid: u32, grace: Duration) {
-    let group = -(pgid as libc::pid_t);
-    unsafe { libc::kill(group, libc::SIGTERM) };
+/// Ends a code's session (the child leads it, `sid` its pid): SIGTERM to its process group and
+/// to every other process of the session (mpirun puts each rank in a group of its own), then
+/// SIGKILL to whatever is left after `grace`.
+fn end_session(sid: u32, grace: Duration) {
+    let signal = |sig: libc::c_int| {
+        // SAFETY: kill only sends a signal; a pid that has gone makes it fail harmlessly.
+        unsafe { libc::kill(-(sid as libc::pid_t), sig) };
+        for pid in crate::cpu::session_processes(sid) {
+            unsafe { libc::kill(pid as libc::pid_t, sig) };
+        }
+    };
+    signal(libc::SIGTERM);
     let start = Instant::now();
     while start.elapsed() < grace {
-        // kill(…, 0) fails once no process of the group is left.
-        if unsafe { libc::kill(group, 0) } != 0 {
+        if crate::cpu::session_processes(sid).is_empty() {
             return;
         }
         std::thread::sleep(Duration::from_millis(20));
     }
-    unsafe { libc::kill(group, libc::SIGKILL) };
+    signal(libc::SIGKILL);
 }
 
 /// An external code: how to find and start it, and which kinds of case it can take.
@@ -107,8 +115,13 @@ pub trait ExternalCode: Sync {
     fn version(&self) -> Option<String>;
     /// The writer of this kind of case, or why the code has none.
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str>;
-    /// The command that runs the prepared input (the caller sets the working directory).
+    /// The command that runs the prepared input on one core (the caller sets the working
+    /// directory).
     fn command(&self) -> Command;
+    /// How the code runs on more cores ([`super::parallel`]).
+    fn parallel(&self) -> Parallel {
+        Parallel::Serial
+    }
     /// The log file a user should read when something goes wrong.
     fn log(&self, dir: &Path) -> PathBuf {
         dir.join("log.txt")
@@ -193,6 +206,13 @@ pub fn run(
     if let Err(reason) = writer.supports(case, built) {
         return RunStatus::Unsupported(reason);
     }
+    let ranks = parallel::ranks();
+    let (mut command, processes) = match parallel::command(code, ranks) {
+        Ok(c) => c,
+        Err(install) => return RunStatus::NotInstalled { install },
+    };
+    // mpirun under --ranks, else the code's binary: what a crash message names.
+    let program = command.get_program().to_string_lossy().into_owned();
     let dir = out.join(code.name());
     let log = code.log(&dir);
     let fail = |failure: Failure, message: String| RunStatus::Failed {
@@ -219,23 +239,26 @@ pub fn run(
         }
     };
     let start = Instant::now();
-    // Its own process group, so that a timeout or an interruption ends everything it started.
-    let mut child = match code
-        .command()
+    // Its own session (and process group), so that a timeout or an interruption ends
+    // everything it started.
+    // SAFETY: between fork and exec the child only calls setsid, which is async-signal-safe.
+    unsafe {
+        command.pre_exec(|| {
+            if libc::setsid() < 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        })
+    };
+    let mut child = match command
         .current_dir(&dir)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
-        .process_group(0)
         .spawn()
     {
         Ok(c) => c,
-        Err(e) => {
-            return fail(
-                Failure::Crashed,
-                format!("cannot start {}: {e}", code.binary()),
-            )
-        }
+        Err(e) => return fail(Failure::Crashed, format!("cannot start {program}: {e}")),
     };
     let cap = output_cap();
     let copiers: Vec<_> = [
@@ -252,13 +275,25 @@ pub fn run(
     .zip([stdout, stderr])
     .filter_map(|(pipe, file)| pipe.map(|p| std::thread::spawn(move || copy_capped(p, file, cap))))
     .collect();
-    let pgid = child.id();
-    // The peak resident set, read while the child runs (every 10 ms; it can only grow).
+    let sid = child.id();
+    // The peak resident set, read while the child runs (every 10 ms; it can only grow): of the
+    // code, or summed over the ranks of an MPI run (each at its own peak; mpirun left out).
     let mut peak_rss = None;
+    let mut rank_peaks = std::collections::HashMap::new();
+    let mut polls = 0u64;
     let waited = loop {
-        if let Some(b) = crate::cpu::peak_rss_bytes(child.id()) {
-            peak_rss = Some(b);
+        if processes.is_none() {
+            if let Some(b) = crate::cpu::peak_rss_bytes(child.id()) {
+                peak_rss = Some(b);
+            }
+        } else if polls.is_multiple_of(10) {
+            for (pid, b) in crate::cpu::session_peak_rss(sid, child.id()) {
+                let peak = rank_peaks.entry(pid).or_insert(0);
+                *peak = b.max(*peak);
+            }
+            peak_rss = (!rank_peaks.is_empty()).then(|| rank_peaks.values().sum());
         }
+        polls += 1;
         match crate::cpu::try_wait_child(child.id()) {
             Ok(Some(usage)) => break Ok(usage),
             Ok(None) if start.elapsed() > timeout => {
@@ -292,7 +327,7 @@ pub fn run(
         }
     };
     // Whatever the code left running in its group ends with it.
-    end_group(pgid, Duration::from_secs(2));
+    end_session(sid, Duration::from_secs(2));
     if waited.is_err() {
         let _ = child.kill();
         let _ = child.wait();
@@ -310,8 +345,7 @@ pub fn run(
         return fail(
             Failure::Crashed,
             format!(
-                "{} exited with {status}; see {} and {}",
-                code.binary(),
+                "{program} exited with {status}; see {} and {}",
                 dir.join("stderr.txt").display(),
                 dir.join("stdout.txt").display()
             ),
@@ -328,7 +362,12 @@ pub fn run(
     let timing = super::engine::Timing {
         wall_seconds: code.loop_seconds(&dir).unwrap_or(wall),
         cpu_seconds: cpu,
-        threads: 1,
+        threads: if code.parallel() == Parallel::Serial {
+            1
+        } else {
+            ranks
+        },
+        ranks: processes,
         neighbor_rebuilds: 0,
         contact_steps: 0,
         phases: None,

@@ -247,6 +247,10 @@ impl ExternalCode for Lammps {
         }
     }
 
+    fn parallel(&self) -> super::parallel::Parallel {
+        super::parallel::Parallel::Mpi
+    }
+
     fn command(&self) -> Command {
         family::command("lmp")
     }

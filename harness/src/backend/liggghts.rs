@@ -361,6 +361,10 @@ impl ExternalCode for Liggghts {
         }
     }
 
+    fn parallel(&self) -> super::parallel::Parallel {
+        super::parallel::Parallel::Mpi
+    }
+
     fn command(&self) -> Command {
         // `-screen none` crashes the servo wall module (it prints to a null screen): keep the
         // screen output in a file.

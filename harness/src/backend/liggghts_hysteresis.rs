@@ -194,6 +194,10 @@ impl ExternalCode for LiggghtsHysteresis {
         }
     }
 
+    fn parallel(&self) -> super::parallel::Parallel {
+        super::parallel::Parallel::Mpi
+    }
+
     fn command(&self) -> Command {
         super::liggghts::Liggghts.command()
     }

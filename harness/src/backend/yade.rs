@@ -462,6 +462,10 @@ impl ExternalCode for Yade {
         }
     }
 
+    fn parallel(&self) -> super::parallel::Parallel {
+        super::parallel::Parallel::Threads("-j")
+    }
+
     fn command(&self) -> Command {
         let mut c = Command::new("yade");
         c.args(["-n", "-x", "script.py"]);

@@ -30,6 +30,10 @@ struct Cli {
     /// particle-steps of the case (ten times what the slowest code here needs).
     #[arg(long, global = true, value_name = "SECONDS", value_parser = positive_seconds)]
     timeout: Option<f64>,
+    /// Run LIGGGHTS and LAMMPS under `mpirun -np N` and YADE on N threads (`-j N`); the engine
+    /// is unaffected (its threads are rayon's). Default 1.
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    ranks: Option<u32>,
 }
 
 /// A `--timeout`: positive, finite seconds.
@@ -173,6 +177,9 @@ pub fn main() -> ExitCode {
     // A closed pipe (`dembench check … | head -1`) ends the process quietly, as for any Unix
     // tool, instead of a panic in println!.
     unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
+    if let Some(n) = cli.ranks {
+        backend::parallel::set_ranks(n as usize);
+    }
     if let Some(t) = cli.timeout {
         backend::external::set_timeout(std::time::Duration::from_secs_f64(t));
     }

@@ -10,9 +10,13 @@ pub struct BenchResult {
     pub message: Option<String>,
     pub particles: usize,
     pub steps: u64,
-    /// The threads the code ran on (the external codes run serial).
+    /// The threads the code ran on: the engine's pool, YADE's `-j` (the other external codes
+    /// run one thread per process).
     #[serde(default)]
     pub threads: Option<usize>,
+    /// The MPI ranks of a code under mpirun (`--ranks`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ranks: Option<usize>,
     pub wall_seconds: Option<f64>,
     pub cpu_seconds: Option<f64>,
     pub particle_steps_per_second: Option<f64>,

@@ -110,6 +110,9 @@ pub struct Summary {
     /// run, or an external code's peak resident set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub peak_memory_bytes: Option<u64>,
+    /// The MPI ranks of an external code run under mpirun (`--ranks`); none for one process.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ranks: Option<usize>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub collision: Option<CollisionSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
@@ -145,6 +148,8 @@ struct SummaryFile {
     phases: Option<Phases>,
     #[serde(default)]
     peak_memory_bytes: Option<u64>,
+    #[serde(default)]
+    ranks: Option<usize>,
     #[serde(flatten)]
     rest: serde_json::Map<String, serde_json::Value>,
 }
@@ -183,6 +188,7 @@ impl TryFrom<SummaryFile> for Summary {
             contact_steps: f.contact_steps,
             phases: f.phases,
             peak_memory_bytes: f.peak_memory_bytes,
+            ranks: f.ranks,
             collision,
             bulk,
             measured,
@@ -288,6 +294,7 @@ mod tests {
             contact_steps: 5,
             phases: None,
             peak_memory_bytes: Some(12_345),
+            ranks: Some(2),
             collision: Some(collision),
             bulk: None,
             measured: BTreeMap::new(),
@@ -303,6 +310,12 @@ mod tests {
         s.measured.insert("loop_force_error".into(), f64::NAN);
         let back: Summary = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
         assert!(back.collision.is_none() && back.bulk.is_none());
+        assert_eq!(
+            back.ranks,
+            Some(2),
+            "the ranks are read back, not taken as a measurement"
+        );
+        assert_eq!(back.measured.len(), 2, "{:?}", back.measured);
         assert_eq!(back.measured.get("max_overlap"), Some(&1e-6));
         assert!(back.measured["loop_force_error"].is_nan());
     }

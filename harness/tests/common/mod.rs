@@ -108,3 +108,23 @@ pub fn finish(child: Child, limit: Duration) -> (Option<i32>, String, String) {
         }
     }
 }
+
+/// `dembench run --codes engine` of `case` into `out` (with `extra` arguments), sent `signal`
+/// once `engine/series.csv` is on disk and `after` has passed; its exit code and stderr.
+pub fn signal_engine_run(
+    case: &str,
+    out: &Path,
+    extra: &[&str],
+    signal: i32,
+    after: Duration,
+) -> (Option<i32>, String) {
+    let out_arg = out.to_str().unwrap();
+    let mut args = vec!["run", "--codes", "engine", "--out", out_arg, case];
+    args.extend_from_slice(extra);
+    let child = spawn(&args, None);
+    wait_for(&out.join("engine/series.csv"), Duration::from_secs(60));
+    std::thread::sleep(after);
+    unsafe { libc::kill(child.id() as i32, signal) };
+    let (code, _, stderr) = finish(child, Duration::from_secs(60));
+    (code, stderr)
+}

@@ -40,15 +40,7 @@ pub struct FrictionInput<'a, S: Real> {
 /// One friction part of a contact law, evaluated in the floating-point type S.
 pub trait FrictionPart<S: Real>: Send + Sync {
     /// Per-contact state (`()` when the part is off).
-    /// Serialisable for checkpoints ([`crate::simulation::checkpoint`]).
-    type History: Copy
-        + Default
-        + Send
-        + Sync
-        + std::fmt::Debug
-        + serde::Serialize
-        + serde::de::DeserializeOwned
-        + 'static;
+    type History: crate::contact::History;
 
     /// Adds the part's force and torques to `out`.
     fn apply(

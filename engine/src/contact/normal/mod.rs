@@ -32,15 +32,7 @@ pub trait NormalForce: Send + Sync {
     /// The type the law computes in.
     type Real: Real;
     /// Per-contact state the law keeps while a contact lasts (`()` for a memoryless law).
-    /// Serialisable for checkpoints ([`crate::simulation::checkpoint`]).
-    type History: Copy
-        + Default
-        + Send
-        + Sync
-        + std::fmt::Debug
-        + serde::Serialize
-        + serde::de::DeserializeOwned
-        + 'static;
+    type History: crate::contact::History;
 
     /// The normal force f_n [N] at overlap δ and approach speed δ̇. Called while δ > 0, and for a
     /// law with a [`range`](Self::range) while δ > −range.
