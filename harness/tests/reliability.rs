@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{finish, spawn, wait_for};
+use common::{finish, gone, spawn, wait_for};
 
 use assert_cmd::cargo::CommandCargoExt;
 use std::path::{Path, PathBuf};
@@ -17,16 +17,6 @@ fn fake_liggghts(dir: &Path, body: &str) -> String {
 
 /// A fake that starts a background grandchild (its pid in `grandchild.pid`) and hangs.
 const HANGS: &str = "sleep 600 &\necho $! > grandchild.pid\nexec sleep 600";
-
-/// Whether a process is gone (or a zombie waiting to be reaped).
-fn gone(pid: i32) -> bool {
-    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
-        Err(_) => true,
-        Ok(stat) => stat
-            .rsplit_once(')')
-            .is_some_and(|(_, rest)| rest.trim_start().starts_with('Z')),
-    }
-}
 
 fn grandchild(dir: &Path) -> i32 {
     let file = dir.join("grandchild.pid");

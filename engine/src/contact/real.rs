@@ -11,18 +11,9 @@ use crate::contact::law::ContactForce;
 use crate::contact::{ContactKinematics, PairProperties};
 use nalgebra::{RealField, Vector3};
 
-/// A floating-point type the contact laws can run in.
-pub trait Real:
-    RealField
-    + Copy
-    + Default
-    + Send
-    + Sync
-    + std::fmt::Debug
-    + serde::Serialize
-    + serde::de::DeserializeOwned
-    + 'static
-{
+/// A floating-point type the contact laws can run in: plain data, as a contact's history is
+/// ([`crate::contact::History`]), since a history holds numbers of this type.
+pub trait Real: RealField + crate::contact::History {
     /// The number, rounded to this type.
     fn of(x: f64) -> Self;
     /// The number, widened to f64.

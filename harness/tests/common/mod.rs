@@ -128,3 +128,13 @@ pub fn signal_engine_run(
     let (code, _, stderr) = finish(child, Duration::from_secs(60));
     (code, stderr)
 }
+
+/// Whether a process is gone (or a zombie waiting to be reaped).
+pub fn gone(pid: i32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Err(_) => true,
+        Ok(stat) => stat
+            .rsplit_once(')')
+            .is_some_and(|(_, rest)| rest.trim_start().starts_with('Z')),
+    }
+}
