@@ -27,6 +27,7 @@ pub mod cpu;
 pub mod interrupt;
 pub mod measure;
 pub mod outcome;
+pub mod plan;
 pub mod prepare;
 pub mod reference;
 pub mod report;

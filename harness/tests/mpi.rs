@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{finish, root, spawn};
+use common::{finish, gone, root, spawn};
 use harness::backend::external_codes;
 use harness::outcome::in_ci;
 use std::path::Path;
@@ -41,16 +41,6 @@ fn dembench(args: &[&str], path_env: Option<&str>) -> (Option<i32>, String, Stri
 
 fn case(name: &str) -> String {
     root().join("cases").join(name).display().to_string()
-}
-
-/// Whether a process is gone (or a zombie waiting to be reaped).
-fn gone(pid: i32) -> bool {
-    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
-        Err(_) => true,
-        Ok(stat) => stat
-            .rsplit_once(')')
-            .is_some_and(|(_, rest)| rest.trim_start().starts_with('Z')),
-    }
 }
 
 /// A two-body collision on 2 ranks is the 1-rank run to the last bit, in LIGGGHTS and LAMMPS:

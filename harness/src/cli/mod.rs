@@ -4,6 +4,7 @@ mod bench;
 mod check;
 mod codes;
 mod list;
+mod plan;
 mod prepare;
 mod report;
 mod run;
@@ -109,6 +110,27 @@ enum Command {
         /// The relative tolerance of `--baseline`.
         #[arg(long, default_value_t = harness::baseline::DEFAULT_TOLERANCE)]
         baseline_tolerance: f64,
+        /// Write the plan of this verify (one run per case) to FILE for `run-plan`, and run
+        /// nothing.
+        #[arg(long, value_name = "FILE")]
+        plan: Option<PathBuf>,
+    },
+    /// Run share i of N of a plan (`verify --plan`, `sweep dt --plan`): the runs whose index k
+    /// has k mod N = i.
+    RunPlan {
+        plan: PathBuf,
+        /// i/N, with 0 ≤ i < N.
+        #[arg(long)]
+        shard: String,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Gather the shares of a plan into the verify.json and report, or the sweep.json, of the
+    /// whole; a share missing or unfinished is named.
+    Merge {
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Sweep a case: `dembench sweep dt CASE` (time step) or `dembench sweep stability CASE`.
     Sweep {
@@ -156,6 +178,10 @@ enum SweepKind {
         codes: Option<Vec<String>>,
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the plan of this sweep (one run per setting and Δt) to FILE for `run-plan`,
+        /// and run nothing.
+        #[arg(long, value_name = "FILE")]
+        plan: Option<PathBuf>,
     },
     /// Sweep one parameter of a case to its extremes and classify each run.
     Stability {
@@ -207,11 +233,21 @@ pub fn main() -> ExitCode {
         Command::Check { cases } => check::run(&cases),
         Command::Verify {
             cases,
+            codes,
+            plan: Some(file),
+            ..
+        } => match case_paths(cases) {
+            Ok(paths) => plan::write(&harness::plan::Plan::verify(paths, codes), &file),
+            Err(e) => bad_input(e),
+        },
+        Command::Verify {
+            cases,
             out,
             codes,
             junit,
             baseline,
             baseline_tolerance,
+            plan: None,
         } => verify::run(
             cases,
             out,
@@ -221,6 +257,8 @@ pub fn main() -> ExitCode {
                 baseline: baseline.map(|dir| (dir, baseline_tolerance)),
             },
         ),
+        Command::RunPlan { plan, shard, out } => plan::run_plan(&plan, &shard, &out),
+        Command::Merge { dirs, out } => plan::merge(&dirs, &out),
         Command::Codes { cases } => codes::run(cases),
         Command::Sweep { what } => sweep::run(what),
         Command::Report { dir } => report::run(&dir),

@@ -32,6 +32,7 @@ pub fn run(what: SweepKind) -> ExitCode {
             precisions,
             codes,
             out,
+            plan,
         } => {
             let time = match harness::case::load(&case) {
                 Ok(c) => c.file.time,
@@ -43,8 +44,14 @@ pub fn run(what: SweepKind) -> ExitCode {
                 .iter()
                 .flat_map(|i| precisions.iter().map(move |p| (*i, *p)))
                 .collect();
-            let codes = engine_unless(codes);
             let divisions = divisions.unwrap_or_else(|| dt_sweep::DEFAULT_DIVISIONS.to_vec());
+            if let Some(file) = plan {
+                return match harness::plan::Plan::sweep_dt(case, divisions, settings, codes) {
+                    Ok(p) => super::plan::write(&p, &file),
+                    Err(e) => bad_input(e),
+                };
+            }
+            let codes = engine_unless(codes);
             let out = out_dir(out, "sweep-");
             match dt_sweep::dt_sweep(&case, &divisions, &codes, &settings, &out) {
                 Ok(r) => {

@@ -104,17 +104,7 @@ pub fn run(
             }
         }
     }
-    match harness::report::write(&out) {
-        Ok(index) => println!("report: {}", index.display()),
-        Err(e) => eprintln!("error: cannot write the report: {e}"),
-    }
-    println!(
-        "{} passed, {} failed, {} errors; wrote {}",
-        report.passed,
-        report.failed,
-        report.errors,
-        json.display()
-    );
+    write_report(&report, &out);
     if let (Some(s), Some(what)) = (signal, &report.interrupted) {
         eprintln!(
             "interrupted by {what}; {} holds what finished",
@@ -139,4 +129,19 @@ pub fn run(
     } else {
         ExitCode::from(1)
     }
+}
+
+/// Writes the HTML report of a verify directory and prints the tally.
+pub fn write_report(report: &VerifyReport, out: &Path) {
+    match harness::report::write(out) {
+        Ok(index) => println!("report: {}", index.display()),
+        Err(e) => eprintln!("error: cannot write the report: {e}"),
+    }
+    println!(
+        "{} passed, {} failed, {} errors; wrote {}",
+        report.passed,
+        report.failed,
+        report.errors,
+        out.join("verify.json").display()
+    );
 }

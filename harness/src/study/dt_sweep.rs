@@ -91,6 +91,195 @@ pub fn setting_label(s: &Setting) -> String {
     }
 }
 
+/// A sweep's runs, before any of them: the case, its contact time and reference, and the
+/// (setting, division) pairs in order, setting by setting. Each run is independent of the
+/// others, so a scheduler may spread them over jobs ([`crate::plan`]); [`SweepPlan::report`]
+/// makes the same report of the same runs however they were spread.
+pub struct SweepPlan {
+    base: case::Case,
+    tc: f64,
+    reference: &'static str,
+    closed_form: bool,
+    settings: Vec<Setting>,
+    divisions: Vec<f64>,
+}
+
+impl SweepPlan {
+    /// The plan of `dembench sweep dt`: every setting (the case's own when none is given) at
+    /// each division.
+    pub fn new(path: &Path, divisions: &[f64], settings: &[Setting]) -> Result<Self, String> {
+        let base = case::load(path).map_err(|e| e.to_string())?;
+        if base.file.case.kind == CaseKind::Bulk {
+            return Err(format!(
+                "{}: a dt sweep needs a case with a contact time",
+                path.display()
+            ));
+        }
+        let refs = reference::of_case(&base).unwrap_or_default();
+        // t_c from the closed form, else from the time-step advice (π/ω of the stiffest
+        // contact).
+        let tc = refs
+            .iter()
+            .find(|r| r.quantity == "contact_duration")
+            .map(|r| r.value)
+            .or_else(|| {
+                build::build(&base)
+                    .ok()
+                    .and_then(|b| b.advice)
+                    .map(|a| 50.0 * a.recommended)
+            })
+            .ok_or("the case has no contact time to take fractions of")?;
+        let settings = if settings.is_empty() {
+            vec![(base.file.time.integrator, base.file.time.precision)]
+        } else {
+            settings.to_vec()
+        };
+        Ok(SweepPlan {
+            base,
+            tc,
+            reference: if refs.is_empty() {
+                "finest run"
+            } else {
+                "closed form"
+            },
+            closed_form: !refs.is_empty(),
+            settings,
+            divisions: divisions.to_vec(),
+        })
+    }
+
+    /// The runs, in order: `<setting>/dt-tc-over-<n>`, also each run's folder.
+    pub fn labels(&self) -> Vec<String> {
+        (0..self.settings.len() * self.divisions.len())
+            .map(|k| self.label(k))
+            .collect()
+    }
+
+    fn label(&self, k: usize) -> String {
+        let (setting, n) = self.at(k);
+        let name = setting_label(setting)
+            .trim_start_matches("engine/")
+            .replace('/', "-");
+        format!("{name}/dt-tc-over-{n}")
+    }
+
+    fn at(&self, k: usize) -> (&Setting, f64) {
+        let d = self.divisions.len();
+        (&self.settings[k / d], self.divisions[k % d])
+    }
+
+    /// Runs the `k`-th run under `out`: the engine with its setting, and the external `codes`
+    /// with the first setting only.
+    pub fn run(&self, k: usize, codes: &[&dyn Code], out: &Path) -> Result<Vec<SweepRun>, String> {
+        let (setting, n) = self.at(k);
+        let mut c = self.base.clone();
+        // The runs of a sweep are plain runs: no sweep inside a sweep.
+        c.file.sweep = None;
+        c.file.time.dt = self.tc / n;
+        c.file.time.integrator = setting.0;
+        c.file.time.precision = setting.1;
+        let built = build::build(&c).map_err(|e| e.to_string())?;
+        let label = setting_label(setting);
+        let dir = out.join(self.label(k));
+        eprintln!(
+            "sweep: {}, dt = t_c/{n} = {:.4e} s",
+            self.label(k),
+            c.file.time.dt
+        );
+        let first = k < self.divisions.len();
+        let verdict = runner::run_case(&c, &built, &dir, if first { codes } else { &[] });
+        let mut these = runs_of(&verdict, n);
+        if self.settings.len() > 1 {
+            for r in these.iter_mut().filter(|r| r.code == "engine") {
+                r.code = label.clone();
+            }
+        }
+        Ok(these)
+    }
+
+    /// The report of the runs (in plan order), written with its plots into `out`.
+    pub fn report(&self, mut runs: Vec<SweepRun>, out: &Path) -> Result<SweepReport, String> {
+        std::fs::create_dir_all(out.join("plots"))
+            .map_err(|e| format!("{}: {e}", out.display()))?;
+        let code_names: Vec<String> = {
+            let mut v: Vec<String> = runs.iter().map(|r| r.code.clone()).collect();
+            v.sort();
+            v.dedup();
+            v
+        };
+        if !self.closed_form {
+            // Against the finest run of the same code.
+            for code in &code_names {
+                let finest = runs
+                    .iter()
+                    .filter(|r| &r.code == code)
+                    .min_by(|a, b| a.dt.total_cmp(&b.dt))
+                    .map(|r| r.values.clone())
+                    .unwrap_or_default();
+                for r in runs.iter_mut().filter(|r| &r.code == code) {
+                    r.errors = r
+                        .values
+                        .iter()
+                        .filter_map(|(q, v)| {
+                            let f = finest.get(q)?;
+                            (*f != 0.0).then(|| (q.clone(), (v - f).abs() / f.abs()))
+                        })
+                        .collect();
+                }
+            }
+        }
+        let mut orders = Vec::new();
+        let quantities: Vec<String> = {
+            let mut q: Vec<String> = runs.iter().flat_map(|r| r.errors.keys().cloned()).collect();
+            q.sort();
+            q.dedup();
+            q
+        };
+        for code in &code_names {
+            for q in &quantities {
+                let pts: Vec<(f64, f64)> = runs
+                    .iter()
+                    .filter(|r| &r.code == code)
+                    .filter_map(|r| r.errors.get(q).map(|e| (r.dt, *e)))
+                    .collect();
+                if let Some(order) = fitted_order(&pts) {
+                    orders.push(Order {
+                        code: code.clone(),
+                        quantity: q.clone(),
+                        order,
+                        points: pts.iter().filter(|p| p.1 > ROUND_OFF).count(),
+                    });
+                }
+            }
+        }
+        let cheapest = [1e-2, 1e-3]
+            .iter()
+            .map(|&level| {
+                let best = runs
+                    .iter()
+                    .filter(|r| !r.errors.is_empty() && r.errors.values().all(|e| *e <= level))
+                    .min_by(|a, b| a.cpu_seconds.total_cmp(&b.cpu_seconds));
+                Cheapest {
+                    error: level,
+                    code: best.map(|r| r.code.clone()),
+                    divisions: best.map(|r| r.divisions),
+                    cpu_seconds: best.map(|r| r.cpu_seconds),
+                }
+            })
+            .collect();
+        let report = SweepReport {
+            case: self.base.name().into(),
+            reference: self.reference.into(),
+            contact_time: self.tc,
+            runs,
+            orders,
+            cheapest,
+        };
+        write(&report, out)?;
+        Ok(report)
+    }
+}
+
 /// Runs the sweep and writes `sweep.json`, the plots and `index.html` into `out`. With more than
 /// one setting the engine runs with each, labelled by [`setting_label`].
 pub fn dt_sweep(
@@ -100,140 +289,12 @@ pub fn dt_sweep(
     settings: &[Setting],
     out: &Path,
 ) -> Result<SweepReport, String> {
-    let base = case::load(path).map_err(|e| e.to_string())?;
-    if base.file.case.kind == CaseKind::Bulk {
-        return Err(format!(
-            "{}: a dt sweep needs a case with a contact time",
-            path.display()
-        ));
-    }
-    let refs = reference::of_case(&base).unwrap_or_default();
-    let reference = if refs.is_empty() {
-        "finest run"
-    } else {
-        "closed form"
-    };
-    // t_c from the closed form, else from the time-step advice (π/ω of the stiffest contact).
-    let tc = refs
-        .iter()
-        .find(|r| r.quantity == "contact_duration")
-        .map(|r| r.value)
-        .or_else(|| {
-            build::build(&base)
-                .ok()
-                .and_then(|b| b.advice)
-                .map(|a| 50.0 * a.recommended)
-        })
-        .ok_or("the case has no contact time to take fractions of")?;
-    std::fs::create_dir_all(out.join("plots")).map_err(|e| format!("{}: {e}", out.display()))?;
+    let plan = SweepPlan::new(path, divisions, settings)?;
     let mut runs = Vec::new();
-    let settings = if settings.is_empty() {
-        vec![(base.file.time.integrator, base.file.time.precision)]
-    } else {
-        settings.to_vec()
-    };
-    let labelled = settings.len() > 1;
-    for (k, setting) in settings.iter().enumerate() {
-        for &n in divisions {
-            let mut c = base.clone();
-            // The runs of a sweep are plain runs: no sweep inside a sweep.
-            c.file.sweep = None;
-            c.file.time.dt = tc / n;
-            c.file.time.integrator = setting.0;
-            c.file.time.precision = setting.1;
-            let built = build::build(&c).map_err(|e| e.to_string())?;
-            let label = setting_label(setting);
-            let name = label.trim_start_matches("engine/").replace('/', "-");
-            let dir = out.join(format!("{name}/dt-tc-over-{n}"));
-            eprintln!("sweep: {name}, dt = t_c/{n} = {:.4e} s", c.file.time.dt);
-            // The external codes run once, with the first setting's sweep.
-            let verdict = runner::run_case(&c, &built, &dir, if k == 0 { codes } else { &[] });
-            let mut these = runs_of(&verdict, n);
-            if labelled {
-                for r in these.iter_mut().filter(|r| r.code == "engine") {
-                    r.code = label.clone();
-                }
-            }
-            runs.extend(these);
-        }
+    for k in 0..plan.labels().len() {
+        runs.extend(plan.run(k, codes, out)?);
     }
-    let code_names: Vec<String> = {
-        let mut v: Vec<String> = runs.iter().map(|r| r.code.clone()).collect();
-        v.dedup();
-        v.sort();
-        v.dedup();
-        v
-    };
-    if refs.is_empty() {
-        // Against the finest run of the same code.
-        for code in &code_names {
-            let finest = runs
-                .iter()
-                .filter(|r| &r.code == code)
-                .min_by(|a, b| a.dt.total_cmp(&b.dt))
-                .map(|r| r.values.clone())
-                .unwrap_or_default();
-            for r in runs.iter_mut().filter(|r| &r.code == code) {
-                r.errors = r
-                    .values
-                    .iter()
-                    .filter_map(|(q, v)| {
-                        let f = finest.get(q)?;
-                        (*f != 0.0).then(|| (q.clone(), (v - f).abs() / f.abs()))
-                    })
-                    .collect();
-            }
-        }
-    }
-    let mut orders = Vec::new();
-    let quantities: Vec<String> = {
-        let mut q: Vec<String> = runs.iter().flat_map(|r| r.errors.keys().cloned()).collect();
-        q.sort();
-        q.dedup();
-        q
-    };
-    for code in &code_names {
-        for q in &quantities {
-            let pts: Vec<(f64, f64)> = runs
-                .iter()
-                .filter(|r| &r.code == code)
-                .filter_map(|r| r.errors.get(q).map(|e| (r.dt, *e)))
-                .collect();
-            if let Some(order) = fitted_order(&pts) {
-                orders.push(Order {
-                    code: code.clone(),
-                    quantity: q.clone(),
-                    order,
-                    points: pts.iter().filter(|p| p.1 > ROUND_OFF).count(),
-                });
-            }
-        }
-    }
-    let cheapest = [1e-2, 1e-3]
-        .iter()
-        .map(|&level| {
-            let best = runs
-                .iter()
-                .filter(|r| !r.errors.is_empty() && r.errors.values().all(|e| *e <= level))
-                .min_by(|a, b| a.cpu_seconds.total_cmp(&b.cpu_seconds));
-            Cheapest {
-                error: level,
-                code: best.map(|r| r.code.clone()),
-                divisions: best.map(|r| r.divisions),
-                cpu_seconds: best.map(|r| r.cpu_seconds),
-            }
-        })
-        .collect();
-    let report = SweepReport {
-        case: base.name().into(),
-        reference: reference.into(),
-        contact_time: tc,
-        runs,
-        orders,
-        cheapest,
-    };
-    write(&report, out)?;
-    Ok(report)
+    plan.report(runs, out)
 }
 
 /// Writes `sweep.json`, the error–Δt and error–cost plots, and `index.html`.
