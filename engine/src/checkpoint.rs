@@ -1,9 +1,9 @@
 //! A checkpoint: a simulation's state after some step, as bytes the caller stores.
 //!
 //! This is the data type only, so that an observer can receive one without naming the
-//! simulation; [`Simulation::checkpoint`](crate::simulation::Simulation::checkpoint) writes it
-//! and [`simulation::resume`](crate::simulation::resume) continues from it (the module
-//! `simulation::checkpoint` says what it keeps).
+//! simulation (no link back: the simulation imports this module); `Simulation::checkpoint`
+//! writes it and `simulation::resume` continues from it (the module `simulation::checkpoint`
+//! says what it keeps).
 
 use serde::{Deserialize, Serialize};
 

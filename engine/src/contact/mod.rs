@@ -28,7 +28,7 @@ pub use select::{with_law, FrictionLoad, LawSpec, LawVisitor, NormalModel, Tange
 
 /// What a contact's history must be, for a whole law and for each of its parts: plain data,
 /// copied into the slot of a contact that survives a neighbour-list rebuild, shared across
-/// threads, and serialisable for checkpoints ([`crate::simulation::checkpoint`]). Implemented
+/// threads, and serialisable for checkpoints (the simulation's `checkpoint` module). Implemented
 /// for every type that is all of these.
 pub trait History:
     Copy

@@ -74,7 +74,7 @@ struct Recorder {
     gas_momentum_scale: f64,
     gas_momentum_drift: f64,
     dimension: Dimension,
-    checkpoints: Option<checkpoint::Writer>,
+    checkpoints: checkpoint::Writer,
 }
 
 impl Recorder {
@@ -175,9 +175,7 @@ impl Observer for Recorder {
     }
 
     fn checkpoint_due(&self, step: u64, stopping: bool) -> bool {
-        self.checkpoints
-            .as_ref()
-            .is_some_and(|w| w.due(step, stopping))
+        self.checkpoints.due(step, stopping)
     }
 
     fn checkpoint(&mut self, checkpoint: engine::checkpoint::Checkpoint) {
@@ -414,7 +412,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         gas_momentum_scale: 0.0,
         gas_momentum_drift: 0.0,
         dimension: scene.dimension,
-        checkpoints: Some(checkpoint::Writer::new(case, &dir, &built.checkpoints)?),
+        checkpoints: checkpoint::Writer::new(case, &dir, &built.checkpoints)?,
     };
     let heap0 = crate::alloc::reset_peak();
     let cpu0 = crate::cpu::process_seconds();
@@ -464,13 +462,11 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         Err(e @ RunError::InvalidScene(_)) => return Err(e.to_string()),
     };
     if stats.steps < scene.steps {
-        let written = recorder.checkpoints.as_ref().and_then(|w| w.written);
+        let written = recorder.checkpoints.written;
         return checkpoint::interrupted(case, out, [stats.steps, scene.steps], written);
     }
 
-    if let Some(w) = &recorder.checkpoints {
-        w.remove()?;
-    }
+    recorder.checkpoints.remove()?;
     let bulk = (kind == CaseKind::Bulk).then(|| {
         let delta_p = recorder.momentum - recorder.momentum0;
         BulkSummary {

@@ -93,7 +93,7 @@ pub fn setting_label(s: &Setting) -> String {
 
 /// A sweep's runs, before any of them: the case, its contact time and reference, and the
 /// (setting, division) pairs in order, setting by setting. Each run is independent of the
-/// others, so a scheduler may spread them over jobs ([`crate::plan`]); [`SweepPlan::report`]
+/// others, so a scheduler may spread them over jobs (the `plan` module); [`SweepPlan::report`]
 /// makes the same report of the same runs however they were spread.
 pub struct SweepPlan {
     base: case::Case,

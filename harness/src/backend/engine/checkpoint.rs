@@ -180,7 +180,7 @@ impl Recorder {
     /// Writes a checkpoint of the engine's state and the recorder's, atomically.
     pub(super) fn save_checkpoint(&mut self, engine: Checkpoint) {
         let step = engine.step;
-        let Some(w) = &self.checkpoints else { return };
+        let w = &self.checkpoints;
         let file = RunCheckpoint {
             format: FORMAT,
             dembench: env!("CARGO_PKG_VERSION").to_string(),
@@ -199,11 +199,7 @@ impl Recorder {
             })
             .and_then(|()| std::fs::rename(&tmp, &w.path));
         match written {
-            Ok(()) => {
-                if let Some(w) = &mut self.checkpoints {
-                    w.written = Some(step);
-                }
-            }
+            Ok(()) => self.checkpoints.written = Some(step),
             Err(e) => {
                 let e = std::io::Error::new(e.kind(), format!("{}: {e}", w.path.display()));
                 self.io_error.get_or_insert(e);
