@@ -1,22 +1,26 @@
-//! Plans: a `verify` or a `sweep dt` as its list of independent runs, so that a scheduler can
+//! Plans: a `verify`, a `sweep dt` or a `sweep stability` as its list of independent runs, so that a scheduler can
 //! spread them over jobs (a Slurm job array, `xargs -P`, GNU parallel) and `merge` can gather
 //! the shares into the result one process would have written.
 //!
-//! - `dembench verify --plan FILE` (or `sweep dt CASE … --plan FILE`) writes the plan: the
-//!   command and its arguments, and the label of each run in order (a case of a verify; a
-//!   setting and Δt of a sweep). Nothing runs.
+//! - `dembench verify --plan FILE` (or `sweep dt|stability CASE … --plan FILE`) writes the
+//!   plan: the command and its arguments, and the label of each run in order (a case of a
+//!   verify; a setting and Δt of a dt sweep; a value of a stability sweep). Nothing runs.
 //! - `dembench run-plan FILE --shard i/N --out DIR` runs the runs whose index k has
 //!   k mod N = i, as the command would run them, into DIR: their folders, `shard.json` (the plan,
 //!   the share, and whether it finished) and the share's `verify.json` or `runs.json`.
 //! - `dembench merge DIR… --out OUT` checks that the shares come from one plan, copies their run
 //!   folders into OUT, and writes from all the runs, in the plan's order, the `verify.json` and
-//!   report, or the `sweep.json`, plots and page, that the unsplit command writes: the same
+//!   report, or the `sweep.json` (`stability.json`), plots and page, that the unsplit command writes: the same
 //!   verdicts and values (the timings are each run's own). A share that is missing, or that
 //!   never finished, is named with its runs, and the rest is merged.
 
 use crate::backend::Code;
-use crate::outcome::{case_dir, CaseVerdict, SweepReport, SweepRun, VerifyReport};
+use crate::case::schema::Parameter;
+use crate::outcome::{
+    case_dir, CaseVerdict, StabilityReport, StabilityRun, SweepReport, SweepRun, VerifyReport,
+};
 use crate::study::dt_sweep::{Setting, SweepPlan};
+use crate::study::stability::StabilityPlan;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -52,6 +56,11 @@ pub enum Job {
         divisions: Vec<f64>,
         settings: Vec<Setting>,
     },
+    SweepStability {
+        case: PathBuf,
+        parameter: Parameter,
+        values: Vec<f64>,
+    },
 }
 
 impl Job {
@@ -63,7 +72,19 @@ impl Job {
                 divisions,
                 settings,
             } => SweepPlan::new(case, divisions, settings),
-            Job::Verify { .. } => Err("a verify plan has no sweep".into()),
+            _ => Err("not a dt sweep's plan".into()),
+        }
+    }
+
+    /// A stability sweep's runs, as `dembench sweep stability` would make them.
+    fn stability(&self) -> Result<StabilityPlan, String> {
+        match self {
+            Job::SweepStability {
+                case,
+                parameter,
+                values,
+            } => StabilityPlan::new(case, *parameter, values),
+            _ => Err("not a stability sweep's plan".into()),
         }
     }
 }
@@ -124,6 +145,26 @@ impl Plan {
         })
     }
 
+    /// A stability sweep of a case.
+    pub fn sweep_stability(
+        case: PathBuf,
+        parameter: Parameter,
+        values: Vec<f64>,
+        codes: Option<Vec<String>>,
+    ) -> Result<Plan, String> {
+        let runs = StabilityPlan::new(&case, parameter, &values)?.labels();
+        Ok(Plan {
+            format: FORMAT,
+            job: Job::SweepStability {
+                case,
+                parameter,
+                values,
+            },
+            codes,
+            runs,
+        })
+    }
+
     pub fn write(&self, path: &Path) -> Result<(), String> {
         write_json(path, self)
     }
@@ -162,6 +203,7 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
 pub enum ShareResult {
     Verify(VerifyReport),
     Sweep(Vec<(usize, Vec<SweepRun>)>),
+    Stability(Vec<(usize, Vec<StabilityRun>)>),
 }
 
 /// Runs share `shard` of `shards` of the plan into `out`, with the `codes` the plan asks for.
@@ -199,22 +241,35 @@ pub fn run_share(
         }
         Job::SweepDt { .. } => {
             let sweep = plan.job.sweep()?;
-            let mut runs = Vec::new();
-            for &k in &record.runs {
-                if interrupted() {
-                    break;
-                }
-                runs.push((k, sweep.run(k, codes, out)?));
-                // Written after every run: a share cut short keeps what it finished.
-                write_json(&out.join(RUNS_FILE), &runs)?;
-            }
-            write_json(&out.join(RUNS_FILE), &runs)?;
-            ShareResult::Sweep(runs)
+            ShareResult::Sweep(run_each(&record.runs, out, |k| sweep.run(k, codes, out))?)
+        }
+        Job::SweepStability { .. } => {
+            let sweep = plan.job.stability()?;
+            ShareResult::Stability(run_each(&record.runs, out, |k| sweep.run(k, codes, out))?)
         }
     };
     record.finished = !interrupted();
     write_json(&record_path, &record)?;
     Ok(result)
+}
+
+/// Runs each of a sweep share's runs in turn until an interruption, writing what it has after
+/// every run (a share cut short keeps what it finished): `[(plan index, the run's rows)]`.
+fn run_each<R: Serialize>(
+    runs: &[usize],
+    out: &Path,
+    mut run: impl FnMut(usize) -> Result<Vec<R>, String>,
+) -> Result<Vec<(usize, Vec<R>)>, String> {
+    let mut done = Vec::new();
+    for &k in runs {
+        if crate::interrupt::received().is_some() {
+            break;
+        }
+        done.push((k, run(k)?));
+        write_json(&out.join(RUNS_FILE), &done)?;
+    }
+    write_json(&out.join(RUNS_FILE), &done)?;
+    Ok(done)
 }
 
 /// What a merge gathered.
@@ -227,6 +282,7 @@ pub struct Merged {
 pub enum MergedResult {
     Verify(VerifyReport),
     Sweep(SweepReport),
+    Stability(StabilityReport),
 }
 
 /// Merges the shares in `dirs` into `out`.
@@ -306,24 +362,35 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged, String> {
             MergedResult::Verify(report)
         }
         Job::SweepDt { .. } => {
-            let sweep = plan.job.sweep()?;
-            let mut indexed: Vec<(usize, Vec<SweepRun>)> = Vec::new();
-            for (dir, _) in &shares {
-                let Ok(runs) = read_json::<Vec<(usize, Vec<SweepRun>)>>(&dir.join(RUNS_FILE))
-                else {
-                    continue;
-                };
-                for (k, rows) in runs {
-                    copy_tree(&dir.join(&plan.runs[k]), &out.join(&plan.runs[k]))?;
-                    indexed.push((k, rows));
-                }
-            }
-            indexed.sort_by_key(|(k, _)| *k);
-            let runs = indexed.into_iter().flat_map(|(_, r)| r).collect();
-            MergedResult::Sweep(sweep.report(runs, out)?)
+            let runs = gather::<SweepRun>(&plan, &shares, out)?;
+            MergedResult::Sweep(plan.job.sweep()?.report(runs, out)?)
+        }
+        Job::SweepStability { .. } => {
+            let runs = gather::<StabilityRun>(&plan, &shares, out)?;
+            MergedResult::Stability(plan.job.stability()?.report(runs, out)?)
         }
     };
     Ok(Merged { missing, result })
+}
+
+/// A sweep's rows from every share, in plan order, with each run's folder copied into `out`.
+fn gather<R: serde::de::DeserializeOwned>(
+    plan: &Plan,
+    shares: &[(PathBuf, ShardRecord)],
+    out: &Path,
+) -> Result<Vec<R>, String> {
+    let mut indexed: Vec<(usize, Vec<R>)> = Vec::new();
+    for (dir, _) in shares {
+        let Ok(runs) = read_json::<Vec<(usize, Vec<R>)>>(&dir.join(RUNS_FILE)) else {
+            continue;
+        };
+        for (k, rows) in runs {
+            copy_tree(&dir.join(&plan.runs[k]), &out.join(&plan.runs[k]))?;
+            indexed.push((k, rows));
+        }
+    }
+    indexed.sort_by_key(|(k, _)| *k);
+    Ok(indexed.into_iter().flat_map(|(_, r)| r).collect())
 }
 
 /// Copies a folder and everything in it (a run's output) to `to`.

@@ -88,6 +88,62 @@ fn a_collision_on_two_ranks_is_the_serial_run_bit_for_bit() {
     }
 }
 
+/// A case's `[run] ranks = 2` runs LIGGGHTS and LAMMPS on 2 ranks without `--ranks`, and
+/// `--ranks 1` overrides it; `ranks = 0` is refused in one line that names the field.
+#[test]
+fn a_cases_own_ranks_are_used_unless_the_command_line_overrides_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(case("collision/linear-e0.9.toml")).unwrap();
+    let write = |name: &str, ranks: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, format!("{text}\n[run]\nranks = {ranks}\n")).unwrap();
+        path.display().to_string()
+    };
+    let zero = write("zero.toml", "0");
+    let (code, stdout, stderr) = dembench(&["check", &zero], None);
+    assert_eq!(code, Some(2), "{stdout}{stderr}");
+    assert!(
+        stderr.contains("zero.toml") && stderr.contains("run.ranks") && stderr.contains("nonzero"),
+        "{stderr}"
+    );
+    if !installed(&["liggghts", "lammps"]) {
+        return;
+    }
+    let two = write("two.toml", "2");
+    let run = |extra: &[&str], out: &str| {
+        let out = dir.path().join(out);
+        let args = [
+            &[
+                "run",
+                "--codes",
+                "liggghts,lammps",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            extra,
+            &[two.as_str()],
+        ]
+        .concat();
+        let (code, stdout, stderr) = dembench(&args, None);
+        assert_eq!(code, Some(0), "{stdout}{stderr}");
+        out
+    };
+    let (own, overridden) = (run(&[], "own"), run(&["--ranks", "1"], "overridden"));
+    for code in ["liggghts", "lammps"] {
+        let ranks = |d: &Path| {
+            let s: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(d.join(code).join("summary.json")).unwrap())
+                    .unwrap();
+            s["ranks"].clone()
+        };
+        assert_eq!(ranks(&own), 2, "{code}: the case's own ranks");
+        assert!(
+            ranks(&overridden).is_null(),
+            "{code}: --ranks 1 overrides the case"
+        );
+    }
+}
+
 /// The 3D plane-strain biaxial box in LIGGGHTS on 2 ranks: every quantity within the case's
 /// cross-code tolerances (twice the sample's own chaos, as on 1 rank).
 #[test]

@@ -92,6 +92,59 @@ fn a_sweep_in_two_shares_merges_into_the_unsplit_sweep() {
     assert!(merged.join("index.html").exists());
 }
 
+/// A stability sweep of four values of Δt·ω, from stable to unstable, in the engine and LIGGGHTS, planned,
+/// split into 2 shares run at once and merged: its stability.json is the unsplit sweep's,
+/// class for class and boundary for boundary.
+#[test]
+fn a_stability_sweep_in_two_shares_merges_into_the_unsplit_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let case = root().join("cases/collision/linear-e0.5.toml");
+    let sweep = [
+        "sweep",
+        "stability",
+        case.to_str().unwrap(),
+        "--parameter",
+        "dt_omega",
+        "--values",
+        "0.5,1.9,2.1,3",
+        "--codes",
+        "engine,liggghts",
+    ];
+    let plan = d.join("plan.json");
+    let (code, out) = dembench(&[&sweep[..], &["--plan", plan.to_str().unwrap()]].concat());
+    assert_eq!(code, Some(0), "{out}");
+    assert!(out.contains("4 runs"), "{out}");
+    run_two_shares(d, &plan);
+    let merged = d.join("merged");
+    let (code, out) = dembench(&[
+        "merge",
+        d.join("s0").to_str().unwrap(),
+        d.join("s1").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{out}");
+    for code in ["engine", "liggghts"] {
+        let line = format!("boundary ({code}): unstable from dt_omega = ");
+        assert!(out.contains(&line), "{out}");
+    }
+    let whole = d.join("whole");
+    let (code, out) = dembench(&[&sweep[..], &["--out", whole.to_str().unwrap()]].concat());
+    assert_eq!(code, Some(0), "{out}");
+    let (a, b) = (
+        json(&merged.join("stability.json")),
+        json(&whole.join("stability.json")),
+    );
+    assert_eq!(a["runs"].as_array().unwrap().len(), 8, "{a}");
+    assert_eq!(a, b);
+    for v in ["0.5", "1.9", "2.1", "3"] {
+        let run = merged.join(format!("dt_omega-{v}/engine/series.csv"));
+        assert!(run.exists(), "{}", run.display());
+    }
+    assert!(merged.join("plots/stability-map.svg").exists());
+}
+
 /// A verify of three cases in 2 shares merges into the unsplit verify's verdicts, in the
 /// same order; without its second share, the merge names the missing cases, reports the rest
 /// and exits 1.

@@ -206,7 +206,7 @@ pub fn run(
     if let Err(reason) = writer.supports(case, built) {
         return RunStatus::Unsupported(reason);
     }
-    let ranks = parallel::ranks();
+    let ranks = parallel::ranks(case);
     let (mut command, processes) = match parallel::command(code, ranks) {
         Ok(c) => c,
         Err(install) => return RunStatus::NotInstalled { install },

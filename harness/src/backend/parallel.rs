@@ -1,5 +1,6 @@
-//! External codes on more than one core: `--ranks N` starts LIGGGHTS and LAMMPS under
-//! `mpirun -np N` (OpenMPI, Debian's `openmpi-bin`) and YADE with `-j N` threads.
+//! External codes on more than one core: `--ranks N`, or a case's `[run] ranks = N`, starts
+//! LIGGGHTS and LAMMPS under `mpirun -np N` (OpenMPI, Debian's `openmpi-bin`) and YADE with
+//! `-j N` threads. `--ranks` overrides the case's setting.
 //!
 //! The decks need nothing else: both MPI codes split the box into their default grid
 //! (`processors * * *`, the grid of least surface between the ranks, which their log states:
@@ -37,9 +38,13 @@ pub fn set_ranks(n: usize) {
     let _ = RANKS.set(n.max(1));
 }
 
-/// The ranks of every external run: `--ranks`, else 1.
-pub fn ranks() -> usize {
-    RANKS.get().copied().unwrap_or(1)
+/// The ranks of a case's external runs: `--ranks`, else the case's `[run] ranks`, else 1.
+pub fn ranks(case: &crate::case::Case) -> usize {
+    RANKS
+        .get()
+        .copied()
+        .or(case.file.run.ranks.map(|n| n.get()))
+        .unwrap_or(1)
 }
 
 /// The MPI launcher looked up on PATH.

@@ -3,6 +3,7 @@
 //! ```toml
 //! [case]            name, description, kind = "collision" | "bulk"
 //! [time]            dt [s], duration [s], integrator, precision = "f64" | "f32", unstable_dt
+//! [run]             ranks: MPI ranks (LIGGGHTS, LAMMPS) or threads (YADE); `--ranks` overrides
 //! [scene]           dimension = 3 | 2 (discs in the x–z plane), gravity [m/s²], skin [m],
 //!                   max_overlap_fraction, initial_overlap_tolerance
 //!   [scene.periodic]  x, y, z = [lo, hi] [m]: the axes along which the box repeats
@@ -33,6 +34,7 @@
 //! ```
 
 pub use super::schema_gas::{CoolingSpec, GasSpec, PeriodicSpec};
+pub use super::schema_run::{Integrator, PrecisionSpec, RunSpec, TimeSpec, UnstableDt};
 use engine::contact::LawSpec;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -43,6 +45,9 @@ use std::collections::BTreeMap;
 pub struct CaseFile {
     pub case: CaseHeader,
     pub time: TimeSpec,
+    /// `[run]`: how the external codes run (their ranks).
+    #[serde(default)]
+    pub run: RunSpec,
     #[serde(default)]
     pub scene: SceneSpec,
     #[serde(rename = "material")]
@@ -222,92 +227,6 @@ pub enum MotionKind {
     RollingResistance,
     /// Spinning about the wall normal, slowed by torsion resistance at (5/2)·μ_o·g/r.
     TorsionResistance,
-}
-
-/// `[time]`
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TimeSpec {
-    /// Δt [s].
-    pub dt: f64,
-    /// Simulated time [s].
-    pub duration: f64,
-    /// What to do when Δt exceeds the stability limit 2/ω: "error" (default) or "allow", for
-    /// cases that probe instability on purpose.
-    #[serde(default)]
-    pub unstable_dt: UnstableDt,
-    /// The time integrator: "velocity_verlet" (default), "symplectic_euler" or "gear".
-    #[serde(default)]
-    pub integrator: Integrator,
-    /// The floating-point type of the contact laws: "f64" (default) or "f32".
-    #[serde(default)]
-    pub precision: PrecisionSpec,
-}
-
-/// The precisions a case can select for its contact laws.
-#[derive(
-    Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize, clap::ValueEnum,
-)]
-#[serde(rename_all = "lowercase")]
-pub enum PrecisionSpec {
-    #[default]
-    F64,
-    F32,
-}
-
-/// The integrators a case can select.
-#[derive(
-    Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize, clap::ValueEnum,
-)]
-#[serde(rename_all = "snake_case")]
-#[value(rename_all = "snake_case")]
-pub enum Integrator {
-    /// Velocity Verlet, as LIGGGHTS and LAMMPS: second order, the dashpot on v(n+½).
-    #[default]
-    VelocityVerlet,
-    /// Semi-implicit Euler: one pass per step, first order.
-    SymplecticEuler,
-    /// Gear's fifth-value predictor–corrector.
-    Gear,
-}
-
-impl Integrator {
-    /// The name, as a case file and the command line spell it.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Integrator::VelocityVerlet => "velocity_verlet",
-            Integrator::SymplecticEuler => "symplectic_euler",
-            Integrator::Gear => "gear",
-        }
-    }
-}
-
-impl From<PrecisionSpec> for engine::contact::real::Precision {
-    fn from(p: PrecisionSpec) -> Self {
-        match p {
-            PrecisionSpec::F64 => Self::F64,
-            PrecisionSpec::F32 => Self::F32,
-        }
-    }
-}
-
-impl From<Integrator> for engine::integrate::IntegratorKind {
-    fn from(i: Integrator) -> Self {
-        match i {
-            Integrator::VelocityVerlet => Self::VelocityVerlet,
-            Integrator::SymplecticEuler => Self::SymplecticEuler,
-            Integrator::Gear => Self::Gear,
-        }
-    }
-}
-
-/// The policy for a Δt above the stability limit.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum UnstableDt {
-    #[default]
-    Error,
-    Allow,
 }
 
 /// `[scene]`

@@ -194,6 +194,10 @@ enum SweepKind {
         codes: Option<Vec<String>>,
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the plan of this sweep (one run per value) to FILE for `run-plan`, and run
+        /// nothing.
+        #[arg(long, value_name = "FILE")]
+        plan: Option<PathBuf>,
     },
 }
 

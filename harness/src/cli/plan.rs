@@ -4,7 +4,7 @@
 use super::{bad_input, engine_unless, select_codes};
 use harness::plan::{self, Job, MergedResult, Plan, ShareResult};
 use harness::report::text;
-use harness::study::dt_sweep;
+use harness::study::{dt_sweep, stability};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -34,7 +34,7 @@ pub fn run_plan(file: &Path, shard: &str, out: &Path) -> ExitCode {
     };
     let codes = match plan.job {
         Job::Verify { .. } => select_codes(plan.codes.clone()),
-        Job::SweepDt { .. } => engine_unless(plan.codes.clone()),
+        Job::SweepDt { .. } | Job::SweepStability { .. } => engine_unless(plan.codes.clone()),
     };
     let result = match plan::run_share(&plan, share, &codes, out) {
         Ok(r) => r,
@@ -78,6 +78,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> ExitCode {
         MergedResult::Sweep(report) => {
             print!("{}", dt_sweep::table(report));
             println!("wrote {}", out.join("sweep.json").display());
+            false
+        }
+        MergedResult::Stability(report) => {
+            print!("{}", stability::table(report));
+            println!("wrote {}", out.join("stability.json").display());
             false
         }
     };

@@ -12,9 +12,16 @@ pub fn run(what: SweepKind) -> ExitCode {
             values,
             codes,
             out,
+            plan,
         } => {
-            let codes = engine_unless(codes);
             let values = values.unwrap_or_else(|| stability::default_values(parameter));
+            if let Some(file) = plan {
+                return match harness::plan::Plan::sweep_stability(case, parameter, values, codes) {
+                    Ok(p) => super::plan::write(&p, &file),
+                    Err(e) => bad_input(e),
+                };
+            }
+            let codes = engine_unless(codes);
             let out = out_dir(out, "stability-");
             match stability::sweep(&case, parameter, &values, &codes, &out) {
                 Ok(r) => {

@@ -211,22 +211,52 @@ fn code_run(r: &CodeResult, value: f64, dt: f64) -> StabilityRun {
     stability_run(&r.code, (value, dt), class, r.summary.as_ref(), &r.message)
 }
 
-/// Runs the sweep and writes `stability.json`, the map and `index.html` into `out`.
-pub fn sweep(
-    path: &Path,
+/// A stability sweep's runs, before any of them: the case, the parameter and its values in
+/// order. Each run is independent of the others, so a scheduler may spread them over jobs (the
+/// `plan` module); [`StabilityPlan::report`] makes the same report of the same runs however
+/// they were spread.
+pub struct StabilityPlan {
+    base: Case,
     parameter: Parameter,
-    values: &[f64],
-    codes: &[&dyn Code],
-    out: &Path,
-) -> Result<StabilityReport, String> {
-    let base = case::load(path).map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(out.join("plots")).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut runs = Vec::new();
-    for &value in values {
-        let c = vary(&base, parameter, value)?;
-        let dir = out.join(format!("{}-{value}", parameter.as_str()));
-        eprintln!("stability: {} = {value}", parameter.as_str());
+    values: Vec<f64>,
+}
+
+impl StabilityPlan {
+    pub fn new(path: &Path, parameter: Parameter, values: &[f64]) -> Result<Self, String> {
+        let base = case::load(path).map_err(|e| e.to_string())?;
+        // Every value is varied now, so a value the case cannot take is refused before any
+        // run (or any share) starts.
+        for &value in values {
+            vary(&base, parameter, value)?;
+        }
+        Ok(StabilityPlan {
+            base,
+            parameter,
+            values: values.to_vec(),
+        })
+    }
+
+    /// The runs, in order: `<parameter>-<value>`, also each run's folder.
+    pub fn labels(&self) -> Vec<String> {
+        self.values
+            .iter()
+            .map(|v| format!("{}-{v}", self.parameter.as_str()))
+            .collect()
+    }
+
+    /// Runs the `k`-th value under `out`, in the engine and the `codes`.
+    pub fn run(
+        &self,
+        k: usize,
+        codes: &[&dyn Code],
+        out: &Path,
+    ) -> Result<Vec<StabilityRun>, String> {
+        let value = self.values[k];
+        let c = vary(&self.base, self.parameter, value)?;
+        let dir = out.join(&self.labels()[k]);
+        eprintln!("stability: {} = {value}", self.parameter.as_str());
         let dt = c.file.time.dt;
+        let mut runs = Vec::new();
         match build::build(&c) {
             Err(e) => runs.push(StabilityRun {
                 code: "engine".into(),
@@ -247,31 +277,56 @@ pub fn sweep(
                 runs.extend(v.codes.iter().map(|r| code_run(r, value, dt)));
             }
         }
+        Ok(runs)
     }
-    let mut names: Vec<String> = runs.iter().map(|r| r.code.clone()).collect();
-    names.sort();
-    names.dedup();
-    let boundaries = names
-        .iter()
-        .map(|code| {
-            let mine: Vec<&StabilityRun> = runs.iter().filter(|r| &r.code == code).collect();
-            let b = mine
-                .windows(2)
-                .find(|w| {
-                    w[0].class != StabilityClass::Unstable && w[1].class == StabilityClass::Unstable
-                })
-                .map(|w| w[1].value);
-            (code.clone(), b)
-        })
-        .collect();
-    let report = StabilityReport {
-        case: base.name().into(),
-        parameter,
-        runs,
-        boundaries,
-    };
-    write(&report, out)?;
-    Ok(report)
+
+    /// The report of the runs (in plan order), with each code's boundary, written with its map
+    /// and page into `out`.
+    pub fn report(&self, runs: Vec<StabilityRun>, out: &Path) -> Result<StabilityReport, String> {
+        std::fs::create_dir_all(out.join("plots"))
+            .map_err(|e| format!("{}: {e}", out.display()))?;
+        let mut names: Vec<String> = runs.iter().map(|r| r.code.clone()).collect();
+        names.sort();
+        names.dedup();
+        let boundaries = names
+            .iter()
+            .map(|code| {
+                let mine: Vec<&StabilityRun> = runs.iter().filter(|r| &r.code == code).collect();
+                let b = mine
+                    .windows(2)
+                    .find(|w| {
+                        w[0].class != StabilityClass::Unstable
+                            && w[1].class == StabilityClass::Unstable
+                    })
+                    .map(|w| w[1].value);
+                (code.clone(), b)
+            })
+            .collect();
+        let report = StabilityReport {
+            case: self.base.name().into(),
+            parameter: self.parameter,
+            runs,
+            boundaries,
+        };
+        write(&report, out)?;
+        Ok(report)
+    }
+}
+
+/// Runs the sweep and writes `stability.json`, the map and `index.html` into `out`.
+pub fn sweep(
+    path: &Path,
+    parameter: Parameter,
+    values: &[f64],
+    codes: &[&dyn Code],
+    out: &Path,
+) -> Result<StabilityReport, String> {
+    let plan = StabilityPlan::new(path, parameter, values)?;
+    let mut runs = Vec::new();
+    for k in 0..values.len() {
+        runs.extend(plan.run(k, codes, out)?);
+    }
+    plan.report(runs, out)
 }
 
 /// The map's height of a class: 0 stable, 1 inaccurate, 2 unstable.
