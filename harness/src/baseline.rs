@@ -11,14 +11,17 @@
 use crate::compare::cross::curve_difference;
 use crate::outcome::{case_dir, relative_error, CodeStatus, Summary, VerifyReport};
 use crate::series::Series;
-use serde::Serialize;
-use std::path::Path;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Where a verify run writes its comparison with the baseline, for the report.
+pub const FILE: &str = "baseline.json";
 
 /// The default relative tolerance of a baseline comparison.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
 /// One quantity that moved.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Change {
     pub case: String,
     pub code: String,
@@ -32,8 +35,11 @@ pub struct Change {
 }
 
 /// What a run changed against its baseline.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Comparison {
+    /// The baseline's directory (absolute).
+    #[serde(default)]
+    pub baseline_dir: PathBuf,
     pub tolerance: f64,
     /// Quantities and curves compared.
     pub compared: usize,
@@ -44,6 +50,25 @@ pub struct Comparison {
 }
 
 impl Comparison {
+    /// The comparison a verify run wrote into its directory, if it had a baseline.
+    pub fn read(run_dir: &Path) -> Option<Comparison> {
+        let text = std::fs::read_to_string(run_dir.join(FILE)).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
+    /// The changes of one case.
+    pub fn of_case<'a>(&'a self, case: &'a str) -> impl Iterator<Item = &'a Change> + 'a {
+        self.changes.iter().filter(move |c| c.case == case)
+    }
+
+    /// Whether the baseline holds the case's run in `code` (or the run is new).
+    pub fn holds(&self, case: &str, code: &str) -> bool {
+        !self
+            .only_now
+            .iter()
+            .any(|k| *k == format!("{case} [{code}]"))
+    }
+
     pub fn ok(&self) -> bool {
         self.changes.is_empty()
     }
@@ -124,6 +149,8 @@ pub fn compare(
     tolerance: f64,
 ) -> Comparison {
     let mut out = Comparison {
+        // Absolute, so that the report finds the baseline's series from any directory.
+        baseline_dir: std::fs::canonicalize(base_dir).unwrap_or_else(|_| base_dir.to_path_buf()),
         tolerance,
         ..Default::default()
     };

@@ -31,6 +31,8 @@ pub struct BenchOptions {
     pub scaling: Vec<usize>,
     /// The date (UTC) written into the report.
     pub date: String,
+    /// Runs of each deck (every code once per round, round after round); 1: no repeats.
+    pub repeat: usize,
 }
 
 /// The particle counts of `--scaling`.
@@ -59,6 +61,8 @@ fn record(code: &str, built: &BuiltCase, threads: Option<usize>, status: RunStat
         final_kinetic_energy: None,
         phases: None,
         peak_memory_bytes: None,
+        samples_cpu: Vec::new(),
+        samples_wall: Vec::new(),
     };
     match status {
         RunStatus::Finished(s) => {
@@ -152,16 +156,7 @@ fn bench_case(
             code.run(case, built, out),
         ));
     }
-    let (ew, ec) = (
-        results[0].particle_steps_per_second,
-        results[0].particle_steps_per_cpu_second,
-    );
-    for r in results.iter_mut().skip(1) {
-        if r.status == CodeStatus::Finished {
-            r.engine_ratio_wall = ew.zip(r.particle_steps_per_second).map(|(e, c)| e / c);
-            r.engine_ratio_cpu = ec.zip(r.particle_steps_per_cpu_second).map(|(e, c)| e / c);
-        }
-    }
+    engine_ratios(&mut results);
     let engine_rows = &results[..counts.len()];
     let thread_speedup = if counts.len() > 1 {
         engine_rows
@@ -183,6 +178,50 @@ fn bench_case(
         thread_speedup,
         identical_across_threads,
     })
+}
+
+/// The reference engine row's throughputs over each other finished row's.
+fn engine_ratios(results: &mut [BenchResult]) {
+    let (ew, ec) = (
+        results[0].particle_steps_per_second,
+        results[0].particle_steps_per_cpu_second,
+    );
+    for r in results.iter_mut().skip(1) {
+        if r.status == CodeStatus::Finished {
+            r.engine_ratio_wall = ew.zip(r.particle_steps_per_second).map(|(e, c)| e / c);
+            r.engine_ratio_cpu = ec.zip(r.particle_steps_per_cpu_second).map(|(e, c)| e / c);
+        }
+    }
+}
+
+/// The rounds of one deck as one report: each row the median round's (by particle-steps per
+/// CPU-second), with every round's throughputs as its samples, and the ratios of those rows.
+/// The thread speed-up and the identity across threads are the middle round's.
+fn combine(mut rounds: Vec<BenchReport>) -> BenchReport {
+    if rounds.len() == 1 {
+        return rounds.remove(0);
+    }
+    let mut out = rounds[rounds.len() / 2].clone();
+    for (k, row) in out.results.iter_mut().enumerate() {
+        let mut all: Vec<&BenchResult> = rounds.iter().filter_map(|r| r.results.get(k)).collect();
+        let samples = |f: fn(&BenchResult) -> Option<f64>| -> Vec<f64> {
+            all.iter().filter_map(|r| f(r)).collect()
+        };
+        let samples_cpu = samples(|r| r.particle_steps_per_cpu_second);
+        let samples_wall = samples(|r| r.particle_steps_per_second);
+        all.sort_by(|a, b| {
+            let t = |r: &BenchResult| r.particle_steps_per_cpu_second.unwrap_or(f64::NAN);
+            t(a).total_cmp(&t(b))
+        });
+        let median = all[all.len() / 2].clone();
+        *row = BenchResult {
+            samples_cpu,
+            samples_wall,
+            ..median
+        };
+    }
+    engine_ratios(&mut out.results);
+    out
 }
 
 /// The deck at about `n` particles: a case with one lattice keeps its proportions, and every
@@ -234,14 +273,26 @@ pub fn run(options: &BenchOptions, out: &Path, codes: &[&dyn Code]) -> Result<Be
     }
     for (case, built) in &loaded {
         let dir = case_dir(out, case.name());
-        suite.cases.push(bench_case(
-            case,
-            built,
-            &dir,
-            codes,
-            &options.threads,
-            true,
-        )?);
+        let mut rounds = Vec::new();
+        for round in 0..options.repeat.max(1) {
+            if options.repeat > 1 {
+                eprintln!(
+                    "bench: {} round {} of {}",
+                    case.name(),
+                    round + 1,
+                    options.repeat
+                );
+            }
+            rounds.push(bench_case(
+                case,
+                built,
+                &dir,
+                codes,
+                &options.threads,
+                true,
+            )?);
+        }
+        suite.cases.push(combine(rounds));
         write(&suite, out)?;
     }
     if let (false, Some((case, _))) = (options.scaling.is_empty(), loaded.first()) {

@@ -24,6 +24,7 @@ pub mod bench;
 pub mod case;
 pub mod compare;
 pub mod cpu;
+pub mod diff;
 pub mod interrupt;
 pub mod measure;
 pub mod outcome;

@@ -80,10 +80,9 @@ fn plot_files_are_valid_images_of_the_expected_size() {
     }
 }
 
-/// Headless Chromium renders the page: every image loads at the plot size, and the page logs no
-/// console error.
-#[test]
-fn report_renders_in_headless_chromium() {
+/// The DOM of a page as headless Chromium leaves it (scripts run, images loaded), and its
+/// stderr log; `None`, loudly (a failure in CI), when Chromium is not installed.
+fn dump_dom(index: &Path) -> Option<(String, String)> {
     let Some(chromium) = ["chromium", "chromium-browser"]
         .into_iter()
         .find(|b| harness::backend::on_path(b))
@@ -91,10 +90,8 @@ fn report_renders_in_headless_chromium() {
         let line = "chromium is not installed; install it with: apt-get install -y chromium";
         assert!(!in_ci(), "{line}");
         eprintln!("NOT INSTALLED: {line}: skipping the browser test");
-        return;
+        return None;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let index = engine_report(dir.path());
     let profile = tempfile::tempdir().unwrap();
     let out = Command::new(chromium)
         .args([
@@ -115,8 +112,21 @@ fn report_renders_in_headless_chromium() {
         .arg(format!("file://{}", index.display()))
         .output()
         .unwrap();
-    let dom = String::from_utf8_lossy(&out.stdout);
-    let log = String::from_utf8_lossy(&out.stderr);
+    Some((
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    ))
+}
+
+/// Headless Chromium renders the page: every image loads at the plot size, and the page logs no
+/// console error.
+#[test]
+fn report_renders_in_headless_chromium() {
+    let dir = tempfile::tempdir().unwrap();
+    let index = engine_report(dir.path());
+    let Some((dom, log)) = dump_dom(&index) else {
+        return;
+    };
     let status = dom
         .split("data-plots=\"")
         .nth(1)
@@ -137,4 +147,77 @@ fn report_renders_in_headless_chromium() {
         "console messages:\n{}",
         console.join("\n")
     );
+}
+
+/// `verify --baseline` in the browser: a run whose linear stiffness moved from 1000 to
+/// 1001 N/m has the "against the baseline" column, with the collision changed in the engine and
+/// the unchanged wall case unchanged, the section listing the changes, every plot loaded, and
+/// the baseline's curves drawn in light grey.
+#[test]
+fn the_baseline_column_shows_in_the_browser() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let collision = common::root().join("cases/collision/linear-e0.9.toml");
+    let text = std::fs::read_to_string(&collision).unwrap();
+    for (folder, stiffness) in [("before", "1000.0"), ("after", "1001.0")] {
+        let cases = d.join(folder);
+        std::fs::create_dir_all(&cases).unwrap();
+        let edited = text.replace("stiffness = 1000.0", &format!("stiffness = {stiffness}"));
+        assert_ne!(
+            folder == "after",
+            edited == text,
+            "the constant is in the case"
+        );
+        std::fs::write(cases.join("collision.toml"), edited).unwrap();
+        std::fs::copy(
+            common::root().join("cases/wall/linear-e0.5.toml"),
+            cases.join("wall.toml"),
+        )
+        .unwrap();
+    }
+    let verify = |folder: &str, extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_dembench"))
+            .args(["verify", "--codes", "engine", "--cases"])
+            .arg(d.join(folder))
+            .arg("--out")
+            .arg(d.join(format!("run-{folder}")))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert!(verify("before", &[]).status.success());
+    let base = d.join("run-before");
+    let after = verify("after", &["--baseline", base.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&after.stdout);
+    assert_eq!(after.status.code(), Some(1), "{stdout}");
+    let Some((dom, log)) = dump_dom(&d.join("run-after/index.html")) else {
+        return;
+    };
+    assert!(dom.contains("<th>against the baseline</th>"), "{dom}");
+    let row = |case: &str| {
+        dom.split("<tr>")
+            .find(|r| r.contains(&format!(">{case}</a>")) && r.contains("pass"))
+            .unwrap_or_else(|| panic!("no row of {case}"))
+            .to_string()
+    };
+    assert!(
+        row("collision/linear-e0.9").contains("changed (engine "),
+        "{dom}"
+    );
+    assert!(row("wall/linear-e0.5").contains(">unchanged<"), "{dom}");
+    assert!(dom.contains("Against the baseline"), "{dom}");
+    assert!(
+        dom.contains("restitution") && dom.contains("curve:normal_force"),
+        "{dom}"
+    );
+    let status = dom
+        .split("data-plots=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .unwrap_or_else(|| panic!("the page did not report its plots; stderr:\n{log}"));
+    assert!(status.starts_with("ok "), "{status}");
+    let svg =
+        std::fs::read_to_string(d.join("run-after/plots/collision-linear-e0-9-force-time.svg"))
+            .unwrap();
+    assert!(svg.contains("stroke=\"#AAAAAA\"") && svg.contains("engine baseline"));
 }

@@ -1,6 +1,6 @@
 //! `dembench bench`: the bench decks in every code, side by side.
 
-use super::{bad_input, code_name, default_cases, out_dir, run_id, select_codes};
+use super::{bad_input, code_name, default_cases, emit_json, out_dir, run_id, select_codes};
 use harness::bench::{self, BenchOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,6 +26,11 @@ pub struct Args {
     /// The particle counts of the scaling study, as in --sizes 1000,10000.
     #[arg(long, value_delimiter = ',')]
     sizes: Option<Vec<usize>>,
+    /// Run every deck this many times, round after round (every code once per round): each
+    /// row is the median round's, and the spread of the rounds is the noise `dembench diff`
+    /// judges a slowdown against.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
+    repeat: u32,
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -59,17 +64,19 @@ pub fn run(args: Args) -> ExitCode {
             (false, None) => Vec::new(),
         },
         date: format!("{}-{}-{} UTC", &id[0..4], &id[4..6], &id[6..8]),
+        repeat: args.repeat as usize,
     };
     let out = out_dir(args.out, "bench-");
     match bench::run(&options, &out, &codes) {
         Err(e) => bad_input(e),
         Ok(suite) => {
             for report in &suite.cases {
-                print!("{}", bench::table(report));
-                println!();
+                say!("{}", bench::table(report));
+                sayln!();
             }
-            print!("{}", bench::scaling_table(&suite));
-            println!("wrote {}", out.join("bench.json").display());
+            say!("{}", bench::scaling_table(&suite));
+            sayln!("wrote {}", out.join("bench.json").display());
+            emit_json(&suite);
             if bench::failed(&suite) {
                 ExitCode::from(3)
             } else {

@@ -1,8 +1,32 @@
 //! The command line: one file per command, each a thin layer over the library.
 
+/// `print!` of a command's human lines: to stdout, or to stderr under `--json` (stdout then
+/// holds the JSON document alone).
+macro_rules! say {
+    ($($t:tt)*) => {
+        if $crate::cli::json() {
+            eprint!($($t)*)
+        } else {
+            print!($($t)*)
+        }
+    };
+}
+
+/// `println!` of a command's human lines, as [`say!`].
+macro_rules! sayln {
+    ($($t:tt)*) => {
+        if $crate::cli::json() {
+            eprintln!($($t)*)
+        } else {
+            println!($($t)*)
+        }
+    };
+}
+
 mod bench;
 mod check;
 mod codes;
+mod diff;
 mod list;
 mod plan;
 mod prepare;
@@ -35,6 +59,28 @@ struct Cli {
     /// is unaffected (its threads are rayon's). Default 1.
     #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
     ranks: Option<u32>,
+    /// Print the result as JSON on stdout (verify, diff, bench, sweep, merge: the document the
+    /// command writes to its .json file; verify's with its baseline comparison), and the lines
+    /// meant for people on stderr.
+    #[arg(long, global = true)]
+    json: bool,
+}
+
+static JSON: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether `--json` was given.
+pub fn json() -> bool {
+    JSON.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Under `--json`, prints the command's result on stdout as one JSON document.
+fn emit_json(value: &impl serde::Serialize) {
+    if json() {
+        match serde_json::to_string_pretty(value) {
+            Ok(text) => println!("{text}"),
+            Err(e) => eprintln!("error: cannot write the JSON: {e}"),
+        }
+    }
 }
 
 /// A `--timeout`: positive, finite seconds.
@@ -150,6 +196,9 @@ enum Command {
         #[arg(long)]
         cases: Option<PathBuf>,
     },
+    /// What changed from run A to run B: two verify, sweep or bench folders. Prints each
+    /// change, writes diff.json and index.html into --out, and exits 1 past the tolerance.
+    Diff(diff::Args),
     /// Run the bench decks (every case in cases/bench) in each code, one after another, and
     /// compare throughput and memory.
     Bench(bench::Args),
@@ -207,6 +256,7 @@ pub fn main() -> ExitCode {
     // A closed pipe (`dembench check … | head -1`) ends the process quietly, as for any Unix
     // tool, instead of a panic in println!.
     unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
+    JSON.store(cli.json, std::sync::atomic::Ordering::Relaxed);
     if let Some(n) = cli.ranks {
         backend::parallel::set_ranks(n as usize);
     }
@@ -270,6 +320,7 @@ pub fn main() -> ExitCode {
             what: BaselineKind::Save { run, out, rows },
         } => save_baseline(&run, &out, rows),
         Command::Bench(args) => bench::run(args),
+        Command::Diff(args) => diff::run(args),
         Command::List { cases } => list::run(cases),
     }
 }

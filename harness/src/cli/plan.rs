@@ -1,7 +1,7 @@
 //! `dembench run-plan FILE --shard i/N` and `dembench merge DIR…`: a verify or a sweep spread
 //! over jobs ([`harness::plan`]).
 
-use super::{bad_input, engine_unless, select_codes};
+use super::{bad_input, emit_json, engine_unless, select_codes};
 use harness::plan::{self, Job, MergedResult, Plan, ShareResult};
 use harness::report::text;
 use harness::study::{dt_sweep, stability};
@@ -13,7 +13,7 @@ pub fn write(plan: &Plan, file: &Path) -> ExitCode {
     if let Err(e) = plan.write(file) {
         return bad_input(e);
     }
-    println!(
+    sayln!(
         "wrote {}: {} runs; run share i of N with: dembench run-plan {} --shard i/N --out DIR, \
          then: dembench merge DIR… --out OUT",
         file.display(),
@@ -44,7 +44,7 @@ pub fn run_plan(file: &Path, shard: &str, out: &Path) -> ExitCode {
         }
     };
     let ran = plan.share(share.0, share.1).len();
-    println!(
+    sayln!(
         "share {}/{}: {ran} of {} runs; wrote {}",
         share.0,
         share.1,
@@ -71,18 +71,21 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> ExitCode {
     }
     let failed = match &merged.result {
         MergedResult::Verify(report) => {
-            print!("{}", text::table(&report.cases));
+            say!("{}", text::table(&report.cases));
+            emit_json(report);
             super::verify::write_report(report, out);
             report.failed + report.errors > 0
         }
         MergedResult::Sweep(report) => {
-            print!("{}", dt_sweep::table(report));
-            println!("wrote {}", out.join("sweep.json").display());
+            say!("{}", dt_sweep::table(report));
+            sayln!("wrote {}", out.join("sweep.json").display());
+            emit_json(report);
             false
         }
         MergedResult::Stability(report) => {
-            print!("{}", stability::table(report));
-            println!("wrote {}", out.join("stability.json").display());
+            say!("{}", stability::table(report));
+            sayln!("wrote {}", out.join("stability.json").display());
+            emit_json(report);
             false
         }
     };

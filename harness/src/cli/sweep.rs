@@ -1,6 +1,6 @@
 //! `dembench sweep dt|stability CASE`.
 
-use super::{bad_input, engine_unless, out_dir, SweepKind};
+use super::{bad_input, emit_json, engine_unless, out_dir, SweepKind};
 use harness::study::{dt_sweep, stability};
 use std::process::ExitCode;
 
@@ -25,8 +25,9 @@ pub fn run(what: SweepKind) -> ExitCode {
             let out = out_dir(out, "stability-");
             match stability::sweep(&case, parameter, &values, &codes, &out) {
                 Ok(r) => {
-                    print!("{}", stability::table(&r));
-                    println!("wrote {}", out.join("index.html").display());
+                    say!("{}", stability::table(&r));
+                    sayln!("wrote {}", out.join("index.html").display());
+                    emit_json(&r);
                     ExitCode::SUCCESS
                 }
                 Err(e) => bad_input(e),
@@ -62,8 +63,9 @@ pub fn run(what: SweepKind) -> ExitCode {
             let out = out_dir(out, "sweep-");
             match dt_sweep::dt_sweep(&case, &divisions, &codes, &settings, &out) {
                 Ok(r) => {
-                    print!("{}", dt_sweep::table(&r));
-                    println!("wrote {}", out.join("index.html").display());
+                    say!("{}", dt_sweep::table(&r));
+                    sayln!("wrote {}", out.join("index.html").display());
+                    emit_json(&r);
                     ExitCode::SUCCESS
                 }
                 Err(e) => bad_input(e),

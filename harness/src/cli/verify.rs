@@ -1,6 +1,6 @@
 //! `dembench verify`: every case, every code, one report.
 
-use super::{bad_input, case_paths, out_dir, select_codes};
+use super::{bad_input, case_paths, emit_json, out_dir, select_codes};
 use harness::outcome::VerifyReport;
 use harness::report::text;
 use harness::verify;
@@ -69,7 +69,7 @@ pub fn run(
         }
         verdicts.push(v);
     }
-    print!("{}", text::table(&verdicts));
+    say!("{}", text::table(&verdicts));
     let ran = verdicts.len();
     let mut report = verify::report(verdicts, &codes);
     let signal = harness::interrupt::received();
@@ -97,12 +97,29 @@ pub fn run(
         let written = harness::report::junit::xml(&report, harness::outcome::in_ci())
             .and_then(|text| std::fs::write(path, text).map_err(|e| e.to_string()));
         match written {
-            Ok(()) => println!("junit: {}", path.display()),
+            Ok(()) => sayln!("junit: {}", path.display()),
             Err(e) => {
                 eprintln!("error: {}: {e}", path.display());
                 return ExitCode::from(3);
             }
         }
+    }
+    // The comparison first: the report shows it (a column, a section, grey curves).
+    let mut unchanged = true;
+    let mut compared = None;
+    let path = out.join(harness::baseline::FILE);
+    // A baseline.json of an earlier run into this folder is not this run's.
+    let _ = std::fs::remove_file(&path);
+    if let (None, Some((dir, tolerance, base))) = (signal, &baseline) {
+        let comparison = harness::baseline::compare(&report, &out, base, dir, *tolerance);
+        say!("{}", comparison.text());
+        if let Ok(text) = serde_json::to_string_pretty(&comparison) {
+            if let Err(e) = std::fs::write(&path, text + "\n") {
+                eprintln!("error: {}: {e}", path.display());
+            }
+        }
+        unchanged = comparison.ok();
+        compared = Some(comparison);
     }
     write_report(&report, &out);
     if let (Some(s), Some(what)) = (signal, &report.interrupted) {
@@ -112,18 +129,7 @@ pub fn run(
         );
         return ExitCode::from(harness::interrupt::exit_code(s));
     }
-    let mut unchanged = true;
-    if let Some((dir, tolerance, base)) = &baseline {
-        let comparison = harness::baseline::compare(&report, &out, base, dir, *tolerance);
-        print!("{}", comparison.text());
-        let path = out.join("baseline.json");
-        if let Ok(text) = serde_json::to_string_pretty(&comparison) {
-            if let Err(e) = std::fs::write(&path, text + "\n") {
-                eprintln!("error: {}: {e}", path.display());
-            }
-        }
-        unchanged = comparison.ok();
-    }
+    emit_json(&serde_json::json!({ "verify": &report, "baseline": compared }));
     if report.ok() && unchanged {
         ExitCode::SUCCESS
     } else {
@@ -134,10 +140,10 @@ pub fn run(
 /// Writes the HTML report of a verify directory and prints the tally.
 pub fn write_report(report: &VerifyReport, out: &Path) {
     match harness::report::write(out) {
-        Ok(index) => println!("report: {}", index.display()),
+        Ok(index) => sayln!("report: {}", index.display()),
         Err(e) => eprintln!("error: cannot write the report: {e}"),
     }
-    println!(
+    sayln!(
         "{} passed, {} failed, {} errors; wrote {}",
         report.passed,
         report.failed,

@@ -31,6 +31,13 @@ pub struct BenchResult {
     /// The engine's peak heap during the run, or an external code's peak resident set [bytes].
     #[serde(default)]
     pub peak_memory_bytes: Option<u64>,
+    /// `bench --repeat N`: each repeat's particle-steps per CPU-second, in order; the row's
+    /// figures are those of the median repeat (by this throughput). Empty for one run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub samples_cpu: Vec<f64>,
+    /// Each repeat's particle-steps per wall second, in the same order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub samples_wall: Vec<f64>,
 }
 
 impl BenchResult {

@@ -5,6 +5,7 @@
 use super::input::{cheapest, Run};
 use super::page::{esc, Cell, Page};
 use super::plot::{code_colour, stem, CaseFigures, HEIGHT, WIDTH};
+use crate::baseline::{Change, Comparison};
 use crate::outcome::{BenchReport, BenchSuite, CaseStatus, CaseVerdict, Check, CodeStatus};
 
 /// A code's colour as CSS (the first word of `who`: "lammps vs engine" is LAMMPS's).
@@ -208,6 +209,96 @@ fn restitution_table(page: &mut Page, cases: &[CaseVerdict], codes: &[&str]) {
         .table(&header, rows);
 }
 
+/// A case against the baseline: its changed quantities, whether the baseline lacks it (or
+/// some of its codes), or unchanged.
+fn baseline_cell(b: &Comparison, case: &CaseVerdict) -> Cell {
+    let changes: Vec<&Change> = b.of_case(&case.name).collect();
+    let ran = std::iter::once("engine")
+        .chain(case.codes.iter().map(|c| c.code.as_str()))
+        .filter(|code| {
+            *code == "engine" && case.summary.is_some()
+                || case
+                    .codes
+                    .iter()
+                    .any(|c| c.code == *code && c.status == CodeStatus::Finished)
+        });
+    let new: Vec<&str> = ran.filter(|code| !b.holds(&case.name, code)).collect();
+    if !changes.is_empty() {
+        let list: Vec<String> = changes
+            .iter()
+            .map(|c| format!("{} [{}]", c.quantity, c.code))
+            .collect();
+        let mut per_code: Vec<(&str, usize)> = Vec::new();
+        for c in &changes {
+            match per_code.iter_mut().find(|(k, _)| *k == c.code) {
+                Some((_, n)) => *n += 1,
+                None => per_code.push((&c.code, 1)),
+            }
+        }
+        let counts: Vec<String> = per_code.iter().map(|(k, n)| format!("{k} {n}")).collect();
+        let mut cell = Cell::titled(
+            &format!("{} changed ({})", changes.len(), counts.join(", ")),
+            &list.join(", "),
+        );
+        cell.attributes.push_str(" class=\"fail\"");
+        return cell;
+    }
+    match new.as_slice() {
+        [] => Cell::class("unchanged", "pass"),
+        codes if codes.contains(&"engine") => Cell::text("not in the baseline"),
+        codes => Cell::text(&format!(
+            "unchanged; not in the baseline: {}",
+            codes.join(", ")
+        )),
+    }
+}
+
+/// The changes against the baseline, one row each, with the baseline's directory and tolerance.
+fn baseline_section(page: &mut Page, b: &Comparison) {
+    page.heading("Against the baseline").paragraph(&format!(
+        "Every measured quantity and series column of each case and code that ran in both this \
+         run and the baseline {} (verify --baseline), relative tolerance {:e}: {} of {} changed. \
+         The plots draw the baseline's curves in light grey under this run's.",
+        b.baseline_dir.display(),
+        b.tolerance,
+        b.changes.len(),
+        b.compared
+    ));
+    if b.changes.is_empty() {
+        return;
+    }
+    let rows = b.changes.iter().map(|c| {
+        let curve = c.quantity.starts_with("curve:");
+        vec![
+            Cell::link(&c.case, &stem(&c.case)),
+            Cell::coloured(&c.code, &colour(&c.code)),
+            Cell::text(&c.quantity),
+            Cell::text(&if curve {
+                "-".into()
+            } else {
+                format!("{:e}", c.baseline)
+            }),
+            Cell::text(&if curve {
+                "-".into()
+            } else {
+                format!("{:e}", c.now)
+            }),
+            Cell::class(&format!("{:.3e}", c.relative), "fail"),
+        ]
+    });
+    page.table(
+        &[
+            "case",
+            "code",
+            "quantity",
+            "baseline",
+            "now",
+            "relative change",
+        ],
+        rows,
+    );
+}
+
 /// The whole page.
 pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
     let v = &run.verify;
@@ -239,6 +330,9 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
         .collect();
     let mut header = vec!["case", "result", "dt [s]", "engine run [s]"];
     header.extend(&codes);
+    if run.baseline.is_some() {
+        header.push("against the baseline");
+    }
     let rows = v.cases.iter().map(|case| {
         let (dt, wall) = case.summary.as_ref().map_or(("-".into(), "-".into()), |s| {
             (format!("{:.3e}", s.dt), format!("{:.3}", s.wall_seconds))
@@ -263,10 +357,16 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
             let title = result.and_then(|r| r.message.clone()).unwrap_or_default();
             row.push(Cell::titled(&cell, &title));
         }
+        if let Some(b) = &run.baseline {
+            row.push(baseline_cell(b, case));
+        }
         row
     });
     page.heading("Cases, capabilities and run times")
         .table(&header, rows);
+    if let Some(b) = &run.baseline {
+        baseline_section(&mut page, b);
+    }
     restitution_table(&mut page, &v.cases, &codes);
     if let Some(b) = &run.bench {
         bench_suite(&mut page, b);

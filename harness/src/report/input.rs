@@ -10,6 +10,8 @@ use std::path::Path;
 pub struct Run {
     pub verify: VerifyReport,
     pub bench: Option<BenchSuite>,
+    /// The comparison with the baseline (`verify --baseline`), when the run had one.
+    pub baseline: Option<crate::baseline::Comparison>,
 }
 
 /// Reads a run directory.
@@ -25,7 +27,11 @@ pub fn read(dir: &Path) -> Result<Run, String> {
     let bench = std::fs::read_to_string(dir.join("bench.json"))
         .ok()
         .and_then(|text| BenchSuite::from_json(&text).ok());
-    Ok(Run { verify, bench })
+    Ok(Run {
+        verify,
+        bench,
+        baseline: crate::baseline::Comparison::read(dir),
+    })
 }
 
 /// The cheapest settings of a case's regression dt sweep (`sweep-dt/sweep.json`), when verify

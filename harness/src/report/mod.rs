@@ -14,6 +14,7 @@
 //! Every code keeps one colour throughout ([`plot::code_colour`]).
 
 pub mod clusters;
+pub mod colour;
 pub mod cooling;
 pub mod html;
 pub mod input;
@@ -35,7 +36,8 @@ pub fn write(run_dir: &Path) -> Result<PathBuf, String> {
     std::fs::create_dir_all(&plots_dir).map_err(|e| format!("{}: {e}", plots_dir.display()))?;
     let mut figures = Vec::new();
     for case in &run.verify.cases {
-        figures.push(plot::case_figures(case, &plots_dir)?);
+        let baseline = run.baseline.as_ref().map(|b| b.baseline_dir.as_path());
+        figures.push(plot::case_figures(case, &plots_dir, baseline)?);
     }
     figures.extend(staged::family_figures(&run.verify.cases, &plots_dir)?);
     let index = run_dir.join("index.html");

@@ -31,35 +31,7 @@ pub struct CaseFigures {
     pub figures: Vec<Figure>,
 }
 
-/// The colour of a code, the same everywhere.
-pub fn code_colour(code: &str) -> RGBColor {
-    match code {
-        "engine" => RGBColor(0, 0, 0),
-        "liggghts" => RGBColor(31, 119, 180),
-        "lammps" => RGBColor(214, 39, 40),
-        "yade" => RGBColor(44, 160, 44),
-        "liggghts-hysteresis" => RGBColor(23, 190, 207),
-        "engine kinetic" | "engine axial" | "engine k̂2" => RGBColor(0, 0, 0),
-        "engine elastic" | "engine lateral" | "engine kc" => RGBColor(255, 127, 14),
-        "engine k1" => RGBColor(148, 103, 189),
-        super::cooling::HAFF => RGBColor(127, 127, 127),
-        // Further curves of one code (a staged case's stages): a fixed colour per name.
-        other => {
-            const PALETTE: [RGBColor; 6] = [
-                RGBColor(148, 103, 189),
-                RGBColor(140, 86, 75),
-                RGBColor(227, 119, 194),
-                RGBColor(188, 189, 34),
-                RGBColor(255, 127, 14),
-                RGBColor(127, 127, 127),
-            ];
-            let h = other
-                .bytes()
-                .fold(2166136261u32, |h, b| (h ^ b as u32).wrapping_mul(16777619));
-            PALETTE[h as usize % PALETTE.len()]
-        }
-    }
-}
+pub use super::colour::{code_colour, BASELINE};
 
 /// A tick label as people write numbers: 80, 0.05, 1e-4, 2.5e6 (four significant digits at
 /// most, no trailing zeros).
@@ -214,16 +186,26 @@ fn magnitude(s: &Series, prefix: &str) -> Option<Vec<(f64, f64)>> {
 pub(super) type Extract = dyn Fn(&Series) -> Option<Vec<(f64, f64)>>;
 
 /// The codes of a case that wrote a series, the engine first.
-fn all_series(case: &Case) -> Vec<(String, Series)> {
-    std::iter::once("engine".to_string())
+fn all_series(case: &Case, baseline: Option<&Path>) -> Vec<(String, Series)> {
+    let codes: Vec<String> = std::iter::once("engine".to_string())
         .chain(
             case.codes
                 .iter()
                 .filter(|c| c.status == crate::outcome::CodeStatus::Finished)
                 .map(|c| c.code.clone()),
         )
-        .filter_map(|code| input::series(case, &code).map(|s| (code, s)))
-        .collect()
+        .collect();
+    // The baseline's curves first, so that this run's are drawn over them.
+    let dir = baseline.map(|b| crate::outcome::case_dir(b, &case.name));
+    let old = codes.iter().filter_map(|code| {
+        let path = dir.as_ref()?.join(code).join("series.csv");
+        let s = Series::read_csv(&path).ok()?;
+        Some((format!("{code}{BASELINE}"), s))
+    });
+    let now = codes
+        .iter()
+        .filter_map(|code| input::series(case, code).map(|s| (code.clone(), s)));
+    old.collect::<Vec<_>>().into_iter().chain(now).collect()
 }
 
 /// One curve per code that has the points `f` takes, thinned to the plot's resolution or not.
@@ -249,9 +231,14 @@ pub fn stem(name: &str) -> String {
         .collect()
 }
 
-/// Draws every plot of a case into `plots_dir`.
-pub fn case_figures(case: &Case, plots_dir: &Path) -> Result<CaseFigures, String> {
-    let series = all_series(case);
+/// Draws every plot of a case into `plots_dir`, over the baseline run's curves (light grey)
+/// when `baseline` names its directory.
+pub fn case_figures(
+    case: &Case,
+    plots_dir: &Path,
+    baseline: Option<&Path>,
+) -> Result<CaseFigures, String> {
+    let series = all_series(case, baseline);
     let mut out = CaseFigures {
         case: case.name.clone(),
         figures: Vec::new(),
