@@ -28,6 +28,7 @@ pub mod diff;
 pub mod interrupt;
 pub mod measure;
 pub mod outcome;
+pub mod particles;
 pub mod plan;
 pub mod prepare;
 pub mod reference;

@@ -73,10 +73,11 @@ pub fn run_case(
         other => verdict.message = Some(format!("engine: {}", other.status().word())),
     }
     // Bulk cases have no cross-code quantity (their trajectories diverge); `dembench bench`
-    // runs them in every code.
+    // runs them in every code, and so does a run asked for particle frames, to compare them.
     // After a signal no further code starts.
     let interrupted = crate::interrupt::received().is_some();
-    if !codes.is_empty() && case.file.case.kind != CaseKind::Bulk && !interrupted {
+    let bulk = case.file.case.kind == CaseKind::Bulk && built.particle_frames.is_none();
+    if !codes.is_empty() && !bulk && !interrupted {
         verdict.codes = run_codes(case, built, out_dir, codes, &refs, verdict.summary.as_ref());
         if verdict.status == CaseStatus::Pass && verdict.codes.iter().any(|c| c.fails(in_ci())) {
             verdict.status = CaseStatus::Fail;

@@ -50,6 +50,18 @@ pub fn read(path: &Path) -> Result<Vec<Frame>, String> {
         .collect())
 }
 
+/// A dumped step of rows of any columns: (step, rows).
+pub type Table = (u64, Vec<Vec<f64>>);
+
+/// Parses a dump of any `columns` (the first `id`): each frame's rows in id order.
+pub fn read_table(path: &Path, columns: &str) -> Result<Vec<Table>, String> {
+    let mut frames = read_columns(path, columns, |v| v.to_vec())?;
+    for (_, rows) in &mut frames {
+        rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    }
+    Ok(frames)
+}
+
 /// The columns of a positions-only dump (agglomeration frames).
 pub const POSITION_COLUMNS: &str = "id x y z";
 

@@ -66,6 +66,8 @@ struct Recorder {
     last_external: Vec3,
     biaxial: Option<BiaxialRecorder>,
     vtk: Option<crate::vtk::VtkWriter>,
+    /// Every particle's frames (`--particles`).
+    particles: Option<crate::particles::FrameWriter>,
     clusters: Option<ClusterRecorder>,
     /// A bulk run's heap in use at a tenth of its steps and at its end.
     heap_at_tenth: Option<usize>,
@@ -232,6 +234,11 @@ impl Observer for Recorder {
         }
         if let Some(v) = &mut self.vtk {
             if let Err(e) = v.observe(view) {
+                self.io_error.get_or_insert(e);
+            }
+        }
+        if let Some(p) = &mut self.particles {
+            if let Err(e) = p.observe(view) {
                 self.io_error.get_or_insert(e);
             }
         }
@@ -405,6 +412,11 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             let frames = case.file.output.vtk_frames.unwrap_or(20).max(1);
             crate::vtk::VtkWriter::new(&dir.join("vtk"), (scene.steps / frames).max(1))
         }),
+        particles: built
+            .particle_every()
+            .map(|every| crate::particles::FrameWriter::new(&dir, every))
+            .transpose()
+            .map_err(|e| format!("{}: {e}", dir.join(crate::particles::FILE).display()))?,
         heap_at_tenth: None,
         heap_at_end: None,
         clusters: (kind == CaseKind::Agglomeration)
@@ -434,7 +446,13 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     if let Some(p) = &recorder.progress {
         p.finish_and_clear();
     }
-    let flushed = recorder.writer.flush();
+    let flushed = recorder
+        .writer
+        .flush()
+        .and_then(|()| match &mut recorder.particles {
+            Some(p) => p.flush(),
+            None => Ok(()),
+        });
     if let Some(e) = recorder.io_error.take().or(flushed.err()) {
         return Err(format!("{}: {e}", series_path.display()));
     }

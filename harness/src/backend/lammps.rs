@@ -201,7 +201,9 @@ impl CaseWriter for Deck {
             CaseKind::Loop => family::loop_scene(case, &built.scene),
             _ => built.scene.clone(),
         };
-        family::prepare(&scene, deck(case, &scene), dir)
+        let every = built.particle_every();
+        let deck = family::with_particle_dump(deck(case, &scene), every, false);
+        family::prepare(&scene, deck, dir)
     }
 
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {

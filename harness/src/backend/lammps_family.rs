@@ -489,6 +489,30 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     d
 }
 
+/// The deck with a dump of every particle's position and velocity every `every` steps, sorted
+/// by id at full precision (`dembench run --particles`), before its first `run`.
+pub fn with_particle_dump(deck: String, every: Option<u64>, liggghts: bool) -> String {
+    let Some(every) = every else {
+        return deck;
+    };
+    let mut d = format!(
+        "dump            dp all custom {every} {} {}\n",
+        crate::particles::DUMP_FILE,
+        crate::particles::DUMP_COLUMNS
+    );
+    if liggghts {
+        d.push_str(
+            "dump_modify     dp sort id format \"%d %.17g %.17g %.17g %.17g %.17g %.17g\"\n",
+        );
+    } else {
+        d.push_str("dump_modify     dp sort id format float %.17g\n");
+    }
+    match deck.find("\nrun ") {
+        Some(k) => format!("{}{d}{}", &deck[..k + 1], &deck[k + 1..]),
+        None => deck + &d,
+    }
+}
+
 /// Writes the data file and the deck into `dir`.
 pub fn prepare(scene: &Scene, deck: String, dir: &Path) -> Result<(), String> {
     let write = |name: &str, text: String| {
@@ -505,8 +529,12 @@ pub fn command(binary: &str) -> std::process::Command {
     c
 }
 
-/// Reads the output of a LIGGGHTS or LAMMPS run in `dir`.
+/// Reads the output of a LIGGGHTS or LAMMPS run in `dir` (and turns its particle dump, when it
+/// wrote one, into `particles.csv`).
 pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+    if built.particle_frames.is_some() && dir.join(crate::particles::DUMP_FILE).is_file() {
+        crate::particles::from_dump(dir, built.scene.dt)?;
+    }
     match case.file.case.kind {
         CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),
         CaseKind::Cooling => cooling_series(&dir.join("log.txt"), &built.scene),

@@ -325,7 +325,9 @@ impl CaseWriter for Deck {
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
         let scene = scene_of(case, built);
-        family::prepare(&scene, deck(case, &scene), dir)
+        let every = built.particle_every();
+        let deck = family::with_particle_dump(deck(case, &scene), every, true);
+        family::prepare(&scene, deck, dir)
     }
 
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {

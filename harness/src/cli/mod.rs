@@ -120,7 +120,15 @@ enum Command {
         /// bitwise the run that never stopped. The engine only; DIR replaces --out.
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
+        /// Write N frames of every particle's position and velocity, in every code that can
+        /// (the engine, LIGGGHTS, LAMMPS): DIR/<code>/particles.csv, for `dembench particles`.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..),
+              conflicts_with_all = ["checkpoint_every", "resume"])]
+        particles: Option<u64>,
     },
+    /// How far each code's particles are from the engine's, frame by frame, in a run folder
+    /// written with `dembench run --particles N`.
+    Particles { dir: PathBuf },
     /// Make the packing a biaxial case starts from: a seeded loose packing compressed
     /// isotropically to the case's [preparation] pressure, written to its [packing] file.
     Prepare {
@@ -272,6 +280,7 @@ pub fn main() -> ExitCode {
             nudge,
             checkpoint_every,
             resume,
+            particles,
         } => run::run(
             &case,
             &out,
@@ -281,8 +290,25 @@ pub fn main() -> ExitCode {
                 nudge,
                 checkpoint_every,
                 resume,
+                particles,
             },
         ),
+        Command::Particles { dir } => match harness::particles::compare_run(&dir) {
+            Ok(c) => {
+                say!("{}", harness::particles::table(&c));
+                match harness::particles::write(&c) {
+                    Ok(()) => {
+                        sayln!("wrote {}", dir.join("particles-vs-engine.csv").display());
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        ExitCode::from(3)
+                    }
+                }
+            }
+            Err(e) => bad_input(e),
+        },
         Command::Prepare { case, out } => prepare::run(&case, out.as_deref()),
         Command::Check { cases } => check::run(&cases),
         Command::Verify {

@@ -18,6 +18,8 @@ pub struct Options {
     pub checkpoint_every: Option<u64>,
     /// The output folder of the run to continue.
     pub resume: Option<PathBuf>,
+    /// Frames of every particle (`--particles N`).
+    pub particles: Option<u64>,
 }
 
 pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, options: Options) -> ExitCode {
@@ -26,6 +28,7 @@ pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, options: Options
         nudge,
         checkpoint_every,
         resume,
+        particles,
     } = options;
     let out = resume.as_deref().unwrap_or(out);
     let codes = match (&resume, codes) {
@@ -50,6 +53,7 @@ pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, options: Options
         return bad_input(format!("{}: {e}", path.display()));
     }
     built.vtk = vtk;
+    built.particle_frames = particles;
     built.checkpoints = Checkpoints {
         every: checkpoint_every,
         resume: resume.is_some(),

@@ -23,6 +23,7 @@ pub mod markdown;
 pub mod packing;
 pub mod page;
 pub mod plot;
+pub mod semilog;
 pub mod staged;
 pub mod text;
 

@@ -81,10 +81,20 @@ pub struct BuiltCase {
     pub advice: Option<TimeStepAdvice>,
     /// Also write VTK files of the engine run (`--vtk`).
     pub vtk: bool,
+    /// Write this many frames of every particle (`--particles N`, [`crate::particles`]).
+    pub particle_frames: Option<u64>,
     /// The stages of a staged case, in order; empty otherwise.
     pub stages: Vec<Stage>,
     /// Checkpoints of the engine run (`dembench run --checkpoint-every`, `--resume`).
     pub checkpoints: Checkpoints,
+}
+
+impl BuiltCase {
+    /// The steps between particle frames, when `--particles` asked for them.
+    pub fn particle_every(&self) -> Option<u64> {
+        self.particle_frames
+            .map(|n| crate::particles::every(self.scene.steps, n))
+    }
 }
 
 fn positive(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
@@ -462,6 +472,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         origins,
         advice,
         vtk: false,
+        particle_frames: None,
         stages: stage_list,
         checkpoints: Checkpoints::default(),
     })
