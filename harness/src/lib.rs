@@ -22,6 +22,8 @@ pub mod backend;
 pub mod baseline;
 pub mod bench;
 pub mod case;
+#[cfg(feature = "polars")]
+pub mod columnar;
 pub mod compare;
 pub mod cpu;
 pub mod diff;

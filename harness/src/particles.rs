@@ -35,6 +35,11 @@ pub fn every(steps: u64, frames: u64) -> u64 {
     (steps / frames.max(1)).max(1)
 }
 
+/// The steps between a case's particle frames, when `--particles` asked for them.
+pub fn every_for(built: &crate::case::build::BuiltCase) -> Option<u64> {
+    built.particle_frames.map(|n| every(built.scene.steps, n))
+}
+
 /// One particle in one frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {
@@ -252,8 +257,19 @@ pub struct RunComparison {
     pub without: Vec<String>,
 }
 
-/// Compares every code's `particles.csv` in `dir` with the engine's.
+/// Compares every code's `particles.csv` in `dir` with the engine's (the csv path).
 pub fn compare_run(dir: &Path) -> Result<RunComparison, String> {
+    compare_run_with(dir, |reference, other| {
+        Ok(compare(&read(reference)?, &read(other)?))
+    })
+}
+
+/// Compares every code's `particles.csv` in `dir` with the engine's, each pair of files by
+/// `compare_files(engine's, code's)`.
+pub fn compare_run_with(
+    dir: &Path,
+    compare_files: impl Fn(&Path, &Path) -> Result<Vec<FrameError>, String>,
+) -> Result<RunComparison, String> {
     let engine = dir.join("engine").join(FILE);
     if !engine.is_file() {
         return Err(format!(
@@ -262,7 +278,6 @@ pub fn compare_run(dir: &Path) -> Result<RunComparison, String> {
             dir.display()
         ));
     }
-    let reference = read(&engine)?;
     let mut out = RunComparison {
         dir: dir.to_path_buf(),
         codes: Vec::new(),
@@ -288,7 +303,7 @@ pub fn compare_run(dir: &Path) -> Result<RunComparison, String> {
             out.without.push(code);
             continue;
         }
-        out.codes.push((code, compare(&reference, &read(&path)?)));
+        out.codes.push((code, compare_files(&engine, &path)?));
     }
     Ok(out)
 }

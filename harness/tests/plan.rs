@@ -37,6 +37,22 @@ fn run_two_shares(dir: &Path, plan: &Path) {
     }
 }
 
+/// Runs the plan's two shares at once and merges them into `dir/merged`: its path and the
+/// merge's output.
+fn split_and_merge(dir: &Path, plan: &Path) -> (std::path::PathBuf, String) {
+    run_two_shares(dir, plan);
+    let merged = dir.join("merged");
+    let (code, out) = dembench(&[
+        "merge",
+        dir.join("s0").to_str().unwrap(),
+        dir.join("s1").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{out}");
+    (merged, out)
+}
+
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
 }
@@ -66,16 +82,7 @@ fn a_sweep_in_two_shares_merges_into_the_unsplit_sweep() {
     let (code, out) = dembench(&[&sweep[..], &["--plan", plan.to_str().unwrap()]].concat());
     assert_eq!(code, Some(0), "{out}");
     assert!(out.contains("5 runs"), "{out}");
-    run_two_shares(d, &plan);
-    let merged = d.join("merged");
-    let (code, out) = dembench(&[
-        "merge",
-        d.join("s0").to_str().unwrap(),
-        d.join("s1").to_str().unwrap(),
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
-    assert_eq!(code, Some(0), "{out}");
+    let (merged, _) = split_and_merge(d, &plan);
     let whole = d.join("whole");
     let (code, out) = dembench(&[&sweep[..], &["--out", whole.to_str().unwrap()]].concat());
     assert_eq!(code, Some(0), "{out}");
@@ -115,16 +122,7 @@ fn a_stability_sweep_in_two_shares_merges_into_the_unsplit_sweep() {
     let (code, out) = dembench(&[&sweep[..], &["--plan", plan.to_str().unwrap()]].concat());
     assert_eq!(code, Some(0), "{out}");
     assert!(out.contains("4 runs"), "{out}");
-    run_two_shares(d, &plan);
-    let merged = d.join("merged");
-    let (code, out) = dembench(&[
-        "merge",
-        d.join("s0").to_str().unwrap(),
-        d.join("s1").to_str().unwrap(),
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
-    assert_eq!(code, Some(0), "{out}");
+    let (merged, out) = split_and_merge(d, &plan);
     for code in ["engine", "liggghts"] {
         let line = format!("boundary ({code}): unstable from dt_omega = ");
         assert!(out.contains(&line), "{out}");

@@ -118,6 +118,18 @@ fn dump_dom(index: &Path) -> Option<(String, String)> {
     ))
 }
 
+/// What the page's script reports of its plots (`ok N WxH …` when every image loaded), checked
+/// to start with `ok`.
+fn plots_status(dom: &str, log: &str) -> String {
+    let status = dom
+        .split("data-plots=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .unwrap_or_else(|| panic!("the page did not report its plots; stderr:\n{log}"));
+    assert!(status.starts_with("ok "), "{status}");
+    status.to_string()
+}
+
 /// Headless Chromium renders the page: every image loads at the plot size, and the page logs no
 /// console error.
 #[test]
@@ -127,12 +139,7 @@ fn report_renders_in_headless_chromium() {
     let Some((dom, log)) = dump_dom(&index) else {
         return;
     };
-    let status = dom
-        .split("data-plots=\"")
-        .nth(1)
-        .and_then(|s| s.split('"').next())
-        .unwrap_or_else(|| panic!("the page did not report its plots; stderr:\n{log}"));
-    assert!(status.starts_with("ok "), "{status}");
+    let status = plots_status(&dom, &log);
     let sizes: Vec<&str> = status.split_whitespace().skip(2).collect();
     let count: usize = status.split_whitespace().nth(1).unwrap().parse().unwrap();
     assert!(count >= 12 && sizes.len() == count, "{status}");
@@ -210,12 +217,7 @@ fn the_baseline_column_shows_in_the_browser() {
         dom.contains("restitution") && dom.contains("curve:normal_force"),
         "{dom}"
     );
-    let status = dom
-        .split("data-plots=\"")
-        .nth(1)
-        .and_then(|s| s.split('"').next())
-        .unwrap_or_else(|| panic!("the page did not report its plots; stderr:\n{log}"));
-    assert!(status.starts_with("ok "), "{status}");
+    plots_status(&dom, &log);
     let svg =
         std::fs::read_to_string(d.join("run-after/plots/collision-linear-e0-9-force-time.svg"))
             .unwrap();

@@ -50,6 +50,26 @@ pub fn read(path: &Path) -> Result<Vec<Frame>, String> {
         .collect())
 }
 
+/// The deck lines of a `dump custom` named `name` of `columns` (the first `id`) to `file`
+/// every `every` steps, sorted by id, every value at full precision (`%.17g`; LIGGGHTS takes a
+/// format per column).
+pub fn command(name: &str, every: u64, file: &str, columns: &str, liggghts: bool) -> String {
+    let mut d = format!("dump            {name} all custom {every} {file} {columns}\n");
+    if liggghts {
+        let formats = std::iter::once("%d")
+            .chain(std::iter::repeat_n(
+                "%.17g",
+                columns.split_whitespace().count() - 1,
+            ))
+            .collect::<Vec<_>>()
+            .join(" ");
+        d += &format!("dump_modify     {name} sort id format \"{formats}\"\n");
+    } else {
+        d += &format!("dump_modify     {name} sort id format float %.17g\n");
+    }
+    d
+}
+
 /// A dumped step of rows of any columns: (step, rows).
 pub type Table = (u64, Vec<Vec<f64>>);
 

@@ -412,8 +412,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             let frames = case.file.output.vtk_frames.unwrap_or(20).max(1);
             crate::vtk::VtkWriter::new(&dir.join("vtk"), (scene.steps / frames).max(1))
         }),
-        particles: built
-            .particle_every()
+        particles: crate::particles::every_for(built)
             .map(|every| crate::particles::FrameWriter::new(&dir, every))
             .transpose()
             .map_err(|e| format!("{}: {e}", dir.join(crate::particles::FILE).display()))?,

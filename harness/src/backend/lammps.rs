@@ -201,7 +201,7 @@ impl CaseWriter for Deck {
             CaseKind::Loop => family::loop_scene(case, &built.scene),
             _ => built.scene.clone(),
         };
-        let every = built.particle_every();
+        let every = crate::particles::every_for(built);
         let deck = family::with_particle_dump(deck(case, &scene), every, false);
         family::prepare(&scene, deck, dir)
     }

@@ -358,7 +358,7 @@ fn loop_tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     let _ = writeln!(d, "timestep        {:?}", scene.dt);
     d.push_str("group           ga id 1\ngroup           gb id 2\n");
     d.push_str("fix             ma ga move linear 0.0 0.0 0.0\n");
-    d += &dump_lines(1, liggghts);
+    d += &dump::command("d1", 1, "dump.txt", dump::DUMP_COLUMNS, liggghts);
     d.push_str("thermo          1000\n");
     let n = loop_axis(scene);
     for w in loop_path(case).windows(2) {
@@ -406,25 +406,6 @@ pub fn loop_series(frames: &[dump::Frame], case: &Case, scene: &Scene) -> Result
     Ok(series)
 }
 
-/// The dump of positions, velocities, forces and spins every `every` steps, at full precision
-/// (LIGGGHTS takes a format per column).
-fn dump_lines(every: u64, liggghts: bool) -> String {
-    let mut d = format!(
-        "dump            d1 all custom {every} dump.txt {}\n",
-        dump::DUMP_COLUMNS
-    );
-    if liggghts {
-        let fmt = std::iter::once("%d")
-            .chain(std::iter::repeat_n("%.17g", 12))
-            .collect::<Vec<_>>()
-            .join(" ");
-        let _ = writeln!(d, "dump_modify     d1 sort id format \"{fmt}\"");
-    } else {
-        d.push_str("dump_modify     d1 sort id format float %.17g\n");
-    }
-    d
-}
-
 /// Lines that set gravity, the integrator, the time step, the output and the run.
 pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     if case.file.case.kind == CaseKind::Loop {
@@ -467,21 +448,14 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             d.push_str("thermo_modify   norm no format float %.15g\n");
             if kind == CaseKind::Agglomeration {
                 // The positions, from which the harness finds the clusters as for every code.
-                let _ = writeln!(
-                    d,
-                    "dump            d2 all custom {} frames.txt {}",
-                    case.series_every(scene.steps),
-                    dump::POSITION_COLUMNS
-                );
-                if liggghts {
-                    d.push_str("dump_modify     d2 sort id format \"%d %.17g %.17g %.17g\"\n");
-                } else {
-                    d.push_str("dump_modify     d2 sort id format float %.17g\n");
-                }
+                let every = case.series_every(scene.steps);
+                d += &dump::command("d2", every, "frames.txt", dump::POSITION_COLUMNS, liggghts);
             }
         }
         _ => {
-            d += &dump_lines(case.series_every(scene.steps), liggghts);
+            // Positions, velocities, forces and spins, from which the two-body series come.
+            let every = case.series_every(scene.steps);
+            d += &dump::command("d1", every, "dump.txt", dump::DUMP_COLUMNS, liggghts);
             d.push_str("thermo          1000\n");
         }
     }
@@ -489,24 +463,14 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
     d
 }
 
-/// The deck with a dump of every particle's position and velocity every `every` steps, sorted
-/// by id at full precision (`dembench run --particles`), before its first `run`.
+/// The deck with a dump of every particle's position and velocity every `every` steps
+/// (`dembench run --particles`), before its first `run`.
 pub fn with_particle_dump(deck: String, every: Option<u64>, liggghts: bool) -> String {
     let Some(every) = every else {
         return deck;
     };
-    let mut d = format!(
-        "dump            dp all custom {every} {} {}\n",
-        crate::particles::DUMP_FILE,
-        crate::particles::DUMP_COLUMNS
-    );
-    if liggghts {
-        d.push_str(
-            "dump_modify     dp sort id format \"%d %.17g %.17g %.17g %.17g %.17g %.17g\"\n",
-        );
-    } else {
-        d.push_str("dump_modify     dp sort id format float %.17g\n");
-    }
+    use crate::particles::{DUMP_COLUMNS, DUMP_FILE};
+    let d = dump::command("dp", every, DUMP_FILE, DUMP_COLUMNS, liggghts);
     match deck.find("\nrun ") {
         Some(k) => format!("{}{d}{}", &deck[..k + 1], &deck[k + 1..]),
         None => deck + &d,

@@ -325,7 +325,7 @@ impl CaseWriter for Deck {
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
         let scene = scene_of(case, built);
-        let every = built.particle_every();
+        let every = crate::particles::every_for(built);
         let deck = family::with_particle_dump(deck(case, &scene), every, true);
         family::prepare(&scene, deck, dir)
     }

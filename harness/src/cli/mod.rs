@@ -28,6 +28,7 @@ mod check;
 mod codes;
 mod diff;
 mod list;
+mod particles;
 mod plan;
 mod prepare;
 mod report;
@@ -128,7 +129,19 @@ enum Command {
     },
     /// How far each code's particles are from the engine's, frame by frame, in a run folder
     /// written with `dembench run --particles N`.
-    Particles { dir: PathBuf },
+    Particles {
+        dir: PathBuf,
+        /// How to read and join the frames: the csv crate, or polars (the `polars` feature).
+        #[arg(long, value_enum, default_value = "csv")]
+        with: particles::Reader,
+    },
+    /// Copies of every CSV table under a run folder (series, particle frames) in another
+    /// format: Parquet, for analysis in Python (the `polars` feature).
+    Export {
+        dir: PathBuf,
+        #[arg(long, value_enum, default_value = "parquet")]
+        format: particles::Format,
+    },
     /// Make the packing a biaxial case starts from: a seeded loose packing compressed
     /// isotropically to the case's [preparation] pressure, written to its [packing] file.
     Prepare {
@@ -293,22 +306,8 @@ pub fn main() -> ExitCode {
                 particles,
             },
         ),
-        Command::Particles { dir } => match harness::particles::compare_run(&dir) {
-            Ok(c) => {
-                say!("{}", harness::particles::table(&c));
-                match harness::particles::write(&c) {
-                    Ok(()) => {
-                        sayln!("wrote {}", dir.join("particles-vs-engine.csv").display());
-                        ExitCode::SUCCESS
-                    }
-                    Err(e) => {
-                        eprintln!("error: {e}");
-                        ExitCode::from(3)
-                    }
-                }
-            }
-            Err(e) => bad_input(e),
-        },
+        Command::Particles { dir, with } => particles::particles(&dir, with),
+        Command::Export { dir, format } => particles::export(&dir, format),
         Command::Prepare { case, out } => prepare::run(&case, out.as_deref()),
         Command::Check { cases } => check::run(&cases),
         Command::Verify {

@@ -89,14 +89,6 @@ pub struct BuiltCase {
     pub checkpoints: Checkpoints,
 }
 
-impl BuiltCase {
-    /// The steps between particle frames, when `--particles` asked for them.
-    pub fn particle_every(&self) -> Option<u64> {
-        self.particle_frames
-            .map(|n| crate::particles::every(self.scene.steps, n))
-    }
-}
-
 fn positive(case: &Case, field: &str, value: f64, what: &str) -> Result<(), CaseError> {
     if value > 0.0 && value.is_finite() {
         Ok(())
