@@ -32,6 +32,9 @@ pub struct Change {
     /// |now − baseline|/|baseline| (the absolute difference for a zero baseline); for a curve,
     /// its largest difference relative to the baseline's largest |value|.
     pub relative: f64,
+    /// For a curve, its RMS difference relative to the baseline's largest |value|.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rms: Option<f64>,
 }
 
 /// What a run changed against its baseline.
@@ -79,8 +82,9 @@ impl Comparison {
         for c in &self.changes {
             let what = if c.quantity.starts_with("curve:") {
                 format!(
-                    "differs by {:.3e} of the baseline's largest value",
-                    c.relative
+                    "differs by {:.3e} of the baseline's largest value (RMS {:.3e})",
+                    c.relative,
+                    c.rms.unwrap_or(f64::NAN)
                 )
             } else {
                 format!(
@@ -176,6 +180,7 @@ pub fn compare(
                     baseline: bv,
                     now: *nv,
                     relative: r,
+                    rms: None,
                 });
             }
         }
@@ -183,7 +188,7 @@ pub fn compare(
             |dir: &Path| Series::read_csv(&case_dir(dir, case).join(code).join("series.csv"));
         if let (Ok(bs), Ok(ns)) = (series(base_dir), series(now_dir)) {
             for column in bs.columns.iter().filter(|c| *c != "t") {
-                let Some((max, _)) = curve_difference(&bs, &ns, column) else {
+                let Some((max, rms)) = curve_difference(&bs, &ns, column) else {
                     continue;
                 };
                 out.compared += 1;
@@ -195,6 +200,7 @@ pub fn compare(
                         baseline: 0.0,
                         now: max,
                         relative: max,
+                        rms: Some(rms),
                     });
                 }
             }

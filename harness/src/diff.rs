@@ -123,8 +123,8 @@ impl Diff {
             if i.quantity.starts_with("curve:") {
                 let r = i.relative.unwrap_or(f64::NAN);
                 s += &format!(
-                    "{mark}: {} {}: differs by {r:.3e} of A's largest |value|\n",
-                    i.run, i.quantity
+                    "{mark}: {} {}: differs by {r:.3e} of A's largest |value| ({})\n",
+                    i.run, i.quantity, i.b
                 );
             } else {
                 s += &format!(
@@ -220,10 +220,10 @@ fn verify(d: &mut Diff, a: VerifyReport, b: VerifyReport) {
                 } else {
                     format!("{:e}", x.baseline)
                 },
-                b: if curve {
-                    "-".into()
-                } else {
-                    format!("{:e}", x.now)
+                b: match (curve, x.rms) {
+                    (true, Some(rms)) => format!("RMS {rms:.3e}"),
+                    (true, None) => "-".into(),
+                    (false, _) => format!("{:e}", x.now),
                 },
                 relative: Some(x.relative),
                 noise: None,

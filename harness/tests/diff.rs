@@ -47,7 +47,8 @@ fn a_verify_diff_names_what_a_changed_constant_moved() {
     assert_eq!(code, Some(1), "{stdout}");
     assert!(
         stdout.contains("changed: collision/linear-e0.9 [engine] restitution: ")
-            && stdout.contains("[engine] curve:normal_force: differs by"),
+            && stdout.contains("[engine] curve:normal_force: differs by")
+            && stdout.contains("of A's largest |value| (RMS "),
         "{stdout}"
     );
     assert!(d.join("d1/diff.json").exists() && d.join("d1/index.html").exists());

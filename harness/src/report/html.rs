@@ -283,7 +283,13 @@ fn baseline_section(page: &mut Page, b: &Comparison) {
             } else {
                 format!("{:e}", c.now)
             }),
-            Cell::class(&format!("{:.3e}", c.relative), "fail"),
+            Cell::class(
+                &match c.rms {
+                    Some(rms) => format!("{:.3e} (RMS {rms:.3e})", c.relative),
+                    None => format!("{:.3e}", c.relative),
+                },
+                "fail",
+            ),
         ]
     });
     page.table(
