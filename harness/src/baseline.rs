@@ -121,7 +121,7 @@ impl Comparison {
 }
 
 /// The relative change of a check's error, but zero for the same value (NaN included).
-fn relative(now: f64, base: f64) -> f64 {
+pub(crate) fn relative(now: f64, base: f64) -> f64 {
     if now == base || (now.is_nan() && base.is_nan()) {
         return 0.0;
     }

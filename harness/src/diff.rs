@@ -237,15 +237,6 @@ fn verify(d: &mut Diff, a: VerifyReport, b: VerifyReport) {
         .extend(c.only_now.iter().map(|k| format!("only in B: {k}")));
 }
 
-/// Whether two values differ by more than the tolerance, relative to the first (NaN = NaN).
-fn moved(a: f64, b: f64, tolerance: f64) -> (f64, bool) {
-    if a == b || (a.is_nan() && b.is_nan()) {
-        return (0.0, false);
-    }
-    let r = crate::outcome::relative_error(a, b);
-    (r, r > tolerance || r.is_nan())
-}
-
 /// Pairs the rows of two lists by a key; the unpaired are noted.
 fn pair<'a, T>(
     d: &mut Diff,
@@ -280,7 +271,8 @@ fn sweep(d: &mut Diff, a: SweepReport, b: SweepReport) {
                 continue;
             };
             d.compared += 1;
-            let (r, changed) = moved(*va, *vb, d.tolerance);
+            let r = crate::baseline::relative(*vb, *va);
+            let changed = r > d.tolerance || r.is_nan();
             if changed {
                 d.items.push(Item {
                     run: k.clone(),

@@ -96,9 +96,9 @@ impl FrameWriter {
     }
 }
 
-/// Converts a LIGGGHTS or LAMMPS `particles.txt` in `dir` into `particles.csv` (t = step·Δt).
-pub fn from_dump(dir: &Path, dt: f64) -> Result<(), String> {
-    let frames = crate::backend::dump::read_table(&dir.join(DUMP_FILE), DUMP_COLUMNS)?;
+/// Writes `dir/particles.csv` from the frames of a LIGGGHTS or LAMMPS `particles.txt`, as
+/// (step, rows of [`DUMP_COLUMNS`]) in id order (t = step·Δt).
+pub fn from_dump(dir: &Path, frames: Vec<(u64, Vec<Vec<f64>>)>, dt: f64) -> Result<(), String> {
     let path = dir.join(FILE);
     let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut out = std::io::BufWriter::new(file);
@@ -117,6 +117,18 @@ pub fn from_dump(dir: &Path, dt: f64) -> Result<(), String> {
         }
     }
     out.flush().map_err(io)
+}
+
+/// Column `i` of a record, parsed; else which field, and what it should be.
+fn field<T: std::str::FromStr>(
+    record: &csv::StringRecord,
+    i: usize,
+    expected: &str,
+) -> Result<T, String> {
+    record.get(i).and_then(|s| s.parse().ok()).ok_or_else(|| {
+        let name = HEADER.split(',').nth(i).unwrap_or("?");
+        format!("field `{name}`: expected {expected}")
+    })
 }
 
 /// Reads a `particles.csv` (the csv path: the csv crate, row by row).
@@ -139,22 +151,8 @@ pub fn read(path: &Path) -> Result<Vec<Row>, String> {
     for (k, record) in reader.records().enumerate() {
         let bad = |what: &str| format!("{}: line {}: {what}", path.display(), k + 2);
         let record = record.map_err(|e| bad(&e.to_string()))?;
-        let f = |i: usize| -> Result<f64, String> {
-            record.get(i).and_then(|s| s.parse().ok()).ok_or_else(|| {
-                bad(&format!(
-                    "field `{}`: expected a number",
-                    &HEADER.split(',').nth(i).unwrap_or("?")
-                ))
-            })
-        };
-        let int = |i: usize| -> Result<u64, String> {
-            record.get(i).and_then(|s| s.parse().ok()).ok_or_else(|| {
-                bad(&format!(
-                    "field `{}`: expected a whole number",
-                    &HEADER.split(',').nth(i).unwrap_or("?")
-                ))
-            })
-        };
+        let f = |i: usize| field::<f64>(&record, i, "a number").map_err(|e| bad(&e));
+        let int = |i: usize| field::<u64>(&record, i, "a whole number").map_err(|e| bad(&e));
         rows.push(Row {
             step: int(0)?,
             t: f(1)?,
@@ -308,8 +306,8 @@ pub fn compare_run_with(
     Ok(out)
 }
 
-/// Writes `particles-vs-engine.csv` and `plots/particles-dx.svg` (t linear, the distance
-/// logarithmic; a frame where the codes agree exactly has no place on it) into the run folder.
+/// Writes `particles-vs-engine.csv` into the run folder (the report's
+/// `semilog::particle_distances` draws it).
 pub fn write(c: &RunComparison) -> Result<(), String> {
     let mut text = String::from("code,step,t,matched,max_dx,rms_dx,max_dv,rms_dv\n");
     for (code, errors) in &c.codes {
@@ -321,27 +319,7 @@ pub fn write(c: &RunComparison) -> Result<(), String> {
         }
     }
     let path = c.dir.join("particles-vs-engine.csv");
-    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
-    let curves: Vec<crate::report::plot::Curve> = c
-        .codes
-        .iter()
-        .map(|(code, errors)| crate::report::plot::Curve {
-            code: code.clone(),
-            points: errors
-                .iter()
-                .filter(|e| e.max_dx > 0.0)
-                .map(|e| (e.t, e.max_dx))
-                .collect(),
-        })
-        .collect();
-    std::fs::create_dir_all(c.dir.join("plots")).map_err(|e| e.to_string())?;
-    crate::report::semilog::semilog_plot(
-        &c.dir.join("plots/particles-dx.svg"),
-        "Largest distance of a particle from its engine twin",
-        "t [s]",
-        "max |Δx| [m]",
-        &curves,
-    )
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// The comparison as text: per code, its frames with the largest and RMS distances.

@@ -497,7 +497,9 @@ pub fn command(binary: &str) -> std::process::Command {
 /// wrote one, into `particles.csv`).
 pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
     if built.particle_frames.is_some() && dir.join(crate::particles::DUMP_FILE).is_file() {
-        crate::particles::from_dump(dir, built.scene.dt)?;
+        let dump = dir.join(crate::particles::DUMP_FILE);
+        let frames = dump::read_table(&dump, crate::particles::DUMP_COLUMNS)?;
+        crate::particles::from_dump(dir, frames, built.scene.dt)?;
     }
     match case.file.case.kind {
         CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),

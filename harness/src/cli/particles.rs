@@ -39,7 +39,9 @@ pub fn particles(dir: &Path, reader: Reader) -> ExitCode {
         Err(e) => return bad_input(e),
     };
     say!("{}", harness::particles::table(&c));
-    match harness::particles::write(&c) {
+    match harness::particles::write(&c)
+        .and_then(|()| harness::report::semilog::particle_distances(&c))
+    {
         Ok(()) => {
             sayln!("wrote {}", dir.join("particles-vs-engine.csv").display());
             ExitCode::SUCCESS

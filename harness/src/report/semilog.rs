@@ -2,6 +2,7 @@
 //! exponentially in time (the distance between two codes' particles in a chaotic case).
 
 use super::plot::{code_colour, tick, Curve, HEIGHT, WIDTH};
+use crate::particles::RunComparison;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -78,4 +79,25 @@ pub fn semilog_plot(
         .draw()
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))
+}
+
+/// `plots/particles-dx.svg` of a run folder: each code's largest distance from the engine's
+/// particles against t (a frame where the codes agree exactly has no place on the log axis).
+pub fn particle_distances(c: &RunComparison) -> Result<(), String> {
+    let curves: Vec<Curve> = c
+        .codes
+        .iter()
+        .map(|(code, errors)| Curve {
+            code: code.clone(),
+            points: errors.iter().map(|e| (e.t, e.max_dx)).collect(),
+        })
+        .collect();
+    std::fs::create_dir_all(c.dir.join("plots")).map_err(|e| e.to_string())?;
+    semilog_plot(
+        &c.dir.join("plots/particles-dx.svg"),
+        "Largest distance of a particle from its engine twin",
+        "t [s]",
+        "max |Δx| [m]",
+        &curves,
+    )
 }

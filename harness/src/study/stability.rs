@@ -238,10 +238,11 @@ impl StabilityPlan {
 
     /// The runs, in order: `<parameter>-<value>`, also each run's folder.
     pub fn labels(&self) -> Vec<String> {
-        self.values
-            .iter()
-            .map(|v| format!("{}-{v}", self.parameter.as_str()))
-            .collect()
+        self.values.iter().map(|&v| self.label(v)).collect()
+    }
+
+    fn label(&self, value: f64) -> String {
+        format!("{}-{value}", self.parameter.as_str())
     }
 
     /// Runs the `k`-th value under `out`, in the engine and the `codes`.
@@ -253,7 +254,7 @@ impl StabilityPlan {
     ) -> Result<Vec<StabilityRun>, String> {
         let value = self.values[k];
         let c = vary(&self.base, self.parameter, value)?;
-        let dir = out.join(&self.labels()[k]);
+        let dir = out.join(self.label(value));
         eprintln!("stability: {} = {value}", self.parameter.as_str());
         let dt = c.file.time.dt;
         let mut runs = Vec::new();

@@ -81,7 +81,8 @@ pub struct BuiltCase {
     pub advice: Option<TimeStepAdvice>,
     /// Also write VTK files of the engine run (`--vtk`).
     pub vtk: bool,
-    /// Write this many frames of every particle (`--particles N`, [`crate::particles`]).
+    /// Write this many frames of every particle (`--particles N`; the harness's particles
+    /// module).
     pub particle_frames: Option<u64>,
     /// The stages of a staged case, in order; empty otherwise.
     pub stages: Vec<Stage>,
