@@ -96,7 +96,7 @@ pub fn verify_path(path: &Path, out: &Path, codes: &[&dyn Code]) -> CaseVerdict 
     if let Err(e) = crate::compare::cross::validate(&case, &crate::backend::all_code_names()) {
         return fail(case.name().to_string(), format!("{}: {e}", path.display()));
     }
-    let mut verdict = runner::run_case(&case, &built, &case_dir(out, case.name()), codes);
+    let mut verdict = runner::run_case_beside(&case, &built, &case_dir(out, case.name()), codes);
     // A case's fixed sweep is a verify regression (not part of `dembench run`).
     if let Some(spec) = &case.file.sweep {
         if verdict.summary.is_some() {
