@@ -179,3 +179,20 @@ fn decks_of_the_plane_strain_case() {
     let kept: Vec<&str> = script.lines().filter(|l| !l.starts_with("  (")).collect();
     insta::assert_snapshot!("yade_biaxial_script", kept.join("\n"));
 }
+
+/// The LIGGGHTS deck and the YADE script of the cyclic triaxial case: two stress-controlled
+/// walls (two servos in LIGGGHTS, whose targets read each other's position) and the cycled axial
+/// wall's profile (particle lines left out).
+#[test]
+fn decks_of_the_cyclic_triaxial_case() {
+    let path = common::root().join("cases/cyclic/triaxial-1728-mu0.3.toml");
+    let case = load(&path).unwrap();
+    let built = build::build(&case).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    harness::backend::liggghts_biaxial::prepare(&built, 25, dir.path()).unwrap();
+    let deck = std::fs::read_to_string(dir.path().join("in.deck")).unwrap();
+    insta::assert_snapshot!("liggghts_cyclic_deck", deck);
+    let script = harness::backend::yade_biaxial::script(&built, 25).unwrap();
+    let kept: Vec<&str> = script.lines().filter(|l| !l.starts_with("  (")).collect();
+    insta::assert_snapshot!("yade_cyclic_script", kept.join("\n"));
+}

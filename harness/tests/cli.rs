@@ -92,6 +92,49 @@ fn out_of_range_values_name_their_field() {
         e.contains(".strain`") && e.contains("expected a strain below 1"),
         "{e}"
     );
+    // A cyclic wall: each missing or bad part of its profile named, and the kinds kept apart.
+    let cyclic =
+        std::fs::read_to_string(common::root().join("cases/cyclic/triaxial-1728-mu0.3.toml"))
+            .unwrap()
+            .replacen("\"../packings", &format!("\"{}", packings.display()), 1);
+    let top = "control = { mode = \"strain\", profile = \"cyclic\", strain = 4.0e-3, amplitude = 1.0e-3, duration = 3.0e-3, period = 3.0e-3, cycles = 3 }";
+    assert!(cyclic.contains(top));
+    let with = |new: &str| cyclic.replacen(top, new, 1);
+    rejected_at(
+        with(&top.replacen(", period = 3.0e-3", "", 1)),
+        "wall[5].control.period",
+        "`profile = \"cyclic\"` needs `period`",
+    );
+    rejected_at(
+        with(&top.replacen("cycles = 3", "cycles = 0", 1)),
+        "wall[5].control.cycles",
+        "expected 1 or more cycles, got 0",
+    );
+    rejected_at(
+        with(&top.replacen("amplitude = 1.0e-3", "amplitude = 0.999", 1)),
+        "wall[5].control.amplitude",
+        "expected |strain| + amplitude below 1",
+    );
+    rejected_at(
+        with(&top.replacen(", duration = 3.0e-3", "", 1)),
+        "wall[5].control.duration",
+        "needs `duration`",
+    );
+    rejected_at(
+        with(&top.replacen("profile = \"cyclic\"", "profile = \"cosine\"", 1)),
+        "wall[5].control.amplitude",
+        "belongs to `profile = \"cyclic\"` only",
+    );
+    rejected_at(
+        cyclic.replacen("kind = \"cyclic\"", "kind = \"biaxial\"", 1),
+        "wall[5].control.profile",
+        "needs `kind = \"cyclic\"`",
+    );
+    rejected_at(
+        with("control = { mode = \"strain\", strain = 4.0e-3 }"),
+        "wall[5].control.profile",
+        "expected `profile = \"cyclic\"`",
+    );
     // A density whose reduced mass overflows is its fault, not the time step's.
     rejected_at(
         EXAMPLE.replacen("density = 2000.0", "density = 1e300", 1),

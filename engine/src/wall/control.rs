@@ -9,6 +9,13 @@
 //! s(t) = s_f/2·(1 − cos ωt) for t ≤ T and s_f after. The ramp moves at constant speed,
 //! s(t) = v·t, for t ≤ T.
 //!
+//! **Cyclic strain control** (the cyclic triaxial test): a cosine ramp over T_r to the cycles'
+//! low point s_lo, then N cycles of period T between s_lo and s_lo + 2A, back at s_lo after
+//! each. With u = (t − T_r)/T the phase, the cosine wave is s = s_lo + A·(1 − cos 2πu), the
+//! triangle wave s = s_lo + 2A·(1 − |1 − 2·frac(u)|) (constant speed ±4A/T). Every cycle is a
+//! loading branch (first half) and an unloading one (second half); the wall stays at s_lo
+//! after the N-th.
+//!
 //! **Stress control**: M·s̈ = p(t)·A + F·n − γ·ṡ, where F is the force the particles exert on
 //! the wall (F·n < 0 while they push it back), p·A the load pushing the wall into the packing and
 //! γ a viscous damping. The area A is constant or the product of the current spans between
@@ -33,6 +40,87 @@ pub enum WallMotion {
     Cosine { displacement: f64, duration: f64 },
     /// s(t) = v·min(t, T).
     Ramp { velocity: f64, duration: f64 },
+    /// A cosine ramp to `low` [m] over `ramp` [s], then `cycles` cycles of `period` [s]
+    /// between `low` and `low + 2·amplitude`.
+    Cyclic(Cycles),
+}
+
+/// The shape of a cyclic wall's wave.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Wave {
+    /// s = s_lo + A·(1 − cos 2πu): smooth reversals.
+    Cosine,
+    /// s = s_lo + 2A·(1 − |1 − 2·frac u|): constant speed, sharp reversals.
+    Triangle,
+}
+
+/// The parameters of [`WallMotion::Cyclic`].
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Cycles {
+    /// s_lo [m], reached by a cosine ramp.
+    pub low: f64,
+    /// T_r [s] (0: the cycles start at once, from s_lo = 0).
+    pub ramp: f64,
+    /// A [m]: half the swing.
+    pub amplitude: f64,
+    /// T [s].
+    pub period: f64,
+    pub cycles: u32,
+    pub wave: Wave,
+}
+
+impl Cycles {
+    /// The end of the last cycle, T_r + N·T [s].
+    pub fn end(&self) -> f64 {
+        self.ramp + f64::from(self.cycles) * self.period
+    }
+
+    /// The phase u = (t − T_r)/T of a time within the cycles, `None` outside them.
+    fn phase(&self, t: f64) -> Option<f64> {
+        (t >= self.ramp && t < self.end()).then(|| (t - self.ramp) / self.period)
+    }
+
+    fn ramp_motion(&self) -> WallMotion {
+        WallMotion::Cosine {
+            displacement: self.low,
+            duration: self.ramp,
+        }
+    }
+
+    fn displacement(&self, t: f64) -> f64 {
+        if t < self.ramp {
+            return self.ramp_motion().displacement(t);
+        }
+        let Some(u) = self.phase(t) else {
+            return self.low;
+        };
+        let swing = match self.wave {
+            Wave::Cosine => self.amplitude * (1.0 - (std::f64::consts::TAU * u).cos()),
+            Wave::Triangle => 2.0 * self.amplitude * (1.0 - (1.0 - 2.0 * u.fract()).abs()),
+        };
+        self.low + swing
+    }
+
+    fn speed(&self, t: f64) -> f64 {
+        if t < self.ramp {
+            return self.ramp_motion().speed(t);
+        }
+        let Some(u) = self.phase(t) else {
+            return 0.0;
+        };
+        let w = std::f64::consts::TAU / self.period;
+        match self.wave {
+            Wave::Cosine => self.amplitude * w * (w * (t - self.ramp)).sin(),
+            Wave::Triangle => {
+                let v = 4.0 * self.amplitude / self.period;
+                if u.fract() < 0.5 {
+                    v
+                } else {
+                    -v
+                }
+            }
+        }
+    }
 }
 
 impl WallMotion {
@@ -47,6 +135,7 @@ impl WallMotion {
                 0.5 * displacement * (1.0 - phase.cos())
             }
             WallMotion::Ramp { velocity, duration } => velocity * t.clamp(0.0, duration),
+            WallMotion::Cyclic(c) => c.displacement(t),
         }
     }
 
@@ -70,6 +159,7 @@ impl WallMotion {
                     0.0
                 }
             }
+            WallMotion::Cyclic(c) => c.speed(t),
         }
     }
 }
@@ -310,6 +400,56 @@ mod tests {
         assert_eq!(r.displacement(0.5), -1.0);
         assert_eq!(r.displacement(3.0), -2.0);
         assert_eq!(r.speed(3.0), 0.0);
+    }
+
+    /// The cyclic profile: continuous, at s_lo after each cycle, at s_lo + 2A at each half
+    /// cycle, its speed the derivative of its displacement, at rest after the last cycle.
+    #[test]
+    fn cyclic_profile_swings_between_its_bounds() {
+        for wave in [Wave::Cosine, Wave::Triangle] {
+            let c = Cycles {
+                low: 0.3,
+                ramp: 1.0,
+                amplitude: 0.05,
+                period: 2.0,
+                cycles: 3,
+                wave,
+            };
+            let m = WallMotion::Cyclic(c);
+            assert_eq!(c.end(), 7.0);
+            assert_eq!(m.displacement(0.0), 0.0);
+            assert_eq!(m.speed(0.0), 0.0);
+            for k in 0..3 {
+                let t0 = 1.0 + 2.0 * k as f64;
+                assert!((m.displacement(t0) - 0.3).abs() < 1e-15, "{wave:?} {k}");
+                assert!(
+                    (m.displacement(t0 + 1.0) - 0.4).abs() < 1e-15,
+                    "{wave:?} {k}"
+                );
+                assert!(
+                    (m.displacement(t0 + 0.5) - 0.35).abs() < 1e-15,
+                    "{wave:?} {k}"
+                );
+            }
+            assert_eq!(m.displacement(9.0), 0.3);
+            assert_eq!(m.speed(9.0), 0.0);
+            let h = 1e-7;
+            for t in [0.4, 1.3, 2.2, 3.9, 6.6] {
+                let fd = (m.displacement(t + h) - m.displacement(t - h)) / (2.0 * h);
+                assert!((fd - m.speed(t)).abs() < 1e-7, "{wave:?} at {t}: {fd}");
+            }
+        }
+        // The cosine wave's speed peaks at A·2π/T a quarter into a cycle.
+        let c = Cycles {
+            low: 0.0,
+            ramp: 0.0,
+            amplitude: 1.0,
+            period: 1.0,
+            cycles: 1,
+            wave: Wave::Cosine,
+        };
+        let v = WallMotion::Cyclic(c).speed(0.25);
+        assert!((v - std::f64::consts::TAU).abs() < 1e-12);
     }
 
     #[test]

@@ -11,7 +11,7 @@
 pub mod control;
 
 pub use control::{
-    Pressure, StressControl, WallArea, WallControl, WallDrive, WallMotion, WallStage,
+    Cycles, Pressure, StressControl, WallArea, WallControl, WallDrive, WallMotion, WallStage, Wave,
 };
 
 use crate::Vec3;

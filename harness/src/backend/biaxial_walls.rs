@@ -1,8 +1,10 @@
 //! What the external backends share for a biaxial case: the two moving walls as the scripts
 //! need them, and the series built from the rows the scripts write.
 //!
-//! Strains are measured from the scene's initial walls. Every code writes rows `[t, axial wall coordinate, lateral wall coordinate, F_axial (x, y, z),
-//! F_lateral (x, y, z)]` (coordinates along the walls' axes, F the particles' force on the wall);
+//! Strains are measured from the scene's initial walls. Every code writes rows `[t, axial wall
+//! coordinate, F_axial (x, y, z)]` followed by `[coordinate, F (x, y, z)]` of each
+//! stress-controlled wall (coordinates along the walls' axes, F the particles' force on the
+//! wall);
 //! the series is then made here with the same [`BiaxialBox::row`] the engine uses, so no code
 //! post-processes differently.
 
@@ -13,20 +15,32 @@ use engine::contact::{LawSpec, NormalModel};
 use engine::wall::{WallControl, WallMotion};
 use engine::Vec3;
 
-/// The moving walls of a biaxial scene.
+/// A stress-controlled wall of a biaxial or triaxial scene.
+#[derive(Clone, Debug)]
+pub struct Lateral {
+    /// Its index among the scene's walls, and its axis.
+    pub wall: usize,
+    pub axis: usize,
+    /// Its normal's component along its axis (±1).
+    pub sign: f64,
+    /// p [Pa], M [kg], γ [kg/s].
+    pub pressure: f64,
+    pub mass: f64,
+    pub damping: f64,
+    /// The pairs of walls whose spans make its face area: `(lower wall, upper wall, axis)`.
+    pub spans: Vec<(usize, usize, usize)>,
+}
+
+/// The moving walls of a biaxial scene: one strain-controlled, and one stress-controlled wall
+/// per lateral axis that moves (one under plane strain, two in a triaxial box). The first is
+/// the box's measured lateral wall.
 #[derive(Clone, Debug)]
 pub struct MovingWalls {
     pub geometry: BiaxialBox,
     pub axial_motion: WallMotion,
     /// The axial wall's normal component along its axis (±1).
     pub axial_sign: f64,
-    pub lateral_sign: f64,
-    /// p [Pa], M [kg], γ [kg/s] of the lateral wall.
-    pub pressure: f64,
-    pub mass: f64,
-    pub damping: f64,
-    /// The pairs of walls whose spans make the lateral face area.
-    pub area_pairs: Vec<[usize; 2]>,
+    pub laterals: Vec<Lateral>,
 }
 
 impl MovingWalls {
@@ -37,50 +51,50 @@ impl MovingWalls {
             WallControl::Prescribed(m) => *m,
             _ => return Err("no strain-controlled wall".into()),
         };
-        let (pressure, mass, damping, area_pairs) =
-            match &scene.wall_controls[geometry.lateral_wall] {
-                WallControl::Stress(s) => {
-                    if !matches!(s.pressure, engine::wall::Pressure::Constant(_)) {
-                        return Err("the scripts take a constant pressure only".into());
-                    }
-                    let pairs = match &s.area {
-                        engine::wall::WallArea::Spans { pairs, .. } => pairs.clone(),
-                        _ => return Err("the scripts take a box-face area only".into()),
-                    };
-                    (s.pressure.at(0.0), s.mass, s.damping, pairs)
-                }
-                _ => return Err("no stress-controlled wall".into()),
+        let mut laterals = Vec::new();
+        for (k, c) in scene.wall_controls.iter().enumerate() {
+            let WallControl::Stress(s) = c else { continue };
+            if !matches!(s.pressure, engine::wall::Pressure::Constant(_)) {
+                return Err("the scripts take a constant pressure only".into());
+            }
+            let pairs = match &s.area {
+                engine::wall::WallArea::Spans { pairs, .. } => pairs.clone(),
+                _ => return Err("the scripts take a box-face area only".into()),
             };
-        let stressed = scene
-            .wall_controls
+            let axis = scene.walls[k]
+                .axis()
+                .ok_or("box walls must be axis-aligned")?;
+            laterals.push(Lateral {
+                wall: k,
+                axis,
+                sign: scene.walls[k].normal[axis],
+                pressure: s.pressure.at(0.0),
+                mass: s.mass,
+                damping: s.damping,
+                spans: pairs
+                    .iter()
+                    .map(|[a, b]| (*a, *b, scene.walls[*a].axis().unwrap_or(0)))
+                    .collect(),
+            });
+        }
+        if let Some(k) = laterals
             .iter()
-            .filter(|c| matches!(c, WallControl::Stress(_)))
-            .count();
-        if stressed != 1 {
-            return Err("the scripts take one stress-controlled wall".into());
+            .position(|l| l.wall == geometry.lateral_wall)
+        {
+            laterals.swap(0, k);
+        }
+        let mut axes: Vec<usize> = laterals.iter().map(|l| l.axis).collect();
+        axes.sort_unstable();
+        axes.dedup();
+        if laterals.is_empty() || axes.len() != laterals.len() {
+            return Err("the scripts take one stress-controlled wall per lateral axis".into());
         }
         Ok(MovingWalls {
             axial_sign: scene.walls[geometry.axial_wall].normal[geometry.axial_axis],
-            lateral_sign: scene.walls[geometry.lateral_wall].normal[geometry.lateral_axis],
             geometry,
             axial_motion,
-            pressure,
-            mass,
-            damping,
-            area_pairs,
+            laterals,
         })
-    }
-
-    /// The pairs of walls whose spans make the lateral face area, with the axis of each:
-    /// `(lower wall, upper wall, axis)`.
-    pub fn area_spans(&self, built: &BuiltCase) -> Vec<(usize, usize, usize)> {
-        self.area_pairs
-            .iter()
-            .map(|[a, b]| {
-                let axis = built.scene.walls[*a].axis().unwrap_or(0);
-                (*a, *b, axis)
-            })
-            .collect()
     }
 
     /// The axial wall's coordinate at t: its initial one plus s(t) along its normal.
@@ -89,26 +103,30 @@ impl MovingWalls {
         w.point[self.geometry.axial_axis] + self.axial_sign * self.axial_motion.displacement(t)
     }
 
-    /// The axial wall's velocity along its axis at t.
-    pub fn axial_velocity(&self, t: f64) -> f64 {
-        self.axial_sign * self.axial_motion.speed(t)
-    }
-
-    /// The biaxial series from the scripts' rows.
+    /// The biaxial series from the scripts' rows: `[t, axial coordinate, F_axial (x, y, z)]`
+    /// and, per lateral wall in the order of [`MovingWalls::laterals`], `[coordinate, F (x, y,
+    /// z)]`.
     pub fn series(&self, built: &BuiltCase, rows: &[Vec<f64>]) -> Result<Series, String> {
         let g = &self.geometry;
         let mut walls = built.scene.walls.clone();
         let mut series = Series::new(&biaxial::COLUMNS);
         let spans0 = g.spans(&built.scene.walls);
         let mut forces = vec![Vec3::zeros(); walls.len()];
+        let width = 5 + 4 * self.laterals.len();
         for r in rows {
-            if r.len() < 9 {
-                return Err(format!("a wall row has {} numbers, expected 9", r.len()));
+            if r.len() < width {
+                return Err(format!(
+                    "a wall row has {} numbers, expected {width}",
+                    r.len()
+                ));
             }
             walls[g.axial_wall].point[g.axial_axis] = r[1];
-            walls[g.lateral_wall].point[g.lateral_axis] = r[2];
-            forces[g.axial_wall] = Vec3::new(r[3], r[4], r[5]);
-            forces[g.lateral_wall] = Vec3::new(r[6], r[7], r[8]);
+            forces[g.axial_wall] = Vec3::new(r[2], r[3], r[4]);
+            for (j, l) in self.laterals.iter().enumerate() {
+                let o = 5 + 4 * j;
+                walls[l.wall].point[l.axis] = r[o];
+                forces[l.wall] = Vec3::new(r[o + 1], r[o + 2], r[o + 3]);
+            }
             series.rows.push(g.row(r[0], &walls, &forces, &spans0));
         }
         if series.rows.is_empty() {

@@ -347,7 +347,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             .chain(&["contacts"])
             .map(|s| s.to_string())
             .collect(),
-        CaseKind::Biaxial => biaxial::COLUMNS
+        CaseKind::Biaxial | CaseKind::Cyclic => biaxial::COLUMNS
             .iter()
             .chain(&biaxial::ENGINE_COLUMNS)
             .map(|s| s.to_string())
@@ -392,7 +392,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
         momentum: Vec3::zeros(),
         last_external: Vec3::zeros(),
         biaxial: match kind {
-            CaseKind::Biaxial => Some(BiaxialRecorder::new(
+            CaseKind::Biaxial | CaseKind::Cyclic => Some(BiaxialRecorder::new(
                 BiaxialBox::of(scene)?,
                 &case.file.output.snapshots,
                 &dir,

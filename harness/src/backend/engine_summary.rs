@@ -104,6 +104,9 @@ pub fn summarize(
             let geometry = BiaxialBox::of(scene)?;
             measured = biaxial::measure(series, &geometry)?;
         }
+        CaseKind::Cyclic => {
+            measured = crate::measure::cyclic::measure(series, scene)?;
+        }
         CaseKind::Staged => {
             measured = staged::measure(series, scene, &built.stages)?;
         }

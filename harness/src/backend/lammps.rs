@@ -232,7 +232,7 @@ impl ExternalCode for Lammps {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Deck),
-            CaseKind::Biaxial => Err(
+            CaseKind::Biaxial | CaseKind::Cyclic => Err(
                 "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
                  or shear)",
             ),

@@ -356,7 +356,7 @@ impl ExternalCode for Liggghts {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Deck),
             CaseKind::Agglomeration => Ok(&Deck),
-            CaseKind::Biaxial => Ok(&liggghts_biaxial::Deck),
+            CaseKind::Biaxial | CaseKind::Cyclic => Ok(&liggghts_biaxial::Deck),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),
             CaseKind::Staged => Err(STAGED_NOT_IN_LIGGGHTS),

@@ -30,6 +30,7 @@ pub mod lammps_family;
 pub mod liggghts;
 pub mod liggghts_biaxial;
 pub mod liggghts_hysteresis;
+pub mod motion_expr;
 pub mod parallel;
 pub mod thermo;
 pub mod yade;

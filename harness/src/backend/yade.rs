@@ -455,7 +455,7 @@ impl ExternalCode for Yade {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Script),
             CaseKind::Agglomeration => Ok(&Script),
-            CaseKind::Biaxial => Ok(&super::yade_biaxial::Script),
+            CaseKind::Biaxial | CaseKind::Cyclic => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
             CaseKind::Motion => Ok(&Script),
             CaseKind::Staged => Ok(&super::yade_staged::Script),

@@ -4,15 +4,16 @@
 //!   frictionless wall gets `frictionAngle = 0`, and YADE combines the angles of two materials
 //!   by their minimum;
 //! - the strain-controlled wall is kinematic (`dynamic = False`); a `PyRunner` before
-//!   `NewtonIntegrator` sets its velocity to ṡ(t + Δt/2) every step, which NewtonIntegrator
-//!   integrates into its position, the midpoint rule of the engine's prescribed s(t);
-//! - the stress-controlled wall is dynamic with mass M and all degrees of freedom but its own
-//!   axis blocked; the same runner adds the load p·A − γ·ṡ along its normal, A from the current
-//!   positions of the opposite walls: the engine's wall equation of motion, integrated by
-//!   YADE's leapfrog;
-//! - the runner records `[t, axial coordinate, lateral coordinate, F_axial, F_lateral]` every
-//!   `every` steps before it adds the load, so F is the particles' force only; the run takes one
-//!   step more than the case so that the runner sees the state at the last step.
+//!   `NewtonIntegrator` sets its velocity to ṡ(t + Δt/2) every step (the profile written by
+//!   [`super::motion_expr`], cycles included), which NewtonIntegrator integrates into its
+//!   position, the midpoint rule of the engine's prescribed s(t);
+//! - each stress-controlled wall (one under plane strain, two in a triaxial box) is dynamic with
+//!   mass M and all degrees of freedom but its own axis blocked; the same runner adds the load
+//!   p·A − γ·ṡ along its normal, A from the current positions of the opposite walls: the
+//!   engine's wall equation of motion, integrated by YADE's leapfrog;
+//! - the runner records the rows of [`MovingWalls::series`] every `every` steps before it adds
+//!   the loads, so F is the particles' force only; the run takes one step more than the case
+//!   so that the runner sees the state at the last step.
 
 use super::biaxial_walls::absolute_linear;
 use super::biaxial_walls::MovingWalls;
@@ -102,57 +103,74 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
         );
     }
     let g = &walls.geometry;
-    let (ax, lx) = (g.axial_axis, g.lateral_axis);
-    let blocked: String = ["x", "y", "z"]
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| *k != lx)
-        .map(|(_, a)| *a)
-        .collect::<String>()
-        + "XYZ";
-    let motion = match walls.axial_motion {
-        engine::wall::WallMotion::Cosine {
-            displacement,
-            duration,
-        } => format!(
-            "def axial_speed(t):\n    if t < 0.0 or t > {duration:?}:\n        return 0.0\n    \
-             w = math.pi / {duration:?}\n    return {:?} * 0.5 * {displacement:?} * w * math.sin(w * t)\n",
-            walls.axial_sign
-        ),
-        engine::wall::WallMotion::Ramp { velocity, duration } => format!(
-            "def axial_speed(t):\n    return {:?} * {velocity:?} if 0.0 <= t < {duration:?} else 0.0\n",
-            walls.axial_sign
-        ),
-    };
-    py.push_str(&motion);
-    let area: Vec<String> = walls
-        .area_spans(built)
-        .into_iter()
-        .map(|(a, b, axis)| {
-            format!(
-                "(O.bodies[wall_ids[{b}]].state.pos[{axis}] - O.bodies[wall_ids[{a}]].state.pos[{axis}])"
-            )
-        })
-        .collect();
+    let ax = g.axial_axis;
+    let _ = writeln!(
+        py,
+        "{}\ndef axial_speed(t):\n    return {:?} * {}",
+        super::motion_expr::PYTHON_IMPORT,
+        walls.axial_sign,
+        super::motion_expr::speed(&walls.axial_motion, "t")
+    );
+    let _ = writeln!(
+        py,
+        "axial = O.bodies[wall_ids[{}]]\nlaterals = []",
+        g.axial_wall
+    );
+    let mut record = format!("[t, axial.state.pos[{ax}], fa[0], fa[1], fa[2]]");
+    let mut loads = String::new();
+    for (j, l) in walls.laterals.iter().enumerate() {
+        let blocked: String = ["x", "y", "z"]
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != l.axis)
+            .map(|(_, a)| *a)
+            .collect::<String>()
+            + "XYZ";
+        let area: Vec<String> = l
+            .spans
+            .iter()
+            .map(|(a, b, axis)| {
+                format!(
+                    "(O.bodies[wall_ids[{b}]].state.pos[{axis}] - O.bodies[wall_ids[{a}]].state.pos[{axis}])"
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            py,
+            "w = O.bodies[wall_ids[{}]]\nw.dynamic = True\nw.state.blockedDOFs = '{blocked}'\n\
+             w.state.mass = {:?}\nlaterals.append(w)",
+            l.wall, l.mass
+        );
+        let _ = write!(
+            record,
+            " + [laterals[{j}].state.pos[{}]] + list(O.forces.f(laterals[{j}].id))",
+            l.axis
+        );
+        let _ = write!(
+            loads,
+            "    w = laterals[{j}]\n    \
+             area = {area}\n    \
+             speed = {sign:?} * w.state.vel[{axis}]\n    \
+             load = Vector3(0, 0, 0); load[{axis}] = {sign:?} * ({pressure:?} * area - {damping:?} * speed)\n    \
+             O.forces.addF(w.id, load)\n",
+            area = if area.is_empty() { "1.0".to_string() } else { area.join(" * ") },
+            sign = l.sign,
+            axis = l.axis,
+            pressure = l.pressure,
+            damping = l.damping,
+        );
+    }
     let _ = write!(
         py,
-        "axial = O.bodies[wall_ids[{aw}]]\n\
-         lateral = O.bodies[wall_ids[{lw}]]\n\
-         lateral.dynamic = True\n\
-         lateral.state.blockedDOFs = '{blocked}'\n\
-         lateral.state.mass = {mass:?}\n\
-         rows = []\n\
+        "rows = []\n\
          def drive():\n    \
              t = O.iter * O.dt\n    \
              if O.iter % {every} == 0:\n        \
-                 fa = O.forces.f(axial.id); fl = O.forces.f(lateral.id)\n        \
-                 rows.append([t, axial.state.pos[{ax}], lateral.state.pos[{lx}], fa[0], fa[1], fa[2], fl[0], fl[1], fl[2]])\n    \
+                 fa = O.forces.f(axial.id)\n        \
+                 rows.append({record})\n    \
              v = Vector3(0, 0, 0); v[{ax}] = axial_speed(t + 0.5 * O.dt)\n    \
-             axial.state.vel = v\n    \
-             area = {area}\n    \
-             speed = {sign:?} * lateral.state.vel[{lx}]\n    \
-             load = Vector3(0, 0, 0); load[{lx}] = {sign:?} * ({pressure:?} * area - {damping:?} * speed)\n    \
-             O.forces.addF(lateral.id, load)\n\
+             axial.state.vel = v\n\
+         {loads}\
          O.engines = [\n    ForceResetter(),\n    \
              InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], verletDist={skin:?}),\n    \
              InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()]),\n    \
@@ -164,13 +182,6 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
          seconds = time.time() - start\n\
          with open('rows.json', 'w') as out:\n    json.dump({{'kind': 'biaxial', 'rows': rows, 'loop_seconds': seconds}}, out)\n\
          print('RESULT done', seconds)\n",
-        aw = g.axial_wall,
-        lw = g.lateral_wall,
-        mass = walls.mass,
-        area = if area.is_empty() { "1.0".to_string() } else { area.join(" * ") },
-        sign = walls.lateral_sign,
-        pressure = walls.pressure,
-        damping = walls.damping,
         skin = scene
             .skin
             .unwrap_or(0.4 * s.radius.iter().copied().fold(0.0, f64::max)),

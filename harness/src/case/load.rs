@@ -14,8 +14,8 @@ pub struct Case {
 
 impl Case {
     /// Steps between the rows of the case's series: `[output] every`, else every step for a
-    /// two-body case, 1/400 of the run for bulk, biaxial and staged cases, 1/4000 for a motion
-    /// case.
+    /// two-body case, 1/400 of the run for bulk, biaxial and staged cases, 1/1600 for a cyclic
+    /// one, 1/4000 for a motion case.
     pub fn series_every(&self, steps: u64) -> u64 {
         use super::schema::CaseKind;
         self.file
@@ -23,6 +23,7 @@ impl Case {
             .every
             .unwrap_or(match self.file.case.kind {
                 CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => (steps / 400).max(1),
+                CaseKind::Cyclic => (steps / 1600).max(1),
                 CaseKind::Motion => (steps / 4000).max(1),
                 _ => 1,
             })

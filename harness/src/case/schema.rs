@@ -116,6 +116,10 @@ pub enum CaseKind {
     /// A box of particles between walls: one strain-controlled, one stress-controlled; measures
     /// the macroscopic stress–strain response.
     Biaxial,
+    /// The box of a biaxial case with its axial wall cycled (`profile = "cyclic"`) and its
+    /// lateral walls stress-controlled: a cyclic triaxial test; measures each cycle's moduli,
+    /// Poisson ratio, loop area and accumulated strain.
+    Cyclic,
     /// A box of particles taken through `[[stage]]`s (pressure, sintering, relaxation,
     /// compression, tension, healing); measures each stage's end state and response.
     Staged,
@@ -135,6 +139,7 @@ impl CaseKind {
             CaseKind::Loop => "loop",
             CaseKind::Motion => "motion",
             CaseKind::Biaxial => "biaxial",
+            CaseKind::Cyclic => "cyclic",
             CaseKind::Staged => "staged",
             CaseKind::Cooling => "cooling",
             CaseKind::Agglomeration => "agglomeration",
@@ -407,12 +412,21 @@ pub enum WallControlSpec {
     /// A prescribed displacement along the normal: `strain` (of the distance to the opposite
     /// wall) or `displacement` [m], reached after `duration` [s] (the run's duration when
     /// absent) along the `profile`.
+    ///
+    /// `profile = "cyclic"`: `strain` (or `displacement`) is the mean of the cycles; the wall
+    /// goes by a cosine ramp over `duration` to the mean less the `amplitude` (of the same
+    /// unit), then swings `cycles` times between mean − amplitude and mean + amplitude, each
+    /// cycle `period` [s] long, along the `wave` (cosine or triangle).
     Strain {
         #[serde(default)]
         profile: StrainProfile,
         strain: Option<f64>,
         displacement: Option<f64>,
         duration: Option<f64>,
+        amplitude: Option<f64>,
+        period: Option<f64>,
+        cycles: Option<u32>,
+        wave: Option<WaveSpec>,
     },
     /// A wall of `mass` [kg] and `damping` [kg/s] pushed with `pressure` [Pa] over the current
     /// area of its box face; with `pressure_end` the pressure goes linearly to it over `ramp` [s].
@@ -459,6 +473,17 @@ pub enum StrainProfile {
     Cosine,
     /// Constant speed.
     Ramp,
+    /// Cycles about a mean (cyclic loading).
+    Cyclic,
+}
+
+/// The wave of a cyclic strain profile.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WaveSpec {
+    #[default]
+    Cosine,
+    Triangle,
 }
 
 /// `[packing]`

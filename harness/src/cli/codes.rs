@@ -7,12 +7,13 @@ use harness::case::{self, build, CaseKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const KINDS: [CaseKind; 8] = [
+const KINDS: [CaseKind; 9] = [
     CaseKind::Collision,
     CaseKind::Bulk,
     CaseKind::Loop,
     CaseKind::Motion,
     CaseKind::Biaxial,
+    CaseKind::Cyclic,
     CaseKind::Staged,
     CaseKind::Cooling,
     CaseKind::Agglomeration,

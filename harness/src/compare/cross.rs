@@ -16,6 +16,10 @@
 //!   ε_v(ε_a) on the engine's axial strains (`deviatoric_curve_*`, `volumetric_curve_*`): many-body
 //!   trajectories diverge between codes, so the macroscopic response is what can agree.
 //!
+//! - Cyclic cases: only the quantities and curves with a tolerance in `[compare]` (set from the
+//!   sample's own chaos), the curves σ_d(t) and ε_v(t) against time (ε_a goes back and forth),
+//!   `deviatoric_curve_*` and `volumetric_curve_*`.
+//!
 //! - Cooling cases: only the quantities and curves with a tolerance in `[compare]` (set from the
 //!   gas's own chaos), and the temperature curves as relative differences point by point,
 //!   |T_code/T_engine − 1| (`temperature_curve_*`, `rotational_curve_*`): the temperature falls
@@ -226,6 +230,7 @@ pub fn checks(
     let mut out = Vec::new();
     let biaxial = case.file.case.kind == crate::case::CaseKind::Biaxial;
     let staged = case.file.case.kind == crate::case::CaseKind::Staged;
+    let cyclic = case.file.case.kind == crate::case::CaseKind::Cyclic;
     let cooling = case.file.case.kind.is_gas();
     let agglomeration = case.file.case.kind == crate::case::CaseKind::Agglomeration;
     for (q, e) in engine {
@@ -234,7 +239,7 @@ pub fn checks(
         }
         // A staged case compares what its [compare] tables give a tolerance for (set from the
         // sample's measured divergence): its chaotic bulk has no default.
-        if (staged || cooling) && !has_tolerance(case, code, q) {
+        if (staged || cyclic || cooling) && !has_tolerance(case, code, q) {
             continue;
         }
         let Some(m) = other(q) else { continue };
@@ -300,19 +305,21 @@ pub fn checks(
             ("axial_strain", ["deviatoric_stress", "volumetric_strain"])
         } else if staged {
             ("t", ["axial_stress", "solid_fraction"])
+        } else if cyclic {
+            ("t", ["deviatoric_stress", "volumetric_strain"])
         } else {
             ("t", ["normal_force", "overlap"])
         };
         for column in columns {
             if let Some((max, rms)) = curve_difference_on(e, o, x, column) {
-                let short = if biaxial || staged {
+                let short = if biaxial || staged || cyclic {
                     column.split('_').next().unwrap_or(column)
                 } else {
                     column.split('_').next_back().unwrap_or(column)
                 };
                 for (name, value) in [("max", max), ("rms", rms)] {
                     let q = format!("{short}_curve_{name}");
-                    if staged && !has_tolerance(case, code, &q) {
+                    if (staged || cyclic) && !has_tolerance(case, code, &q) {
                         continue;
                     }
                     let tol = tolerance(case, code, &q);

@@ -25,6 +25,7 @@ pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
         (CaseKind::Loop, _, _) => 1e-12,
         (CaseKind::Motion, _, _) => 5e-3,
         (CaseKind::Biaxial, _, _) => 1e-2,
+        (CaseKind::Cyclic, _, _) => 1e-2,
         (CaseKind::Staged, _, _) => 1e-2,
         // Haff's law from the Enskog rate holds to 1–2 % in a dilute gas of short contacts
         // (applications.md §1.3); a gas of 1000 spheres adds its own noise.

@@ -6,5 +6,6 @@ pub mod bulk;
 pub mod clusters;
 pub mod collision;
 pub mod cooling;
+pub mod cyclic;
 pub mod motion;
 pub mod staged;

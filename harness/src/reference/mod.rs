@@ -76,7 +76,7 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
         CaseKind::Motion => motion::references(&case.file),
         CaseKind::Cooling => haff::references(&case.file),
         CaseKind::Agglomeration => sticking::references(&case.file),
-        CaseKind::Biaxial => Ok(vec![
+        CaseKind::Biaxial | CaseKind::Cyclic => Ok(vec![
             reference(
                 "lateral_pressure",
                 "the stress-controlled wall's mean force balance: ⟨σ_l⟩ = p, as |⟨σ_l⟩/p − 1|",

@@ -22,6 +22,22 @@ pub fn code_colour(code: &str) -> RGBColor {
         "engine elastic" | "engine lateral" | "engine kc" => RGBColor(255, 127, 14),
         "engine k1" => RGBColor(148, 103, 189),
         super::cooling::HAFF => RGBColor(127, 127, 127),
+        // A cyclic case's cycles, in order along a sequential ramp (orange to purple), so that
+        // a reader sees the loops drift cycle by cycle.
+        other if other.starts_with("engine cycle ") => {
+            const RAMP: [RGBColor; 8] = [
+                RGBColor(253, 174, 97),
+                RGBColor(244, 109, 67),
+                RGBColor(215, 48, 39),
+                RGBColor(165, 0, 38),
+                RGBColor(118, 42, 131),
+                RGBColor(84, 39, 136),
+                RGBColor(45, 0, 75),
+                RGBColor(20, 20, 20),
+            ];
+            let k: usize = other["engine cycle ".len()..].parse().unwrap_or(1);
+            RAMP[(k.max(1) - 1) % RAMP.len()]
+        }
         // Further curves of one code (a staged case's stages): a fixed colour per name.
         other => {
             const PALETTE: [RGBColor; 6] = [

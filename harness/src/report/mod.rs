@@ -16,6 +16,7 @@
 pub mod clusters;
 pub mod colour;
 pub mod cooling;
+pub mod cyclic;
 pub mod html;
 pub mod input;
 pub mod junit;

@@ -293,6 +293,7 @@ pub fn case_figures(
             out.figures
                 .extend(super::packing::snapshots(case, plots_dir)?);
         }
+        "cyclic" => super::cyclic::plots(case, &series, &mut plots),
         "biaxial" => {
             let on = |y: &'static str| move |s: &Series| columns(s, "axial_strain", y);
             plots.push((

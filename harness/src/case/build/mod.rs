@@ -47,6 +47,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         CaseKind::Bulk => &["momentum_balance", "energy_drift_per_step", "heap_growth"],
         CaseKind::Loop => &["loop_force_error"],
         CaseKind::Biaxial => &["wall_stress_balance", "lateral_pressure"],
+        CaseKind::Cyclic => &["wall_stress_balance", "lateral_pressure"],
         CaseKind::Staged => &["pressure_held", "wall_stress_balance"],
         CaseKind::Cooling => &["cooling_time", "momentum_balance", "leaves_haff"],
         CaseKind::Agglomeration => &["momentum_balance"],
@@ -339,8 +340,9 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     let staged = stages::build(case, &walls, dimension)?;
     check_kind(case, &particles, &walls)?;
     particles::check_initial_overlaps(case, &particles, &walls, &origins, domain.as_ref())?;
-    if f.case.kind == CaseKind::Biaxial {
+    if matches!(f.case.kind, CaseKind::Biaxial | CaseKind::Cyclic) {
         walls::check_biaxial_box(case, &walls, &wall_controls, dimension)?;
+        walls::check_cyclic(case, &wall_controls)?;
     }
 
     let mut steps = (f.time.duration / f.time.dt).round() as u64;
@@ -521,7 +523,7 @@ fn check_kind(
         CaseKind::Collision => bodies == (2, 0) || bodies == (1, 1),
         CaseKind::Loop => bodies == (2, 0),
         CaseKind::Motion => bodies == (1, 1),
-        CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged => true,
+        CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Cyclic | CaseKind::Staged => true,
         CaseKind::Cooling | CaseKind::Agglomeration => bodies.1 == 0,
     };
     if !bodies_ok {

@@ -4,7 +4,7 @@
 use super::{finite3, non_negative, positive, Materials};
 use crate::case::load::{Case, CaseError};
 use crate::case::packing::Packing;
-use crate::case::schema::{StrainProfile, WallControlSpec};
+use crate::case::schema::{StrainProfile, WallControlSpec, WaveSpec};
 use engine::dimension::Dimension;
 use engine::material::Elastic;
 use engine::wall::{PlaneWall, Pressure, StressControl, WallArea, WallControl, WallMotion};
@@ -145,7 +145,18 @@ pub(super) fn control(
             strain,
             displacement,
             duration,
+            amplitude,
+            period,
+            cycles,
+            wave,
         } => {
+            if *profile == StrainProfile::Cyclic && duration.is_none() {
+                return Err(CaseError::new(
+                    path,
+                    format!("{field}.duration"),
+                    "`profile = \"cyclic\"` needs `duration`, the time of the ramp to the cycles' low point in s",
+                ));
+            }
             let duration = duration.unwrap_or(default_duration);
             positive(
                 case,
@@ -153,6 +164,23 @@ pub(super) fn control(
                 duration,
                 "duration in s",
             )?;
+            let cyclic = [
+                amplitude.is_some(),
+                period.is_some(),
+                cycles.is_some(),
+                wave.is_some(),
+            ];
+            if *profile != StrainProfile::Cyclic {
+                if let Some(k) = cyclic.iter().position(|&given| given) {
+                    let name = ["amplitude", "period", "cycles", "wave"][k];
+                    return Err(CaseError::new(
+                        path,
+                        format!("{field}.{name}"),
+                        format!("`{name}` belongs to `profile = \"cyclic\"` only"),
+                    ));
+                }
+            }
+            let mut span = None;
             let displacement = match (strain, displacement) {
                 (Some(e), None) => {
                     let Some(o) = opposite_wall(walls, k) else {
@@ -174,8 +202,9 @@ pub(super) fn control(
                             ),
                         ));
                     }
-                    let span = (walls[o].point - walls[k].point).dot(&walls[k].normal);
-                    e * span
+                    let d = (walls[o].point - walls[k].point).dot(&walls[k].normal);
+                    span = Some(d);
+                    e * d
                 }
                 (None, Some(d)) => *d,
                 _ => {
@@ -202,6 +231,17 @@ pub(super) fn control(
                     velocity: displacement / duration,
                     duration,
                 },
+                StrainProfile::Cyclic => cycles_of(
+                    case,
+                    &field,
+                    displacement,
+                    span,
+                    duration,
+                    amplitude,
+                    period,
+                    cycles,
+                    wave,
+                )?,
             })
         }
         WallControlSpec::Stress {
@@ -305,4 +345,95 @@ pub(super) fn check_biaxial_box(
         ));
     }
     Ok(())
+}
+
+/// A cyclic case's axial wall is cycled, and only a cyclic case's.
+pub(super) fn check_cyclic(case: &Case, controls: &[WallControl]) -> Result<(), CaseError> {
+    let cyclic = case.file.case.kind == crate::case::CaseKind::Cyclic;
+    for (k, c) in controls.iter().enumerate() {
+        if let WallControl::Prescribed(m) = c {
+            let cycled = matches!(m, WallMotion::Cyclic(_));
+            if cycled != cyclic {
+                let what = if cyclic {
+                    "expected `profile = \"cyclic\"` on the strain-controlled wall of a cyclic case"
+                } else {
+                    "`profile = \"cyclic\"` needs `kind = \"cyclic\"` (a biaxial case measures one monotonic loading)"
+                };
+                return Err(CaseError::new(
+                    &case.path,
+                    format!("wall[{k}].control.profile"),
+                    what,
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The cyclic motion of a strain-controlled wall: the mean `displacement` [m] (a strain times
+/// `span` when the case gave a strain, so the amplitude is of the same unit), the ramp's
+/// `duration`, and the cycles' amplitude, period, count and wave.
+#[allow(clippy::too_many_arguments)]
+fn cycles_of(
+    case: &Case,
+    field: &str,
+    mean: f64,
+    span: Option<f64>,
+    ramp: f64,
+    amplitude: &Option<f64>,
+    period: &Option<f64>,
+    cycles: &Option<u32>,
+    wave: &Option<WaveSpec>,
+) -> Result<WallMotion, CaseError> {
+    let need = |name: &str, what: &str| {
+        CaseError::new(
+            &case.path,
+            format!("{field}.{name}"),
+            format!("`profile = \"cyclic\"` needs `{name}`, {what}"),
+        )
+    };
+    let amplitude = amplitude.ok_or_else(|| need("amplitude", "the half swing about the mean"))?;
+    let period = period.ok_or_else(|| need("period", "the length of one cycle in s"))?;
+    let cycles = cycles.ok_or_else(|| need("cycles", "the number of cycles (1 or more)"))?;
+    positive(
+        case,
+        &format!("{field}.amplitude"),
+        amplitude,
+        "amplitude (strain or m)",
+    )?;
+    positive(case, &format!("{field}.period"), period, "period in s")?;
+    if cycles == 0 {
+        return Err(CaseError::new(
+            &case.path,
+            format!("{field}.cycles"),
+            "expected 1 or more cycles, got 0",
+        ));
+    }
+    let scale = span.unwrap_or(1.0);
+    let amplitude = amplitude * scale;
+    if let Some(d) = span {
+        // The wall's farthest point must stay short of the opposite wall.
+        if (mean.abs() + amplitude) / d >= 1.0 {
+            return Err(CaseError::new(
+                &case.path,
+                format!("{field}.amplitude"),
+                format!(
+                    "expected |strain| + amplitude below 1 (the wall would reach the opposite \
+                     one), got {}",
+                    (mean.abs() + amplitude) / d
+                ),
+            ));
+        }
+    }
+    Ok(WallMotion::Cyclic(engine::wall::Cycles {
+        low: mean - amplitude,
+        ramp,
+        amplitude,
+        period,
+        cycles,
+        wave: match wave.unwrap_or_default() {
+            WaveSpec::Cosine => engine::wall::Wave::Cosine,
+            WaveSpec::Triangle => engine::wall::Wave::Triangle,
+        },
+    }))
 }

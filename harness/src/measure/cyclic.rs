@@ -1,0 +1,266 @@
+//! The response of a cyclic triaxial test, cycle by cycle.
+//!
+//! The box and its columns are those of a biaxial case ([`BiaxialBox`]): strains compression
+//! positive, σ_d = σ_a − σ_l the deviator (twice the Mohr radius q of the biaxial columns). The
+//! axial wall follows [`engine::wall::WallMotion::Cyclic`]: a ramp to the low point, then N
+//! cycles of period T, each a loading branch (its first half, ε_a rising) and an unloading one.
+//! Times are the profile's own, so every code's rows are cut at the same instants; each
+//! branch's end points are the rows nearest to them.
+//!
+//! Per cycle k = 1..N (keys `cycle_k.*`):
+//! - `unloading_modulus`, `reloading_modulus` [Pa]: secant slopes Δσ_d/Δε_a of the branches;
+//! - `unloading_tangent`, `reloading_tangent` [Pa]: the least-squares slope of σ_d(ε_a) over
+//!   the first eighth of the period of each branch (from its reversal);
+//! - `poisson_ratio`: −Δε_l/Δε_a over the unloading branch (the lateral stress is held, so
+//!   this is the drained ratio of the axial and the first stress-controlled lateral axis);
+//! - `loop_area` [Pa = J/m³]: ∮ σ_d dε_a over the cycle (trapezoids), the energy per volume the
+//!   axial load dissipates in the cycle when it closes;
+//! - `accumulated_volumetric_strain`: ε_v at the cycle's end less ε_v where the cycles began
+//!   (compaction positive): the ratcheting of a strain-controlled test, whose axial strain
+//!   closes by construction;
+//! - `coordination`, where the code writes it (the engine): at the cycle's end.
+//!
+//! And the first and last cycles' values without the cycle number (`unloading_modulus_first`,
+//! `unloading_modulus_last`, ...), which the cases compare across codes, and
+//! `lateral_pressure` and `wall_stress_balance` as for a biaxial case, over the cycles.
+
+use super::biaxial::{contact_stress_column, slope, BiaxialBox};
+use crate::series::Series;
+use engine::simulation::Scene;
+use engine::wall::{Cycles, WallControl, WallMotion};
+use std::collections::BTreeMap;
+
+/// The per-cycle quantities, in the order of the report's table.
+pub const PER_CYCLE: [&str; 8] = [
+    "unloading_modulus",
+    "reloading_modulus",
+    "unloading_tangent",
+    "reloading_tangent",
+    "poisson_ratio",
+    "loop_area",
+    "accumulated_volumetric_strain",
+    "coordination",
+];
+
+/// The cycles of a cyclic scene's axial wall.
+pub fn cycles(scene: &Scene, geometry: &BiaxialBox) -> Result<Cycles, String> {
+    match &scene.wall_controls[geometry.axial_wall] {
+        WallControl::Prescribed(WallMotion::Cyclic(c)) => Ok(*c),
+        _ => Err("the axial wall of a cyclic case is not cycled".into()),
+    }
+}
+
+/// The measurements of a cyclic series (see the module docs).
+pub fn measure(series: &Series, scene: &Scene) -> Result<BTreeMap<String, f64>, String> {
+    let geometry = BiaxialBox::of(scene)?;
+    let c = cycles(scene, &geometry)?;
+    let per = per_cycle(series, &c)?;
+    let mut out = BTreeMap::new();
+    for (k, row) in per.iter().enumerate() {
+        for (name, v) in row {
+            out.insert(format!("cycle_{}.{name}", k + 1), *v);
+        }
+    }
+    if let (Some(first), Some(last)) = (per.first(), per.last()) {
+        for (name, v) in first {
+            out.insert(format!("{name}_first"), *v);
+        }
+        for (name, v) in last {
+            out.insert(format!("{name}_last"), *v);
+        }
+    }
+    balance(series, &geometry, &c, &mut out)?;
+    Ok(out)
+}
+
+/// Each complete cycle's quantities; a cycle the rows do not reach is left out.
+pub fn per_cycle(series: &Series, c: &Cycles) -> Result<Vec<BTreeMap<String, f64>>, String> {
+    let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
+    let (t, ea, el, ev) = (
+        col("t")?,
+        col("axial_strain")?,
+        col("lateral_strain")?,
+        col("volumetric_strain")?,
+    );
+    let (sa, sl) = (col("axial_stress")?, col("lateral_stress")?);
+    let sd: Vec<f64> = sa.iter().zip(&sl).map(|(a, l)| a - l).collect();
+    let coordination = series.column("coordination");
+    let dt_row = t.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    if !(dt_row > 0.0) || dt_row > c.period / 16.0 {
+        return Err(format!(
+            "the rows are {dt_row:e} s apart; a cycle of {:e} s needs 16 or more (set [output] every)",
+            c.period
+        ));
+    }
+    let nearest = |time: f64| -> Option<usize> {
+        let k = t.partition_point(|&x| x < time);
+        let best = [k.saturating_sub(1), k.min(t.len() - 1)]
+            .into_iter()
+            .min_by(|&a, &b| (t[a] - time).abs().total_cmp(&(t[b] - time).abs()))?;
+        ((t[best] - time).abs() <= 0.5 * dt_row + 1e-12 * c.period).then_some(best)
+    };
+    let Some(start) = nearest(c.ramp) else {
+        return Err("the rows do not reach the first cycle".into());
+    };
+    let mut out = Vec::new();
+    for n in 0..c.cycles {
+        let t0 = c.ramp + f64::from(n) * c.period;
+        let (Some(k0), Some(km), Some(k1)) = (
+            nearest(t0),
+            nearest(t0 + 0.5 * c.period),
+            nearest(t0 + c.period),
+        ) else {
+            break;
+        };
+        let secant = |a: usize, b: usize| (sd[b] - sd[a]) / (ea[b] - ea[a]);
+        let tangent = |from: usize, to_time: f64| {
+            let idx: Vec<usize> = (from..t.len())
+                .take_while(|&k| t[k] <= to_time + 1e-12 * c.period)
+                .collect();
+            let x: Vec<f64> = idx.iter().map(|&k| ea[k]).collect();
+            let y: Vec<f64> = idx.iter().map(|&k| sd[k]).collect();
+            slope(&x, &y)
+        };
+        let mut m = BTreeMap::new();
+        m.insert("unloading_modulus".to_string(), secant(k1, km));
+        m.insert("reloading_modulus".to_string(), secant(k0, km));
+        if let Some(s) = tangent(km, t[km] + c.period / 8.0) {
+            m.insert("unloading_tangent".to_string(), s);
+        }
+        if let Some(s) = tangent(k0, t[k0] + c.period / 8.0) {
+            m.insert("reloading_tangent".to_string(), s);
+        }
+        m.insert(
+            "poisson_ratio".to_string(),
+            -(el[k1] - el[km]) / (ea[k1] - ea[km]),
+        );
+        let area: f64 = (k0..k1)
+            .map(|k| 0.5 * (sd[k] + sd[k + 1]) * (ea[k + 1] - ea[k]))
+            .sum();
+        m.insert("loop_area".to_string(), area);
+        m.insert(
+            "accumulated_volumetric_strain".to_string(),
+            ev[k1] - ev[start],
+        );
+        if let Some(z) = &coordination {
+            m.insert("coordination".to_string(), z[k1]);
+        }
+        out.push(m);
+    }
+    if out.is_empty() {
+        return Err("the rows hold no complete cycle".into());
+    }
+    Ok(out)
+}
+
+/// `lateral_pressure` and `wall_stress_balance` over the rows of the cycles.
+fn balance(
+    series: &Series,
+    g: &BiaxialBox,
+    c: &Cycles,
+    out: &mut BTreeMap<String, f64>,
+) -> Result<(), String> {
+    let p = g.pressure;
+    if !(p > 0.0) {
+        return Ok(());
+    }
+    let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
+    let (t, sa, sl) = (col("t")?, col("axial_stress")?, col("lateral_stress")?);
+    let rows: Vec<usize> = (0..t.len())
+        .filter(|&k| t[k] >= c.ramp && t[k] <= c.end())
+        .collect();
+    let n = rows.len().max(1) as f64;
+    let mean_l = rows.iter().map(|&k| sl[k]).sum::<f64>() / n;
+    out.insert("lateral_pressure".into(), (mean_l / p - 1.0).abs());
+    let contact = |axis: usize| series.column(contact_stress_column(axis));
+    if let (Some(ca), Some(cl)) = (contact(g.axial_axis), contact(g.lateral_axis)) {
+        let gap =
+            |c: &[f64], w: &[f64]| (rows.iter().map(|&k| c[k] - w[k]).sum::<f64>() / n / p).abs();
+        out.insert(
+            "wall_stress_balance".into(),
+            gap(&ca, &sa).max(gap(&cl, &sl)),
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use engine::wall::Wave;
+
+    /// A synthetic linear-hysteretic response with known branches: loading at E_l, unloading
+    /// at E_u, the stress continuous across reversals; ε_l = −ν·ε_a; ε_v growing
+    /// by a fixed amount per cycle. The measured moduli, ratio, loop area and accumulation are
+    /// the closed forms.
+    #[test]
+    fn cycles_of_a_synthetic_loop() {
+        let c = Cycles {
+            low: 1e-3,
+            ramp: 0.01,
+            amplitude: 5e-4,
+            period: 0.02,
+            cycles: 3,
+            wave: Wave::Triangle,
+        };
+        let m = WallMotion::Cyclic(c);
+        let (e_l, e_u, nu, dv) = (2.0e7, 5.0e7, 0.25, 1e-5);
+        let h = 2.0 * c.amplitude;
+        let mut rows = Vec::new();
+        let mut s0 = e_l * c.low;
+        let mut cycle = 0.0;
+        for k in 0..=2000 {
+            let t = k as f64 * 5e-5;
+            let ea = m.displacement(t);
+            let (mut sd, mut el, mut ev) = (e_l * ea, 0.0, 0.0);
+            if t >= c.ramp {
+                let u = ((t - c.ramp) / c.period).min(f64::from(c.cycles));
+                let n = u.floor().min(f64::from(c.cycles) - 1.0);
+                if n > cycle {
+                    s0 += (e_l - e_u) * h;
+                    cycle = n;
+                }
+                let f = u - n;
+                sd = if f <= 0.5 {
+                    s0 + e_l * (ea - c.low)
+                } else {
+                    s0 + e_l * h - e_u * (c.low + h - ea)
+                };
+                el = -nu * ea;
+                ev = dv * u;
+            }
+            rows.push(vec![t, ea, el, ev, sd + 1e4, 1e4]);
+        }
+        let series = Series {
+            columns: [
+                "t",
+                "axial_strain",
+                "lateral_strain",
+                "volumetric_strain",
+                "axial_stress",
+                "lateral_stress",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+        };
+        let per = per_cycle(&series, &c).unwrap();
+        assert_eq!(per.len(), 3);
+        let area = 0.5 * (e_u - e_l) * h * h;
+        for (k, p) in per.iter().enumerate() {
+            let close = |name: &str, want: f64| {
+                assert!(
+                    (p[name] / want - 1.0).abs() < 1e-9,
+                    "cycle {k} {name}: {p:?}"
+                );
+            };
+            close("unloading_modulus", e_u);
+            close("reloading_modulus", e_l);
+            close("unloading_tangent", e_u);
+            close("reloading_tangent", e_l);
+            close("poisson_ratio", nu);
+            close("loop_area", area);
+            close("accumulated_volumetric_strain", dv * (k + 1) as f64);
+        }
+    }
+}

@@ -1,0 +1,145 @@
+//! The plots of cyclic cases: the stress–strain loops of every code overlaid, the engine's
+//! loops with each cycle in its own colour, σ_d and ε_v against time, and the per-cycle
+//! quantities (moduli, Poisson ratio, loop area, accumulated strain) against the cycle number,
+//! each code in its colour.
+
+use super::plot::{code_curves, columns, thin, Curve, Extract, Plot};
+use crate::measure::cyclic::PER_CYCLE;
+use crate::outcome::CaseVerdict as Case;
+use crate::series::Series;
+
+/// σ_d = σ_a − σ_l against ε_a.
+fn loop_points(s: &Series) -> Option<Vec<(f64, f64)>> {
+    let (e, a, l) = (
+        s.column("axial_strain")?,
+        s.column("axial_stress")?,
+        s.column("lateral_stress")?,
+    );
+    Some((0..e.len()).map(|k| (e[k], a[k] - l[k])).collect())
+}
+
+/// Each code's value of `cycle_k.<quantity>` against k.
+fn per_cycle(case: &Case, quantity: &str) -> Vec<Curve> {
+    let summaries = case
+        .summary
+        .iter()
+        .map(|s| ("engine".to_string(), s))
+        .chain(
+            case.codes
+                .iter()
+                .filter_map(|c| Some((c.code.clone(), c.summary.as_ref()?))),
+        );
+    summaries
+        .filter_map(|(code, s)| {
+            let points: Vec<(f64, f64)> = (1..)
+                .map_while(|k| {
+                    s.measured
+                        .get(&format!("cycle_{k}.{quantity}"))
+                        .map(|v| (k as f64, *v))
+                })
+                .collect();
+            (!points.is_empty()).then_some(Curve { code, points })
+        })
+        .collect()
+}
+
+/// The engine's loops, one curve per cycle (`engine cycle k`), cut at the cycle's times.
+fn engine_cycles(case: &Case, series: &[(String, Series)]) -> Vec<Curve> {
+    let Some((_, s)) = series.iter().find(|(c, _)| c == "engine") else {
+        return Vec::new();
+    };
+    let (Some(t), Some(points)) = (s.column("t"), loop_points(s)) else {
+        return Vec::new();
+    };
+    // The cycles' times from the case: the axial wall's profile.
+    let Ok(cycles) = crate::case::load(&case.path)
+        .and_then(|c| crate::case::build::build(&c))
+        .map_err(|e| e.to_string())
+        .and_then(|b| {
+            let g = crate::measure::biaxial::BiaxialBox::of(&b.scene)?;
+            crate::measure::cyclic::cycles(&b.scene, &g)
+        })
+    else {
+        return Vec::new();
+    };
+    (0..cycles.cycles)
+        .map(|n| {
+            let t0 = cycles.ramp + f64::from(n) * cycles.period;
+            let t1 = t0 + cycles.period;
+            Curve {
+                code: format!("engine cycle {}", n + 1),
+                points: (0..t.len())
+                    .filter(|&k| t[k] >= t0 - 1e-12 && t[k] <= t1 + 1e-12)
+                    .map(|k| points[k])
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// The plots of a cyclic case.
+pub(super) fn plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>) {
+    let curves = |f: &Extract| code_curves(series, f, false);
+    plots.push((
+        "loops".into(),
+        "Deviator σ_a − σ_l against axial strain, every code".into(),
+        "axial strain ε_a",
+        "σ_a − σ_l [Pa]",
+        curves(&|s| loop_points(s).map(thin)),
+    ));
+    plots.push((
+        "engine-cycles".into(),
+        "The engine's loops, one colour per cycle".into(),
+        "axial strain ε_a",
+        "σ_a − σ_l [Pa]",
+        engine_cycles(case, series),
+    ));
+    plots.push((
+        "deviatoric-time".into(),
+        "Mohr radius q = (σ_a − σ_l)/2 against time".into(),
+        "t [s]",
+        "q [Pa]",
+        curves(&|s| columns(s, "t", "deviatoric_stress")),
+    ));
+    plots.push((
+        "volumetric-time".into(),
+        "Volumetric strain against time (compaction: ε_v > 0)".into(),
+        "t [s]",
+        "ε_v",
+        curves(&|s| columns(s, "t", "volumetric_strain")),
+    ));
+    let titles: [(&str, &'static str); 7] = [
+        ("Secant unloading modulus per cycle", "E_unload [Pa]"),
+        ("Secant reloading modulus per cycle", "E_reload [Pa]"),
+        (
+            "Tangent modulus at the start of unloading",
+            "E_t,unload [Pa]",
+        ),
+        (
+            "Tangent modulus at the start of reloading",
+            "E_t,reload [Pa]",
+        ),
+        ("Poisson ratio of the unloading branch", "ν = −Δε_l/Δε_a"),
+        ("Loop area ∮(σ_a − σ_l) dε_a per cycle", "W [J/m³]"),
+        (
+            "Accumulated volumetric strain at each cycle's end",
+            "ε_v − ε_v(first cycle) ",
+        ),
+    ];
+    for (quantity, (title, unit)) in PER_CYCLE.iter().zip(titles) {
+        plots.push((
+            format!("cycle-{}", quantity.replace('_', "-")),
+            title.into(),
+            "cycle number",
+            unit,
+            per_cycle(case, quantity),
+        ));
+    }
+    plots.push((
+        "cycle-coordination".into(),
+        "Coordination number at each cycle's end (engine)".into(),
+        "cycle number",
+        "Z = 2C/N",
+        per_cycle(case, "coordination"),
+    ));
+}
