@@ -5,7 +5,8 @@
 //! axial wall follows [`engine::wall::WallMotion::Cyclic`]: a ramp to the low point, then N
 //! cycles of period T, each a loading branch (its first half, ε_a rising) and an unloading one.
 //! Times are the profile's own, so every code's rows are cut at the same instants; each
-//! branch's end points are the rows nearest to them.
+//! branch's end points are the rows nearest to them, within one row spacing (a code whose
+//! last row falls short of the run's last step still has its last cycle).
 //!
 //! Per cycle k = 1..N (keys `cycle_k.*`):
 //! - `unloading_modulus`, `reloading_modulus` [Pa]: secant slopes Δσ_d/Δε_a of the branches;
@@ -97,7 +98,7 @@ pub fn per_cycle(series: &Series, c: &Cycles) -> Result<Vec<BTreeMap<String, f64
         let best = [k.saturating_sub(1), k.min(t.len() - 1)]
             .into_iter()
             .min_by(|&a, &b| (t[a] - time).abs().total_cmp(&(t[b] - time).abs()))?;
-        ((t[best] - time).abs() <= 0.5 * dt_row + 1e-12 * c.period).then_some(best)
+        ((t[best] - time).abs() <= dt_row + 1e-12 * c.period).then_some(best)
     };
     let Some(start) = nearest(c.ramp) else {
         return Err("the rows do not reach the first cycle".into());
@@ -246,6 +247,12 @@ mod tests {
         };
         let per = per_cycle(&series, &c).unwrap();
         assert_eq!(per.len(), 3);
+        // Rows that miss the last cycle's end (LIGGGHTS prints every N steps, and N need not
+        // divide the run) keep that cycle, from the row next to it.
+        let mut short = series.clone();
+        short.rows.retain(|r| (r[0] - c.end()).abs() > 1e-9);
+        assert_eq!(short.rows.len(), series.rows.len() - 1);
+        assert_eq!(per_cycle(&short, &c).unwrap().len(), 3);
         let area = 0.5 * (e_u - e_l) * h * h;
         for (k, p) in per.iter().enumerate() {
             let close = |name: &str, want: f64| {
