@@ -186,6 +186,37 @@ impl BiaxialBox {
     }
 }
 
+/// `lateral_pressure`, |⟨σ_l⟩/p − 1|, and (where the series has the engine's contact stress)
+/// `wall_stress_balance`, |⟨σ_c − σ_wall⟩|/p, the larger of the axial and lateral one, each a
+/// mean over `rows`; nothing without a pressure.
+pub(crate) fn wall_balance(
+    series: &Series,
+    geometry: &BiaxialBox,
+    rows: &[usize],
+    out: &mut BTreeMap<String, f64>,
+) -> Result<(), String> {
+    let p = geometry.pressure;
+    if !(p > 0.0) {
+        return Ok(());
+    }
+    let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
+    let (sa, sl) = (col("axial_stress")?, col("lateral_stress")?);
+    let n = rows.len().max(1) as f64;
+    let mean_l = rows.iter().map(|&k| sl[k]).sum::<f64>() / n;
+    out.insert("lateral_pressure".into(), (mean_l / p - 1.0).abs());
+    // The engine's contact stress against the wall stresses (quasi-static equilibrium).
+    let contact = |axis: usize| series.column(contact_stress_column(axis));
+    if let (Some(ca), Some(cl)) = (contact(geometry.axial_axis), contact(geometry.lateral_axis)) {
+        let gap =
+            |c: &[f64], w: &[f64]| (rows.iter().map(|&k| c[k] - w[k]).sum::<f64>() / n / p).abs();
+        out.insert(
+            "wall_stress_balance".into(),
+            gap(&ca, &sa).max(gap(&cl, &sl)),
+        );
+    }
+    Ok(())
+}
+
 /// Least-squares slope of y against x.
 pub(crate) fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
     let n = x.len() as f64;
@@ -213,7 +244,6 @@ pub(crate) fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
 ///   instant by (1/V)·Σ m·a⊗x (the virial of the particles' accelerations), which averages out
 ///   over a run that starts and ends at rest; the instantaneous difference does not (stick–slip).
 pub fn measure(series: &Series, geometry: &BiaxialBox) -> Result<BTreeMap<String, f64>, String> {
-    let pressure = geometry.pressure;
     let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
     let (ea, el, ev) = (
         col("axial_strain")?,
@@ -271,27 +301,8 @@ pub fn measure(series: &Series, geometry: &BiaxialBox) -> Result<BTreeMap<String
     if let Some(s) = slope(&ea0, &diff) {
         out.insert("initial_modulus".into(), s);
     }
-    if pressure > 0.0 {
-        let held: Vec<usize> = (0..sl.len()).filter(|&k| ea[k] > 0.01).collect();
-        let mean = held.iter().map(|&k| sl[k]).sum::<f64>() / held.len().max(1) as f64;
-        out.insert("lateral_pressure".into(), (mean / pressure - 1.0).abs());
-        // The engine's contact stress against the wall stresses (quasi-static equilibrium).
-        let contact = |axis: usize| series.column(contact_stress_column(axis));
-        if let (Some(ca), Some(cl), Some(sa)) = (
-            contact(geometry.axial_axis),
-            contact(geometry.lateral_axis),
-            series.column("axial_stress"),
-        ) {
-            let n = held.len().max(1) as f64;
-            let gap = |c: &[f64], w: &[f64]| {
-                (held.iter().map(|&k| c[k] - w[k]).sum::<f64>() / n / pressure).abs()
-            };
-            out.insert(
-                "wall_stress_balance".into(),
-                gap(&ca, &sa).max(gap(&cl, &sl)),
-            );
-        }
-    }
+    let held: Vec<usize> = (0..sl.len()).filter(|&k| ea[k] > 0.01).collect();
+    wall_balance(series, geometry, &held, &mut out)?;
     Ok(out)
 }
 

@@ -25,22 +25,54 @@
 //! `unloading_modulus_last`, ...), which the cases compare across codes, and
 //! `lateral_pressure` and `wall_stress_balance` as for a biaxial case, over the cycles.
 
-use super::biaxial::{contact_stress_column, slope, BiaxialBox};
+use super::biaxial::{slope, wall_balance, BiaxialBox};
 use crate::series::Series;
 use engine::simulation::Scene;
 use engine::wall::{Cycles, WallControl, WallMotion};
 use std::collections::BTreeMap;
 
-/// The per-cycle quantities, in the order of the report's table.
-pub const PER_CYCLE: [&str; 8] = [
-    "unloading_modulus",
-    "reloading_modulus",
-    "unloading_tangent",
-    "reloading_tangent",
-    "poisson_ratio",
-    "loop_area",
-    "accumulated_volumetric_strain",
-    "coordination",
+/// The per-cycle quantities with a title and an axis label each, in the report's order.
+pub const PER_CYCLE: [(&str, &str, &str); 8] = [
+    (
+        "unloading_modulus",
+        "Secant unloading modulus per cycle",
+        "E_unload [Pa]",
+    ),
+    (
+        "reloading_modulus",
+        "Secant reloading modulus per cycle",
+        "E_reload [Pa]",
+    ),
+    (
+        "unloading_tangent",
+        "Tangent modulus at the start of unloading",
+        "E_t,unload [Pa]",
+    ),
+    (
+        "reloading_tangent",
+        "Tangent modulus at the start of reloading",
+        "E_t,reload [Pa]",
+    ),
+    (
+        "poisson_ratio",
+        "Poisson ratio of the unloading branch",
+        "ν = −Δε_l/Δε_a",
+    ),
+    (
+        "loop_area",
+        "Loop area ∮(σ_a − σ_l) dε_a per cycle",
+        "W [J/m³]",
+    ),
+    (
+        "accumulated_volumetric_strain",
+        "Accumulated volumetric strain at each cycle's end",
+        "ε_v − ε_v(first cycle)",
+    ),
+    (
+        "coordination",
+        "Coordination number at each cycle's end (engine)",
+        "Z = 2C/N",
+    ),
 ];
 
 /// The cycles of a cyclic scene's axial wall.
@@ -161,28 +193,11 @@ fn balance(
     c: &Cycles,
     out: &mut BTreeMap<String, f64>,
 ) -> Result<(), String> {
-    let p = g.pressure;
-    if !(p > 0.0) {
-        return Ok(());
-    }
-    let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
-    let (t, sa, sl) = (col("t")?, col("axial_stress")?, col("lateral_stress")?);
+    let t = series.column("t").ok_or("no column `t`")?;
     let rows: Vec<usize> = (0..t.len())
         .filter(|&k| t[k] >= c.ramp && t[k] <= c.end())
         .collect();
-    let n = rows.len().max(1) as f64;
-    let mean_l = rows.iter().map(|&k| sl[k]).sum::<f64>() / n;
-    out.insert("lateral_pressure".into(), (mean_l / p - 1.0).abs());
-    let contact = |axis: usize| series.column(contact_stress_column(axis));
-    if let (Some(ca), Some(cl)) = (contact(g.axial_axis), contact(g.lateral_axis)) {
-        let gap =
-            |c: &[f64], w: &[f64]| (rows.iter().map(|&k| c[k] - w[k]).sum::<f64>() / n / p).abs();
-        out.insert(
-            "wall_stress_balance".into(),
-            gap(&ca, &sa).max(gap(&cl, &sl)),
-        );
-    }
-    Ok(())
+    wall_balance(series, g, &rows, out)
 }
 
 #[cfg(test)]

@@ -108,25 +108,7 @@ pub(super) fn plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Pl
         "ε_v",
         curves(&|s| columns(s, "t", "volumetric_strain")),
     ));
-    let titles: [(&str, &'static str); 7] = [
-        ("Secant unloading modulus per cycle", "E_unload [Pa]"),
-        ("Secant reloading modulus per cycle", "E_reload [Pa]"),
-        (
-            "Tangent modulus at the start of unloading",
-            "E_t,unload [Pa]",
-        ),
-        (
-            "Tangent modulus at the start of reloading",
-            "E_t,reload [Pa]",
-        ),
-        ("Poisson ratio of the unloading branch", "ν = −Δε_l/Δε_a"),
-        ("Loop area ∮(σ_a − σ_l) dε_a per cycle", "W [J/m³]"),
-        (
-            "Accumulated volumetric strain at each cycle's end",
-            "ε_v − ε_v(first cycle) ",
-        ),
-    ];
-    for (quantity, (title, unit)) in PER_CYCLE.iter().zip(titles) {
+    for (quantity, title, unit) in PER_CYCLE {
         plots.push((
             format!("cycle-{}", quantity.replace('_', "-")),
             title.into(),
@@ -135,11 +117,4 @@ pub(super) fn plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Pl
             per_cycle(case, quantity),
         ));
     }
-    plots.push((
-        "cycle-coordination".into(),
-        "Coordination number at each cycle's end (engine)".into(),
-        "cycle number",
-        "Z = 2C/N",
-        per_cycle(case, "coordination"),
-    ));
 }
