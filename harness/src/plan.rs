@@ -226,15 +226,10 @@ pub fn run_share(
     let interrupted = || crate::interrupt::received().is_some();
     let result = match &plan.job {
         Job::Verify { cases } => {
-            let mut verdicts = Vec::new();
-            for &k in &record.runs {
-                if interrupted() {
-                    break;
-                }
-                let v = crate::verify::verify_path(&cases[k], out, codes);
-                eprintln!("{:<5} {}", v.status.word(), v.name);
-                verdicts.push(v);
-            }
+            let paths: Vec<_> = record.runs.iter().map(|&k| cases[k].clone()).collect();
+            let verdicts = crate::verify::verify_paths(&paths, out, codes, |v| {
+                eprintln!("{:<5} {}", v.status.word(), v.name)
+            });
             let report = crate::verify::report(verdicts, codes);
             write_json(&out.join("verify.json"), &report)?;
             ShareResult::Verify(report)

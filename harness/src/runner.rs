@@ -2,15 +2,10 @@
 //! against the case's references and the external codes against the engine. `dembench run`,
 //! `verify` and the studies all run cases through here.
 //!
-//! `verify` runs a case's external codes beside the engine and beside each other
-//! ([`run_case_beside`]): each external code is a process of its own, mostly on one core, so
-//! on a machine of two cores the engine's threads and they share the cores, and a case takes
-//! about as long as its slowest code rather than the sum of all. Nothing a run computes depends
-//! on the other runs (every code starts from the built case in a folder of its own, and the
-//! engine's sums are fixed-order). The one figure that counts the harness's own heap,
-//! `heap_growth`, belongs to bulk cases, whose external codes verify does not run. Only the
-//! speeds such a verdict records are not benchmarks: `dembench bench` and `dembench run` run
-//! one code at a time.
+//! `verify` runs the engine's parts of its cases in turn and the external codes' runs beside
+//! them, from a queue of their own ([`crate::verify::verify_paths`]); a case is judged once its
+//! runs are done. For that a case is split here into its parts: [`clear`] its folder, the
+//! [`Pending::engine`] run, and [`Pending::finish`] with the external codes' statuses.
 
 use crate::backend::{self, Code, RunStatus};
 use crate::case::build::BuiltCase;
@@ -29,112 +24,131 @@ pub fn run_case(
     out_dir: &Path,
     codes: &[&dyn Code],
 ) -> CaseVerdict {
-    run_case_with(case, built, out_dir, codes, false)
-}
-
-/// [`run_case`] with the external codes running beside the engine (see the module docs).
-pub fn run_case_beside(
-    case: &Case,
-    built: &BuiltCase,
-    out_dir: &Path,
-    codes: &[&dyn Code],
-) -> CaseVerdict {
-    run_case_with(case, built, out_dir, codes, true)
-}
-
-fn run_case_with(
-    case: &Case,
-    built: &BuiltCase,
-    out_dir: &Path,
-    codes: &[&dyn Code],
-    beside: bool,
-) -> CaseVerdict {
-    let mut verdict = CaseVerdict::error(case.name(), &case.path, out_dir, String::new());
-    verdict.kind = Some(case.file.case.kind);
-    verdict.message = None;
-    let refs = match reference::of_case(case) {
-        Ok(r) => r,
-        Err(e) => {
-            verdict.message = Some(format!("no reference: {e}"));
-            Vec::new()
-        }
-    };
-    // The case's folder holds this run only: no code's earlier results stay beside it.
-    let keep = built.checkpoints.resume.then_some("engine");
-    if let Err(e) = backend::clear_code_dirs(out_dir, keep) {
-        verdict.message = Some(e);
-        return verdict;
+    let mut pending = Pending::new(case, out_dir);
+    if let Err(e) = clear(built, out_dir) {
+        pending.verdict.message = Some(e);
+        return pending.verdict;
     }
-    // Bulk cases have no cross-code quantity (their trajectories diverge); `dembench bench`
-    // runs them in every code, and so does a run asked for particle frames, to compare them.
+    let going_on = pending.engine(case, built, out_dir);
+    // After a signal no further code starts.
+    let statuses =
+        if going_on && external(case, built, codes) && crate::interrupt::received().is_none() {
+            Some(run_externals(case, built, out_dir, codes))
+        } else {
+            None
+        };
+    pending.finish(case, out_dir, codes, statuses)
+}
+
+/// Whether a case runs in external codes: bulk cases have no cross-code quantity (their
+/// trajectories diverge); `dembench bench` runs them in every code, and so does a run asked
+/// for particle frames, to compare them.
+pub fn external(case: &Case, built: &BuiltCase, codes: &[&dyn Code]) -> bool {
     let bulk = case.file.case.kind == CaseKind::Bulk && built.particle_frames.is_none();
-    let external = !codes.is_empty() && !bulk;
-    let (engine_status, statuses) = if beside && external {
-        std::thread::scope(|s| {
-            let others = s.spawn(|| run_externals_at_once(case, built, out_dir, codes));
-            let engine = backend::engine::Engine.run(case, built, out_dir);
-            let statuses = others
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            (engine, Some(statuses))
-        })
-    } else {
-        (backend::engine::Engine.run(case, built, out_dir), None)
-    };
-    match engine_status {
-        RunStatus::Failed {
-            failure,
-            message,
-            log,
-        } => {
-            verdict.failure = Some(failure);
-            verdict.message = Some(format!("{message} (log: {})", log.display()));
-        }
-        RunStatus::Finished(mut summary) => {
-            if case.file.case.kind == CaseKind::Loop {
-                let path = out_dir.join("engine/series.csv");
-                match Series::read_csv(&path)
-                    .and_then(|s| reference::loops::loop_force_error(case, &s, Default::default()))
-                {
-                    Ok(e) => {
-                        summary.measured.insert("loop_force_error".into(), e);
-                    }
-                    Err(e) => {
-                        verdict.message = Some(e);
-                        return verdict;
+    !codes.is_empty() && !bulk
+}
+
+/// Empties the case's folder before any code runs in it: it holds this run only, and no
+/// code's earlier results stay beside it (a resumed engine run keeps its own).
+pub fn clear(built: &BuiltCase, out_dir: &Path) -> Result<(), String> {
+    let keep = built.checkpoints.resume.then_some("engine");
+    backend::clear_code_dirs(out_dir, keep)
+}
+
+/// A case between its runs: the verdict so far and the references it is checked against. The
+/// engine's part ([`Pending::engine`]) and the external codes' runs are independent; the
+/// external codes are judged once both are done ([`Pending::finish`]).
+pub struct Pending {
+    pub verdict: CaseVerdict,
+    refs: Vec<Reference>,
+}
+
+impl Pending {
+    /// The case's verdict before anything ran, with its references.
+    pub fn new(case: &Case, out_dir: &Path) -> Pending {
+        let mut verdict = CaseVerdict::error(case.name(), &case.path, out_dir, String::new());
+        verdict.kind = Some(case.file.case.kind);
+        verdict.message = None;
+        let refs = match reference::of_case(case) {
+            Ok(r) => r,
+            Err(e) => {
+                verdict.message = Some(format!("no reference: {e}"));
+                Vec::new()
+            }
+        };
+        Pending { verdict, refs }
+    }
+
+    /// Runs the case in the engine (its folder cleared first, see [`clear`]) and checks the engine's result; false
+    /// when the engine's result could not be measured, and no external code is judged.
+    pub fn engine(&mut self, case: &Case, built: &BuiltCase, out_dir: &Path) -> bool {
+        let verdict = &mut self.verdict;
+        match backend::engine::Engine.run(case, built, out_dir) {
+            RunStatus::Failed {
+                failure,
+                message,
+                log,
+            } => {
+                verdict.failure = Some(failure);
+                verdict.message = Some(format!("{message} (log: {})", log.display()));
+            }
+            RunStatus::Finished(mut summary) => {
+                if case.file.case.kind == CaseKind::Loop {
+                    let path = out_dir.join("engine/series.csv");
+                    match Series::read_csv(&path).and_then(|s| {
+                        reference::loops::loop_force_error(case, &s, Default::default())
+                    }) {
+                        Ok(e) => {
+                            summary.measured.insert("loop_force_error".into(), e);
+                        }
+                        Err(e) => {
+                            verdict.message = Some(e);
+                            return false;
+                        }
                     }
                 }
+                verdict.checks = compare::against_references(case, &self.refs, |q| summary.get(q));
+                let all = verdict.checks.iter().all(|c| c.pass);
+                verdict.status = if self.refs.is_empty() {
+                    CaseStatus::Error
+                } else if all {
+                    CaseStatus::Pass
+                } else {
+                    CaseStatus::Fail
+                };
+                verdict.summary = Some(*summary);
             }
-            verdict.checks = compare::against_references(case, &refs, |q| summary.get(q));
-            let all = verdict.checks.iter().all(|c| c.pass);
-            verdict.status = if refs.is_empty() {
-                CaseStatus::Error
-            } else if all {
-                CaseStatus::Pass
-            } else {
-                CaseStatus::Fail
-            };
-            verdict.summary = Some(*summary);
+            other => verdict.message = Some(format!("engine: {}", other.status().word())),
         }
-        other => verdict.message = Some(format!("engine: {}", other.status().word())),
+        true
     }
-    // After a signal no further code starts.
-    let interrupted = crate::interrupt::received().is_some();
-    if external && (!interrupted || statuses.is_some()) {
-        let statuses = statuses.unwrap_or_else(|| run_externals(case, built, out_dir, codes));
-        verdict.codes = judge_codes(
-            case,
-            out_dir,
-            codes,
-            statuses,
-            &refs,
-            verdict.summary.as_ref(),
-        );
-        if verdict.status == CaseStatus::Pass && verdict.codes.iter().any(|c| c.fails(in_ci())) {
-            verdict.status = CaseStatus::Fail;
+
+    /// The verdict, with the external codes' `statuses` (in the order of `codes`; none when
+    /// they did not run) judged against the references and the engine.
+    pub fn finish(
+        self,
+        case: &Case,
+        out_dir: &Path,
+        codes: &[&dyn Code],
+        statuses: Option<Vec<RunStatus>>,
+    ) -> CaseVerdict {
+        let Pending { mut verdict, refs } = self;
+        if let Some(statuses) = statuses {
+            verdict.codes = judge_codes(
+                case,
+                out_dir,
+                codes,
+                statuses,
+                &refs,
+                verdict.summary.as_ref(),
+            );
+            if verdict.status == CaseStatus::Pass && verdict.codes.iter().any(|c| c.fails(in_ci()))
+            {
+                verdict.status = CaseStatus::Fail;
+            }
         }
+        verdict
     }
-    verdict
 }
 
 /// Runs a case in each external code and compares it with the closed form and the engine.
@@ -162,28 +176,6 @@ fn run_externals(
         .take_while(|_| crate::interrupt::received().is_none())
         .map(|code| code.run(case, built, out_dir))
         .collect()
-}
-
-/// Runs the case in every code at once, one thread each (each code is its own process); the
-/// statuses in the order of `codes`.
-fn run_externals_at_once(
-    case: &Case,
-    built: &BuiltCase,
-    out_dir: &Path,
-    codes: &[&dyn Code],
-) -> Vec<RunStatus> {
-    std::thread::scope(|s| {
-        let runs: Vec<_> = codes
-            .iter()
-            .map(|code| s.spawn(move || code.run(case, built, out_dir)))
-            .collect();
-        runs.into_iter()
-            .map(|r| {
-                r.join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-            })
-            .collect()
-    })
 }
 
 /// Each code's result checked against the closed form and the engine.

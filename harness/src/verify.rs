@@ -2,13 +2,16 @@
 //! `[sweep]` run as a regression, and the verdicts collected into a [`VerifyReport`].
 
 use crate::backend::Code;
+use crate::backend::RunStatus;
 use crate::case::build;
 use crate::case::schema::{Integrator, PrecisionSpec, SweepSpec};
 use crate::case::{self, Case};
 use crate::outcome::{case_dir, CaseStatus, CaseVerdict, Check, VerifyReport, Version};
 use crate::runner;
 use crate::study;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::{Condvar, Mutex, OnceLock};
+use std::time::Duration;
 
 /// The fitted orders (to ±0.2) and the stability boundary (to 2 %) of a case's `[sweep]`.
 fn sweep_checks(case: &Case, spec: &SweepSpec, out_dir: &Path) -> Result<Vec<Check>, String> {
@@ -82,39 +85,302 @@ fn sweep_checks(case: &Case, spec: &SweepSpec, out_dir: &Path) -> Result<Vec<Che
     Ok(checks)
 }
 
-/// Loads, builds, runs and checks one case file.
-pub fn verify_path(path: &Path, out: &Path, codes: &[&dyn Code]) -> CaseVerdict {
-    let fail = |name: String, message: String| CaseVerdict::error(&name, path, out, message);
-    let case = match case::load(path) {
-        Ok(c) => c,
-        Err(e) => return fail(path.display().to_string(), e.to_string()),
-    };
-    let built = match build::build(&case) {
-        Ok(b) => b,
-        Err(e) => return fail(case.name().to_string(), e.to_string()),
-    };
-    if let Err(e) = crate::compare::cross::validate(&case, &crate::backend::all_code_names()) {
-        return fail(case.name().to_string(), format!("{}: {e}", path.display()));
+/// A case of a verify, loaded and built, with its folder.
+struct Ready {
+    case: Case,
+    built: build::BuiltCase,
+    dir: PathBuf,
+    /// Whether its external codes run (see [`runner::external`]).
+    external: bool,
+    /// Whether it counts the harness's heap (`heap_growth`): then nothing runs beside its
+    /// engine run.
+    quiet: bool,
+    /// Its folder cleared by whichever of its runs starts first.
+    cleared: OnceLock<Result<(), String>>,
+}
+
+impl Ready {
+    fn clear(&self) -> &Result<(), String> {
+        self.cleared
+            .get_or_init(|| runner::clear(&self.built, &self.dir))
     }
-    let mut verdict = runner::run_case_beside(&case, &built, &case_dir(out, case.name()), codes);
-    // A case's fixed sweep is a verify regression (not part of `dembench run`).
-    if let Some(spec) = &case.file.sweep {
-        if verdict.summary.is_some() {
-            match sweep_checks(&case, spec, &case_dir(out, case.name())) {
-                Ok(checks) => {
-                    if checks.iter().any(|c| !c.pass) && verdict.status == CaseStatus::Pass {
-                        verdict.status = CaseStatus::Fail;
+}
+
+/// Loads, builds and validates a case file, or says why not.
+fn load(path: &Path, out: &Path, codes: &[&dyn Code]) -> Result<Ready, Box<CaseVerdict>> {
+    let fail =
+        |name: String, message: String| Box::new(CaseVerdict::error(&name, path, out, message));
+    let case = case::load(path).map_err(|e| fail(path.display().to_string(), e.to_string()))?;
+    let built = build::build(&case).map_err(|e| fail(case.name().to_string(), e.to_string()))?;
+    if let Err(e) = crate::compare::cross::validate(&case, &crate::backend::all_code_names()) {
+        return Err(fail(
+            case.name().to_string(),
+            format!("{}: {e}", path.display()),
+        ));
+    }
+    Ok(Ready {
+        dir: case_dir(out, case.name()),
+        external: runner::external(&case, &built, codes),
+        quiet: case.file.verify.contains_key("heap_growth"),
+        cleared: OnceLock::new(),
+        case,
+        built,
+    })
+}
+
+/// How much slower than LIGGGHTS a code runs a case, for the order of the queue only: YADE took
+/// 3.3–5.1× LIGGGHTS's time on the dense and the cooling cases of verify (CI of f08965c).
+fn relative_cost(code: &str) -> f64 {
+    if code == "yade" {
+        4.0
+    } else {
+        1.0
+    }
+}
+
+/// The external runs of a verify and what came of them.
+#[derive(Default)]
+struct Queue {
+    /// (case, code) runs not started, the most expensive last.
+    jobs: Vec<(usize, usize)>,
+    /// Runs under way.
+    running: usize,
+    /// A case that counts the heap runs in the engine: no run starts.
+    quiet: bool,
+    /// Each case's statuses in the order of the codes; `None` until done, or when a signal
+    /// came first.
+    statuses: Vec<Vec<Option<RunStatus>>>,
+    /// Each case's runs not yet done (or given up).
+    left: Vec<usize>,
+}
+
+/// Takes runs off the queue until it is empty; after a signal it gives up the rest.
+fn work(
+    queue: &(Mutex<Queue>, Condvar),
+    cases: &[Result<Ready, Box<CaseVerdict>>],
+    codes: &[&dyn Code],
+) {
+    let (lock, changed) = queue;
+    loop {
+        let (c, k) = {
+            let mut q = lock.lock().unwrap_or_else(|p| p.into_inner());
+            loop {
+                if crate::interrupt::received().is_some() {
+                    for (c, _) in std::mem::take(&mut q.jobs) {
+                        q.left[c] -= 1;
                     }
-                    verdict.checks.extend(checks);
+                    changed.notify_all();
+                    return;
                 }
-                Err(e) => {
-                    verdict.status = CaseStatus::Error;
-                    verdict.message = Some(format!("sweep: {e}"));
+                if !q.quiet {
+                    match q.jobs.pop() {
+                        Some(job) => {
+                            q.running += 1;
+                            break job;
+                        }
+                        None => return,
+                    }
                 }
+                q = changed
+                    .wait_timeout(q, Duration::from_millis(100))
+                    .unwrap_or_else(|p| p.into_inner())
+                    .0;
+            }
+        };
+        let Ok(ready) = &cases[c] else {
+            unreachable!("only built cases are queued")
+        };
+        let status = match ready.clear() {
+            Ok(()) => codes[k].run(&ready.case, &ready.built, &ready.dir),
+            Err(e) => RunStatus::Failed {
+                failure: crate::outcome::Failure::Io,
+                message: e.clone(),
+                log: ready.dir.clone(),
+            },
+        };
+        let mut q = lock.lock().unwrap_or_else(|p| p.into_inner());
+        q.statuses[c][k] = Some(status);
+        q.running -= 1;
+        q.left[c] -= 1;
+        changed.notify_all();
+    }
+}
+
+/// A case's fixed sweep, a verify regression (not part of `dembench run`), applied to its
+/// verdict.
+fn with_sweep(case: &Case, dir: &Path, mut verdict: CaseVerdict) -> CaseVerdict {
+    if let (Some(spec), Some(_)) = (&case.file.sweep, &verdict.summary) {
+        match sweep_checks(case, spec, dir) {
+            Ok(checks) => {
+                if checks.iter().any(|c| !c.pass) && verdict.status == CaseStatus::Pass {
+                    verdict.status = CaseStatus::Fail;
+                }
+                verdict.checks.extend(checks);
+            }
+            Err(e) => {
+                verdict.status = CaseStatus::Error;
+                verdict.message = Some(format!("sweep: {e}"));
             }
         }
     }
     verdict
+}
+
+/// A case whose engine part is done (or that could not be built), its index, and whether its
+/// external codes are judged.
+type Waiting = (usize, Result<runner::Pending, CaseVerdict>, bool);
+
+/// Judges the waiting cases whose external runs are all done, each given to `done`; with `all`,
+/// waits for every one.
+fn judge_done(
+    queue: &(Mutex<Queue>, Condvar),
+    cases: &[Result<Ready, Box<CaseVerdict>>],
+    codes: &[&dyn Code],
+    waiting: &mut Vec<Waiting>,
+    all: bool,
+    done: &mut dyn FnMut(usize, CaseVerdict),
+) {
+    let (lock, changed) = queue;
+    loop {
+        let mut q = lock.lock().unwrap_or_else(|p| p.into_inner());
+        let Some(at) = waiting.iter().position(|(c, _, _)| q.left[*c] == 0) else {
+            if !all || waiting.is_empty() {
+                return;
+            }
+            drop(
+                changed
+                    .wait_timeout(q, Duration::from_millis(100))
+                    .unwrap_or_else(|p| p.into_inner()),
+            );
+            continue;
+        };
+        let (c, pending, going_on) = waiting.remove(at);
+        let statuses: Vec<RunStatus> = std::mem::take(&mut q.statuses[c])
+            .into_iter()
+            .map_while(|s| s)
+            .collect();
+        drop(q);
+        let verdict = match (pending, &cases[c]) {
+            (Ok(pending), Ok(r)) => {
+                let ran = going_on && r.external && !statuses.is_empty();
+                let v = pending.finish(&r.case, &r.dir, codes, ran.then_some(statuses));
+                with_sweep(&r.case, &r.dir, v)
+            }
+            (Err(v), _) => v,
+            (Ok(pending), Err(_)) => pending.verdict,
+        };
+        done(c, verdict);
+    }
+}
+
+/// Loads, builds, runs and checks each case file, and calls `done` with each verdict as it
+/// comes; the verdicts in the order of `paths` (those a signal stopped left out).
+///
+/// The engine runs the cases in turn, each with its sweep, on the calling thread. The external
+/// codes' runs of every case are queued at the start, the most expensive first (particle-steps
+/// times [`relative_cost`]), and as many of them run at once as the machine has cores, beside
+/// the engine; each is a process of its own, mostly on one core. A case is judged once its
+/// engine run and its external runs are done. Nothing a run computes depends on the others:
+/// each code starts from the built case in a folder of its own, and the engine's sums are
+/// fixed-order. A case that counts the harness's heap (`heap_growth`) runs in the engine with
+/// nothing beside it. The speeds a verdict records are therefore not benchmarks: `dembench
+/// bench` and `dembench run` run one code at a time.
+pub fn verify_paths(
+    paths: &[PathBuf],
+    out: &Path,
+    codes: &[&dyn Code],
+    mut done: impl FnMut(&CaseVerdict),
+) -> Vec<CaseVerdict> {
+    let cases: Vec<_> = paths.iter().map(|p| load(p, out, codes)).collect();
+    let mut queue = Queue {
+        statuses: cases
+            .iter()
+            .map(|_| codes.iter().map(|_| None).collect())
+            .collect(),
+        ..Queue::default()
+    };
+    let mut costed = Vec::new();
+    for (c, ready) in cases.iter().enumerate() {
+        if let Some(r) = ready.as_ref().ok().filter(|r| r.external) {
+            let steps = r.built.scene.particles.len() as f64 * r.built.scene.steps as f64;
+            for (k, code) in codes.iter().enumerate() {
+                costed.push((steps * relative_cost(code.name()), c, k));
+            }
+        }
+    }
+    costed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    queue.jobs = costed.iter().map(|&(_, c, k)| (c, k)).collect();
+    queue.left = (0..cases.len())
+        .map(|c| queue.jobs.iter().filter(|j| j.0 == c).count())
+        .collect();
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(queue.jobs.len());
+    let queue = (Mutex::new(queue), Condvar::new());
+    let mut verdicts: Vec<Option<CaseVerdict>> = cases.iter().map(|_| None).collect();
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| work(&queue, &cases, codes));
+        }
+        let (lock, changed) = &queue;
+        // The cases whose engine part is done, waiting for their external runs.
+        let mut waiting: Vec<Waiting> = Vec::new();
+        let mut judge = |waiting: &mut Vec<Waiting>, verdicts: &mut [Option<CaseVerdict>], all| {
+            judge_done(&queue, &cases, codes, waiting, all, &mut |c, v| {
+                done(&v);
+                verdicts[c] = Some(v);
+            })
+        };
+        for (c, ready) in cases.iter().enumerate() {
+            if crate::interrupt::received().is_some() {
+                break;
+            }
+            let r = match ready {
+                Ok(r) => r,
+                Err(v) => {
+                    waiting.push((c, Err((**v).clone()), false));
+                    judge(&mut waiting, &mut verdicts, false);
+                    continue;
+                }
+            };
+            if r.quiet {
+                let mut q = lock.lock().unwrap_or_else(|p| p.into_inner());
+                q.quiet = true;
+                while q.running > 0 {
+                    q = changed.wait(q).unwrap_or_else(|p| p.into_inner());
+                }
+            }
+            let mut pending = runner::Pending::new(&r.case, &r.dir);
+            let going_on = match r.clear() {
+                Ok(()) => pending.engine(&r.case, &r.built, &r.dir),
+                Err(e) => {
+                    pending.verdict.message = Some(e.clone());
+                    false
+                }
+            };
+            if r.quiet {
+                lock.lock().unwrap_or_else(|p| p.into_inner()).quiet = false;
+                changed.notify_all();
+            }
+            waiting.push((c, Ok(pending), going_on));
+            judge(&mut waiting, &mut verdicts, false);
+        }
+        judge(&mut waiting, &mut verdicts, true);
+    });
+    verdicts.into_iter().flatten().collect()
+}
+
+/// Loads, builds, runs and checks one case file (see [`verify_paths`]).
+pub fn verify_path(path: &Path, out: &Path, codes: &[&dyn Code]) -> CaseVerdict {
+    let mut v = verify_paths(&[path.to_path_buf()], out, codes, |_| {});
+    v.pop().unwrap_or_else(|| {
+        CaseVerdict::error(
+            &path.display().to_string(),
+            path,
+            out,
+            "interrupted before it ran".into(),
+        )
+    })
 }
 
 /// The report of a run: the verdicts, the engine's and each code's version, and the machine.

@@ -324,6 +324,55 @@ fn verify_fails_when_a_quantity_is_out_of_tolerance() {
     assert_eq!(report["failed"], 1);
 }
 
+/// verify queues every external run at the start and judges a case once its runs are done:
+/// the report keeps the cases' order, and every code of every case is judged against the
+/// engine.
+#[test]
+fn verify_keeps_the_order_of_the_cases_and_judges_every_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = dir.path().join("cases");
+    std::fs::create_dir(&cases).unwrap();
+    let root = common::root().join("cases");
+    for (from, to) in [
+        ("collision/linear-e0.9.toml", "a.toml"),
+        ("wall/linear-e0.5.toml", "b.toml"),
+        ("collision/linear-e0.5.toml", "c.toml"),
+    ] {
+        std::fs::copy(root.join(from), cases.join(to)).unwrap();
+    }
+    let out = dir.path().join("out");
+    dembench()
+        .arg("verify")
+        .arg("--cases")
+        .arg(&cases)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("verify.json")).unwrap()).unwrap();
+    let cases = report["cases"].as_array().unwrap();
+    let names: Vec<&str> = cases.iter().map(|c| c["path"].as_str().unwrap()).collect();
+    assert!(
+        names.len() == 3
+            && names[0].ends_with("a.toml")
+            && names[1].ends_with("b.toml")
+            && names[2].ends_with("c.toml"),
+        "{names:?}"
+    );
+    for case in cases {
+        let codes = case["codes"].as_array().unwrap();
+        assert_eq!(
+            codes.len(),
+            harness::backend::all_code_names().len() - 1,
+            "{case}"
+        );
+        for code in codes.iter().filter(|c| c["status"] == "finished") {
+            assert!(!code["cross"].as_array().unwrap().is_empty(), "{code}");
+        }
+    }
+}
+
 #[test]
 fn list_shows_every_shipped_case() {
     dembench()

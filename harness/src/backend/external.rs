@@ -24,9 +24,12 @@ use std::time::{Duration, Instant};
 /// [`SECONDS_PER_MEGA_STEP`].
 pub const BASE_TIMEOUT: Duration = Duration::from_secs(120);
 
-/// Seconds of time limit per 1e6 particle-steps: the slowest code here (YADE on a contact-bound
-/// gas, 3.6e6 particle-steps per second) needs 0.3 s; the limit leaves ten times that.
-pub const SECONDS_PER_MEGA_STEP: f64 = 3.0;
+/// Seconds of time limit per 1e6 particle-steps. The slowest run here, YADE on the dense
+/// adhesive packing of `staged/pc-3d`, took 2.9 CPU-s per 1e6 particle-steps (1174 s in CI on
+/// a slow day, within 9 % of the earlier limit of 3 s). `verify` shares the cores among
+/// the engine and the external runs, so a run may take twice its CPU time; the limit leaves
+/// about twice that again.
+pub const SECONDS_PER_MEGA_STEP: f64 = 12.0;
 
 /// `--timeout`, when given: the limit of every external run instead of the default.
 static TIMEOUT: OnceLock<Duration> = OnceLock::new();

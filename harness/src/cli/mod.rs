@@ -52,8 +52,8 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// The time limit of each external code's run [s]. Default: 120 s plus 3 s per 1e6
-    /// particle-steps of the case (ten times what the slowest code here needs).
+    /// The time limit of each external code's run [s]. Default: 120 s plus 12 s per 1e6
+    /// particle-steps of the case (four times what the slowest code here needs).
     #[arg(long, global = true, value_name = "SECONDS", value_parser = positive_seconds)]
     timeout: Option<f64>,
     /// Run LIGGGHTS and LAMMPS under `mpirun -np N` and YADE on N threads (`-j N`); the engine

@@ -44,12 +44,7 @@ pub fn run(
     if let Err(e) = std::fs::create_dir_all(&out) {
         return bad_input(format!("{}: {e}", out.display()));
     }
-    let mut verdicts = Vec::new();
-    for path in &paths {
-        if harness::interrupt::received().is_some() {
-            break;
-        }
-        let v = verify::verify_path(path, &out, &codes);
+    let verdicts = verify::verify_paths(&paths, &out, &codes, |v| {
         let codes_line: Vec<String> = v
             .codes
             .iter()
@@ -67,8 +62,7 @@ pub fn run(
                 eprintln!("      {m}");
             }
         }
-        verdicts.push(v);
-    }
+    });
     say!("{}", text::table(&verdicts));
     let ran = verdicts.len();
     let mut report = verify::report(verdicts, &codes);
