@@ -143,6 +143,10 @@ pub fn prepare(case: &Case, out: Option<&Path>) -> Result<Prepared, String> {
                         ramp: None,
                         mass: spec.wall_mass,
                         damping: spec.wall_damping,
+                        amplitude: None,
+                        period: None,
+                        cycles: None,
+                        wave: None,
                     }
                 } else {
                     WallControlSpec::Fixed

@@ -196,3 +196,19 @@ fn decks_of_the_cyclic_triaxial_case() {
     let kept: Vec<&str> = script.lines().filter(|l| !l.starts_with("  (")).collect();
     insta::assert_snapshot!("yade_cyclic_script", kept.join("\n"));
 }
+
+/// The load-controlled cyclic box: the axial wall is a servo plate in LIGGGHTS and a dynamic
+/// wall in YADE, each under the cycled pressure p(t) (reviewed snapshots).
+#[test]
+fn decks_of_the_load_controlled_cyclic_case() {
+    let path = common::root().join("studies/cyclic/triaxial-1728-mu0.3-load.toml");
+    let case = load(&path).unwrap();
+    let built = build::build(&case).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    harness::backend::liggghts_biaxial::prepare(&built, 25, dir.path()).unwrap();
+    let deck = std::fs::read_to_string(dir.path().join("in.deck")).unwrap();
+    insta::assert_snapshot!("liggghts_load_cyclic_deck", deck);
+    let script = harness::backend::yade_biaxial::script(&built, 25).unwrap();
+    let kept: Vec<&str> = script.lines().filter(|l| !l.starts_with("  (")).collect();
+    insta::assert_snapshot!("yade_load_cyclic_script", kept.join("\n"));
+}

@@ -135,6 +135,46 @@ fn out_of_range_values_name_their_field() {
         "wall[5].control.profile",
         "expected `profile = \"cyclic\"`",
     );
+    // A cycled pressure (load control): its parts named, and only in a cyclic case.
+    let load = std::fs::read_to_string(
+        common::root().join("studies/cyclic/triaxial-1728-mu0.3-load.toml"),
+    )
+    .unwrap()
+    .replacen(
+        "\"../../cases/packings",
+        &format!("\"{}", packings.display()),
+        1,
+    );
+    let top = "control = { mode = \"stress\", pressure = 1.0e4, pressure_end = 1.3e4, ramp = 3.0e-3, amplitude = 2.0e3, period = 3.0e-3, cycles = 3, mass = 1.0e-3, damping = 10.0 }";
+    assert!(load.contains(top));
+    let with = |new: &str| load.replacen(top, new, 1);
+    rejected_at(
+        with(&top.replacen(", period = 3.0e-3", "", 1)),
+        "wall[5].control.period",
+        "a cyclic pressure needs `period`",
+    );
+    rejected_at(
+        with(&top.replacen(" pressure_end = 1.3e4,", "", 1)),
+        "wall[5].control.pressure_end",
+        "cyclic pressure needs `pressure_end`",
+    );
+    rejected_at(
+        with(&top.replacen("amplitude = 2.0e3", "amplitude = 1.3e4", 1)),
+        "wall[5].control.amplitude",
+        "expected `amplitude` below `pressure_end`",
+    );
+    rejected_at(
+        with(
+            "control = { mode = \"stress\", pressure = 1.0e4, wave = \"triangle\", mass = 1.0e-3 }",
+        ),
+        "wall[5].control.wave",
+        "`wave` belongs to a cyclic pressure",
+    );
+    rejected_at(
+        load.replacen("kind = \"cyclic\"", "kind = \"biaxial\"", 1),
+        "wall[5].control.amplitude",
+        "a cyclic pressure needs `kind = \"cyclic\"`",
+    );
     // A density whose reduced mass overflows is its fault, not the time step's.
     rejected_at(
         EXAMPLE.replacen("density = 2000.0", "density = 1e300", 1),

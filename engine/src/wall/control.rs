@@ -22,7 +22,9 @@
 //! pairs of opposite walls (times a depth, the unit thickness in 2D), so a box side carries the
 //! pressure over its current size. The wall is integrated with velocity Verlet, like the
 //! particles: half kick and drift before the forces, half kick after them; the damping sees the
-//! half-step velocity.
+//! half-step velocity. The pressure is constant, a linear ramp, or cycles
+//! ([`Pressure::Cyclic`]): the load-controlled cyclic triaxial test, p(t) = p₀ + the
+//! [`Cycles`] program in Pa (a cosine ramp to p₀ + p_lo, then N cycles up to p₀ + p_lo + 2A).
 //!
 //! **Stages.** A run may change its walls' controls at chosen steps ([`WallStage`]): from
 //! stage start t_s on, a prescribed motion is s(t) = s(t_s) + s_stage(t − t_s) and a pressure
@@ -87,7 +89,9 @@ impl Cycles {
         }
     }
 
-    fn displacement(&self, t: f64) -> f64 {
+    /// The program's value at t: a displacement [m] of a strain-controlled wall, or the
+    /// pressure change [Pa] of a stress-controlled one ([`Pressure::Cyclic`]).
+    pub fn value(&self, t: f64) -> f64 {
         if t < self.ramp {
             return self.ramp_motion().displacement(t);
         }
@@ -101,7 +105,8 @@ impl Cycles {
         self.low + swing
     }
 
-    fn speed(&self, t: f64) -> f64 {
+    /// d[`Cycles::value`]/dt.
+    pub fn rate(&self, t: f64) -> f64 {
         if t < self.ramp {
             return self.ramp_motion().speed(t);
         }
@@ -135,7 +140,7 @@ impl WallMotion {
                 0.5 * displacement * (1.0 - phase.cos())
             }
             WallMotion::Ramp { velocity, duration } => velocity * t.clamp(0.0, duration),
-            WallMotion::Cyclic(c) => c.displacement(t),
+            WallMotion::Cyclic(c) => c.value(t),
         }
     }
 
@@ -159,7 +164,7 @@ impl WallMotion {
                     0.0
                 }
             }
-            WallMotion::Cyclic(c) => c.speed(t),
+            WallMotion::Cyclic(c) => c.rate(t),
         }
     }
 }
@@ -171,6 +176,10 @@ pub enum Pressure {
     Constant(f64),
     /// Linear from `from` to `to` over `duration`, constant after.
     Ramp { from: f64, to: f64, duration: f64 },
+    /// Stress-controlled cycles (the cyclic triaxial test under load control):
+    /// p(t) = `from` + the cycles' value, a cosine ramp from `from` to `from + cycles.low`,
+    /// then `cycles.cycles` cycles between `from + low` and `from + low + 2·amplitude` [Pa].
+    Cyclic { from: f64, cycles: Cycles },
 }
 
 impl Pressure {
@@ -181,6 +190,7 @@ impl Pressure {
             Pressure::Ramp { from, to, duration } => {
                 from + (to - from) * (t / duration).clamp(0.0, 1.0)
             }
+            Pressure::Cyclic { from, cycles } => from + cycles.value(t),
         }
     }
 }
@@ -227,6 +237,13 @@ pub enum WallControl {
     Prescribed(WallMotion),
     /// Stress control.
     Stress(StressControl),
+}
+
+impl WallControl {
+    /// Whether the wall is stress-controlled with cycles of pressure ([`Pressure::Cyclic`]).
+    pub fn cycles_pressure(&self) -> bool {
+        matches!(self, WallControl::Stress(s) if matches!(s.pressure, Pressure::Cyclic { .. }))
+    }
 }
 
 /// The walls' controls from a step on: after `start_step` steps, at t_s = `start_step`·Δt,
@@ -477,6 +494,45 @@ mod tests {
             .at(1.0),
             2.0
         );
+    }
+
+    /// A free wall under a cyclic pressure, without damping, gains the momentum of its load,
+    /// M·v(t) = A·∫p dt: the drive reads p at the kicks' times (velocity Verlet is the
+    /// trapezoid rule of ∫p dt). After a whole number of cosine cycles ∫p dt is
+    /// from·t + the ramp's low/2·T_r + (low + A)·N·T.
+    #[test]
+    fn free_wall_under_cyclic_pressure_gains_the_impulse_of_its_load() {
+        let cycles = Cycles {
+            low: 3.0,
+            ramp: 0.5,
+            amplitude: 1.0,
+            period: 0.25,
+            cycles: 4,
+            wave: Wave::Cosine,
+        };
+        let pressure = Pressure::Cyclic { from: 2.0, cycles };
+        assert_eq!(pressure.at(0.0), 2.0);
+        assert!((pressure.at(0.5) - 5.0).abs() < 1e-15);
+        assert!((pressure.at(0.625) - 7.0).abs() < 1e-15);
+        assert!((pressure.at(1.5) - 5.0).abs() < 1e-12);
+        let mut walls = [PlaneWall::new("w", Vec3::zeros(), Vec3::z(), 0).unwrap()];
+        let controls = [WallControl::Stress(StressControl {
+            pressure,
+            mass: 4.0,
+            damping: 0.0,
+            area: WallArea::Constant(3.0),
+        })];
+        let mut drive = WallDrive::new(&walls, &controls);
+        let f = [Vec3::zeros()];
+        let (dt, steps) = (1e-4, 15_000);
+        for n in 0..steps {
+            let t = n as f64 * dt;
+            drive.kick_drift(&mut walls, &controls, &f, t, dt);
+            drive.kick(&mut walls, &controls, &f, t + dt, dt);
+        }
+        let impulse = 2.0 * 1.5 + 0.5 * 3.0 * 0.5 + (3.0 + 1.0) * 4.0 * 0.25;
+        let v = walls[0].velocity.z;
+        assert!((v - 3.0 * impulse / 4.0).abs() < 1e-7 * v, "{v}");
     }
 
     /// A free stress-controlled wall with no particles accelerates at p·A/M: velocity Verlet is

@@ -12,7 +12,8 @@ use crate::case::build::BuiltCase;
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::series::Series;
 use engine::contact::{LawSpec, NormalModel};
-use engine::wall::{WallControl, WallMotion};
+use engine::simulation::Scene;
+use engine::wall::{Pressure, StressControl, WallArea, WallControl, WallMotion};
 use engine::Vec3;
 
 /// A stress-controlled wall of a biaxial or triaxial scene.
@@ -23,21 +24,72 @@ pub struct Lateral {
     pub axis: usize,
     /// Its normal's component along its axis (±1).
     pub sign: f64,
-    /// p [Pa], M [kg], γ [kg/s].
-    pub pressure: f64,
+    /// p(t) [Pa] (constant on a lateral wall, cycled on a load-controlled axial one), M [kg],
+    /// γ [kg/s].
+    pub pressure: Pressure,
     pub mass: f64,
     pub damping: f64,
     /// The pairs of walls whose spans make its face area: `(lower wall, upper wall, axis)`.
     pub spans: Vec<(usize, usize, usize)>,
 }
 
-/// The moving walls of a biaxial scene: one strain-controlled, and one stress-controlled wall
-/// per lateral axis that moves (one under plane strain, two in a triaxial box). The first is
-/// the box's measured lateral wall.
+impl Lateral {
+    /// The stress-controlled wall k.
+    fn of(scene: &Scene, k: usize, s: &StressControl) -> Result<Lateral, String> {
+        let pairs = match &s.area {
+            WallArea::Spans { pairs, .. } => pairs.clone(),
+            _ => return Err("the scripts take a box-face area only".into()),
+        };
+        let axis = scene.walls[k]
+            .axis()
+            .ok_or("box walls must be axis-aligned")?;
+        Ok(Lateral {
+            wall: k,
+            axis,
+            sign: scene.walls[k].normal[axis],
+            pressure: s.pressure,
+            mass: s.mass,
+            damping: s.damping,
+            spans: pairs
+                .iter()
+                .map(|[a, b]| (*a, *b, scene.walls[*a].axis().unwrap_or(0)))
+                .collect(),
+        })
+    }
+
+    /// The pressure the servo gains are set for: the constant one, or the cycles' mean.
+    pub fn typical_pressure(&self) -> f64 {
+        match self.pressure {
+            Pressure::Constant(p) => p,
+            Pressure::Ramp { to, .. } => to,
+            Pressure::Cyclic { from, cycles } => from + cycles.low + cycles.amplitude,
+        }
+    }
+
+    /// p(t) as the scripts' text, `t` the time.
+    pub fn pressure_text(&self, t: &str) -> Result<String, String> {
+        super::motion_expr::pressure(&self.pressure, t)
+            .ok_or_else(|| "the scripts take a constant or cycled pressure".into())
+    }
+}
+
+/// How the axial wall of a biaxial or triaxial scene is driven.
+#[derive(Clone, Debug)]
+pub enum Axial {
+    /// Strain control: a prescribed displacement.
+    Motion(WallMotion),
+    /// Load control: a stress-controlled wall whose pressure cycles.
+    Load(Lateral),
+}
+
+/// The moving walls of a biaxial scene: the axial wall, strain-controlled or (a load-controlled
+/// cyclic box) stress-controlled, and one stress-controlled wall per lateral axis that moves
+/// (one under plane strain, two in a triaxial box). The first lateral is the box's measured
+/// lateral wall.
 #[derive(Clone, Debug)]
 pub struct MovingWalls {
     pub geometry: BiaxialBox,
-    pub axial_motion: WallMotion,
+    pub axial: Axial,
     /// The axial wall's normal component along its axis (±1).
     pub axial_sign: f64,
     pub laterals: Vec<Lateral>,
@@ -47,35 +99,21 @@ impl MovingWalls {
     pub fn of(built: &BuiltCase) -> Result<Self, String> {
         let scene = &built.scene;
         let geometry = BiaxialBox::of(scene)?;
-        let axial_motion = match &scene.wall_controls[geometry.axial_wall] {
-            WallControl::Prescribed(m) => *m,
-            _ => return Err("no strain-controlled wall".into()),
+        let axial = match &scene.wall_controls[geometry.axial_wall] {
+            WallControl::Prescribed(m) => Axial::Motion(*m),
+            WallControl::Stress(s) => Axial::Load(Lateral::of(scene, geometry.axial_wall, s)?),
+            WallControl::Fixed => return Err("the axial wall does not move".into()),
         };
         let mut laterals = Vec::new();
         for (k, c) in scene.wall_controls.iter().enumerate() {
             let WallControl::Stress(s) = c else { continue };
-            if !matches!(s.pressure, engine::wall::Pressure::Constant(_)) {
-                return Err("the scripts take a constant pressure only".into());
+            if k == geometry.axial_wall {
+                continue;
             }
-            let pairs = match &s.area {
-                engine::wall::WallArea::Spans { pairs, .. } => pairs.clone(),
-                _ => return Err("the scripts take a box-face area only".into()),
-            };
-            let axis = scene.walls[k]
-                .axis()
-                .ok_or("box walls must be axis-aligned")?;
-            laterals.push(Lateral {
-                wall: k,
-                axis,
-                sign: scene.walls[k].normal[axis],
-                pressure: s.pressure.at(0.0),
-                mass: s.mass,
-                damping: s.damping,
-                spans: pairs
-                    .iter()
-                    .map(|[a, b]| (*a, *b, scene.walls[*a].axis().unwrap_or(0)))
-                    .collect(),
-            });
+            if !matches!(s.pressure, Pressure::Constant(_)) {
+                return Err("the scripts take a constant lateral pressure only".into());
+            }
+            laterals.push(Lateral::of(scene, k, s)?);
         }
         if let Some(k) = laterals
             .iter()
@@ -92,15 +130,9 @@ impl MovingWalls {
         Ok(MovingWalls {
             axial_sign: scene.walls[geometry.axial_wall].normal[geometry.axial_axis],
             geometry,
-            axial_motion,
+            axial,
             laterals,
         })
-    }
-
-    /// The axial wall's coordinate at t: its initial one plus s(t) along its normal.
-    pub fn axial_coordinate(&self, built: &BuiltCase, t: f64) -> f64 {
-        let w = &built.scene.walls[self.geometry.axial_wall];
-        w.point[self.geometry.axial_axis] + self.axial_sign * self.axial_motion.displacement(t)
     }
 
     /// The biaxial series from the scripts' rows: `[t, axial coordinate, F_axial (x, y, z)]`

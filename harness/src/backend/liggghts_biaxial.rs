@@ -6,10 +6,12 @@
 //! - the strain-controlled wall is a `fix mesh/surface/stress` plate moved by `fix move/mesh
 //!   linear/variable` at ṡ((step − ½)·Δt), the mid-step speed of the engine's s(t) (written by
 //!   [`super::motion_expr`], cycles included);
-//! - each stress-controlled wall (one under plane strain, two in a triaxial box) is a `fix
+//! - each stress-controlled wall (one under plane strain, two in a triaxial box, and the axial
+//!   one of a load-controlled cyclic box, whose target p(t)·A(t) cycles) is a `fix
 //!   mesh/surface/stress/servo` plate. LIGGGHTS has no wall with mass: its servo is a PID
 //!   controller on the force (src/mesh_module_stress_servo.cpp),
-//!   v = v_max·(k_p·e + k_i·∫e dt)/F_target along the wall normal, e = F − F_target, capped at
+//!   v = v_max·(k_p·e + k_i·∫e dt)/F_target along the wall normal, e = F − F_target (F_target
+//!   the target's current value, re-evaluated every step), capped at
 //!   `vel_max`. The target F_target = p·A(t) is an equal-style variable (the servo evaluates
 //!   `target_val v_…` every step), A from the prescribed axial motion and the other servos'
 //!   reference points. This is the one place where the codes differ by design: the lateral
@@ -20,7 +22,7 @@
 //!   with the plate (mesh module stress) and is the servo's centre of mass.
 
 use super::biaxial_walls::absolute_linear;
-use super::biaxial_walls::MovingWalls;
+use super::biaxial_walls::{Axial, Lateral, MovingWalls};
 use super::data_file;
 use super::CaseWriter;
 use crate::case::build::BuiltCase;
@@ -225,28 +227,28 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
         );
     }
     let dt = scene.dt;
-    let s_of_t = super::motion_expr::displacement(&walls.axial_motion, &format!("step*{dt:?}"));
-    // A wall's coordinate along its axis, as the servos' targets read it: the axial wall's
-    // from its prescribed s(t), a servo's from its reference point (the previous step's), a
-    // fixed wall's its own.
+    let time = format!("step*{dt:?}");
+    // A wall's coordinate along its axis, as the servos' targets read it: a strain-controlled
+    // axial wall's from its prescribed s(t), a servo's from its reference point (the previous
+    // step's), a fixed wall's its own.
     let coordinate = |k: usize, axis: usize| -> String {
-        if k == g.axial_wall {
-            format!("({ac:?}+{:?}*{s_of_t})", walls.axial_sign)
-        } else if let Some(j) = lateral_of(k) {
-            format!("f_lateral{j}[{}]", 7 + axis)
-        } else {
-            format!("{:?}", scene.walls[k].point[axis])
+        match &walls.axial {
+            Axial::Motion(m) if k == g.axial_wall => format!(
+                "({ac:?}+{:?}*{})",
+                walls.axial_sign,
+                super::motion_expr::displacement(m, &time)
+            ),
+            Axial::Load(_) if k == g.axial_wall => format!("f_axial[{}]", 7 + axis),
+            _ => match lateral_of(k) {
+                Some(j) => format!("f_lateral{j}[{}]", 7 + axis),
+                None => format!("{:?}", scene.walls[k].point[axis]),
+            },
         }
     };
-    let _ = writeln!(
-        d,
-        "variable        PI equal 3.141592653589793\n\
-         fix             axial all mesh/surface/stress file axial.stl type {}",
-        aw.partner + 1
-    );
-    let mut meshes = vec!["axial".to_string()];
-    for (j, l) in walls.laterals.iter().enumerate() {
-        // The target F = p·A(t), A the product of the face's current spans.
+    let _ = writeln!(d, "variable        PI equal 3.141592653589793");
+    // A servo plate `name` with the target F = p(t)·A(t), A the product of the face's current
+    // spans, in the variable `target`.
+    let servo = |d: &mut String, name: &str, target: &str, l: &Lateral| -> Result<(), String> {
         let area: Vec<String> = l
             .spans
             .iter()
@@ -254,8 +256,8 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
             .collect();
         let _ = writeln!(
             d,
-            "variable        target{j} equal {:?}*{}",
-            l.pressure,
+            "variable        {target} equal {}*{}",
+            l.pressure_text(&time)?,
             if area.is_empty() {
                 "1.0".to_string()
             } else {
@@ -279,10 +281,10 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
             .iter()
             .map(|&(a, b, axis)| scene.walls[b].point[axis] - scene.walls[a].point[axis])
             .product();
-        let (kp, ki) = servo_gains(l.pressure * area0, on_wall, stiffness, gamma, dt);
+        let (kp, ki) = servo_gains(l.typical_pressure() * area0, on_wall, stiffness, gamma, dt);
         let _ = writeln!(
             d,
-            "fix             lateral{j} all mesh/surface/stress/servo file lateral{j}.stl type {} com {:?} {:?} {:?} ctrlPV force axis {:?} {:?} {:?} target_val v_target{j} vel_max {VEL_MAX:?} kp {kp:?} ki {ki:?}",
+            "fix             {name} all mesh/surface/stress/servo file {name}.stl type {} com {:?} {:?} {:?} ctrlPV force axis {:?} {:?} {:?} target_val v_{target} vel_max {VEL_MAX:?} kp {kp:?} ki {ki:?}",
             lw.partner + 1,
             com[0],
             com[1],
@@ -291,6 +293,21 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
             axis_vec[1],
             axis_vec[2],
         );
+        Ok(())
+    };
+    match &walls.axial {
+        Axial::Motion(_) => {
+            let _ = writeln!(
+                d,
+                "fix             axial all mesh/surface/stress file axial.stl type {}",
+                aw.partner + 1
+            );
+        }
+        Axial::Load(l) => servo(&mut d, "axial", "targeta", l)?,
+    }
+    let mut meshes = vec!["axial".to_string()];
+    for (j, l) in walls.laterals.iter().enumerate() {
+        servo(&mut d, &format!("lateral{j}"), &format!("target{j}"), l)?;
         meshes.push(format!("lateral{j}"));
     }
     let _ = writeln!(
@@ -299,17 +316,25 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
         meshes.len(),
         meshes.join(" "),
     );
-    let speed = format!(
-        "{:?}*{}",
-        walls.axial_sign,
-        super::motion_expr::speed(&walls.axial_motion, &format!("(step-0.5)*{dt:?}"))
-    );
-    let comp = |k: usize| {
-        if k == g.axial_axis {
-            "v_va".to_string()
-        } else {
-            "v_zero".to_string()
+    // A strain-controlled axial plate moves at ṡ((step − ½)·Δt); its reference point starts
+    // at 0 and carries the displacement. A servo's reference point is its coordinate.
+    let (drive, axial_coordinate) = match &walls.axial {
+        Axial::Motion(m) => {
+            let comp = |k: usize| if k == g.axial_axis { "v_va" } else { "v_zero" };
+            (
+                format!(
+                    "variable        va equal {:?}*{}\n\
+                     fix             drive all move/mesh mesh axial linear/variable {} {} {}\n",
+                    walls.axial_sign,
+                    super::motion_expr::speed(m, &format!("(step-0.5)*{dt:?}")),
+                    comp(0),
+                    comp(1),
+                    comp(2)
+                ),
+                format!("{ac:?}+f_axial[{}]", 7 + g.axial_axis),
+            )
         }
+        Axial::Load(_) => (String::new(), format!("f_axial[{}]", 7 + g.axial_axis)),
     };
     let mut print = String::from("${t} ${ca} ${fa1} ${fa2} ${fa3}");
     let mut vars = String::new();
@@ -325,20 +350,15 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
     let _ = writeln!(
         d,
         "variable        zero equal 0.0\n\
-         variable        va equal {speed}\n\
-         fix             drive all move/mesh mesh axial linear/variable {} {} {}\n\
+         {drive}\
          fix             integr all nve/sphere\n\
          timestep        {dt:?}\n\
          variable        t equal step*{dt:?}\n\
-         variable        ca equal {ac:?}+f_axial[{}]\n\
+         variable        ca equal {axial_coordinate}\n\
          variable        fa1 equal f_axial[1]\nvariable        fa2 equal f_axial[2]\nvariable        fa3 equal f_axial[3]\n\
          {vars}\
          fix             rows all print {every} \"{print}\" file walls.txt screen no title none\n\
          thermo          {every}",
-        comp(0),
-        comp(1),
-        comp(2),
-        7 + g.axial_axis,
     );
     let _ = writeln!(d, "run             {}", scene.steps);
     Ok(d)

@@ -10,7 +10,7 @@
 //! be zero, so both codes evaluate the same piecewise function as the engine
 //! (`engine/src/wall/control.rs`), to round-off.
 
-use engine::wall::{Cycles, WallMotion, Wave};
+use engine::wall::{Cycles, Pressure, WallMotion, Wave};
 
 /// The Python import the expressions need.
 pub const PYTHON_IMPORT: &str = "from math import cos, sin, floor, pi as PI";
@@ -26,33 +26,50 @@ pub fn displacement(m: &WallMotion, t: &str) -> String {
         WallMotion::Ramp { velocity, duration } => {
             format!("({velocity:?}*(({t}<{duration:?})*{t}+({t}>={duration:?})*{duration:?}))")
         }
-        WallMotion::Cyclic(c) => {
-            let inside = window(&c, &t);
-            let swing = match c.wave {
-                Wave::Cosine => format!(
-                    "{:?}*(1.0-cos(2.0*PI*({t}-{:?})/{:?}))",
-                    c.amplitude, c.ramp, c.period
-                ),
-                Wave::Triangle => {
-                    let u = phase(&c, &t);
-                    format!(
-                        "{:?}*(1.0-abs(1.0-2.0*({u}-floor({u}))))",
-                        2.0 * c.amplitude
-                    )
-                }
-            };
-            let ramp = if c.ramp > 0.0 {
-                format!(
-                    "({t}<{:?})*{}+",
-                    c.ramp,
-                    cosine_displacement(c.low, c.ramp, &t)
-                )
-            } else {
-                String::new()
-            };
-            format!("({ramp}({t}>={:?})*{:?}+{inside}*{swing})", c.ramp, c.low)
-        }
+        WallMotion::Cyclic(c) => cycles_value(&c, &t),
     }
+}
+
+/// p(t) [Pa] of a stress-controlled wall with `t` the time; `None` for a ramp, which the
+/// scripts do not take.
+pub fn pressure(p: &Pressure, t: &str) -> Option<String> {
+    let t = format!("({t})");
+    match *p {
+        Pressure::Constant(p) => Some(format!("{p:?}")),
+        Pressure::Cyclic { from, cycles } => {
+            Some(format!("({from:?}+{})", cycles_value(&cycles, &t)))
+        }
+        Pressure::Ramp { .. } => None,
+    }
+}
+
+/// The value of a cycles program at `t` (parenthesised): a cosine ramp to the low point, the
+/// cycles, and the low point after them.
+fn cycles_value(c: &Cycles, t: &str) -> String {
+    let inside = window(c, t);
+    let swing = match c.wave {
+        Wave::Cosine => format!(
+            "{:?}*(1.0-cos(2.0*PI*({t}-{:?})/{:?}))",
+            c.amplitude, c.ramp, c.period
+        ),
+        Wave::Triangle => {
+            let u = phase(c, t);
+            format!(
+                "{:?}*(1.0-abs(1.0-2.0*({u}-floor({u}))))",
+                2.0 * c.amplitude
+            )
+        }
+    };
+    let ramp = if c.ramp > 0.0 {
+        format!(
+            "({t}<{:?})*{}+",
+            c.ramp,
+            cosine_displacement(c.low, c.ramp, t)
+        )
+    } else {
+        String::new()
+    };
+    format!("({ramp}({t}>={:?})*{:?}+{inside}*{swing})", c.ramp, c.low)
 }
 
 /// ṡ(t) [m/s] with `t` the time.
@@ -186,5 +203,37 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A cycled pressure's expression, evaluated by Python, is the engine's p(t) to round-off.
+    #[test]
+    fn pressure_evaluates_to_the_engines_program() {
+        let p = Pressure::Cyclic {
+            from: 1e4,
+            cycles: Cycles {
+                low: 5e3,
+                ramp: 0.004,
+                amplitude: 4e3,
+                period: 0.003,
+                cycles: 3,
+                wave: Wave::Triangle,
+            },
+        };
+        let ts: Vec<f64> = (0..=70).map(|k| k as f64 * 2.17e-4).collect();
+        let Some(values) = python(&pressure(&p, "t").unwrap(), &ts) else {
+            panic!("python3 is needed by this test (YADE's scripts are Python)");
+        };
+        for (k, &t) in ts.iter().enumerate() {
+            let want = p.at(t);
+            assert!(
+                (values[k] - want).abs() <= 1e-12 * want,
+                "p({t}): {} vs {want}",
+                values[k]
+            );
+        }
+        assert_eq!(
+            pressure(&Pressure::Constant(2.5), "t").as_deref(),
+            Some("2.5")
+        );
     }
 }

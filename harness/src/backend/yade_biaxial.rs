@@ -7,16 +7,18 @@
 //!   `NewtonIntegrator` sets its velocity to ṡ(t + Δt/2) every step (the profile written by
 //!   [`super::motion_expr`], cycles included), which NewtonIntegrator integrates into its
 //!   position, the midpoint rule of the engine's prescribed s(t);
-//! - each stress-controlled wall (one under plane strain, two in a triaxial box) is dynamic with
-//!   mass M and all degrees of freedom but its own axis blocked; the same runner adds the load
-//!   p·A − γ·ṡ along its normal, A from the current positions of the opposite walls: the
-//!   engine's wall equation of motion, integrated by YADE's leapfrog;
+//! - each stress-controlled wall (one under plane strain, two in a triaxial box, and the axial
+//!   one of a load-controlled cyclic box) is dynamic with mass M and all degrees of freedom but
+//!   its own axis blocked; the same runner adds the load p(t)·A − γ·ṡ along its normal, A from
+//!   the current positions of the opposite walls, p(t) constant or the cycled pressure's text
+//!   ([`super::motion_expr::pressure`]): the engine's wall equation of motion, integrated by
+//!   YADE's leapfrog;
 //! - the runner records the rows of [`MovingWalls::series`] every `every` steps before it adds
 //!   the loads, so F is the particles' force only; the run takes one step more than the case
 //!   so that the runner sees the state at the last step.
 
 use super::biaxial_walls::absolute_linear;
-use super::biaxial_walls::MovingWalls;
+use super::biaxial_walls::{Axial, Lateral, MovingWalls};
 use super::CaseWriter;
 use crate::case::build::BuiltCase;
 use crate::case::Case;
@@ -106,59 +108,39 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
     let ax = g.axial_axis;
     let _ = writeln!(
         py,
-        "{}\ndef axial_speed(t):\n    return {:?} * {}",
+        "{}\naxial = O.bodies[wall_ids[{}]]\nlaterals = []",
         super::motion_expr::PYTHON_IMPORT,
-        walls.axial_sign,
-        super::motion_expr::speed(&walls.axial_motion, "t")
-    );
-    let _ = writeln!(
-        py,
-        "axial = O.bodies[wall_ids[{}]]\nlaterals = []",
         g.axial_wall
     );
     let mut record = format!("[t, axial.state.pos[{ax}], fa[0], fa[1], fa[2]]");
-    let mut loads = String::new();
+    // The axial wall: kinematic at ṡ(t + Δt/2), or (load control) a servo like the laterals.
+    let mut loads = match &walls.axial {
+        Axial::Motion(m) => {
+            let _ = writeln!(
+                py,
+                "def axial_speed(t):\n    return {:?} * {}",
+                walls.axial_sign,
+                super::motion_expr::speed(m, "t")
+            );
+            format!(
+                "    v = Vector3(0, 0, 0); v[{ax}] = axial_speed(t + 0.5 * O.dt)\n    \
+                 axial.state.vel = v\n"
+            )
+        }
+        Axial::Load(l) => {
+            py += &dynamic_wall("axial", l);
+            load("axial", l)?
+        }
+    };
     for (j, l) in walls.laterals.iter().enumerate() {
-        let blocked: String = ["x", "y", "z"]
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| *k != l.axis)
-            .map(|(_, a)| *a)
-            .collect::<String>()
-            + "XYZ";
-        let area: Vec<String> = l
-            .spans
-            .iter()
-            .map(|(a, b, axis)| {
-                format!(
-                    "(O.bodies[wall_ids[{b}]].state.pos[{axis}] - O.bodies[wall_ids[{a}]].state.pos[{axis}])"
-                )
-            })
-            .collect();
-        let _ = writeln!(
-            py,
-            "w = O.bodies[wall_ids[{}]]\nw.dynamic = True\nw.state.blockedDOFs = '{blocked}'\n\
-             w.state.mass = {:?}\nlaterals.append(w)",
-            l.wall, l.mass
-        );
+        let _ = writeln!(py, "laterals.append(O.bodies[wall_ids[{}]])", l.wall);
+        py += &dynamic_wall(&format!("laterals[{j}]"), l);
         let _ = write!(
             record,
             " + [laterals[{j}].state.pos[{}]] + list(O.forces.f(laterals[{j}].id))",
             l.axis
         );
-        let _ = write!(
-            loads,
-            "    w = laterals[{j}]\n    \
-             area = {area}\n    \
-             speed = {sign:?} * w.state.vel[{axis}]\n    \
-             load = Vector3(0, 0, 0); load[{axis}] = {sign:?} * ({pressure:?} * area - {damping:?} * speed)\n    \
-             O.forces.addF(w.id, load)\n",
-            area = if area.is_empty() { "1.0".to_string() } else { area.join(" * ") },
-            sign = l.sign,
-            axis = l.axis,
-            pressure = l.pressure,
-            damping = l.damping,
-        );
+        loads += &load(&format!("laterals[{j}]"), l)?;
     }
     let _ = write!(
         py,
@@ -167,9 +149,7 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
              t = O.iter * O.dt\n    \
              if O.iter % {every} == 0:\n        \
                  fa = O.forces.f(axial.id)\n        \
-                 rows.append({record})\n    \
-             v = Vector3(0, 0, 0); v[{ax}] = axial_speed(t + 0.5 * O.dt)\n    \
-             axial.state.vel = v\n\
+                 rows.append({record})\n\
          {loads}\
          O.engines = [\n    ForceResetter(),\n    \
              InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], verletDist={skin:?}),\n    \
@@ -189,4 +169,45 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
         steps = scene.steps,
     );
     Ok(py)
+}
+
+/// Makes the wall `body` (a Python expression) dynamic with its mass, free along its axis only.
+fn dynamic_wall(body: &str, l: &Lateral) -> String {
+    let blocked: String = ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != l.axis)
+        .map(|(_, a)| *a)
+        .collect::<String>()
+        + "XYZ";
+    format!(
+        "{body}.dynamic = True\n{body}.state.blockedDOFs = '{blocked}'\n{body}.state.mass = {:?}\n",
+        l.mass
+    )
+}
+
+/// The runner's lines that add p(t)·A − γ·ṡ along the wall's normal, A from the current
+/// positions of the walls across its face.
+fn load(body: &str, l: &Lateral) -> Result<String, String> {
+    let area: Vec<String> = l
+        .spans
+        .iter()
+        .map(|(a, b, axis)| {
+            format!(
+                "(O.bodies[wall_ids[{b}]].state.pos[{axis}] - O.bodies[wall_ids[{a}]].state.pos[{axis}])"
+            )
+        })
+        .collect();
+    Ok(format!(
+        "    w = {body}\n    \
+         area = {area}\n    \
+         speed = {sign:?} * w.state.vel[{axis}]\n    \
+         load = Vector3(0, 0, 0); load[{axis}] = {sign:?} * ({pressure} * area - {damping:?} * speed)\n    \
+         O.forces.addF(w.id, load)\n",
+        area = if area.is_empty() { "1.0".to_string() } else { area.join(" * ") },
+        sign = l.sign,
+        axis = l.axis,
+        pressure = l.pressure_text("t")?,
+        damping = l.damping,
+    ))
 }

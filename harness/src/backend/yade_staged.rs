@@ -121,6 +121,9 @@ fn control(c: &WallControl) -> Result<String, String> {
             let (from, to, ramp) = match s.pressure {
                 Pressure::Constant(p) => (p, p, 0.0),
                 Pressure::Ramp { from, to, duration } => (from, to, duration),
+                Pressure::Cyclic { .. } => {
+                    return Err("the staged script takes a constant or ramped pressure".into())
+                }
             };
             let pairs = match &s.area {
                 engine::wall::WallArea::Spans { pairs, .. } => pairs.clone(),

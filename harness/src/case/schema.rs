@@ -430,6 +430,11 @@ pub enum WallControlSpec {
     },
     /// A wall of `mass` [kg] and `damping` [kg/s] pushed with `pressure` [Pa] over the current
     /// area of its box face; with `pressure_end` the pressure goes linearly to it over `ramp` [s].
+    ///
+    /// With `amplitude` [Pa], `period` [s] and `cycles` the pressure cycles (the load-controlled
+    /// cyclic triaxial test, `kind = "cyclic"`): from `pressure` by a cosine ramp over `ramp` to
+    /// `pressure_end` less the amplitude, then `cycles` cycles between `pressure_end` ∓
+    /// `amplitude`, along the `wave`.
     Stress {
         pressure: f64,
         pressure_end: Option<f64>,
@@ -437,6 +442,10 @@ pub enum WallControlSpec {
         mass: f64,
         #[serde(default)]
         damping: f64,
+        amplitude: Option<f64>,
+        period: Option<f64>,
+        cycles: Option<u32>,
+        wave: Option<WaveSpec>,
     },
 }
 

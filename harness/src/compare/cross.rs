@@ -17,8 +17,9 @@
 //!   trajectories diverge between codes, so the macroscopic response is what can agree.
 //!
 //! - Cyclic cases: only the quantities and curves with a tolerance in `[compare]` (set from the
-//!   sample's own chaos), the curves σ_d(t) and ε_v(t) against time (ε_a goes back and forth),
-//!   `deviatoric_curve_*` and `volumetric_curve_*`.
+//!   sample's own chaos), the curves σ_d(t), ε_v(t) and (the response under load control)
+//!   ε_a(t) against time (ε_a goes back and forth), `deviatoric_curve_*`, `volumetric_curve_*`
+//!   and `axial_curve_*`.
 //!
 //! - Cooling cases: only the quantities and curves with a tolerance in `[compare]` (set from the
 //!   gas's own chaos), and the temperature curves as relative differences point by point,
@@ -301,14 +302,18 @@ pub fn checks(
             (e.clone(), o.clone())
         };
         let (e, o) = (&e, &o);
-        let (x, columns) = if biaxial {
-            ("axial_strain", ["deviatoric_stress", "volumetric_strain"])
+        let (x, columns): (&str, &[&str]) = if biaxial {
+            ("axial_strain", &["deviatoric_stress", "volumetric_strain"])
         } else if staged {
-            ("t", ["axial_stress", "solid_fraction"])
+            ("t", &["axial_stress", "solid_fraction"])
         } else if cyclic {
-            ("t", ["deviatoric_stress", "volumetric_strain"])
+            // ε_a(t) too: under load control the axial strain is the response.
+            (
+                "t",
+                &["deviatoric_stress", "volumetric_strain", "axial_strain"],
+            )
         } else {
-            ("t", ["normal_force", "overlap"])
+            ("t", &["normal_force", "overlap"])
         };
         for column in columns {
             if let Some((max, rms)) = curve_difference_on(e, o, x, column) {

@@ -103,8 +103,12 @@ impl BiaxialBox {
                 .position(want)
                 .ok_or("a biaxial box needs a strain- and a stress-controlled wall")
         };
-        let axial_wall = control(|c| matches!(c, WallControl::Prescribed(_)))?;
-        let lateral_wall = control(|c| matches!(c, WallControl::Stress(_)))?;
+        // The axial wall is the strain-controlled one, or (a load-controlled cyclic box) the
+        // one whose pressure cycles; the lateral one the first other stress-controlled wall.
+        let axial_wall = control(|c| matches!(c, WallControl::Prescribed(_)))
+            .or_else(|_| control(WallControl::cycles_pressure))?;
+        let lateral_wall =
+            control(|c| matches!(c, WallControl::Stress(_)) && !c.cycles_pressure())?;
         let axis = |k: usize| {
             scene.walls[k]
                 .axis()

@@ -2,8 +2,9 @@
 //!
 //! The box and its columns are those of a biaxial case ([`BiaxialBox`]): strains compression
 //! positive, σ_d = σ_a − σ_l the deviator (twice the Mohr radius q of the biaxial columns). The
-//! axial wall follows [`engine::wall::WallMotion::Cyclic`]: a ramp to the low point, then N
-//! cycles of period T, each a loading branch (its first half, ε_a rising) and an unloading one.
+//! axial wall follows [`engine::wall::WallMotion::Cyclic`] (strain control) or its pressure
+//! [`engine::wall::Pressure::Cyclic`] (load control): a ramp to the low point, then N cycles of
+//! period T, each a loading branch (its first half, ε_a or σ_a rising) and an unloading one.
 //! Times are the profile's own, so every code's rows are cut at the same instants; each
 //! branch's end points are the rows nearest to them, within one row spacing (a code whose
 //! last row falls short of the run's last step still has its last cycle).
@@ -19,6 +20,9 @@
 //! - `accumulated_volumetric_strain`: ε_v at the cycle's end less ε_v where the cycles began
 //!   (compaction positive): the ratcheting of a strain-controlled test, whose axial strain
 //!   closes by construction;
+//! - `accumulated_axial_strain`, under load control only (the axial wall's pressure cycles,
+//!   [`engine::wall::Pressure::Cyclic`]): ε_a at the cycle's end less ε_a where the cycles
+//!   began, the axial ratcheting;
 //! - `coordination`, where the code writes it (the engine): at the cycle's end.
 //!
 //! And the first and last cycles' values without the cycle number (`unloading_modulus_first`,
@@ -28,11 +32,11 @@
 use super::biaxial::{slope, wall_balance, BiaxialBox};
 use crate::series::Series;
 use engine::simulation::Scene;
-use engine::wall::{Cycles, WallControl, WallMotion};
+use engine::wall::{Cycles, Pressure, WallControl, WallMotion};
 use std::collections::BTreeMap;
 
 /// The per-cycle quantities with a title and an axis label each, in the report's order.
-pub const PER_CYCLE: [(&str, &str, &str); 8] = [
+pub const PER_CYCLE: [(&str, &str, &str); 9] = [
     (
         "unloading_modulus",
         "Secant unloading modulus per cycle",
@@ -69,25 +73,39 @@ pub const PER_CYCLE: [(&str, &str, &str); 8] = [
         "ε_v − ε_v(first cycle)",
     ),
     (
+        "accumulated_axial_strain",
+        "Accumulated axial strain at each cycle's end (load control: ratcheting)",
+        "ε_a − ε_a(first cycle)",
+    ),
+    (
         "coordination",
         "Coordination number at each cycle's end (engine)",
         "Z = 2C/N",
     ),
 ];
 
-/// The cycles of a cyclic scene's axial wall.
+/// The cycles of a cyclic scene's axial wall, of its motion or of its pressure.
 pub fn cycles(scene: &Scene, geometry: &BiaxialBox) -> Result<Cycles, String> {
     match &scene.wall_controls[geometry.axial_wall] {
         WallControl::Prescribed(WallMotion::Cyclic(c)) => Ok(*c),
+        WallControl::Stress(s) => match s.pressure {
+            Pressure::Cyclic { cycles, .. } => Ok(cycles),
+            _ => Err("the axial wall of a cyclic case is not cycled".into()),
+        },
         _ => Err("the axial wall of a cyclic case is not cycled".into()),
     }
+}
+
+/// Whether the axial wall's load cycles (load control), rather than its motion.
+pub fn load_controlled(scene: &Scene, geometry: &BiaxialBox) -> bool {
+    scene.wall_controls[geometry.axial_wall].cycles_pressure()
 }
 
 /// The measurements of a cyclic series (see the module docs).
 pub fn measure(series: &Series, scene: &Scene) -> Result<BTreeMap<String, f64>, String> {
     let geometry = BiaxialBox::of(scene)?;
     let c = cycles(scene, &geometry)?;
-    let per = per_cycle(series, &c)?;
+    let per = per_cycle(series, &c, load_controlled(scene, &geometry))?;
     let mut out = BTreeMap::new();
     for (k, row) in per.iter().enumerate() {
         for (name, v) in row {
@@ -106,8 +124,13 @@ pub fn measure(series: &Series, scene: &Scene) -> Result<BTreeMap<String, f64>, 
     Ok(out)
 }
 
-/// Each complete cycle's quantities; a cycle the rows do not reach is left out.
-pub fn per_cycle(series: &Series, c: &Cycles) -> Result<Vec<BTreeMap<String, f64>>, String> {
+/// Each complete cycle's quantities; a cycle the rows do not reach is left out. Under load
+/// control (`load`) also the accumulated axial strain.
+pub fn per_cycle(
+    series: &Series,
+    c: &Cycles,
+    load: bool,
+) -> Result<Vec<BTreeMap<String, f64>>, String> {
     let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
     let (t, ea, el, ev) = (
         col("t")?,
@@ -175,6 +198,9 @@ pub fn per_cycle(series: &Series, c: &Cycles) -> Result<Vec<BTreeMap<String, f64
             "accumulated_volumetric_strain".to_string(),
             ev[k1] - ev[start],
         );
+        if load {
+            m.insert("accumulated_axial_strain".to_string(), ea[k1] - ea[start]);
+        }
         if let Some(z) = &coordination {
             m.insert("coordination".to_string(), z[k1]);
         }
@@ -260,14 +286,28 @@ mod tests {
             .to_vec(),
             rows,
         };
-        let per = per_cycle(&series, &c).unwrap();
+        let per = per_cycle(&series, &c, false).unwrap();
         assert_eq!(per.len(), 3);
+        assert!(!per[0].contains_key("accumulated_axial_strain"));
+        // Under load control the axial strain ratchets: here by 2e-5 per cycle.
+        let mut drifting = series.clone();
+        for r in &mut drifting.rows {
+            if r[0] >= c.ramp {
+                r[1] += 2e-5 * ((r[0] - c.ramp) / c.period).min(3.0);
+            }
+        }
+        let ratchet = per_cycle(&drifting, &c, true).unwrap();
+        for (k, p) in ratchet.iter().enumerate() {
+            let want = 2e-5 * (k + 1) as f64;
+            let got = p["accumulated_axial_strain"];
+            assert!((got - want).abs() < 1e-12, "cycle {k}: {got}");
+        }
         // Rows that miss the last cycle's end (LIGGGHTS prints every N steps, and N need not
         // divide the run) keep that cycle, from the row next to it.
         let mut short = series.clone();
         short.rows.retain(|r| (r[0] - c.end()).abs() > 1e-9);
         assert_eq!(short.rows.len(), series.rows.len() - 1);
-        assert_eq!(per_cycle(&short, &c).unwrap().len(), 3);
+        assert_eq!(per_cycle(&short, &c, false).unwrap().len(), 3);
         let area = 0.5 * (e_u - e_l) * h * h;
         for (k, p) in per.iter().enumerate() {
             let close = |name: &str, want: f64| {

@@ -204,6 +204,8 @@ pub fn measure(
             let (held_from, p) = match c.pressure {
                 Pressure::Constant(p) => (0.0, p),
                 Pressure::Ramp { to, duration, .. } => (duration, to),
+                // A cycled pressure is never held.
+                Pressure::Cyclic { .. } => continue,
             };
             let held: Vec<usize> = tail
                 .iter()

@@ -108,13 +108,17 @@ pub(super) fn plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Pl
         "ε_v",
         curves(&|s| columns(s, "t", "volumetric_strain")),
     ));
+    // A quantity no code measured (the axial ratcheting under strain control) has no plot.
     for (quantity, title, unit) in PER_CYCLE {
-        plots.push((
-            format!("cycle-{}", quantity.replace('_', "-")),
-            title.into(),
-            "cycle number",
-            unit,
-            per_cycle(case, quantity),
-        ));
+        let curves = per_cycle(case, quantity);
+        if !curves.is_empty() {
+            plots.push((
+                format!("cycle-{}", quantity.replace('_', "-")),
+                title.into(),
+                "cycle number",
+                unit,
+                curves,
+            ));
+        }
     }
 }

@@ -234,6 +234,7 @@ pub(super) fn control(
                 StrainProfile::Cyclic => cycles_of(
                     case,
                     &field,
+                    true,
                     displacement,
                     span,
                     duration,
@@ -250,6 +251,10 @@ pub(super) fn control(
             ramp,
             mass,
             damping,
+            amplitude,
+            period,
+            cycles,
+            wave,
         } => {
             non_negative(
                 case,
@@ -264,7 +269,55 @@ pub(super) fn control(
                 *damping,
                 "damping in kg/s",
             )?;
+            let cyclic = [amplitude.is_some(), period.is_some(), cycles.is_some()];
             let pressure = match (pressure_end, ramp) {
+                _ if cyclic.contains(&true) => {
+                    let mean = pressure_end.ok_or_else(|| {
+                        CaseError::new(
+                            path,
+                            format!("{field}.pressure_end"),
+                            "cyclic pressure needs `pressure_end`, the cycles' mean pressure in Pa",
+                        )
+                    })?;
+                    let ramp = ramp.ok_or_else(|| {
+                        CaseError::new(
+                            path,
+                            format!("{field}.ramp"),
+                            "cyclic pressure needs `ramp`, the time of the ramp to the cycles' low point in s",
+                        )
+                    })?;
+                    positive(case, &format!("{field}.ramp"), ramp, "ramp time in s")?;
+                    let c = cycles_of(
+                        case, &field, false, mean, None, ramp, amplitude, period, cycles, wave,
+                    )?;
+                    let WallMotion::Cyclic(mut c) = c else {
+                        unreachable!("cycles_of gives cycles")
+                    };
+                    if c.low <= 0.0 {
+                        return Err(CaseError::new(
+                            path,
+                            format!("{field}.amplitude"),
+                            format!(
+                                "expected `amplitude` below `pressure_end` (at the low point the \
+                                 wall would let go of the particles), got {} >= {mean}",
+                                c.amplitude
+                            ),
+                        ));
+                    }
+                    // The program runs from the start pressure.
+                    c.low -= *pressure;
+                    Pressure::Cyclic {
+                        from: *pressure,
+                        cycles: c,
+                    }
+                }
+                _ if wave.is_some() => {
+                    return Err(CaseError::new(
+                        path,
+                        format!("{field}.wave"),
+                        "`wave` belongs to a cyclic pressure (with `amplitude`, `period`, `cycles`) only",
+                    ))
+                }
                 (None, None) => Pressure::Constant(*pressure),
                 (Some(to), Some(t)) => {
                     positive(case, &format!("{field}.ramp"), *t, "ramp time in s")?;
@@ -327,20 +380,18 @@ pub(super) fn check_biaxial_box(
             ),
         ));
     }
-    let strain = controls
-        .iter()
-        .filter(|c| matches!(c, WallControl::Prescribed(_)))
-        .count();
-    let stress = controls
-        .iter()
-        .filter(|c| matches!(c, WallControl::Stress(_)))
-        .count();
-    if strain != 1 || stress == 0 {
+    let count = |want: fn(&WallControl) -> bool| controls.iter().filter(|c| want(c)).count();
+    let strain = count(|c| matches!(c, WallControl::Prescribed(_)));
+    let stress = count(|c| matches!(c, WallControl::Stress(_)));
+    let cycled = count(WallControl::cycles_pressure);
+    let strain_axial = strain == 1 && stress > 0 && cycled == 0;
+    let stress_axial = strain == 0 && cycled == 1 && stress > 1;
+    if !(strain_axial || stress_axial) {
         return Err(CaseError::new(
             &case.path,
             "wall",
             format!(
-                "a biaxial case needs one strain-controlled wall (the axial one) and at least one stress-controlled wall; got {strain} and {stress}"
+                "a biaxial case needs one strain-controlled wall (the axial one) and at least one stress-controlled wall, or (a cyclic case) one wall of cycled pressure (the axial one) and at least one other stress-controlled wall; got {strain} strain- and {stress} stress-controlled walls, {cycled} of cycled pressure"
             ),
         ));
     }
@@ -351,6 +402,13 @@ pub(super) fn check_biaxial_box(
 pub(super) fn check_cyclic(case: &Case, controls: &[WallControl]) -> Result<(), CaseError> {
     let cyclic = case.file.case.kind == crate::case::CaseKind::Cyclic;
     for (k, c) in controls.iter().enumerate() {
+        if c.cycles_pressure() && !cyclic {
+            return Err(CaseError::new(
+                &case.path,
+                format!("wall[{k}].control.amplitude"),
+                "a cyclic pressure needs `kind = \"cyclic\"` (a biaxial case measures one monotonic loading)",
+            ));
+        }
         if let WallControl::Prescribed(m) = c {
             let cycled = matches!(m, WallMotion::Cyclic(_));
             if cycled != cyclic {
@@ -370,13 +428,15 @@ pub(super) fn check_cyclic(case: &Case, controls: &[WallControl]) -> Result<(), 
     Ok(())
 }
 
-/// The cyclic motion of a strain-controlled wall: the mean `displacement` [m] (a strain times
-/// `span` when the case gave a strain, so the amplitude is of the same unit), the ramp's
-/// `duration`, and the cycles' amplitude, period, count and wave.
+/// The cycles of a strain-controlled wall (`mean_is_strain`): the mean `displacement` [m] (a
+/// strain times `span` when the case gave a strain, so the amplitude is of the same unit), the
+/// ramp's `duration`, and the cycles' amplitude, period, count and wave; or of a cycled
+/// pressure, the mean in Pa.
 #[allow(clippy::too_many_arguments)]
 fn cycles_of(
     case: &Case,
     field: &str,
+    mean_is_strain: bool,
     mean: f64,
     span: Option<f64>,
     ramp: f64,
@@ -385,11 +445,17 @@ fn cycles_of(
     cycles: &Option<u32>,
     wave: &Option<WaveSpec>,
 ) -> Result<WallMotion, CaseError> {
+    // A strain's cycles come from its profile, a pressure's from its cycle fields.
+    let label = if mean_is_strain {
+        "`profile = \"cyclic\"`"
+    } else {
+        "a cyclic pressure"
+    };
     let need = |name: &str, what: &str| {
         CaseError::new(
             &case.path,
             format!("{field}.{name}"),
-            format!("`profile = \"cyclic\"` needs `{name}`, {what}"),
+            format!("{label} needs `{name}`, {what}"),
         )
     };
     let amplitude = amplitude.ok_or_else(|| need("amplitude", "the half swing about the mean"))?;
@@ -399,7 +465,7 @@ fn cycles_of(
         case,
         &format!("{field}.amplitude"),
         amplitude,
-        "amplitude (strain or m)",
+        "amplitude, in the mean's unit",
     )?;
     positive(case, &format!("{field}.period"), period, "period in s")?;
     if cycles == 0 {
