@@ -3,9 +3,10 @@
 //! `verify` and the studies all run cases through here.
 //!
 //! `verify` runs the engine's parts of its cases in turn and the external codes' runs beside
-//! them, from a queue of their own ([`crate::verify::verify_paths`]); a case is judged once its
-//! runs are done. For that a case is split here into its parts: [`clear`] its folder, the
-//! [`Pending::engine`] run, and [`Pending::finish`] with the external codes' statuses.
+//! them, from a queue of their own (`verify_paths` in the verify module, which calls this one);
+//! a case is judged once its runs are done. For that a case is split here into its parts:
+//! [`clear`] its folder, the [`Pending::engine`] run, and [`Pending::finish`] with the external
+//! codes' statuses.
 
 use crate::backend::{self, Code, RunStatus};
 use crate::case::build::BuiltCase;
@@ -79,8 +80,9 @@ impl Pending {
         Pending { verdict, refs }
     }
 
-    /// Runs the case in the engine (its folder cleared first, see [`clear`]) and checks the engine's result; false
-    /// when the engine's result could not be measured, and no external code is judged.
+    /// Runs the case in the engine (its folder cleared first, see [`clear`]) and checks the
+    /// engine's result; false when the engine's result could not be measured, and no external
+    /// code is judged.
     pub fn engine(&mut self, case: &Case, built: &BuiltCase, out_dir: &Path) -> bool {
         let verdict = &mut self.verdict;
         match backend::engine::Engine.run(case, built, out_dir) {

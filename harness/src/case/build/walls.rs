@@ -231,7 +231,7 @@ pub(super) fn control(
                     velocity: displacement / duration,
                     duration,
                 },
-                StrainProfile::Cyclic => cycles_of(
+                StrainProfile::Cyclic => WallMotion::Cyclic(cycles_of(
                     case,
                     &field,
                     true,
@@ -242,7 +242,7 @@ pub(super) fn control(
                     period,
                     cycles,
                     wave,
-                )?,
+                )?),
             })
         }
         WallControlSpec::Stress {
@@ -287,12 +287,9 @@ pub(super) fn control(
                         )
                     })?;
                     positive(case, &format!("{field}.ramp"), ramp, "ramp time in s")?;
-                    let c = cycles_of(
+                    let mut c = cycles_of(
                         case, &field, false, mean, None, ramp, amplitude, period, cycles, wave,
                     )?;
-                    let WallMotion::Cyclic(mut c) = c else {
-                        unreachable!("cycles_of gives cycles")
-                    };
                     if c.low <= 0.0 {
                         return Err(CaseError::new(
                             path,
@@ -444,7 +441,7 @@ fn cycles_of(
     period: &Option<f64>,
     cycles: &Option<u32>,
     wave: &Option<WaveSpec>,
-) -> Result<WallMotion, CaseError> {
+) -> Result<engine::wall::Cycles, CaseError> {
     // A strain's cycles come from its profile, a pressure's from its cycle fields.
     let label = if mean_is_strain {
         "`profile = \"cyclic\"`"
@@ -491,7 +488,7 @@ fn cycles_of(
             ));
         }
     }
-    Ok(WallMotion::Cyclic(engine::wall::Cycles {
+    Ok(engine::wall::Cycles {
         low: mean - amplitude,
         ramp,
         amplitude,
@@ -501,5 +498,5 @@ fn cycles_of(
             WaveSpec::Cosine => engine::wall::Wave::Cosine,
             WaveSpec::Triangle => engine::wall::Wave::Triangle,
         },
-    }))
+    })
 }
