@@ -212,3 +212,40 @@ fn decks_of_the_load_controlled_cyclic_case() {
     let kept: Vec<&str> = script.lines().filter(|l| !l.starts_with("  (")).collect();
     insta::assert_snapshot!("yade_load_cyclic_script", kept.join("\n"));
 }
+
+/// The fabric every code's positions give ([`harness::measure::fabric`]) is the engine's own,
+/// from its contact list, on the 1728-sphere packing after 200 steps of its cyclic case.
+#[test]
+fn the_fabric_of_positions_is_the_engines_own() {
+    use engine::observe::{stress, Observer, StepView};
+    struct Last {
+        fabric: nalgebra::Matrix3<f64>,
+        coordination: f64,
+        positions: Vec<engine::Vec3>,
+    }
+    impl Observer for Last {
+        fn observe(&mut self, v: &StepView<'_>) {
+            self.fabric = stress::fabric(v);
+            self.coordination = stress::coordination(v);
+            let x = &v.state.position;
+            self.positions = (0..x.len()).map(|k| x[v.index(k)]).collect();
+        }
+    }
+    let case = common::shipped("cyclic/triaxial-1728-mu0.3");
+    let mut scene = build::build(&case).unwrap().scene;
+    scene.steps = 200;
+    let mut last = Last {
+        fabric: nalgebra::Matrix3::zeros(),
+        coordination: 0.0,
+        positions: Vec::new(),
+    };
+    engine::simulation::run(&scene, &mut last).unwrap();
+    let f = harness::measure::fabric::of_positions(&last.positions, &scene.particles.radius, None);
+    assert!(last.coordination > 3.0, "Z = {}", last.coordination);
+    assert!((f.coordination() - last.coordination).abs() < 1e-12);
+    let d = (f.tensor - last.fabric).abs().max();
+    assert!(d < 1e-14, "{d:e}: {} against {}", f.tensor, last.fabric);
+    // A packing made by isotropic compression is nearly isotropic.
+    let a = harness::measure::fabric::anisotropy(&f.tensor, 2, false);
+    assert!(a.abs() < 0.05, "a_F = {a}");
+}

@@ -1,4 +1,5 @@
-//! The stress tensor of a packing from its contacts, and its coordination number.
+//! The stress tensor of a packing from its contacts, its coordination number and its fabric
+//! tensor.
 //!
 //! σ = −(1/V) Σ_c f_c ⊗ l_c, compression positive (Luding, "Micro–macro transition for
 //! anisotropic, frictional granular packings", IJSS 41 (2004) 5821, eq. 5, with the sign of soil
@@ -8,6 +9,14 @@
 //! in static equilibrium the sum over all contacts equals the boundary average: a box side of
 //! area A carrying the force F gives σ = F/A.
 //! The kinetic (Reynolds) part Σ m v ⊗ v is left out: it vanishes in the quasi-static limit.
+//!
+//! The fabric tensor is F = (1/C) Σ_c n_c ⊗ n_c over the C particle–particle contacts, n_c the
+//! unit branch vector (Satake, "Fabric tensor in granular materials", IUTAM Conference on
+//! Deformation and Failure of Granular Materials, Delft 1982; the definition of YADE's
+//! `utils.fabricTensor`). Its trace is 1; it is I/3 for contact normals spread evenly over the
+//! sphere (I/2 in the x–z plane of 2D discs), and its deviatoric part measures how the normals
+//! lean towards the loading direction. A contact is a pair that overlaps, δ > 0, as for the
+//! coordination number.
 
 use super::{Body, StepView};
 use nalgebra::Matrix3;
@@ -34,4 +43,22 @@ pub fn coordination(view: &StepView<'_>) -> f64 {
     }
     let pairs = view.pair_results.iter().filter(|p| p.overlap > 0.0).count();
     2.0 * pairs as f64 / n as f64
+}
+
+/// The fabric tensor F = (1/C) Σ n ⊗ n of the particle–particle contacts (δ > 0); zero when
+/// there is none.
+pub fn fabric(view: &StepView<'_>) -> Matrix3<f64> {
+    let mut sum = Matrix3::zeros();
+    let mut count = 0usize;
+    for ([a, b], p) in view.pairs.iter().zip(view.pair_results) {
+        if p.overlap > 0.0 {
+            let n = view.separation(*a as usize, *b as usize).normalize();
+            sum += n * n.transpose();
+            count += 1;
+        }
+    }
+    if count == 0 {
+        return sum;
+    }
+    sum / count as f64
 }

@@ -135,6 +135,16 @@ impl MovingWalls {
         })
     }
 
+    /// The steps between the frames of positions a script dumps for the fabric
+    /// ([`crate::measure::cyclic::frame_every`]): a cyclic case only.
+    pub fn frame_every(&self, built: &BuiltCase, every: u64) -> Option<u64> {
+        let scene = &built.scene;
+        let c = crate::measure::cyclic::cycles(scene, &self.geometry).ok()?;
+        Some(crate::measure::cyclic::frame_every(
+            every, scene.dt, c.period,
+        ))
+    }
+
     /// The biaxial series from the scripts' rows: `[t, axial coordinate, F_axial (x, y, z)]`
     /// and, per lateral wall in the order of [`MovingWalls::laterals`], `[coordinate, F (x, y,
     /// z)]`.

@@ -222,6 +222,43 @@ fn clusters_of_rows(
     Ok(out)
 }
 
+/// A biaxial-family series with `coordination` and the fabric columns
+/// ([`crate::measure::fabric::COLUMNS`]) appended: from the frame at a row's step, NaN at a row
+/// without one (the frames are sparser than the rows).
+pub fn with_fabric(
+    mut series: Series,
+    frames: &[Positions],
+    scene: &Scene,
+    geometry: &crate::measure::biaxial::BiaxialBox,
+) -> Result<Series, String> {
+    use crate::measure::fabric;
+    let t = series.column("t").ok_or("no column `t`")?;
+    series.columns.push("coordination".into());
+    series
+        .columns
+        .extend(fabric::COLUMNS.iter().map(|c| c.to_string()));
+    let mut found = 0;
+    for (row, t) in series.rows.iter_mut().zip(t) {
+        let step = (t / scene.dt).round() as u64;
+        match frames.binary_search_by_key(&step, |f| f.0) {
+            Ok(k) => {
+                let f = fabric::of_positions(&frames[k].1, &scene.particles.radius, None);
+                row.push(f.coordination());
+                row.extend(fabric::row(&f.tensor, geometry.axial_axis, geometry.two_d));
+                found += 1;
+            }
+            Err(_) => row.extend([f64::NAN; 5]),
+        }
+    }
+    if found == 0 && !frames.is_empty() {
+        return Err(format!(
+            "none of the {} frames of positions falls on a row",
+            frames.len()
+        ));
+    }
+    Ok(series)
+}
+
 /// The two-body series of dumped frames.
 pub fn two_body_series(frames: &[Frame], scene: &Scene) -> Result<Series, String> {
     let bodies = scene.particles.len();

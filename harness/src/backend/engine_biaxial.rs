@@ -1,5 +1,5 @@
 //! What the engine records in a biaxial case beyond the shared columns: the contact stress
-//! tensor, energies, particle rotations, the coordination number, and packing snapshots at
+//! tensor, energies, particle rotations, the coordination number and fabric, and packing snapshots at
 //! chosen axial strains for the report's pictures.
 //!
 //! A staged case adds the stage, the solid fraction, the temperature and the contacts' mean
@@ -207,7 +207,9 @@ impl BiaxialRecorder {
         let n = s.len().max(1) as f64;
         let mean = self.rotation.iter().sum::<f64>() / n;
         let mean_abs = self.rotation.iter().map(|t| t.abs()).sum::<f64>() / n;
-        vec![
+        let g = &self.geometry;
+        let fabric = crate::measure::fabric::row(&stress::fabric(view), g.axial_axis, g.two_d);
+        let mut row = vec![
             sigma[(0, 0)],
             sigma[(1, 1)],
             sigma[(2, 2)],
@@ -218,7 +220,9 @@ impl BiaxialRecorder {
             mean,
             mean_abs,
             stress::coordination(view),
-        ]
+        ];
+        row.extend(fabric);
+        row
     }
 
     fn snapshot(&self, view: &StepView<'_>, strain: f64) -> Snapshot {

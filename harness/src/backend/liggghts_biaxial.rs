@@ -19,7 +19,10 @@
 //!   [`servo_gains`];
 //! - `fix print` writes the rows of [`MovingWalls::series`] every `every` steps to
 //!   `walls.txt`: F_ID[1..3] is a plate's force, F_ID[7..9] its reference point, which moves
-//!   with the plate (mesh module stress) and is the servo's centre of mass.
+//!   with the plate (mesh module stress) and is the servo's centre of mass;
+//! - a cyclic case also dumps the positions every [`MovingWalls::frame_every`] steps to
+//!   `frames.txt`, from which the harness takes the coordination number and the fabric
+//!   ([`crate::measure::fabric`]), as from every code's.
 
 use super::biaxial_walls::absolute_linear;
 use super::biaxial_walls::{Axial, Lateral, MovingWalls};
@@ -30,6 +33,9 @@ use crate::case::Case;
 use crate::series::Series;
 use std::fmt::Write;
 use std::path::Path;
+
+/// The dump of a cyclic case's positions, for the fabric.
+const FRAMES: &str = "frames.txt";
 
 /// The servo's `vel_max` [m/s].
 const VEL_MAX: f64 = 1.0;
@@ -94,8 +100,17 @@ impl CaseWriter for Deck {
         prepare(built, case.series_every(built.scene.steps), dir)
     }
 
-    fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
-        MovingWalls::of(built)?.series(built, &rows(dir)?)
+    fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
+        let walls = MovingWalls::of(built)?;
+        let series = walls.series(built, &rows(dir)?)?;
+        if walls
+            .frame_every(built, case.series_every(built.scene.steps))
+            .is_none()
+        {
+            return Ok(series);
+        }
+        let frames = super::dump::read_positions(&dir.join(FRAMES), built.scene.particles.len())?;
+        super::dump::with_fabric(series, &frames, &built.scene, &walls.geometry)
     }
 }
 
@@ -360,6 +375,9 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
          fix             rows all print {every} \"{print}\" file walls.txt screen no title none\n\
          thermo          {every}",
     );
+    if let Some(f) = walls.frame_every(built, every) {
+        d += &super::dump::command("frames", f, FRAMES, super::dump::POSITION_COLUMNS, true);
+    }
     let _ = writeln!(d, "run             {}", scene.steps);
     Ok(d)
 }

@@ -504,6 +504,7 @@ mod tests {
             kind: "agglomeration".into(),
             rows: vec![vec![0.0; 6], vec![2500.0; 6]],
             frames: vec![vec![0.001; coordinates]; frames],
+            frame_steps: Vec::new(),
             loop_seconds: 1.0,
         };
         assert_eq!(position_frames(&rows(2, 3 * n), &scene).unwrap().len(), 2);

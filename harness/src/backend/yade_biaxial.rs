@@ -15,7 +15,10 @@
 //!   YADE's leapfrog;
 //! - the runner records the rows of [`MovingWalls::series`] every `every` steps before it adds
 //!   the loads, so F is the particles' force only; the run takes one step more than the case
-//!   so that the runner sees the state at the last step.
+//!   so that the runner sees the state at the last step;
+//! - a cyclic case's runner also records the spheres' positions every
+//!   [`MovingWalls::frame_every`] steps, from which the harness takes the coordination number
+//!   and the fabric ([`crate::measure::fabric`]), as from every code's.
 
 use super::biaxial_walls::absolute_linear;
 use super::biaxial_walls::{Axial, Lateral, MovingWalls};
@@ -42,7 +45,14 @@ impl CaseWriter for Script {
     }
 
     fn parse(&self, _case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String> {
-        MovingWalls::of(built)?.series(built, &super::yade::read_rows(dir)?.rows)
+        let walls = MovingWalls::of(built)?;
+        let rows = super::yade::read_rows(dir)?;
+        let series = walls.series(built, &rows.rows)?;
+        if rows.frame_steps.is_empty() {
+            return Ok(series);
+        }
+        let frames = super::yade_rows::stepped_frames(&rows, built.scene.particles.len())?;
+        super::dump::with_fabric(series, &frames, &built.scene, &walls.geometry)
     }
 }
 
@@ -142,14 +152,25 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
         );
         loads += &load(&format!("laterals[{j}]"), l)?;
     }
+    // A cyclic case also dumps the spheres' positions (bodies 0..N) for the fabric.
+    let frame_every = walls.frame_every(built, every);
+    let frames = frame_every.map_or(String::new(), |f| {
+        format!(
+            "    if O.iter % {f} == 0:\n        \
+                 frames.append([c for i in range({n}) for c in O.bodies[i].state.pos])\n        \
+                 frame_steps.append(O.iter)\n",
+            n = s.len()
+        )
+    });
     let _ = write!(
         py,
-        "rows = []\n\
+        "rows = []\n{lists}\
          def drive():\n    \
              t = O.iter * O.dt\n    \
              if O.iter % {every} == 0:\n        \
                  fa = O.forces.f(axial.id)\n        \
                  rows.append({record})\n\
+         {frames}\
          {loads}\
          O.engines = [\n    ForceResetter(),\n    \
              InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], verletDist={skin:?}),\n    \
@@ -160,13 +181,23 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
          start = time.time()\n\
          O.run({steps} + 1, True)\n\
          seconds = time.time() - start\n\
-         with open('rows.json', 'w') as out:\n    json.dump({{'kind': 'biaxial', 'rows': rows, 'loop_seconds': seconds}}, out)\n\
+         with open('rows.json', 'w') as out:\n    json.dump({{'kind': 'biaxial', 'rows': rows, {keys}'loop_seconds': seconds}}, out)\n\
          print('RESULT done', seconds)\n",
         skin = scene
             .skin
             .unwrap_or(0.4 * s.radius.iter().copied().fold(0.0, f64::max)),
         dt = scene.dt,
         steps = scene.steps,
+        lists = if frame_every.is_some() {
+            "frames = []\nframe_steps = []\n"
+        } else {
+            ""
+        },
+        keys = if frame_every.is_some() {
+            "'frames': frames, 'frame_steps': frame_steps, "
+        } else {
+            ""
+        },
     );
     Ok(py)
 }

@@ -20,6 +20,9 @@ pub struct Rows {
     /// An agglomeration's positions at each row: x, y, z of each body in turn.
     #[serde(default)]
     pub frames: Vec<Vec<f64>>,
+    /// The steps of the frames, where they are not those of the rows (a cyclic box's).
+    #[serde(default)]
+    pub frame_steps: Vec<u64>,
     pub loop_seconds: f64,
 }
 
@@ -49,6 +52,36 @@ pub(super) fn position_frames(rows: &Rows, scene: &Scene) -> Result<Vec<dump::Po
             .map(|c| Vec3::new(c[0], c[1], c[2]) + offset)
             .collect();
         frames.push((row[0] as u64, x));
+    }
+    frames.sort_by_key(|f: &dump::Positions| f.0);
+    frames.dedup_by_key(|f| f.0);
+    Ok(frames)
+}
+
+/// The frames of `count` bodies at their own steps ([`Rows::frame_steps`]), in the scene's frame
+/// (an open box's).
+pub(super) fn stepped_frames(rows: &Rows, count: usize) -> Result<Vec<dump::Positions>, String> {
+    if rows.frames.len() != rows.frame_steps.len() {
+        return Err(format!(
+            "rows.json: {} frames of positions for {} frame steps",
+            rows.frames.len(),
+            rows.frame_steps.len()
+        ));
+    }
+    let mut frames = Vec::with_capacity(rows.frames.len());
+    for (step, flat) in rows.frame_steps.iter().zip(&rows.frames) {
+        if flat.len() != 3 * count {
+            return Err(format!(
+                "rows.json: step {step}: {} coordinates, expected {}",
+                flat.len(),
+                3 * count
+            ));
+        }
+        let x = flat
+            .chunks(3)
+            .map(|c| Vec3::new(c[0], c[1], c[2]))
+            .collect();
+        frames.push((*step, x));
     }
     frames.sort_by_key(|f: &dump::Positions| f.0);
     frames.dedup_by_key(|f| f.0);

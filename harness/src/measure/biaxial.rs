@@ -35,8 +35,9 @@ pub const COLUMNS: [&str; 11] = [
     "mean_stress",
 ];
 
-/// The further columns the engine writes (contact stress, energies, rotation, coordination).
-pub const ENGINE_COLUMNS: [&str; 10] = [
+/// The further columns the engine writes (contact stress, energies, rotation, coordination and
+/// the fabric of [`super::fabric`], from its own contacts).
+pub const ENGINE_COLUMNS: [&str; 14] = [
     "contact_stress_xx",
     "contact_stress_yy",
     "contact_stress_zz",
@@ -47,6 +48,10 @@ pub const ENGINE_COLUMNS: [&str; 10] = [
     "mean_rotation",
     "mean_abs_rotation",
     "coordination",
+    "fabric_xx",
+    "fabric_yy",
+    "fabric_zz",
+    "fabric_anisotropy",
 ];
 
 /// The engine's column of the contact stress tensor's diagonal component along an axis.

@@ -119,30 +119,12 @@ pub fn label(
             .collect(),
         None => positions.to_vec(),
     };
-    let r_max = radii.iter().copied().fold(0.0, f64::max);
-    let mut cells = CellList::default();
-    cells.build(&wrapped, 2.0 * r_max, periodic);
     let mut forest = Forest::new(n);
     let mut bonds = 0;
-    for (a, xa) in wrapped.iter().enumerate() {
-        cells.for_each_near(xa, |cell| {
-            for &b in cell {
-                let b = b as usize;
-                if b <= a {
-                    continue;
-                }
-                let d = match periodic {
-                    Some(p) => p.separation(xa, &wrapped[b]),
-                    None => wrapped[b] - xa,
-                };
-                let reach = radii[a] + radii[b];
-                if d.norm_squared() < reach * reach {
-                    bonds += 1;
-                    forest.join(a as u32, b as u32);
-                }
-            }
-        });
-    }
+    for_each_bond(&wrapped, radii, periodic, |a, b, _| {
+        bonds += 1;
+        forest.join(a as u32, b as u32);
+    });
     // Labels: the smallest index of each cluster.
     let mut smallest = vec![u32::MAX; n];
     let roots: Vec<u32> = (0..n as u32).map(|i| forest.root(i)).collect();
@@ -171,6 +153,38 @@ pub fn label(
         particles: n,
     };
     (labels, stats)
+}
+
+/// Calls `bond(a, b, x_b − x_a)` once for each overlapping pair a < b, |x_b − x_a| < a_a + a_b
+/// (through the nearest image in a periodic box), found from a cell list. The positions must lie
+/// in the periodic box, if there is one.
+pub fn for_each_bond(
+    positions: &[Vec3],
+    radii: &[f64],
+    periodic: Option<&PeriodicBox>,
+    mut bond: impl FnMut(usize, usize, Vec3),
+) {
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let mut cells = CellList::default();
+    cells.build(positions, 2.0 * r_max, periodic);
+    for (a, xa) in positions.iter().enumerate() {
+        cells.for_each_near(xa, |cell| {
+            for &b in cell {
+                let b = b as usize;
+                if b <= a {
+                    continue;
+                }
+                let d = match periodic {
+                    Some(p) => p.separation(xa, &positions[b]),
+                    None => positions[b] - xa,
+                };
+                let reach = radii[a] + radii[b];
+                if d.norm_squared() < reach * reach {
+                    bond(a, b, d);
+                }
+            }
+        });
+    }
 }
 
 /// The statistics of one frame (see [`label`]).

@@ -23,7 +23,11 @@
 //! - `accumulated_axial_strain`, under load control only (the axial wall's pressure cycles,
 //!   [`engine::wall::Pressure::Cyclic`]): ε_a at the cycle's end less ε_a where the cycles
 //!   began, the axial ratcheting;
-//! - `coordination`, where the code writes it (the engine): at the cycle's end.
+//! - `coordination` Z and `fabric_anisotropy` a_F ([`super::fabric`]) at the cycle's end, and
+//!   `fabric_anisotropy_peak` at the end of its loading branch. They come from the frames of
+//!   positions every code dumps every [`frame_every`] steps (the engine's own contacts give
+//!   the same numbers at every row), and are read at the frame nearest to each instant, so
+//!   every code is sampled at the same steps.
 //!
 //! And the first and last cycles' values without the cycle number (`unloading_modulus_first`,
 //! `unloading_modulus_last`, ...), which the cases compare across codes, and
@@ -36,7 +40,7 @@ use engine::wall::{Cycles, Pressure, WallControl, WallMotion};
 use std::collections::BTreeMap;
 
 /// The per-cycle quantities with a title and an axis label each, in the report's order.
-pub const PER_CYCLE: [(&str, &str, &str); 9] = [
+pub const PER_CYCLE: [(&str, &str, &str); 11] = [
     (
         "unloading_modulus",
         "Secant unloading modulus per cycle",
@@ -79,10 +83,28 @@ pub const PER_CYCLE: [(&str, &str, &str); 9] = [
     ),
     (
         "coordination",
-        "Coordination number at each cycle's end (engine)",
+        "Coordination number at each cycle's end",
         "Z = 2C/N",
     ),
+    (
+        "fabric_anisotropy",
+        "Fabric anisotropy at each cycle's end",
+        "a_F = F_aa − mean F_ll",
+    ),
+    (
+        "fabric_anisotropy_peak",
+        "Fabric anisotropy at the end of each loading branch",
+        "a_F = F_aa − mean F_ll",
+    ),
 ];
+
+/// The steps between two frames of positions in a cyclic case whose rows are `every` steps
+/// apart: a whole number of rows, about a sixteenth of the period (and `every` itself for a
+/// period of fewer than 16 rows), so frames fall on rows.
+pub fn frame_every(every: u64, dt: f64, period: f64) -> u64 {
+    let rows = (period / (16.0 * dt * every as f64)).floor();
+    every * (rows as u64).max(1)
+}
 
 /// The cycles of a cyclic scene's axial wall, of its motion or of its pressure.
 pub fn cycles(scene: &Scene, geometry: &BiaxialBox) -> Result<Cycles, String> {
@@ -105,7 +127,7 @@ pub fn load_controlled(scene: &Scene, geometry: &BiaxialBox) -> bool {
 pub fn measure(series: &Series, scene: &Scene) -> Result<BTreeMap<String, f64>, String> {
     let geometry = BiaxialBox::of(scene)?;
     let c = cycles(scene, &geometry)?;
-    let per = per_cycle(series, &c, load_controlled(scene, &geometry))?;
+    let per = per_cycle(series, &c, load_controlled(scene, &geometry), scene.dt)?;
     let mut out = BTreeMap::new();
     for (k, row) in per.iter().enumerate() {
         for (name, v) in row {
@@ -125,11 +147,13 @@ pub fn measure(series: &Series, scene: &Scene) -> Result<BTreeMap<String, f64>, 
 }
 
 /// Each complete cycle's quantities; a cycle the rows do not reach is left out. Under load
-/// control (`load`) also the accumulated axial strain.
+/// control (`load`) also the accumulated axial strain. `dt` [s] is the time step, the rows'
+/// spacing a whole number of steps.
 pub fn per_cycle(
     series: &Series,
     c: &Cycles,
     load: bool,
+    dt: f64,
 ) -> Result<Vec<BTreeMap<String, f64>>, String> {
     let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
     let (t, ea, el, ev) = (
@@ -140,7 +164,7 @@ pub fn per_cycle(
     );
     let (sa, sl) = (col("axial_stress")?, col("lateral_stress")?);
     let sd: Vec<f64> = sa.iter().zip(&sl).map(|(a, l)| a - l).collect();
-    let coordination = series.column("coordination");
+    let fabric = ["coordination", "fabric_anisotropy"].map(|n| series.column(n));
     let dt_row = t.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
     if !(dt_row > 0.0) || dt_row > c.period / 16.0 {
         return Err(format!(
@@ -154,6 +178,13 @@ pub fn per_cycle(
             .into_iter()
             .min_by(|&a, &b| (t[a] - time).abs().total_cmp(&(t[b] - time).abs()))?;
         ((t[best] - time).abs() <= dt_row + 1e-12 * c.period).then_some(best)
+    };
+    // The fabric at the frame nearest to `time`: at the same steps in every code.
+    let every = ((dt_row / dt).round() as u64).max(1);
+    let frame = frame_every(every, dt, c.period) as f64 * dt;
+    let at_frame = |column: &[f64], time: f64| -> Option<f64> {
+        let k = nearest((time / frame).round() * frame)?;
+        column[k].is_finite().then_some(column[k])
     };
     let Some(start) = nearest(c.ramp) else {
         return Err("the rows do not reach the first cycle".into());
@@ -201,8 +232,14 @@ pub fn per_cycle(
         if load {
             m.insert("accumulated_axial_strain".to_string(), ea[k1] - ea[start]);
         }
-        if let Some(z) = &coordination {
-            m.insert("coordination".to_string(), z[k1]);
+        for (column, name, time) in [
+            (&fabric[0], "coordination", t0 + c.period),
+            (&fabric[1], "fabric_anisotropy", t0 + c.period),
+            (&fabric[1], "fabric_anisotropy_peak", t0 + 0.5 * c.period),
+        ] {
+            if let Some(v) = column.as_deref().and_then(|col| at_frame(col, time)) {
+                m.insert(name.to_string(), v);
+            }
         }
         out.push(m);
     }
@@ -286,7 +323,7 @@ mod tests {
             .to_vec(),
             rows,
         };
-        let per = per_cycle(&series, &c, false).unwrap();
+        let per = per_cycle(&series, &c, false, 5e-5).unwrap();
         assert_eq!(per.len(), 3);
         assert!(!per[0].contains_key("accumulated_axial_strain"));
         // Under load control the axial strain ratchets: here by 2e-5 per cycle.
@@ -296,7 +333,7 @@ mod tests {
                 r[1] += 2e-5 * ((r[0] - c.ramp) / c.period).min(3.0);
             }
         }
-        let ratchet = per_cycle(&drifting, &c, true).unwrap();
+        let ratchet = per_cycle(&drifting, &c, true, 5e-5).unwrap();
         for (k, p) in ratchet.iter().enumerate() {
             let want = 2e-5 * (k + 1) as f64;
             let got = p["accumulated_axial_strain"];
@@ -307,7 +344,7 @@ mod tests {
         let mut short = series.clone();
         short.rows.retain(|r| (r[0] - c.end()).abs() > 1e-9);
         assert_eq!(short.rows.len(), series.rows.len() - 1);
-        assert_eq!(per_cycle(&short, &c, false).unwrap().len(), 3);
+        assert_eq!(per_cycle(&short, &c, false, 5e-5).unwrap().len(), 3);
         let area = 0.5 * (e_u - e_l) * h * h;
         for (k, p) in per.iter().enumerate() {
             let close = |name: &str, want: f64| {
@@ -323,6 +360,33 @@ mod tests {
             close("poisson_ratio", nu);
             close("loop_area", area);
             close("accumulated_volumetric_strain", dv * (k + 1) as f64);
+            assert!(!p.contains_key("fabric_anisotropy"));
+        }
+        // The fabric, sampled at frames only (every 25 rows, T/16; NaN between), is read at the
+        // frames of the cycles' ends and mid-points: here a_F = t and Z = 4 + t.
+        let mut framed = series.clone();
+        framed
+            .columns
+            .extend(["coordination", "fabric_anisotropy"].map(String::from));
+        for (k, r) in framed.rows.iter_mut().enumerate() {
+            let t = r[0];
+            let (z, a) = if k % 25 == 0 {
+                (4.0 + t, t)
+            } else {
+                (f64::NAN, f64::NAN)
+            };
+            r.extend([z, a]);
+        }
+        assert_eq!(frame_every(1, 5e-5, c.period), 25);
+        for (k, p) in per_cycle(&framed, &c, false, 5e-5)
+            .unwrap()
+            .iter()
+            .enumerate()
+        {
+            let end = c.ramp + (k + 1) as f64 * c.period;
+            assert!((p["fabric_anisotropy"] - end).abs() < 1e-12, "{p:?}");
+            assert!((p["fabric_anisotropy_peak"] - (end - 0.5 * c.period)).abs() < 1e-12);
+            assert!((p["coordination"] - (4.0 + end)).abs() < 1e-12);
         }
     }
 }

@@ -7,5 +7,6 @@ pub mod clusters;
 pub mod collision;
 pub mod cooling;
 pub mod cyclic;
+pub mod fabric;
 pub mod motion;
 pub mod staged;

@@ -1,7 +1,8 @@
 //! The plots of cyclic cases: the stress–strain loops of every code overlaid, the engine's
 //! loops with each cycle in its own colour, σ_d and ε_v against time, and the per-cycle
-//! quantities (moduli, Poisson ratio, loop area, accumulated strain) against the cycle number,
-//! each code in its colour.
+//! quantities (moduli, Poisson ratio, loop area, accumulated strain, coordination and fabric)
+//! against the cycle number, each code in its colour; the fabric anisotropy and the coordination
+//! number against time.
 
 use super::plot::{code_curves, columns, thin, Curve, Extract, Plot};
 use crate::measure::cyclic::PER_CYCLE;
@@ -107,6 +108,32 @@ pub(super) fn plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Pl
         "t [s]",
         "ε_v",
         curves(&|s| columns(s, "t", "volumetric_strain")),
+    ));
+    // The fabric: every row in the engine, at the frames of positions in the other codes.
+    let sampled = |column: &'static str| {
+        move |s: &Series| {
+            let (t, y) = (s.column("t")?, s.column(column)?);
+            let points: Vec<(f64, f64)> = t
+                .into_iter()
+                .zip(y)
+                .filter(|(_, y)| y.is_finite())
+                .collect();
+            (!points.is_empty()).then(|| thin(points))
+        }
+    };
+    plots.push((
+        "fabric-time".into(),
+        "Fabric anisotropy a_F = F_aa − mean F_ll against time".into(),
+        "t [s]",
+        "a_F",
+        curves(&sampled("fabric_anisotropy")),
+    ));
+    plots.push((
+        "coordination-time".into(),
+        "Coordination number against time".into(),
+        "t [s]",
+        "Z = 2C/N",
+        curves(&sampled("coordination")),
     ));
     // A quantity no code measured (the axial ratcheting under strain control) has no plot.
     for (quantity, title, unit) in PER_CYCLE {

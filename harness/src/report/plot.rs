@@ -339,6 +339,13 @@ pub fn case_figures(
                 curves(&on("coordination")),
             ));
             plots.push((
+                "fabric".into(),
+                "Fabric anisotropy a_F = F_aa − mean F_ll (engine)".into(),
+                "axial strain ε_a",
+                "a_F",
+                curves(&on("fabric_anisotropy")),
+            ));
+            plots.push((
                 "energies".into(),
                 "Kinetic (translation + rotation) and elastic energy (engine)".into(),
                 "axial strain ε_a",
