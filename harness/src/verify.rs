@@ -283,7 +283,7 @@ fn judge_done(
 /// engine run and its external runs are done. Nothing a run computes depends on the others:
 /// each code starts from the built case in a folder of its own, and the engine's sums are
 /// fixed-order. A case that counts the harness's heap (`heap_growth`) runs in the engine with
-/// nothing beside it. The speeds a verdict records are therefore not benchmarks: `dembench
+/// nothing beside it, after the engine's other cases (the verdicts keep the paths' order). The speeds a verdict records are therefore not benchmarks: `dembench
 /// bench` and `dembench run` run one code at a time.
 pub fn verify_paths(
     paths: &[PathBuf],
@@ -331,7 +331,14 @@ pub fn verify_paths(
                 verdicts[c] = Some(v);
             })
         };
-        for (c, ready) in cases.iter().enumerate() {
+        // A case that counts the heap goes last: it waits for the external runs under way, and
+        // at the end that holds none of the engine's other cases back.
+        let quiet = |c: &usize| cases[*c].as_ref().is_ok_and(|r| r.quiet);
+        let order = (0..cases.len())
+            .filter(|c| !quiet(c))
+            .chain((0..cases.len()).filter(quiet));
+        for c in order {
+            let ready = &cases[c];
             if crate::interrupt::received().is_some() {
                 break;
             }

@@ -248,3 +248,29 @@ fn bad_shards_are_refused() {
         "refused before writing"
     );
 }
+
+/// A case that counts the harness's heap runs after the engine's other cases (it waits for the
+/// external runs under way, and at the end that holds nothing back), and its verdict keeps its
+/// place among the paths.
+#[test]
+fn a_heap_counting_case_runs_last_and_keeps_its_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = common::root().join("cases");
+    let (a, b) = (dir.path().join("a.toml"), dir.path().join("b.toml"));
+    let soak = std::fs::read_to_string(root.join("stability/energy-drift-hertz.toml")).unwrap();
+    assert!(soak.contains("\n[verify]\n"));
+    std::fs::write(
+        &a,
+        soak.replace("\n[verify]\n", "\n[verify]\nheap_growth = 1.0\n"),
+    )
+    .unwrap();
+    std::fs::copy(root.join("collision/linear-e0.9.toml"), &b).unwrap();
+    let mut seen = Vec::new();
+    let verdicts =
+        harness::verify::verify_paths(&[a.clone(), b.clone()], &dir.path().join("out"), &[], |v| {
+            seen.push(v.path.clone())
+        });
+    assert_eq!(seen, [b.clone(), a.clone()]);
+    let paths: Vec<_> = verdicts.iter().map(|v| v.path.clone()).collect();
+    assert_eq!(paths, [a, b]);
+}
