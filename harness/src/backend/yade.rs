@@ -515,6 +515,14 @@ mod tests {
             e.contains(&format!("coordinates, expected {}", 3 * n)),
             "{e}"
         );
+        // A cyclic box's frames carry their own steps, sparser than the rows.
+        let mut stepped = rows(2, 3 * n);
+        stepped.frame_steps = vec![1250, 625];
+        let frames = position_frames(&stepped, &scene).unwrap();
+        assert_eq!(frames.iter().map(|f| f.0).collect::<Vec<_>>(), [625, 1250]);
+        stepped.frame_steps.pop();
+        let e = position_frames(&stepped, &scene).unwrap_err();
+        assert!(e.contains("2 frames of positions for 1 frame steps"), "{e}");
     }
 
     fn scene(name: &str) -> Scene {

@@ -51,7 +51,7 @@ impl CaseWriter for Script {
         if rows.frame_steps.is_empty() {
             return Ok(series);
         }
-        let frames = super::yade_rows::stepped_frames(&rows, built.scene.particles.len())?;
+        let frames = super::yade_rows::position_frames(&rows, &built.scene)?;
         super::dump::with_fabric(series, &frames, &built.scene, &walls.geometry)
     }
 }
@@ -162,6 +162,13 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
             n = s.len()
         )
     });
+    let (lists, keys) = match frame_every {
+        Some(_) => (
+            "frames = []\nframe_steps = []\n",
+            "'frames': frames, 'frame_steps': frame_steps, ",
+        ),
+        None => ("", ""),
+    };
     let _ = write!(
         py,
         "rows = []\n{lists}\
@@ -188,16 +195,6 @@ pub fn script(built: &BuiltCase, every: u64) -> Result<String, String> {
             .unwrap_or(0.4 * s.radius.iter().copied().fold(0.0, f64::max)),
         dt = scene.dt,
         steps = scene.steps,
-        lists = if frame_every.is_some() {
-            "frames = []\nframe_steps = []\n"
-        } else {
-            ""
-        },
-        keys = if frame_every.is_some() {
-            "'frames': frames, 'frame_steps': frame_steps, "
-        } else {
-            ""
-        },
     );
     Ok(py)
 }

@@ -26,23 +26,28 @@ pub struct Rows {
     pub loop_seconds: f64,
 }
 
-/// The positions of an agglomeration's rows, each at its row's step, in the scene's frame.
+/// The dumped positions in the scene's frame, each at its own step ([`Rows::frame_steps`], a
+/// cyclic box's frames) or, without them, at its row's step (an agglomeration's, one per row).
 pub(super) fn position_frames(rows: &Rows, scene: &Scene) -> Result<Vec<dump::Positions>, String> {
     let n = scene.particles.len();
-    if rows.frames.len() != rows.rows.len() {
+    let (steps, what): (Vec<u64>, &str) = if rows.frame_steps.is_empty() {
+        (rows.rows.iter().map(|r| r[0] as u64).collect(), "rows")
+    } else {
+        (rows.frame_steps.clone(), "frame steps")
+    };
+    if rows.frames.len() != steps.len() {
         return Err(format!(
-            "rows.json: {} frames of positions for {} rows",
+            "rows.json: {} frames of positions for {} {what}",
             rows.frames.len(),
-            rows.rows.len()
+            steps.len()
         ));
     }
     let offset = periodic_offset(scene);
     let mut frames = Vec::with_capacity(rows.frames.len());
-    for (row, flat) in rows.rows.iter().zip(&rows.frames) {
+    for (step, flat) in steps.into_iter().zip(&rows.frames) {
         if flat.len() != 3 * n {
             return Err(format!(
-                "rows.json: step {}: {} coordinates, expected {}",
-                row[0],
+                "rows.json: step {step}: {} coordinates, expected {}",
                 flat.len(),
                 3 * n
             ));
@@ -51,37 +56,7 @@ pub(super) fn position_frames(rows: &Rows, scene: &Scene) -> Result<Vec<dump::Po
             .chunks(3)
             .map(|c| Vec3::new(c[0], c[1], c[2]) + offset)
             .collect();
-        frames.push((row[0] as u64, x));
-    }
-    frames.sort_by_key(|f: &dump::Positions| f.0);
-    frames.dedup_by_key(|f| f.0);
-    Ok(frames)
-}
-
-/// The frames of `count` bodies at their own steps ([`Rows::frame_steps`]), in the scene's frame
-/// (an open box's).
-pub(super) fn stepped_frames(rows: &Rows, count: usize) -> Result<Vec<dump::Positions>, String> {
-    if rows.frames.len() != rows.frame_steps.len() {
-        return Err(format!(
-            "rows.json: {} frames of positions for {} frame steps",
-            rows.frames.len(),
-            rows.frame_steps.len()
-        ));
-    }
-    let mut frames = Vec::with_capacity(rows.frames.len());
-    for (step, flat) in rows.frame_steps.iter().zip(&rows.frames) {
-        if flat.len() != 3 * count {
-            return Err(format!(
-                "rows.json: step {step}: {} coordinates, expected {}",
-                flat.len(),
-                3 * count
-            ));
-        }
-        let x = flat
-            .chunks(3)
-            .map(|c| Vec3::new(c[0], c[1], c[2]))
-            .collect();
-        frames.push((*step, x));
+        frames.push((step, x));
     }
     frames.sort_by_key(|f: &dump::Positions| f.0);
     frames.dedup_by_key(|f| f.0);
