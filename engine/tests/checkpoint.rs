@@ -69,6 +69,7 @@ fn scene(normal: NormalModel) -> Scene {
         elastic: vec![None, Some(engine::material::Elastic::RIGID)],
         gravity: Vec3::new(0.0, 0.0, -9.81),
         wall_controls: vec![WallControl::Fixed, WallControl::Fixed, servo(100.0)],
+        meshes: Vec::new(),
         wall_stages: vec![WallStage {
             start_step: 1500,
             controls: vec![WallControl::Fixed, WallControl::Fixed, servo(300.0)],

@@ -71,6 +71,7 @@ fn scene(steps: u64) -> Scene {
                 area: WallArea::Constant(1.0e-4),
             }),
         ],
+        meshes: Vec::new(),
         wall_stages: Vec::new(),
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),

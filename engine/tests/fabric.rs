@@ -16,6 +16,7 @@ fn scene(particles: ParticleState, dimension: Dimension) -> Scene {
         particles,
         walls: Vec::new(),
         wall_controls: Vec::new(),
+        meshes: Vec::new(),
         wall_stages: Vec::new(),
         dimension,
         elastic: vec![None],

@@ -107,6 +107,7 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
         skin: None,
         max_overlap_fraction: 0.5,
         wall_controls: Vec::new(),
+        meshes: Vec::new(),
         wall_stages: Vec::new(),
         dimension: engine::dimension::Dimension::Three,
         integrator: Default::default(),

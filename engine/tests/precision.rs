@@ -30,6 +30,7 @@ fn scene(precision: Precision) -> Scene {
         particles,
         walls: Vec::new(),
         wall_controls: Vec::new(),
+        meshes: Vec::new(),
         wall_stages: Vec::new(),
         dimension: Default::default(),
         elastic: vec![None],

@@ -73,6 +73,7 @@ fn a_sphere_under_its_weight_follows_its_stiffening_contact() {
         particles,
         walls: vec![PlaneWall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap()],
         wall_controls: vec![WallControl::Fixed],
+        meshes: Vec::new(),
         wall_stages: Vec::new(),
         dimension: Dimension::Three,
         elastic: vec![None, Some(engine::material::Elastic::RIGID)],

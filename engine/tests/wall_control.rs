@@ -36,6 +36,7 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
             PlaneWall::new("lid", Vec3::new(0.0, 0.0, 2.0 * R), -Vec3::z(), 2).unwrap(),
         ],
         wall_controls: vec![WallControl::Fixed, control],
+        meshes: Vec::new(),
         wall_stages: Vec::new(),
         dimension,
         elastic: vec![

@@ -237,6 +237,29 @@ pub fn sphere_wall(a: BodyState<'_>, wall: &PlaneWall, range: f64) -> Option<Con
     })
 }
 
+/// The kinematics of sphere `a` against a surface point at `normal` (unit, from the sphere
+/// into the wall) and `overlap`, the wall moving at `wall_velocity`: a mesh contact, the same
+/// as [`sphere_wall`] with that plane.
+#[inline]
+pub fn sphere_surface(
+    a: BodyState<'_>,
+    normal: Vec3,
+    overlap: f64,
+    wall_velocity: Vec3,
+) -> ContactKinematics {
+    ContactKinematics {
+        normal,
+        overlap,
+        approach_speed: (a.velocity - wall_velocity).dot(&normal),
+        velocity_a: *a.velocity,
+        velocity_b: wall_velocity,
+        spin_a: *a.spin,
+        spin_b: Vec3::zeros(),
+        arm_a: a.radius - 0.5 * overlap,
+        arm_b: 0.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -72,6 +72,11 @@ pub struct StepView<'a> {
     pub walls: &'a [PlaneWall],
     /// The force the particles exert on each wall [N].
     pub wall_forces: &'a [Vec3],
+    /// The mesh walls (at t = 0; each is displaced by its velocity × t), and the force and the
+    /// torque about its moving origin that the particles exert on each [N, N·m].
+    pub meshes: &'a [crate::wall::TriangleMesh],
+    pub mesh_forces: &'a [Vec3],
+    pub mesh_torques: &'a [Vec3],
     pub pairs: &'a [[u32; 2]],
     pub pair_results: &'a [PairResult],
     /// Whether each candidate pair interacts (touches, or is within the law's range); the

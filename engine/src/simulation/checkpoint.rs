@@ -15,6 +15,7 @@
 
 pub use crate::checkpoint::Checkpoint;
 
+use super::meshes::MeshContact;
 use super::step::Simulation;
 use super::{RunError, RunStats, Scene};
 use crate::contact::{Law, LawVisitor, PairProperties};
@@ -45,6 +46,9 @@ struct Saved<H> {
     wall_history: Vec<H>,
     wall_results: Vec<PairResult>,
     wall_active: Vec<bool>,
+    mesh_contacts: Vec<MeshContact<H>>,
+    mesh_forces: Vec<Vec3>,
+    mesh_torques: Vec<Vec3>,
     index_of: Vec<u32>,
     image: Vec<[i32; 3]>,
     energy0: f64,
@@ -78,6 +82,9 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_history: self.wall_history.clone(),
             wall_results: self.wall_results.clone(),
             wall_active: self.wall_active.clone(),
+            mesh_contacts: self.mesh_contacts(),
+            mesh_forces: self.mesh_forces.clone(),
+            mesh_torques: self.mesh_torques.clone(),
             index_of: self.index_of.clone(),
             image: self.image.clone(),
             energy0: self.energy0,
@@ -159,6 +166,11 @@ impl<'a, L: Law> Simulation<'a, L> {
                 s.wall_results.len(),
                 s.wall_active.len(),
             ] == [rows; 3]
+            && s.mesh_forces.len() == scene.meshes.len()
+            && s.mesh_torques.len() == scene.meshes.len()
+            && s.mesh_contacts
+                .iter()
+                .all(|c| (c.index as usize) < n && (c.mesh as usize) < scene.meshes.len())
             && (s.image.is_empty() == scene.periodic.is_none())
             && (s.image.is_empty() || s.image.len() == n)
             && s.next_stage <= scene.wall_stages.len()
@@ -190,6 +202,9 @@ impl<'a, L: Law> Simulation<'a, L> {
         sim.wall_history = s.wall_history;
         sim.wall_results = s.wall_results;
         sim.wall_active = s.wall_active;
+        sim.place_mesh_contacts(s.mesh_contacts);
+        sim.mesh_forces = s.mesh_forces;
+        sim.mesh_torques = s.mesh_torques;
         sim.index_of = s.index_of;
         sim.image = s.image;
         sim.step = checkpoint.step;

@@ -12,6 +12,7 @@
 //! blocks of [`PARTICLE_CHUNK`] ids, each block from zero, the blocks in order (while particles
 //! keep their ids' order this is exactly the chunk-by-chunk sum).
 
+use super::meshes::{particle_on_meshes, Meshes};
 use super::step::Simulation;
 use crate::boundary::PeriodicBox;
 use crate::contact::geometry::{sphere_sphere_at, sphere_wall, BodyState};
@@ -96,7 +97,7 @@ pub(super) struct ChunkSums {
 
 /// max that lets a NaN win, so that a NaN overlap is reported.
 #[inline(always)]
-fn max_nan(a: f64, b: f64) -> f64 {
+pub(super) fn max_nan(a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() {
         f64::NAN
     } else {
@@ -126,6 +127,7 @@ impl<L: Law> Simulation<'_, L> {
         let t2 = Instant::now();
         self.state.temperature = temperature;
         self.sum_wall_forces();
+        self.sum_mesh_forces();
         let phases = &mut self.stats.phases;
         phases.pairs += (t1 - t0).as_secs_f64();
         phases.particles += (t2 - t1).as_secs_f64();
@@ -237,6 +239,12 @@ impl<L: Law> Simulation<'_, L> {
         let prefetching = n >= PREFETCH_FROM;
         self.chunks
             .resize_with(n.div_ceil(PARTICLE_CHUNK).max(1), ChunkSums::default);
+        self.mesh_chunks
+            .resize_with(self.chunks.len(), Default::default);
+        let meshes = Meshes {
+            meshes: &self.scene.meshes,
+            grids: &self.mesh_grids,
+        };
         let wall_rows = PARTICLE_CHUNK * stride;
         s.force
             .par_chunks_mut(PARTICLE_CHUNK)
@@ -247,11 +255,13 @@ impl<L: Law> Simulation<'_, L> {
             .zip(self.wall_history.par_chunks_mut(wall_rows))
             .zip(self.wall_active.par_chunks_mut(wall_rows))
             .zip(self.chunks.par_iter_mut())
+            .zip(self.mesh_chunks.par_iter_mut())
             .enumerate()
             .with_min_len(PARTICLE_CHUNKS_PER_JOB)
             .for_each(
-                |(c, (((((((fs, ts), vs), ws), wress), whists), wacts), sums))| {
+                |(c, ((((((((fs, ts), vs), ws), wress), whists), wacts), sums), mesh_chunk))| {
                     sums.walls.clear();
+                    mesh_chunk.begin();
                     // Locals, written into the chunk's sums once at its end.
                     let (mut contacts, mut max_fraction) = (0, 0.0f64);
                     // Σ(x + v + ω) over the chunk is finite unless some component is not (or the
@@ -321,6 +331,15 @@ impl<L: Law> Simulation<'_, L> {
                                     }
                                 }
                             }
+                        }
+                        if !meshes.meshes.is_empty() {
+                            let on = particle_on_meshes(
+                                law, step, &meshes, i, id[i], me, m[i], mat[i], mesh_chunk,
+                            );
+                            fi += on.force;
+                            ti += on.torque;
+                            contacts += on.contacts;
+                            max_fraction = max_nan(max_fraction, on.max_fraction);
                         }
                         fs[j] = dimension.project_force(fi);
                         ts[j] = dimension.project_torque(ti);

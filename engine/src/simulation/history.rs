@@ -72,6 +72,9 @@ impl<L: Law> Simulation<'_, L> {
         permute(&mut self.wall_history, &rows);
         permute(&mut self.wall_results, &rows);
         permute(&mut self.wall_active, &rows);
+        if !self.scene.meshes.is_empty() {
+            self.permute_mesh_contacts(order);
+        }
         if !self.image.is_empty() {
             permute(&mut self.image, order);
         }

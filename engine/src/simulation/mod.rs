@@ -21,6 +21,7 @@ pub mod checkpoint;
 mod checks;
 mod forces;
 mod history;
+mod meshes;
 pub mod step;
 
 pub use checkpoint::{resume, Checkpoint};
@@ -35,7 +36,7 @@ use crate::material::Elastic;
 use crate::observe::Observer;
 use crate::stability::Instability;
 use crate::state::ParticleState;
-use crate::wall::{PlaneWall, WallControl, WallStage};
+use crate::wall::{PlaneWall, TriangleMesh, WallControl, WallStage};
 use crate::Vec3;
 use std::fmt;
 
@@ -46,6 +47,8 @@ pub struct Scene {
     pub walls: Vec<PlaneWall>,
     /// How each wall moves, index by index; missing entries are fixed walls.
     pub wall_controls: Vec<WallControl>,
+    /// Triangle-mesh walls, each fixed or moving at its velocity.
+    pub meshes: Vec<TriangleMesh>,
     /// Later changes of the wall controls, in order of their start steps (a staged run).
     pub wall_stages: Vec<WallStage>,
     /// 2D (discs in the x–z plane) or 3D.
@@ -107,6 +110,7 @@ impl Scene {
             particles,
             walls: Vec::new(),
             wall_controls: Vec::new(),
+            meshes: Vec::new(),
             wall_stages: Vec::new(),
             dimension: Dimension::Three,
             elastic: vec![None; materials],
@@ -121,6 +125,12 @@ impl Scene {
             spatial_sort: SpatialSort::default(),
             periodic: None,
         }
+    }
+
+    /// The number of particle materials: the partners of the E* table before the walls' and
+    /// the meshes'.
+    pub fn materials(&self) -> usize {
+        self.elastic.len() - self.walls.len() - self.meshes.len()
     }
 
     /// The diagonal of the box around the particles and the wall points [m]; 0 without

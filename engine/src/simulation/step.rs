@@ -1,6 +1,7 @@
 //! A running simulation and its time step.
 
 use super::forces::ChunkSums;
+use super::meshes::MeshChunk;
 use super::{RunError, RunStats, Scene};
 use crate::contact::{Law, PairProperties};
 use crate::integrate::Integrator;
@@ -8,7 +9,7 @@ use crate::neighbor::NeighborList;
 use crate::observe::{Observer, PairResult, StepView};
 use crate::stability::Instability;
 use crate::state::ParticleState;
-use crate::wall::{PlaneWall, WallControl, WallDrive};
+use crate::wall::{MeshGrid, PlaneWall, WallControl, WallDrive};
 use crate::Vec3;
 use std::time::Instant;
 
@@ -54,6 +55,14 @@ pub struct Simulation<'a, L: Law> {
     pub(super) wall_results: Vec<PairResult>,
     pub(super) wall_active: Vec<bool>,
     pub(super) wall_stride: usize,
+    /// Each mesh's triangles binned for the search, its contacts per chunk of the particle
+    /// pass, and the force and torque (about its origin) the particles exert on it [N, N·m].
+    pub(super) mesh_grids: Vec<MeshGrid>,
+    pub(super) mesh_chunks: Vec<MeshChunk<L::History>>,
+    pub(super) mesh_forces: Vec<Vec3>,
+    pub(super) mesh_torques: Vec<Vec3>,
+    pub(super) mesh_log: Vec<(u32, u32, Vec3, Vec3)>,
+    pub(super) mesh_partial: Vec<(Vec3, Vec3)>,
     /// The current index of the particle with each id.
     pub(super) index_of: Vec<u32>,
     /// In a periodic box, the box lengths each particle has crossed along each axis (empty
@@ -117,6 +126,16 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_results: vec![PairResult::default(); n * wall_stride],
             wall_active: vec![false; n * wall_stride],
             wall_stride,
+            mesh_grids: scene
+                .meshes
+                .iter()
+                .map(|m| MeshGrid::new(m, r_max + range.max(0.0)))
+                .collect(),
+            mesh_chunks: Vec::new(),
+            mesh_forces: vec![Vec3::zeros(); scene.meshes.len()],
+            mesh_torques: vec![Vec3::zeros(); scene.meshes.len()],
+            mesh_log: Vec::new(),
+            mesh_partial: Vec::new(),
             index_of: (0..n as u32).collect(),
             image: if scene.periodic.is_some() {
                 vec![[0; 3]; n]
@@ -181,6 +200,9 @@ impl<'a, L: Law> Simulation<'a, L> {
             t + dt,
             dt,
         );
+        if !self.scene.meshes.is_empty() {
+            self.wall_work += self.mesh_power() * dt;
+        }
         if self.drive.is_active() {
             // The walls' power on the particles at mid-step: −F_on_wall·v_w.
             let power: f64 = self
@@ -308,6 +330,9 @@ impl<'a, L: Law> Simulation<'a, L> {
             state: &self.state,
             walls: &self.walls,
             wall_forces: &self.wall_forces,
+            meshes: &self.scene.meshes,
+            mesh_forces: &self.mesh_forces,
+            mesh_torques: &self.mesh_torques,
             pairs: &self.neighbors.pairs,
             pair_results: &self.pair_results,
             pair_active: &self.pair_active,

@@ -1,4 +1,4 @@
-//! Infinite planar walls.
+//! Walls: infinite planes, and triangle meshes ([`mesh`]).
 //!
 //! A wall is a point on the plane and a unit normal pointing into the half-space where the
 //! particles live. A sphere of radius r at x touches the wall when its signed distance
@@ -9,10 +9,14 @@
 //! see as the velocity of the second body.
 
 pub mod control;
+pub mod mesh;
+pub mod triangle;
 
 pub use control::{
     Cycles, Pressure, StressControl, WallArea, WallControl, WallDrive, WallMotion, WallStage, Wave,
 };
+
+pub use mesh::{MeshError, MeshGrid, MeshHit, TriangleMesh};
 
 use crate::Vec3;
 

@@ -8,7 +8,8 @@
 use engine::simulation::Scene;
 use std::fmt::Write;
 
-/// The simulation box: the particles' extent, the wall points, and a margin of ten radii; the
+/// The simulation box: the particles' extent, the wall points, the meshes (where they start and
+/// end), and a margin of ten radii; the
 /// periodic box itself along its periodic axes.
 pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
     let s = &scene.particles;
@@ -18,6 +19,8 @@ pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
         .position
         .iter()
         .chain(scene.walls.iter().map(|w| &w.point))
+        .copied()
+        .chain(mesh_reach(scene))
     {
         for k in 0..3 {
             b[k].0 = b[k].0.min(x[k]);
@@ -32,6 +35,16 @@ pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
         }
     }
     b
+}
+
+/// The corners of every mesh's box at the start and at the end of the run.
+fn mesh_reach(scene: &Scene) -> impl Iterator<Item = engine::Vec3> + '_ {
+    let end = scene.steps as f64 * scene.dt;
+    scene.meshes.iter().flat_map(move |m| {
+        let (lo, hi) = m.bounds();
+        let d = m.displacement(end);
+        [lo, hi, lo + d, hi + d]
+    })
 }
 
 /// The deck's `boundary` line: `p` along the periodic axes, `f` along the others.

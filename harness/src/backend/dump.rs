@@ -278,8 +278,14 @@ pub fn two_body_series(frames: &[Frame], scene: &Scene) -> Result<Series, String
         }
         let a = &frame.atoms;
         let contact_force = a[0].f - s.mass[0] * scene.gravity;
-        let (overlap, normal_force) = match scene.walls.first() {
-            Some(w) => {
+        let time = frame.step as f64 * scene.dt;
+        let (overlap, normal_force) = match (scene.walls.first(), scene.meshes.first()) {
+            (None, Some(m)) => {
+                let (q, n) = m.nearest_at(&a[0].x, time);
+                let d = s.radius[0] - (a[0].x - q).dot(&n);
+                (d, if d > 0.0 { contact_force.dot(&n) } else { 0.0 })
+            }
+            (Some(w), _) => {
                 let d = s.radius[0] - w.distance(&a[0].x);
                 (
                     d,
@@ -290,7 +296,7 @@ pub fn two_body_series(frames: &[Frame], scene: &Scene) -> Result<Series, String
                     },
                 )
             }
-            None => {
+            (None, None) => {
                 // Through the nearest image in a periodic box (the codes dump wrapped positions).
                 let d = scene
                     .periodic
@@ -307,7 +313,7 @@ pub fn two_body_series(frames: &[Frame], scene: &Scene) -> Result<Series, String
                 )
             }
         };
-        let mut row = vec![frame.step as f64 * scene.dt, overlap, normal_force];
+        let mut row = vec![time, overlap, normal_force];
         for field in [|a: &Atom| a.x, |a: &Atom| a.v, |a: &Atom| a.w] {
             for atom in a {
                 row.extend(field(atom).iter());

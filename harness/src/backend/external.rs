@@ -144,10 +144,23 @@ pub trait ExternalCode: Sync {
 pub trait CaseWriter: Sync {
     /// `Ok` when the case maps, or why not.
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String>;
+    /// `Ok` when the deck maps triangle-mesh walls (`[[mesh]]`), or why not; checked before
+    /// [`Self::supports`] for a case that has them.
+    fn meshes(&self, _scene: &engine::simulation::Scene) -> Result<(), String> {
+        Err("this code's deck maps plane walls only, not `[[mesh]]` walls".into())
+    }
     /// Writes the input files into `dir`.
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String>;
     /// Reads the output in `dir` into a series in the common schema.
     fn parse(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, String>;
+}
+
+/// Whether a writer maps the case: its meshes first, then the rest.
+fn supported(writer: &dyn CaseWriter, case: &Case, built: &BuiltCase) -> Result<(), String> {
+    if !built.scene.meshes.is_empty() {
+        writer.meshes(&built.scene)?;
+    }
+    writer.supports(case, built)
 }
 
 /// The install command for a code.
@@ -177,7 +190,7 @@ impl<T: ExternalCode> Code for T {
     }
 
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
-        self.writer(case.file.case.kind)?.supports(case, built)
+        supported(self.writer(case.file.case.kind)?, case, built)
     }
 
     fn run(&self, case: &Case, built: &BuiltCase, out: &Path) -> RunStatus {
@@ -206,7 +219,7 @@ pub fn run(
         Ok(w) => w,
         Err(reason) => return RunStatus::Unsupported(reason.into()),
     };
-    if let Err(reason) = writer.supports(case, built) {
+    if let Err(reason) = supported(writer, case, built) {
         return RunStatus::Unsupported(reason);
     }
     let ranks = parallel::ranks(case);

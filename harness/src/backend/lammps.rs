@@ -176,6 +176,11 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
 pub struct Deck;
 
 impl CaseWriter for Deck {
+    fn meshes(&self, _scene: &Scene) -> Result<(), String> {
+        Err("LAMMPS (29 Sep 2021) has no triangle-mesh walls: `fix wall/gran/region` takes region shapes only"
+            .into())
+    }
+
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
         family::supports_with(case, built, family::Friction::WithSpin)?;
         let scene = &built.scene;

@@ -234,7 +234,7 @@ pub fn one_radius_per_type(scene: &Scene) -> Result<Vec<f64>, String> {
 /// The per-particle `values` as one per material, when every particle of a material has the
 /// same (to 1e-12); NaN for a material without particles.
 fn one_value_per_type(scene: &Scene, values: &[f64]) -> Result<Vec<f64>, ()> {
-    let n_mat = scene.elastic.len() - scene.walls.len();
+    let n_mat = scene.materials();
     let mut per_type = vec![f64::NAN; n_mat];
     for (&m, &v) in scene.particles.material.iter().zip(values) {
         let slot = &mut per_type[m];
@@ -483,6 +483,9 @@ pub fn prepare(scene: &Scene, deck: String, dir: &Path) -> Result<(), String> {
         std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
     };
     write("particles.data", super::data_file::write(scene))?;
+    for (k, m) in scene.meshes.iter().enumerate() {
+        write(&super::stl::file_name(k), super::stl::ascii(m))?;
+    }
     write("in.deck", deck)
 }
 

@@ -213,7 +213,43 @@ pub fn deck_with(case: &Case, scene: &Scene, luding: LudingModel) -> String {
             ["x", "y", "z"][axis]
         );
     }
+    d += &meshes(scene, model, &tangential, &options);
     d + &family::tail(case, scene, true)
+}
+
+/// The mesh walls: one `fix mesh/surface` per mesh (the file `prepare` writes, its atom type
+/// the mesh's partner), `fix move/mesh … linear` for a moving one, and one `fix wall/gran … mesh`
+/// over them all with the pair's model.
+fn meshes(scene: &Scene, model: &str, tangential: &str, options: &str) -> String {
+    let mut d = String::new();
+    if scene.meshes.is_empty() {
+        return d;
+    }
+    let mut ids = Vec::new();
+    for (k, m) in scene.meshes.iter().enumerate() {
+        let _ = writeln!(
+            d,
+            "fix             m{k} all mesh/surface file {} type {}",
+            super::stl::file_name(k),
+            m.partner + 1
+        );
+        if m.velocity != engine::Vec3::zeros() {
+            let v = m.velocity;
+            let _ = writeln!(
+                d,
+                "fix             mv{k} all move/mesh mesh m{k} linear {:?} {:?} {:?}",
+                v.x, v.y, v.z
+            );
+        }
+        ids.push(format!("m{k}"));
+    }
+    let _ = writeln!(
+        d,
+        "fix             wm all wall/gran model {model} tangential {tangential} mesh n_meshes {} meshes {}{options}",
+        ids.len(),
+        ids.join(" ")
+    );
+    d
 }
 
 /// Luding's rolling or torsion spring as `rolling_friction epsd3` (contact-mappings.md §2.4–2.5):
@@ -304,6 +340,10 @@ pub(super) fn scene_of(case: &Case, built: &BuiltCase) -> Scene {
 }
 
 impl CaseWriter for Deck {
+    fn meshes(&self, _scene: &Scene) -> Result<(), String> {
+        Ok(())
+    }
+
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String> {
         family::supports_with(case, built, family::Friction::Liggghts)?;
         match built.scene.law.normal {

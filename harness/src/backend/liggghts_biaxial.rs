@@ -190,7 +190,7 @@ fn deck(built: &BuiltCase, every: u64, dir: &Path) -> Result<String, String> {
         "neighbor        {:?} bin\nneigh_modify    delay 0 every 1 check yes",
         scene.skin.unwrap_or(0.4 * r_max)
     );
-    let n_mat = scene.elastic.len() - scene.walls.len();
+    let n_mat = scene.materials();
     let rough = |t: usize| t < n_mat || !scene.walls[t - n_mat].frictionless;
     let pair = |name: &str, prop: &str, f: &dyn Fn(usize, usize) -> f64| {
         let mut line =

@@ -32,10 +32,12 @@ pub mod liggghts_biaxial;
 pub mod liggghts_hysteresis;
 pub mod motion_expr;
 pub mod parallel;
+pub mod stl;
 pub mod thermo;
 pub mod yade;
 pub mod yade_biaxial;
 pub mod yade_cohfrict;
+pub mod yade_facets;
 pub mod yade_rows;
 pub mod yade_staged;
 

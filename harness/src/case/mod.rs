@@ -13,6 +13,7 @@ pub mod load;
 pub mod packing;
 pub mod schema;
 mod schema_gas;
+mod schema_mesh;
 mod schema_run;
 
 pub use load::{load, Case, CaseError};

@@ -23,6 +23,7 @@
 //! [cooling]         fit_until: the T/T₀ down to which Haff's law is fitted
 //! [[wall]]          name, point [m] (or from the packing), normal, material (optional; rigid
 //!                   without), control = { mode = "fixed" | "strain" | "stress", ... }
+//! [[mesh]]          name, file (STL), scale, translate, material, velocity, frictionless
 //! [packing]         file (a packing written by `dembench prepare`), material (kind = "biaxial")
 //! [preparation]     count, radius = [min, max], solid_fraction, aspect, pressure, wall_mass,
 //!                   wall_damping, duration, seed, friction, file: how `dembench prepare` makes it
@@ -34,6 +35,7 @@
 //! ```
 
 pub use super::schema_gas::{CoolingSpec, GasSpec, PeriodicSpec};
+pub use super::schema_mesh::MeshSpec;
 pub use super::schema_run::{Integrator, PrecisionSpec, RunSpec, TimeSpec, UnstableDt};
 use engine::contact::LawSpec;
 use serde::Deserialize;
@@ -66,6 +68,9 @@ pub struct CaseFile {
     pub cooling: CoolingSpec,
     #[serde(rename = "wall", default)]
     pub walls: Vec<WallSpec>,
+    /// `[[mesh]]`: triangle-mesh walls from STL files.
+    #[serde(rename = "mesh", default)]
+    pub meshes: Vec<MeshSpec>,
     #[serde(default)]
     pub output: OutputSpec,
     #[serde(rename = "loop")]

@@ -37,9 +37,22 @@ fn tangential(v: Vec3, n: Vec3) -> Vec3 {
 }
 
 impl MotionGeometry {
-    /// The geometry of a one-sphere, one-wall scene.
+    /// The geometry of a one-sphere, one-wall scene: the plane's normal, or a mesh floor's
+    /// (its first triangle's, turned towards the sphere).
     pub fn of(scene: &Scene) -> Self {
-        let n = scene.walls[0].normal;
+        let n = match (scene.walls.first(), scene.meshes.first()) {
+            (Some(w), _) => w.normal,
+            (None, Some(m)) => {
+                let c = m.corners(0);
+                let n = (c[1] - c[0]).cross(&(c[2] - c[0])).normalize();
+                if (scene.particles.position[0] - c[0]).dot(&n) < 0.0 {
+                    -n
+                } else {
+                    n
+                }
+            }
+            (None, None) => Vec3::z(),
+        };
         let v0 = tangential(scene.particles.velocity[0], n);
         let g = tangential(scene.gravity, n);
         let fallback = tangential(Vec3::x(), n)

@@ -73,7 +73,7 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
             "loop_force_error",
             "the case's law evaluated independently along the same path (Luding's in clamp form)",
         )]),
-        CaseKind::Motion => motion::references(&case.file),
+        CaseKind::Motion => motion::references(case),
         CaseKind::Cooling => haff::references(&case.file),
         CaseKind::Agglomeration => sticking::references(&case.file),
         CaseKind::Biaxial | CaseKind::Cyclic => Ok(vec![

@@ -18,7 +18,8 @@
 //!   spin at (5/2)·μ_o·g_n·a/r².
 
 use super::Reference;
-use crate::case::schema::{CaseFile, MotionKind};
+use crate::case::load::Case;
+use crate::case::schema::{MeshSpec, MotionKind};
 use engine::Vec3;
 
 fn reference(quantity: &str, value: f64, source: &str) -> Reference {
@@ -29,18 +30,40 @@ fn reference(quantity: &str, value: f64, source: &str) -> Reference {
     }
 }
 
+/// A flat mesh floor's normal: its file's first triangle's, turned towards the sphere at `x`
+/// (in the file's units scaled and shifted as the case says).
+fn mesh_normal(case: &Case, m: &MeshSpec, x: Vec3) -> Result<Vec3, String> {
+    let path = crate::case::build::mesh_path(case, &m.file);
+    let t = crate::case::build::read_stl(&path)?;
+    let scale = m.scale.unwrap_or(1.0);
+    let shift = m.translate.map_or(Vec3::zeros(), Vec3::from);
+    let c = t
+        .first()
+        .ok_or("the mesh has no triangles")?
+        .map(|c| c * scale + shift);
+    let n = (c[1] - c[0]).cross(&(c[2] - c[0])).normalize();
+    Ok(if (x - c[0]).dot(&n) < 0.0 { -n } else { n })
+}
+
 /// The references of a motion case.
-pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
+pub fn references(case: &Case) -> Result<Vec<Reference>, String> {
+    let file = &case.file;
     let kind = file
         .motion
         .as_ref()
         .ok_or("a motion case needs [motion]")?
         .expect;
-    let (p, w) = match (file.particles.as_slice(), file.walls.as_slice()) {
-        ([p], [w]) => (p, w),
-        _ => return Err("a motion case needs one particle and one wall".into()),
+    let (p, n) = match (
+        file.particles.as_slice(),
+        file.walls.as_slice(),
+        file.meshes.as_slice(),
+    ) {
+        ([p], [w], []) => (p, Vec3::from(w.normal).normalize()),
+        ([p], [], [m]) => (p, mesh_normal(case, m, Vec3::from(p.position))?),
+        _ => {
+            return Err("a motion case needs one particle and one wall (a plane or a mesh)".into())
+        }
     };
-    let n = Vec3::from(w.normal).normalize();
     let g = Vec3::from(file.scene.gravity);
     let g_n = -g.dot(&n);
     if !(g_n > 0.0) {

@@ -10,12 +10,14 @@
 //! - [`stages`]: the stages of a staged case, and the programs they make.
 
 mod checkpoints;
+mod meshes;
 mod particles;
 mod periodic;
 mod stages;
 mod walls;
 
 pub use checkpoints::Checkpoints;
+pub use meshes::{mesh_path, read_stl};
 pub use particles::packing_path;
 pub use stages::Stage;
 pub use walls::{face_spans, opposite_wall};
@@ -332,13 +334,20 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
             ),
         ));
     }
-    let (walls, elastic) = walls::build(case, &materials, packing.as_ref(), dimension)?;
+    let (walls, mut elastic) = walls::build(case, &materials, packing.as_ref(), dimension)?;
+    let meshes = meshes::build(
+        case,
+        &materials,
+        &mut elastic,
+        dimension,
+        f.scene.wall_reduced_radius.factor(),
+    )?;
     if let Some(b) = &domain {
         periodic::check_walls(case, b, &walls)?;
     }
     let mut wall_controls = walls::controls(case, &walls, dimension)?;
     let staged = stages::build(case, &walls, dimension)?;
-    check_kind(case, &particles, &walls)?;
+    check_kind(case, &particles, &walls, meshes.len())?;
     particles::check_initial_overlaps(case, &particles, &walls, &origins, domain.as_ref())?;
     if matches!(f.case.kind, CaseKind::Biaxial | CaseKind::Cyclic) {
         walls::check_biaxial_box(case, &walls, &wall_controls, dimension)?;
@@ -420,6 +429,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         particles,
         walls,
         wall_controls,
+        meshes,
         wall_stages,
         dimension,
         elastic,
@@ -515,10 +525,26 @@ fn check_kind(
     case: &Case,
     particles: &ParticleState,
     walls: &[PlaneWall],
+    meshes: usize,
 ) -> Result<(), CaseError> {
     let f = &case.file;
     let path = &case.path;
     let bodies = (particles.len(), walls.len());
+    // A motion case runs on a plane or on a mesh; the other one-particle kinds on planes.
+    if meshes > 0 && matches!(f.case.kind, CaseKind::Collision | CaseKind::Loop) {
+        return Err(CaseError::new(
+            path,
+            "mesh",
+            format!(
+                "a {} case measures against one plane wall; meshes run in motion and bulk cases",
+                f.case.kind.as_str()
+            ),
+        ));
+    }
+    let bodies = match f.case.kind {
+        CaseKind::Motion => (bodies.0, bodies.1 + meshes),
+        _ => bodies,
+    };
     let bodies_ok = match f.case.kind {
         CaseKind::Collision => bodies == (2, 0) || bodies == (1, 1),
         CaseKind::Loop => bodies == (2, 0),
@@ -533,7 +559,7 @@ fn check_kind(
             CaseKind::Cooling | CaseKind::Agglomeration => {
                 "particles and no wall (a gas in a periodic box)"
             }
-            _ => "one particle and one wall",
+            _ => "one particle and one wall (a plane or a mesh)",
         };
         return Err(CaseError::new(
             path,

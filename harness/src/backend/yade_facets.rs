@@ -1,0 +1,67 @@
+//! Mesh walls in YADE: each mesh's triangles as facets (`ymport.stl` of the ASCII STL that
+//! `prepare` writes, the same triangles as the engine's), fixed, or moving at the mesh's velocity
+//! (NewtonIntegrator moves a non-dynamic body with its velocity). Spheres meet them through
+//! `Ig2_Facet_Sphere_ScGeom` with the law of the sphere–sphere contacts.
+
+use engine::simulation::Scene;
+use std::fmt::Write;
+use std::path::Path;
+
+/// Why a mesh whose triangles meet is not compared in YADE: each facet pushes on a sphere that
+/// touches it, its edges and corners included, so a sphere on a seam or a shared corner is
+/// pushed once per facet. Measured on `cases/mesh/sliding-to-rolling-seams.toml`, a sphere at
+/// rest on the seam x = 0: YADE's normal force is 3.0819e-5 N, three times the weight
+/// (1.0273e-5 N) that the engine and LIGGGHTS carry, and the sphere bounces (v_z up to 8.6e-6
+/// m/s against the engine's 1e-13).
+pub const FACETS_MEET: &str = "YADE's facets each push on a sphere that touches them (edges \
+     and corners included), so a sphere on a seam of this mesh is pushed once per facet (measured: \
+     3 × its weight on a seam); a mesh is compared in YADE only where no two triangles meet";
+
+/// Whether YADE's facets represent the scene's meshes: when no two triangles of a mesh meet.
+pub fn maps(scene: &Scene) -> Result<(), String> {
+    if scene.meshes.iter().any(|m| m.shared_vertices() > 0) {
+        return Err(FACETS_MEET.into());
+    }
+    Ok(())
+}
+
+/// The lines that add every mesh's facets to `O.bodies`.
+pub fn bodies(scene: &Scene) -> String {
+    let mut py = String::new();
+    if scene.meshes.is_empty() {
+        return py;
+    }
+    py.push_str("from yade import ymport\n");
+    for (k, m) in scene.meshes.iter().enumerate() {
+        let v = m.velocity;
+        let _ = writeln!(
+            py,
+            "for f in ymport.stl('{}', material=m{}):\n    f.state.vel = Vector3({:?}, {:?}, {:?})\n    O.bodies.append(f)",
+            super::stl::file_name(k),
+            m.partner,
+            v.x,
+            v.y,
+            v.z
+        );
+    }
+    py
+}
+
+/// The bound and geometry functors the facets add, each with its leading ", ".
+pub fn functors(scene: &Scene) -> (&'static str, &'static str) {
+    if scene.meshes.is_empty() {
+        ("", "")
+    } else {
+        (", Bo1_Facet_Aabb()", ", Ig2_Facet_Sphere_ScGeom()")
+    }
+}
+
+/// Writes every mesh's STL file into `dir`.
+pub fn write_files(scene: &Scene, dir: &Path) -> Result<(), String> {
+    for (k, m) in scene.meshes.iter().enumerate() {
+        let name = super::stl::file_name(k);
+        std::fs::write(dir.join(&name), super::stl::ascii(m))
+            .map_err(|e| format!("{name}: {e}"))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,84 @@
+//! The mesh walls of a case: STL files read (with the `stl_io` crate, ASCII or binary), scaled,
+//! shifted and checked.
+
+use super::{finite3, positive, Materials};
+use crate::case::load::{Case, CaseError};
+use engine::dimension::Dimension;
+use engine::material::Elastic;
+use engine::wall::TriangleMesh;
+use engine::Vec3;
+use std::path::{Path, PathBuf};
+
+/// The triangles of an STL file, corner by corner, in the file's units.
+pub fn read_stl(path: &Path) -> Result<Vec<[Vec3; 3]>, String> {
+    let mut file = std::fs::File::open(path).map_err(|e| format!("cannot read it: {e}"))?;
+    let reader = stl_io::create_stl_reader(&mut file)
+        .map_err(|e| format!("expected an ASCII or binary STL file: {e}"))?;
+    let mut triangles = Vec::new();
+    for (k, t) in reader.enumerate() {
+        let t =
+            t.map_err(|e| format!("expected an ASCII or binary STL file: triangle {k}: {e}"))?;
+        triangles.push(
+            t.vertices
+                .map(|v| Vec3::new(v[0] as f64, v[1] as f64, v[2] as f64)),
+        );
+    }
+    Ok(triangles)
+}
+
+/// Where a mesh's file is: relative to the case file.
+pub fn mesh_path(case: &Case, file: &str) -> PathBuf {
+    case.path
+        .parent()
+        .unwrap_or_else(|| Path::new("."))
+        .join(file)
+}
+
+/// The meshes, their E* partners appended to `elastic` after the walls'.
+pub(super) fn build(
+    case: &Case,
+    materials: &Materials<'_>,
+    elastic: &mut Vec<Option<Elastic>>,
+    dimension: Dimension,
+    reduced_radius_factor: f64,
+) -> Result<Vec<TriangleMesh>, CaseError> {
+    let f = &case.file;
+    let mut meshes = Vec::new();
+    for (k, m) in f.meshes.iter().enumerate() {
+        let field = |name: &str| format!("mesh[{k}].{name}");
+        let err = |name: &str, message: String| CaseError::new(&case.path, field(name), message);
+        if dimension == Dimension::Two {
+            return Err(err(
+                "file",
+                "expected a 3D scene: meshes act on spheres, not discs".into(),
+            ));
+        }
+        let scale = m.scale.unwrap_or(1.0);
+        positive(case, &field("scale"), scale, "metres per unit of the file")?;
+        let shift = match &m.translate {
+            Some(t) => finite3(case, &field("translate"), t)?,
+            None => Vec3::zeros(),
+        };
+        let path = mesh_path(case, &m.file);
+        let shown = path.display();
+        let triangles: Vec<[Vec3; 3]> = read_stl(&path)
+            .map_err(|e| err("file", format!("`{shown}`: {e}")))?
+            .into_iter()
+            .map(|t| t.map(|c| c * scale + shift))
+            .collect();
+        let partner = elastic.len();
+        let mut mesh = TriangleMesh::new(&m.name, &triangles, partner)
+            .map_err(|e| err("file", format!("`{shown}`: {e}")))?;
+        if let Some(v) = &m.velocity {
+            mesh.velocity = finite3(case, &field("velocity"), v)?;
+        }
+        mesh.frictionless = m.frictionless;
+        mesh.reduced_radius_factor = reduced_radius_factor;
+        elastic.push(match &m.material {
+            None => Some(Elastic::RIGID),
+            Some(name) => elastic[materials.lookup(field("material"), name)?],
+        });
+        meshes.push(mesh);
+    }
+    Ok(meshes)
+}
