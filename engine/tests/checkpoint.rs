@@ -126,6 +126,12 @@ impl Observer for Record {
                 .iter()
                 .flat_map(|f| f.iter().map(|c| c.to_bits())),
         );
+        row.extend(
+            v.mesh_forces
+                .iter()
+                .chain(v.mesh_torques)
+                .flat_map(|f| f.iter().map(|c| c.to_bits())),
+        );
         row.push((v.elastic_energy)().to_bits());
         self.rows.push(row);
     }
@@ -198,6 +204,30 @@ fn periodic_sorted_box_resumes_bitwise() {
         v.x += 2.0;
     }
     assert_resumes_bitwise(&s, 1234);
+}
+
+/// A sphere column settling on a tilted mesh floor that moves sideways: the mesh contacts'
+/// springs (kept per chunk of the particle pass) and the mesh forces go through the checkpoint.
+#[test]
+fn a_column_on_a_moving_mesh_resumes_bitwise() {
+    let mut s = scene(linear());
+    s.walls.truncate(2);
+    s.wall_controls.truncate(2);
+    s.wall_stages.clear();
+    let (lo, hi) = (-0.01, 0.02);
+    let c = |x: f64, y: f64| Vec3::new(x, y, 1.0e-4 * x);
+    let floor = [
+        [c(lo, lo), c(hi, lo), c(hi, hi)],
+        [c(lo, lo), c(hi, hi), c(lo, hi)],
+    ];
+    let mut mesh = engine::wall::TriangleMesh::new("floor", &floor, 1).unwrap();
+    mesh.velocity = Vec3::new(0.02, 0.0, 0.0);
+    s.meshes = vec![mesh];
+    s.walls.remove(0);
+    s.wall_controls.remove(0);
+    s.elastic.push(Some(engine::material::Elastic::RIGID));
+    // At step 2200 spheres are bouncing on the mesh (its force is 4.3 mN).
+    assert_resumes_bitwise(&s, 2200);
 }
 
 #[test]
