@@ -385,6 +385,10 @@ impl TriangleMesh {
         let limit = radius + range;
         for &t in grid.near(p) {
             let corners = self.corners(t as usize);
+            // No point of the triangle is nearer than its plane.
+            if (p - corners[0]).dot(&self.normals[t as usize]).abs() >= limit {
+                continue;
+            }
             let near = nearest(p, &corners);
             let (id, distance) = match near.feature {
                 Feature::Face => (t, (p - corners[0]).dot(&self.normals[t as usize])),
