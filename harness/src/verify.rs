@@ -191,7 +191,24 @@ fn work(
             unreachable!("only built cases are queued")
         };
         let status = match ready.clear() {
-            Ok(()) => codes[k].run(&ready.case, &ready.built, &ready.dir),
+            // A panic in a run is a bug, but it must not leave the other threads waiting for a
+            // status that never comes: it becomes the code's failure.
+            Ok(()) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                codes[k].run(&ready.case, &ready.built, &ready.dir)
+            }))
+            .unwrap_or_else(|panic| RunStatus::Failed {
+                failure: crate::outcome::Failure::Crashed,
+                message: format!(
+                    "the harness panicked running {} (a bug in dembench): {}",
+                    codes[k].name(),
+                    panic
+                        .downcast_ref::<&str>()
+                        .map(|s| s.to_string())
+                        .or_else(|| panic.downcast_ref::<String>().cloned())
+                        .unwrap_or_default()
+                ),
+                log: ready.dir.clone(),
+            }),
             Err(e) => RunStatus::Failed {
                 failure: crate::outcome::Failure::Io,
                 message: e.clone(),

@@ -178,3 +178,55 @@ fn an_interrupted_verify_writes_what_finished() {
     let why = report["interrupted"].as_str().unwrap();
     assert!(why.starts_with("SIGTERM after 2 of 3 cases"), "{why}");
 }
+
+/// A code whose run panics (a bug in the harness) fails that case; the others' runs and the
+/// verdicts still come, instead of verify waiting for the dead worker's status for ever.
+#[test]
+fn a_panic_in_a_code_s_run_fails_that_code_and_verify_goes_on() {
+    use harness::backend::{Code, RunStatus};
+    use harness::case::{Case, CaseKind};
+    struct Panics;
+    impl Code for Panics {
+        fn name(&self) -> &'static str {
+            "lammps"
+        }
+        fn installed(&self) -> Result<(), String> {
+            Ok(())
+        }
+        fn version(&self) -> Option<String> {
+            None
+        }
+        fn runs_kind(&self, _kind: CaseKind) -> Result<(), &'static str> {
+            Ok(())
+        }
+        fn supports(&self, _: &Case, _: &harness::case::build::BuiltCase) -> Result<(), String> {
+            Ok(())
+        }
+        fn run(&self, _: &Case, _: &harness::case::build::BuiltCase, _: &Path) -> RunStatus {
+            panic!("index out of bounds, on purpose");
+        }
+    }
+    let out = tempfile::tempdir().unwrap();
+    let paths = [
+        case("collision/linear-e0.5.toml"),
+        case("collision/linear-e0.9.toml"),
+    ];
+    let (tx, rx) = std::sync::mpsc::channel();
+    let dir = out.path().to_path_buf();
+    std::thread::spawn(move || {
+        let v = harness::verify::verify_paths(&paths, &dir, &[&Panics], |_| {});
+        tx.send(v).unwrap();
+    });
+    let verdicts = rx
+        .recv_timeout(Duration::from_secs(60))
+        .expect("verify came back");
+    assert_eq!(verdicts.len(), 2);
+    for v in &verdicts {
+        let text = format!("{v:?}");
+        assert!(
+            text.contains("the harness panicked running lammps"),
+            "{text}"
+        );
+        assert!(text.contains("on purpose"), "{text}");
+    }
+}
