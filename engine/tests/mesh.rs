@@ -94,6 +94,18 @@ fn cube() -> Vec<[Vec3; 3]> {
     t
 }
 
+/// A 1 mm glass sphere (ρ = 2000 kg/m³) at x with velocity v and spin w.
+fn glass(x: Vec3, v: Vec3, w: Vec3) -> ParticleInit {
+    ParticleInit {
+        position: x,
+        velocity: v,
+        angular_velocity: w,
+        radius: 5.0e-4,
+        density: 2000.0,
+        material: 0,
+    }
+}
+
 fn scene(particles: ParticleState, law: LawSpec, dt: f64, steps: u64) -> Scene {
     let mut s = Scene::new(particles, law, dt, steps);
     s.elastic = vec![None, Some(engine::material::Elastic::RIGID)];
@@ -194,14 +206,7 @@ fn spheres_bouncing_on_a_tiled_floor_move_as_on_the_plane() {
             Vec3::new(-50.0, 20.0, 200.0),
         ),
     ] {
-        particles.push_sphere(ParticleInit {
-            position: x,
-            velocity: v,
-            angular_velocity: w,
-            radius: 5.0e-4,
-            density: 2000.0,
-            material: 0,
-        });
+        particles.push_sphere(glass(x, v, w));
     }
     let base = scene(particles, full_law(), 1.0e-7, 8000);
     let plane = record(&with_plane(base.clone()));
@@ -221,14 +226,11 @@ fn spheres_bouncing_on_a_tiled_floor_move_as_on_the_plane() {
 #[test]
 fn a_sphere_slides_then_rolls_across_seams_as_on_the_plane() {
     let mut particles = ParticleState::default();
-    particles.push_sphere(ParticleInit {
-        position: Vec3::new(0.0, 3.0e-5, 4.999989726992e-4),
-        velocity: Vec3::new(0.1, 0.0, 0.0),
-        angular_velocity: Vec3::zeros(),
-        radius: 5.0e-4,
-        density: 2000.0,
-        material: 0,
-    });
+    particles.push_sphere(glass(
+        Vec3::new(0.0, 3.0e-5, 4.999989726992e-4),
+        Vec3::new(0.1, 0.0, 0.0),
+        Vec3::zeros(),
+    ));
     let base = scene(particles, sliding_law(), 5.0e-7, 40_000);
     let plane = record(&with_plane(base.clone()));
     let mesh = record(&with_mesh(base, &tiled_floor(4.0e-3, 40), Vec3::zeros()));
@@ -252,14 +254,11 @@ fn a_sphere_on_a_moving_belt_ends_rolling_at_two_sevenths_of_its_speed() {
     // contact point moves with the belt, v − ω r = u with m(v − 0) = −(I/r)(ω − 0): v = 2u/7.
     let u = 0.05;
     let mut particles = ParticleState::default();
-    particles.push_sphere(ParticleInit {
-        position: Vec3::new(0.0, 0.0, 4.999989726992e-4),
-        velocity: Vec3::zeros(),
-        angular_velocity: Vec3::zeros(),
-        radius: 5.0e-4,
-        density: 2000.0,
-        material: 0,
-    });
+    particles.push_sphere(glass(
+        Vec3::new(0.0, 0.0, 4.999989726992e-4),
+        Vec3::zeros(),
+        Vec3::zeros(),
+    ));
     let base = scene(particles, sliding_law(), 5.0e-7, 20_000);
     let r = record(&with_mesh(
         base,
@@ -278,14 +277,11 @@ fn a_sphere_on_a_moving_belt_ends_rolling_at_two_sevenths_of_its_speed() {
 fn the_force_and_torque_on_a_mesh_are_the_weight_it_carries() {
     let mut particles = ParticleState::default();
     let (x0, y0) = (1.3e-3, -0.7e-3);
-    particles.push_sphere(ParticleInit {
-        position: Vec3::new(x0, y0, 5.2e-4),
-        velocity: Vec3::zeros(),
-        angular_velocity: Vec3::zeros(),
-        radius: 5.0e-4,
-        density: 2000.0,
-        material: 0,
-    });
+    particles.push_sphere(glass(
+        Vec3::new(x0, y0, 5.2e-4),
+        Vec3::zeros(),
+        Vec3::zeros(),
+    ));
     let s = with_mesh(
         scene(particles, sliding_law(), 5.0e-7, 40_000),
         &tiled_floor(4.0e-3, 6),
@@ -448,14 +444,11 @@ fn mesh_contacts_keep_their_history_when_the_particles_are_reordered() {
     // springs carry the friction force from step to step.
     let mut particles = ParticleState::default();
     for k in 0..12 {
-        particles.push_sphere(ParticleInit {
-            position: Vec3::new(1.05e-3 * k as f64 - 6.0e-3, 0.0, 4.99999e-4),
-            velocity: Vec3::new(0.01 * k as f64, 0.02 * (k % 3) as f64, 0.0),
-            angular_velocity: Vec3::new(0.0, 0.0, 30.0 * k as f64),
-            radius: 5.0e-4,
-            density: 2000.0,
-            material: 0,
-        });
+        particles.push_sphere(glass(
+            Vec3::new(1.05e-3 * k as f64 - 6.0e-3, 0.0, 4.99999e-4),
+            Vec3::new(0.01 * k as f64, 0.02 * (k % 3) as f64, 0.0),
+            Vec3::new(0.0, 0.0, 30.0 * k as f64),
+        ));
     }
     let s = with_mesh(
         scene(particles, sliding_law(), 5.0e-7, 3000),
