@@ -289,7 +289,6 @@ pub struct MeshGrid {
     cell: f64,
     dims: [usize; 3],
     cells: Csr,
-    reach: f64,
 }
 
 /// The most cells a grid has: the cell grows until the grid fits.
@@ -343,7 +342,6 @@ impl MeshGrid {
             cell,
             dims,
             cells,
-            reach,
         }
     }
 
@@ -359,11 +357,6 @@ impl MeshGrid {
             id = id * self.dims[a] + f as usize;
         }
         self.cells.of(id as u32)
-    }
-
-    /// The reach the grid was built for [m].
-    pub fn reach(&self) -> f64 {
-        self.reach
     }
 }
 

@@ -104,32 +104,30 @@ impl Recorder {
         let s = view.state;
         // The scene's particles 0 and 1, wherever the engine keeps them.
         let (p0, p1) = (view.index(0), view.index(1 % s.len()));
-        if let (None, Some(m)) = (view.walls.first(), view.meshes.first()) {
+        let (overlap, force) = match (view.walls.first(), view.meshes.first()) {
             // One sphere on a mesh: its overlap with the nearest point, the mesh's force on it
             // along the normal there.
-            let (q, n) = m.nearest_at(&s.position[p0], view.time);
-            let overlap = s.radius[p0] - (s.position[p0] - q).dot(&n);
-            let force = -view.mesh_forces[0].dot(&n);
-            return Self::row_of(view, overlap, force);
-        }
-        let overlap = match view.walls.first() {
-            Some(w) => s.radius[p0] - w.distance(&s.position[p0]),
-            None => s.radius[p0] + s.radius[p1] - view.separation(p0, p1).norm(),
+            (None, Some(m)) => {
+                let (q, n) = m.nearest_at(&s.position[p0], view.time);
+                let overlap = s.radius[p0] - (s.position[p0] - q).dot(&n);
+                (overlap, -view.mesh_forces[0].dot(&n))
+            }
+            (wall, _) => {
+                let overlap = match wall {
+                    Some(w) => s.radius[p0] - w.distance(&s.position[p0]),
+                    None => s.radius[p0] + s.radius[p1] - view.separation(p0, p1).norm(),
+                };
+                let force = view
+                    .contacts()
+                    .find(|c| match c.b {
+                        Body::Particle(b) => (c.a, b) == (p0, p1) || (c.a, b) == (p1, p0),
+                        Body::Wall(0) => c.a == p0,
+                        Body::Wall(_) => false,
+                    })
+                    .map_or(0.0, |c| c.normal_force);
+                (overlap, force)
+            }
         };
-        let force = view
-            .contacts()
-            .find(|c| match c.b {
-                Body::Particle(b) => (c.a, b) == (p0, p1) || (c.a, b) == (p1, p0),
-                Body::Wall(0) => c.a == p0,
-                Body::Wall(_) => false,
-            })
-            .map_or(0.0, |c| c.normal_force);
-        Self::row_of(view, overlap, force)
-    }
-
-    /// t, δ, f_n, then every particle's position, velocity and spin, in the scene's order.
-    fn row_of(view: &StepView<'_>, overlap: f64, force: f64) -> Vec<f64> {
-        let s = view.state;
         let mut row = vec![view.time, overlap, force];
         for field in [&s.position, &s.velocity, &s.angular_velocity] {
             for k in 0..s.len() {

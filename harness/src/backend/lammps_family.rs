@@ -483,9 +483,7 @@ pub fn prepare(scene: &Scene, deck: String, dir: &Path) -> Result<(), String> {
         std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
     };
     write("particles.data", super::data_file::write(scene))?;
-    for (k, m) in scene.meshes.iter().enumerate() {
-        write(&super::stl::file_name(k), super::stl::ascii(m))?;
-    }
+    super::stl::write_files(scene, dir)?;
     write("in.deck", deck)
 }
 

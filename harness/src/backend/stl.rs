@@ -2,12 +2,23 @@
 //! coordinate in the shortest form that reads back to the same f64, so that each code meets the
 //! engine's triangles exactly.
 
+use engine::simulation::Scene;
 use engine::wall::TriangleMesh;
 use std::fmt::Write;
+use std::path::Path;
 
 /// The file of mesh k in a code's folder.
 pub fn file_name(k: usize) -> String {
     format!("mesh{k}.stl")
+}
+
+/// Writes every mesh of the scene into `dir`, mesh k as [`file_name`]`(k)`.
+pub fn write_files(scene: &Scene, dir: &Path) -> Result<(), String> {
+    for (k, m) in scene.meshes.iter().enumerate() {
+        let name = file_name(k);
+        std::fs::write(dir.join(&name), ascii(m)).map_err(|e| format!("{name}: {e}"))?;
+    }
+    Ok(())
 }
 
 /// The mesh at t = 0 as ASCII STL.

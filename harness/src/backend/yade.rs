@@ -320,13 +320,6 @@ impl CaseWriter for Script {
         let scene = &built.scene;
         let law = &scene.law;
         let bulk = case.file.case.kind == CaseKind::Bulk;
-        if !scene.meshes.is_empty() && cohfrict(scene).is_some() {
-            return Err(
-                "YADE's facets meet spheres without rolling and twisting moments here \
-                        (Ig2_Facet_Sphere_ScGeom, no ScGeom6D)"
-                    .into(),
-            );
-        }
         match law.normal {
             NormalModel::Linear(p) => {
                 let (stiffness, damping) = (p.stiffness, p.damping_kind());
@@ -385,7 +378,7 @@ impl CaseWriter for Script {
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
-        super::yade_facets::write_files(&built.scene, dir)?;
+        super::stl::write_files(&built.scene, dir)?;
         std::fs::write(dir.join("script.py"), script(case, &built.scene))
             .map_err(|e| format!("script.py: {e}"))
     }

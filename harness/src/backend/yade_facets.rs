@@ -5,7 +5,6 @@
 
 use engine::simulation::Scene;
 use std::fmt::Write;
-use std::path::Path;
 
 /// Why a mesh whose triangles meet is not compared in YADE: each facet pushes on a sphere that
 /// touches it, its edges and corners included, so a sphere on a seam or a shared corner is
@@ -17,10 +16,18 @@ pub const FACETS_MEET: &str = "YADE's facets each push on a sphere that touches 
      and corners included), so a sphere on a seam of this mesh is pushed once per facet (measured: \
      3 × its weight on a seam); a mesh is compared in YADE only where no two triangles meet";
 
-/// Whether YADE's facets represent the scene's meshes: when no two triangles of a mesh meet.
+/// Whether YADE's facets represent the scene's meshes: when no two triangles of a mesh meet,
+/// and without rolling and twisting moments (`Ig2_Facet_Sphere_ScGeom` makes no ScGeom6D).
 pub fn maps(scene: &Scene) -> Result<(), String> {
     if scene.meshes.iter().any(|m| m.shared_vertices() > 0) {
         return Err(FACETS_MEET.into());
+    }
+    if super::yade_cohfrict::cohfrict(scene).is_some() {
+        return Err(
+            "YADE's facets meet spheres without rolling and twisting moments here \
+                    (Ig2_Facet_Sphere_ScGeom, no ScGeom6D)"
+                .into(),
+        );
     }
     Ok(())
 }
@@ -54,14 +61,4 @@ pub fn functors(scene: &Scene) -> (&'static str, &'static str) {
     } else {
         (", Bo1_Facet_Aabb()", ", Ig2_Facet_Sphere_ScGeom()")
     }
-}
-
-/// Writes every mesh's STL file into `dir`.
-pub fn write_files(scene: &Scene, dir: &Path) -> Result<(), String> {
-    for (k, m) in scene.meshes.iter().enumerate() {
-        let name = super::stl::file_name(k);
-        std::fs::write(dir.join(&name), super::stl::ascii(m))
-            .map_err(|e| format!("{name}: {e}"))?;
-    }
-    Ok(())
 }

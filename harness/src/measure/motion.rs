@@ -43,13 +43,7 @@ impl MotionGeometry {
         let n = match (scene.walls.first(), scene.meshes.first()) {
             (Some(w), _) => w.normal,
             (None, Some(m)) => {
-                let c = m.corners(0);
-                let n = (c[1] - c[0]).cross(&(c[2] - c[0])).normalize();
-                if (scene.particles.position[0] - c[0]).dot(&n) < 0.0 {
-                    -n
-                } else {
-                    n
-                }
+                crate::case::build::facing_normal(&m.corners(0), &scene.particles.position[0])
             }
             (None, None) => Vec3::z(),
         };

@@ -41,8 +41,7 @@ fn mesh_normal(case: &Case, m: &MeshSpec, x: Vec3) -> Result<Vec3, String> {
         .first()
         .ok_or("the mesh has no triangles")?
         .map(|c| c * scale + shift);
-    let n = (c[1] - c[0]).cross(&(c[2] - c[0])).normalize();
-    Ok(if (x - c[0]).dot(&n) < 0.0 { -n } else { n })
+    Ok(crate::case::build::facing_normal(&c, &x))
 }
 
 /// The references of a motion case.

@@ -26,6 +26,18 @@ pub fn read_stl(path: &Path) -> Result<Vec<[Vec3; 3]>, String> {
     Ok(triangles)
 }
 
+/// The unit normal of a triangle, turned towards the point `x`: a flat mesh floor's normal as
+/// seen from the sphere on it.
+pub fn facing_normal(corners: &[Vec3; 3], x: &Vec3) -> Vec3 {
+    let [a, b, c] = corners;
+    let n = (b - a).cross(&(c - a)).normalize();
+    if (x - a).dot(&n) < 0.0 {
+        -n
+    } else {
+        n
+    }
+}
+
 /// Where a mesh's file is: relative to the case file.
 pub fn mesh_path(case: &Case, file: &str) -> PathBuf {
     case.path

@@ -8,8 +8,11 @@
 //! - [`particles`]: the packing, the particles and lattices, their initial overlaps.
 //! - [`walls`]: the walls, their controls and the biaxial box.
 //! - [`stages`]: the stages of a staged case, and the programs they make.
+//! - [`meshes`]: the mesh walls, from STL files.
+//! - [`kind`]: the bodies and tables each kind of case needs.
 
 mod checkpoints;
+mod kind;
 mod meshes;
 mod particles;
 mod periodic;
@@ -17,7 +20,7 @@ mod stages;
 mod walls;
 
 pub use checkpoints::Checkpoints;
-pub use meshes::{mesh_path, read_stl};
+pub use meshes::{facing_normal, mesh_path, read_stl};
 pub use particles::packing_path;
 pub use stages::Stage;
 pub use walls::{face_spans, opposite_wall};
@@ -26,9 +29,7 @@ use super::load::{Case, CaseError};
 use super::schema::{CaseKind, MotionKind, UnstableDt};
 use engine::dimension::Dimension;
 use engine::simulation::Scene;
-use engine::state::ParticleState;
 use engine::timestep::{self, TimeStepAdvice};
-use engine::wall::PlaneWall;
 use engine::Vec3;
 use std::collections::HashMap;
 
@@ -347,7 +348,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     }
     let mut wall_controls = walls::controls(case, &walls, dimension)?;
     let staged = stages::build(case, &walls, dimension)?;
-    check_kind(case, &particles, &walls, meshes.len())?;
+    kind::check_kind(case, &particles, &walls, meshes.len())?;
     particles::check_initial_overlaps(case, &particles, &walls, &origins, domain.as_ref())?;
     if matches!(f.case.kind, CaseKind::Biaxial | CaseKind::Cyclic) {
         walls::check_biaxial_box(case, &walls, &wall_controls, dimension)?;
@@ -517,110 +518,5 @@ fn check_law(case: &Case, dimension: Dimension) -> Result<(), CaseError> {
             }
         }
     }
-    Ok(())
-}
-
-/// The bodies and tables each kind of case needs.
-fn check_kind(
-    case: &Case,
-    particles: &ParticleState,
-    walls: &[PlaneWall],
-    meshes: usize,
-) -> Result<(), CaseError> {
-    let f = &case.file;
-    let path = &case.path;
-    let bodies = (particles.len(), walls.len());
-    // A motion case runs on a plane or on a mesh; the other one-particle kinds on planes.
-    if meshes > 0 && matches!(f.case.kind, CaseKind::Collision | CaseKind::Loop) {
-        return Err(CaseError::new(
-            path,
-            "mesh",
-            format!(
-                "a {} case measures against one plane wall; meshes run in motion and bulk cases",
-                f.case.kind.as_str()
-            ),
-        ));
-    }
-    let bodies = match f.case.kind {
-        CaseKind::Motion => (bodies.0, bodies.1 + meshes),
-        _ => bodies,
-    };
-    let bodies_ok = match f.case.kind {
-        CaseKind::Collision => bodies == (2, 0) || bodies == (1, 1),
-        CaseKind::Loop => bodies == (2, 0),
-        CaseKind::Motion => bodies == (1, 1),
-        CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Cyclic | CaseKind::Staged => true,
-        CaseKind::Cooling | CaseKind::Agglomeration => bodies.1 == 0,
-    };
-    if !bodies_ok {
-        let expected = match f.case.kind {
-            CaseKind::Collision => "two particles, or one particle and one wall",
-            CaseKind::Loop => "two particles and no wall",
-            CaseKind::Cooling | CaseKind::Agglomeration => {
-                "particles and no wall (a gas in a periodic box)"
-            }
-            _ => "one particle and one wall (a plane or a mesh)",
-        };
-        return Err(CaseError::new(
-            path,
-            "case.kind",
-            format!(
-                "a {} case needs {expected}; got {} particles and {} walls",
-                f.case.kind.as_str(),
-                bodies.0,
-                bodies.1
-            ),
-        ));
-    }
-    match (f.case.kind, &f.overlap_loop, &f.motion) {
-        (CaseKind::Loop, None, _) => {
-            return Err(CaseError::new(
-                path,
-                "loop",
-                "a loop case needs a [loop] path",
-            ))
-        }
-        (CaseKind::Motion, _, None) => {
-            return Err(CaseError::new(
-                path,
-                "motion",
-                "a motion case needs [motion] expect",
-            ))
-        }
-        (k, Some(_), _) if k != CaseKind::Loop => {
-            return Err(CaseError::new(
-                path,
-                "loop",
-                "only a loop case takes a [loop] path",
-            ))
-        }
-        (k, _, Some(_)) if k != CaseKind::Motion => {
-            return Err(CaseError::new(
-                path,
-                "motion",
-                "only a motion case takes [motion]",
-            ))
-        }
-        _ => {}
-    }
-    if let Some(l) = &f.overlap_loop {
-        if l.path.len() < 2 {
-            return Err(CaseError::new(
-                path,
-                "loop.path",
-                "expected at least two [t, δ] points",
-            ));
-        }
-        for (k, w) in l.path.windows(2).enumerate() {
-            if !(w[1][0] > w[0][0]) || w.iter().any(|p| !p[1].is_finite()) {
-                return Err(CaseError::new(
-                    path,
-                    format!("loop.path[{}]", k + 1),
-                    "expected finite points with strictly increasing times",
-                ));
-            }
-        }
-    }
-
     Ok(())
 }
