@@ -77,8 +77,11 @@ impl FrameWriter {
             return Ok(());
         }
         let s = view.state;
+        // In the scene's order (ids from 1), wherever the engine keeps each particle now: a
+        // scene from 4096 particles is sorted in space at each neighbour-list rebuild.
         for k in 0..s.len() {
-            let (x, v) = (s.position[k], s.velocity[k]);
+            let i = view.index(k);
+            let (x, v) = (s.position[i], s.velocity[i]);
             let row = Row {
                 step: view.step,
                 t: view.time,
