@@ -33,6 +33,7 @@ pub mod outcome;
 pub mod particles;
 pub mod plan;
 pub mod prepare;
+pub mod prepare_silo;
 pub mod reference;
 pub mod report;
 pub mod runner;

@@ -27,6 +27,19 @@ pub struct Prepared {
     pub wall_seconds: f64,
 }
 
+/// Every particle's centre and radius, [x, y, z, r], in the scene's order (wherever the engine
+/// keeps each one now).
+pub fn scene_order(view: &StepView<'_>) -> Vec<[f64; 4]> {
+    let s = view.state;
+    (0..s.len())
+        .map(|k| {
+            let i = view.index(k);
+            let x = s.position[i];
+            [x.x, x.y, x.z, s.radius[i]]
+        })
+        .collect()
+}
+
 struct Final {
     positions: Vec<[f64; 4]>,
     walls: Vec<packing::PackedWall>,
@@ -55,13 +68,7 @@ impl Observer for Final {
         let volume: f64 = spans.iter().product();
         let sigma = stress::contact_stress(view, volume);
         self.stress = [sigma[(0, 0)], sigma[(1, 1)], sigma[(2, 2)]];
-        self.positions = (0..s.len())
-            .map(|k| {
-                let i = view.index(k);
-                let x = s.position[i];
-                [x.x, x.y, x.z, s.radius[i]]
-            })
-            .collect();
+        self.positions = scene_order(view);
         self.walls = view
             .walls
             .iter()

@@ -1,6 +1,8 @@
 //! `[[mesh]]` walls from STL files: bad files are refused in one line naming the file and the
 //! field, and a good one builds the triangles it holds.
 
+mod common;
+
 use assert_cmd::Command;
 use std::path::Path;
 
@@ -15,15 +17,7 @@ fn check_with(stl: Option<&[u8]>, case: &str) -> (Option<i32>, String) {
     }
     let path = dir.path().join("case.toml");
     std::fs::write(&path, case).unwrap();
-    let out = Command::cargo_bin("dembench")
-        .unwrap()
-        .arg("check")
-        .arg(&path)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    (out.status.code(), stderr)
+    common::check(&path)
 }
 
 fn refused(stl: Option<&[u8]>, case: &str, field: &str, says: &str) {

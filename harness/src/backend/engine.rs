@@ -10,7 +10,7 @@ use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::measure::biaxial::{self, BiaxialBox};
 use crate::measure::staged;
-use crate::measure::{clusters, cooling};
+use crate::measure::{clusters, cooling, silo};
 use crate::outcome::{BulkSummary, Failure, Summary};
 use crate::series::{Series, SeriesWriter};
 use engine::dimension::Dimension;
@@ -158,29 +158,6 @@ impl Recorder {
             view.contacts as f64,
         ]
     }
-
-    fn bulk_row(view: &StepView<'_>) -> Vec<f64> {
-        let s = view.state;
-        let max_overlap = view.contacts().map(|c| c.overlap).fold(0.0f64, f64::max);
-        let mass: f64 = s.mass.iter().sum();
-        let com_z = s
-            .mass
-            .iter()
-            .zip(&s.position)
-            .map(|(m, x)| m * x.z)
-            .sum::<f64>()
-            / mass;
-        vec![
-            view.time,
-            s.translational_energy(),
-            s.rotational_energy(),
-            (view.elastic_energy)(),
-            view.contacts as f64,
-            max_overlap,
-            view.wall_force.z,
-            com_z,
-        ]
-    }
 }
 
 impl Observer for Recorder {
@@ -257,8 +234,9 @@ impl Observer for Recorder {
         if view.step.is_multiple_of(self.every) || view.step == view.total_steps {
             let row = match (&self.biaxial, self.kind) {
                 (Some(b), _) => b.row(view),
-                (None, CaseKind::Bulk) => Self::bulk_row(view),
+                (None, CaseKind::Bulk) => super::engine_rows::bulk(view),
                 (None, CaseKind::Cooling) => Self::cooling_row(view, self.dimension),
+                (None, CaseKind::Silo) => super::engine_rows::silo(view),
                 (None, CaseKind::Agglomeration) => {
                     // The cooling row, the clusters, then the contacts.
                     let mut row = Self::cooling_row(view, self.dimension);
@@ -348,6 +326,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     }
     let columns = match kind {
         CaseKind::Bulk => BULK_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        CaseKind::Silo => silo::COLUMNS.iter().map(|s| s.to_string()).collect(),
         CaseKind::Cooling => cooling::COLUMNS
             .iter()
             .chain(&["contacts"])

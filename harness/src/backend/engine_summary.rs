@@ -116,6 +116,11 @@ pub fn summarize(
         CaseKind::Agglomeration => {
             measured = agglomeration::measure(series, scene.particles.len())?;
         }
+        CaseKind::Silo => {
+            let spec = case.file.silo.as_ref().ok_or("a silo case needs [silo]")?;
+            let total: f64 = scene.particles.mass.iter().sum();
+            measured = crate::measure::silo::measure(series, spec.steady_from, total)?;
+        }
         CaseKind::Loop => {
             let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
             let (d, f) = (col("overlap")?, col("normal_force")?);

@@ -146,7 +146,7 @@ pub trait CaseWriter: Sync {
     fn supports(&self, case: &Case, built: &BuiltCase) -> Result<(), String>;
     /// `Ok` when the deck maps triangle-mesh walls (`[[mesh]]`), or why not; checked before
     /// [`Self::supports`] for a case that has them.
-    fn meshes(&self, _scene: &engine::simulation::Scene) -> Result<(), String> {
+    fn meshes(&self, _case: &Case, _scene: &engine::simulation::Scene) -> Result<(), String> {
         Err("this code's deck maps plane walls only, not `[[mesh]]` walls".into())
     }
     /// Writes the input files into `dir`.
@@ -158,7 +158,7 @@ pub trait CaseWriter: Sync {
 /// Whether a writer maps the case: its meshes first, then the rest.
 fn supported(writer: &dyn CaseWriter, case: &Case, built: &BuiltCase) -> Result<(), String> {
     if !built.scene.meshes.is_empty() {
-        writer.meshes(&built.scene)?;
+        writer.meshes(case, &built.scene)?;
     }
     writer.supports(case, built)
 }

@@ -176,7 +176,7 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
 pub struct Deck;
 
 impl CaseWriter for Deck {
-    fn meshes(&self, _scene: &Scene) -> Result<(), String> {
+    fn meshes(&self, _case: &Case, _scene: &Scene) -> Result<(), String> {
         Err("LAMMPS (29 Sep 2021) has no triangle-mesh walls: `fix wall/gran/region` takes region shapes only"
             .into())
     }
@@ -243,6 +243,10 @@ impl ExternalCode for Lammps {
             ),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),
+            CaseKind::Silo => Err(
+                "LAMMPS 29 Sep 2021 has no triangle-mesh walls, and its region walls cannot cut \
+                 an orifice into a flat floor without the convex union edges its manual warns of",
+            ),
             CaseKind::Staged => Err(
                 "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
                  or shear)",

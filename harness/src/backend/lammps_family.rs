@@ -6,7 +6,7 @@
 //! as `Loop time of …`.
 
 use super::dump;
-pub use super::thermo::{cooling_series, thermo_series};
+pub use super::thermo::{cooling_series, silo_series, thermo_series};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::series::Series;
@@ -452,6 +452,7 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
                 d += &dump::command("d2", every, "frames.txt", dump::POSITION_COLUMNS, liggghts);
             }
         }
+        CaseKind::Silo => d += &super::thermo::silo_tail(case.series_every(scene.steps)),
         _ => {
             // Positions, velocities, forces and spins, from which the two-body series come.
             let every = case.series_every(scene.steps);
@@ -505,6 +506,7 @@ pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, Strin
     match case.file.case.kind {
         CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),
         CaseKind::Cooling => cooling_series(&dir.join("log.txt"), &built.scene),
+        CaseKind::Silo => silo_series(&dir.join("log.txt"), built.scene.dt),
         CaseKind::Agglomeration => {
             let scene = &built.scene;
             let frames = dump::read_positions(&dir.join("frames.txt"), scene.particles.len())?;

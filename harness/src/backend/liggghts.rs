@@ -340,7 +340,7 @@ pub(super) fn scene_of(case: &Case, built: &BuiltCase) -> Scene {
 }
 
 impl CaseWriter for Deck {
-    fn meshes(&self, _scene: &Scene) -> Result<(), String> {
+    fn meshes(&self, _case: &Case, _scene: &Scene) -> Result<(), String> {
         Ok(())
     }
 
@@ -395,7 +395,7 @@ impl ExternalCode for Liggghts {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Deck),
-            CaseKind::Agglomeration => Ok(&Deck),
+            CaseKind::Agglomeration | CaseKind::Silo => Ok(&Deck),
             CaseKind::Biaxial | CaseKind::Cyclic => Ok(&liggghts_biaxial::Deck),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),

@@ -23,6 +23,7 @@ pub mod dump;
 pub mod engine;
 pub mod engine_biaxial;
 pub mod engine_clusters;
+pub mod engine_rows;
 pub mod engine_summary;
 pub mod external;
 pub mod lammps;

@@ -1,5 +1,5 @@
 //! The thermo tables of LIGGGHTS and LAMMPS logs, read back as series: bulk energies and a
-//! cooling gas's temperatures.
+//! cooling gas's temperatures, a silo's discharged mass.
 
 use crate::series::Series;
 use engine::simulation::Scene;
@@ -22,6 +22,28 @@ pub fn cooling_series(log: &Path, scene: &Scene) -> Result<Series, String> {
             v[2],
             v[3],
         ]);
+    }
+    Ok(series)
+}
+
+/// The thermo commands of a silo case: the mass below the floor z = 0 (`mass(group,region)`)
+/// and ½Σmv², every `every` steps.
+pub fn silo_tail(every: u64) -> String {
+    format!(
+        "region          below block INF INF INF INF INF 0.0 units box\n\
+         variable        md equal mass(all,below)\n\
+         compute         tke all ke\n\
+         thermo_style    custom step atoms v_md c_tke\n\
+         thermo          {every}\n\
+         thermo_modify   norm no format float %.15g\n"
+    )
+}
+
+/// A silo case's series from the thermo table (`step atoms v_md c_tke`).
+pub fn silo_series(log: &Path, dt: f64) -> Result<Series, String> {
+    let mut series = Series::new(&crate::measure::silo::COLUMNS);
+    for v in thermo_rows(log, 4)? {
+        series.rows.push(vec![v[0] * dt, v[2], v[3]]);
     }
     Ok(series)
 }

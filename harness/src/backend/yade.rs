@@ -3,7 +3,8 @@
 //! - linear: `ViscElMat(kn = 2k, cn = 2γ, ks = 2k_t, cs = 0)`: YADE combines two materials in
 //!   series, so each carries twice the contact value (yade.md §1); the wall gets the same
 //!   material, so sphere–wall contacts get k too. γ is the case's pair value (calibrated for
-//!   the case's one contact type);
+//!   the case's one contact type); a mesh's facets among many spheres get the cn whose series
+//!   with the spheres' gives the sphere–facet γ of m* = m;
 //! - Hertz: `FrictMat(young = E, poisson = ν)` with `Ip2_FrictMat_FrictMat_MindlinPhys`,
 //!   `betan` = c/2 for the damped law (c_n = 2β_n·√(m*·S_n) is the engine's c·√(m*·S_n)) and
 //!   `betas` = 0; rigid walls get E = 1e30;
@@ -60,7 +61,7 @@ pub(super) fn pair_damping(scene: &Scene, stiffness: f64, damping: LinearDamping
 
 /// The material constructor for material (or wall) partner k.
 fn material(scene: &Scene, k: usize, density: f64) -> String {
-    let law = &scene.law;
+    let (law, s) = (&scene.law, &scene.particles);
     let kt = law.sliding().map_or(0.0, |t| t.stiffness);
     let mu = family::friction_coefficient(law);
     let angle = translate::yade_friction_angle(mu);
@@ -75,7 +76,11 @@ fn material(scene: &Scene, k: usize, density: f64) -> String {
     match law.normal {
         NormalModel::Linear(p) => {
             let (stiffness, damping) = (p.stiffness, p.damping_kind());
-            let (kn, cn) = translate::yade_viscel(stiffness, pair_damping(scene, stiffness, damping));
+            let (kn, mut cn) = translate::yade_viscel(stiffness, pair_damping(scene, stiffness, damping));
+            // Facets among many spheres: the sphere–facet γ of m* = m, not the pair's m/2.
+            if let (true, LinearDamping::Calibrated(c)) = (k >= scene.materials() && scene.walls.is_empty() && s.len() >= 2, damping) {
+                cn = translate::yade_viscel_partner(cn, c * (s.mass[0] * stiffness).sqrt()).unwrap_or(cn);
+            }
             format!(
                 "ViscElMat(kn={kn:?}, cn={cn:?}, ks={:?}, cs=0.0, density={density:?}, frictionAngle={angle:?})",
                 2.0 * kt
@@ -203,12 +208,18 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         CaseKind::Bulk => ((scene.steps / 20).max(1), "bulk"),
         CaseKind::Cooling => (case.series_every(scene.steps), "cooling"),
         CaseKind::Agglomeration => (case.series_every(scene.steps), "agglomeration"),
+        CaseKind::Silo => (case.series_every(scene.steps), "silo"),
         _ => (case.series_every(scene.steps), "bodies"),
     };
     let _ = write!(
         py,
         "rows = []\nframes = []\n\
          def record():\n    \
+             if '{record}' == 'silo':\n        \
+                 md = sum(O.bodies[i].state.mass for i in bodies if O.bodies[i].state.pos[2] < 0.0)\n        \
+                 ke = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in bodies)\n        \
+                 rows.append([O.iter, md, ke])\n        \
+                 return\n    \
              if '{record}' == 'agglomeration':\n        \
                  frames.append([c for i in bodies for c in O.bodies[i].state.pos])\n    \
              if '{record}' in ('bulk', 'cooling', 'agglomeration'):\n        \
@@ -373,8 +384,8 @@ impl CaseWriter for Script {
         Ok(())
     }
 
-    fn meshes(&self, scene: &Scene) -> Result<(), String> {
-        super::yade_facets::maps(scene)
+    fn meshes(&self, case: &Case, scene: &Scene) -> Result<(), String> {
+        super::yade_facets::maps(case.file.case.kind, scene)
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {
@@ -409,6 +420,9 @@ impl CaseWriter for Script {
                 return dump::with_clusters(s, &frames, &built.scene);
             }
             return Ok(s);
+        }
+        if rows.kind == "silo" {
+            return Ok(super::yade_rows::silo_series(&rows, dt));
         }
         if rows.kind == "bulk" {
             let mut s = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
@@ -461,7 +475,7 @@ impl ExternalCode for Yade {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Script),
-            CaseKind::Agglomeration => Ok(&Script),
+            CaseKind::Agglomeration | CaseKind::Silo => Ok(&Script),
             CaseKind::Biaxial | CaseKind::Cyclic => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
             CaseKind::Motion => Ok(&Script),

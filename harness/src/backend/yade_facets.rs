@@ -3,6 +3,7 @@
 //! (NewtonIntegrator moves a non-dynamic body with its velocity). Spheres meet them through
 //! `Ig2_Facet_Sphere_ScGeom` with the law of the sphere–sphere contacts.
 
+use crate::case::CaseKind;
 use engine::simulation::Scene;
 use std::fmt::Write;
 
@@ -18,8 +19,14 @@ pub const FACETS_MEET: &str = "YADE's facets each push on a sphere that touches 
 
 /// Whether YADE's facets represent the scene's meshes: when no two triangles of a mesh meet,
 /// and without rolling and twisting moments (`Ig2_Facet_Sphere_ScGeom` makes no ScGeom6D).
-pub fn maps(scene: &Scene) -> Result<(), String> {
-    if scene.meshes.iter().any(|m| m.shared_vertices() > 0) {
+///
+/// A silo's mesh is the exception. Its seams push twice only on a sphere whose centre lies
+/// within √(2rδ) of a seam (the second facet's edge is then within reach): at the fill's
+/// overlaps, δ/r ≈ 1e-4, a band of 0.014 r either side of each seam. The flowing fill's
+/// discharge rate is compared against the spread of the engine's own nudged reruns, which
+/// measures whether that band matters.
+pub fn maps(kind: CaseKind, scene: &Scene) -> Result<(), String> {
+    if kind != CaseKind::Silo && scene.meshes.iter().any(|m| m.shared_vertices() > 0) {
         return Err(FACETS_MEET.into());
     }
     if super::yade_cohfrict::cohfrict(scene).is_some() {

@@ -69,3 +69,14 @@ pub fn read_rows(dir: &Path) -> Result<Rows, String> {
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
+
+/// A silo's rows `[iter, discharged mass, kinetic energy]` as its series.
+pub fn silo_series(rows: &Rows, dt: f64) -> crate::series::Series {
+    let mut s = crate::series::Series::new(&crate::measure::silo::COLUMNS);
+    s.rows = rows
+        .rows
+        .iter()
+        .map(|r| vec![r[0] * dt, r[1], r[2]])
+        .collect();
+    s
+}

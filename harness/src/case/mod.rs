@@ -15,6 +15,8 @@ pub mod schema;
 mod schema_gas;
 mod schema_mesh;
 mod schema_run;
+mod schema_silo;
+pub mod silo;
 
 pub use load::{load, Case, CaseError};
 pub use schema::{CaseFile, CaseKind};

@@ -37,6 +37,7 @@
 pub use super::schema_gas::{CoolingSpec, GasSpec, PeriodicSpec};
 pub use super::schema_mesh::MeshSpec;
 pub use super::schema_run::{Integrator, PrecisionSpec, RunSpec, TimeSpec, UnstableDt};
+pub use super::schema_silo::{FillSpec, SiloSpec};
 use engine::contact::LawSpec;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -71,6 +72,8 @@ pub struct CaseFile {
     /// `[[mesh]]`: triangle-mesh walls from STL files.
     #[serde(rename = "mesh", default)]
     pub meshes: Vec<MeshSpec>,
+    /// `[silo]`: a flat-bottomed silo with an orifice, as one generated mesh.
+    pub silo: Option<SiloSpec>,
     #[serde(default)]
     pub output: OutputSpec,
     #[serde(rename = "loop")]
@@ -134,6 +137,9 @@ pub enum CaseKind {
     /// The same gas with an adhesive law: it cools, particles stick and clusters grow; measures
     /// the cluster sizes, the coordination and the temperature against time.
     Agglomeration,
+    /// A silo discharging through its orifice; measures the mass flow rate against Beverloo's
+    /// law.
+    Silo,
 }
 
 impl CaseKind {
@@ -148,6 +154,7 @@ impl CaseKind {
             CaseKind::Staged => "staged",
             CaseKind::Cooling => "cooling",
             CaseKind::Agglomeration => "agglomeration",
+            CaseKind::Silo => "silo",
         }
     }
 }

@@ -7,7 +7,7 @@ use harness::case::{self, build, CaseKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const KINDS: [CaseKind; 9] = [
+const KINDS: [CaseKind; 10] = [
     CaseKind::Collision,
     CaseKind::Bulk,
     CaseKind::Loop,
@@ -17,6 +17,7 @@ const KINDS: [CaseKind; 9] = [
     CaseKind::Staged,
     CaseKind::Cooling,
     CaseKind::Agglomeration,
+    CaseKind::Silo,
 ];
 
 pub fn run(cases: Option<PathBuf>) -> ExitCode {

@@ -1,4 +1,4 @@
-//! `dembench prepare CASE`: the packing a biaxial case starts from.
+//! `dembench prepare CASE`: the packing a biaxial case starts from, or a silo's fill.
 
 use super::bad_input;
 use harness::case;
@@ -10,6 +10,28 @@ pub fn run(path: &Path, out: Option<&Path>) -> ExitCode {
         Ok(c) => c,
         Err(e) => return bad_input(e),
     };
+    if case.file.case.kind == case::CaseKind::Silo {
+        return match harness::prepare_silo::fill(&case, out) {
+            Ok(p) => {
+                println!(
+                    "{}: {} particles poured into the closed silo in {:.1} s: top at {:.4e} m, \
+                     core solid fraction {:.4}, kinetic energy/(M·g·d) {:.2e}; wrote {}",
+                    case.name(),
+                    p.packing.particles.len(),
+                    p.wall_seconds,
+                    p.top,
+                    p.packing.solid_fraction,
+                    p.kinetic_ratio,
+                    p.path.display()
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(3)
+            }
+        };
+    }
     match harness::prepare::prepare(&case, out) {
         Ok(p) => {
             let s = p.packing.stress;

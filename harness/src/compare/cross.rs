@@ -26,6 +26,10 @@
 //!   |T_code/T_engine − 1| (`temperature_curve_*`, `rotational_curve_*`): the temperature falls
 //!   by decades, so a difference relative to T₀ would see the start only.
 //!
+//! - Silo cases: only the quantities and curves with a tolerance in `[compare]` (set from the
+//!   flow's own chaos), and the discharged mass M(t) relative to the engine's largest
+//!   (`discharged_curve_*`).
+//!
 //! Tolerances come from the case's `[compare]` table: a quantity under `[compare.<code>]`, else
 //! that table's `tolerance`, else the quantity at the top level, else the top-level
 //! `tolerance`, else a default by normal law.
@@ -232,6 +236,7 @@ pub fn checks(
     let biaxial = case.file.case.kind == crate::case::CaseKind::Biaxial;
     let staged = case.file.case.kind == crate::case::CaseKind::Staged;
     let cyclic = case.file.case.kind == crate::case::CaseKind::Cyclic;
+    let silo = case.file.case.kind == crate::case::CaseKind::Silo;
     let cooling = case.file.case.kind.is_gas();
     let agglomeration = case.file.case.kind == crate::case::CaseKind::Agglomeration;
     for (q, e) in engine {
@@ -240,7 +245,7 @@ pub fn checks(
         }
         // A staged case compares what its [compare] tables give a tolerance for (set from the
         // sample's measured divergence): its chaotic bulk has no default.
-        if (staged || cyclic || cooling) && !has_tolerance(case, code, q) {
+        if (staged || cyclic || cooling || silo) && !has_tolerance(case, code, q) {
             continue;
         }
         let Some(m) = other(q) else { continue };
@@ -306,6 +311,8 @@ pub fn checks(
             ("axial_strain", &["deviatoric_stress", "volumetric_strain"])
         } else if staged {
             ("t", &["axial_stress", "solid_fraction"])
+        } else if silo {
+            ("t", &["discharged_mass"])
         } else if cyclic {
             // ε_a(t) too: under load control the axial strain is the response.
             (
@@ -317,14 +324,14 @@ pub fn checks(
         };
         for column in columns {
             if let Some((max, rms)) = curve_difference_on(e, o, x, column) {
-                let short = if biaxial || staged || cyclic {
+                let short = if biaxial || staged || cyclic || silo {
                     column.split('_').next().unwrap_or(column)
                 } else {
                     column.split('_').next_back().unwrap_or(column)
                 };
                 for (name, value) in [("max", max), ("rms", rms)] {
                     let q = format!("{short}_curve_{name}");
-                    if (staged || cyclic) && !has_tolerance(case, code, &q) {
+                    if (staged || cyclic || silo) && !has_tolerance(case, code, &q) {
                         continue;
                     }
                     let tol = tolerance(case, code, &q);

@@ -36,6 +36,8 @@ pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
         (CaseKind::Cooling, _, _) => 1e-2,
         (CaseKind::Agglomeration, _, "momentum_balance") => 1e-12,
         (CaseKind::Agglomeration, _, _) => 1e-2,
+        // Beverloo's C and k spread over 0.55–0.65 and 1–2: a case sets its band at its D/d.
+        (CaseKind::Silo, _, _) => 0.3,
     }
 }
 

@@ -9,4 +9,5 @@ pub mod cooling;
 pub mod cyclic;
 pub mod fabric;
 pub mod motion;
+pub mod silo;
 pub mod staged;

@@ -17,6 +17,7 @@
 //!
 //! [`of_case`] gives the references of any case, by its kind.
 
+pub mod beverloo;
 pub mod collision;
 pub mod gamma;
 pub mod haff;
@@ -75,6 +76,7 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
         )]),
         CaseKind::Motion => motion::references(case),
         CaseKind::Cooling => haff::references(&case.file),
+        CaseKind::Silo => beverloo::references(case),
         CaseKind::Agglomeration => sticking::references(&case.file),
         CaseKind::Biaxial | CaseKind::Cyclic => Ok(vec![
             reference(

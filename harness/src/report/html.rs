@@ -431,7 +431,7 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
         }
         page.table(&CHECK_HEADER, rows).end_section();
     }
-    // Figures across cases (families of staged cases), after the cases.
+    // Figures across cases (families of staged cases, silo sweeps), after the cases.
     for f in figures
         .iter()
         .filter(|f| !v.cases.iter().any(|c| c.name == f.case))

@@ -25,6 +25,7 @@ pub mod packing;
 pub mod page;
 pub mod plot;
 pub mod semilog;
+pub mod silo;
 pub mod staged;
 pub mod text;
 
@@ -42,6 +43,7 @@ pub fn write(run_dir: &Path) -> Result<PathBuf, String> {
         figures.push(plot::case_figures(case, &plots_dir, baseline)?);
     }
     figures.extend(staged::family_figures(&run.verify.cases, &plots_dir)?);
+    figures.extend(silo::sweep_figures(&run.verify.cases, &plots_dir)?);
     let index = run_dir.join("index.html");
     std::fs::write(&index, html::page(&run, &figures))
         .map_err(|e| format!("{}: {e}", index.display()))?;

@@ -41,7 +41,7 @@ fn diverging(s: f64) -> String {
 }
 
 /// Light yellow to dark red for t in [0, 1].
-fn sequential(t: f64) -> String {
+pub(super) fn sequential(t: f64) -> String {
     if t < 0.5 {
         mix((255.0, 255.0, 204.0), (253.0, 141.0, 60.0), 2.0 * t)
     } else {

@@ -294,6 +294,10 @@ pub fn case_figures(
                 .extend(super::packing::snapshots(case, plots_dir)?);
         }
         "cyclic" => super::cyclic::plots(case, &series, &mut plots),
+        "silo" => {
+            super::silo::plots(case, &series, &mut plots);
+            out.figures.extend(super::silo::snapshots(case, plots_dir)?);
+        }
         "biaxial" => {
             let on = |y: &'static str| move |s: &Series| columns(s, "axial_strain", y);
             plots.push((

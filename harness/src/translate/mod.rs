@@ -54,6 +54,14 @@ pub fn yade_viscel(stiffness: f64, damping: f64) -> (f64, f64) {
     (2.0 * stiffness, 2.0 * damping)
 }
 
+/// The `cn` of a partner material (a mesh's facets) that, in series with a sphere material's
+/// `cn`, gives their contact the damping γ: γ = cn·c/(cn + c), so c = γ·cn/(cn − γ). It exists
+/// for γ < cn: a sphere–wall contact's calibrated γ (m* = m) is √2 times a sphere pair's
+/// (m* = m/2), and cn = 2γ_pair.
+pub fn yade_viscel_partner(cn: f64, gamma: f64) -> Option<f64> {
+    (gamma < cn).then(|| gamma * cn / (cn - gamma))
+}
+
 /// YADE `frictionAngle` [rad] for a friction coefficient μ.
 pub fn yade_friction_angle(mu: f64) -> f64 {
     mu.atan()
@@ -72,6 +80,16 @@ mod tests {
         assert!((gamma_per_mass(1000.0, m / 2.0, 0.9) - 2929.6423).abs() < 1e-3);
         assert!((gamma_per_mass(1000.0, m, 0.5) - 13315.876796224995).abs() < 1e-6);
         assert_eq!(gamma_per_mass(1000.0, m, 1.0), 0.0);
+    }
+
+    /// In series with the spheres' cn = 2γ_p, the facets' cn gives the wall's γ_w = √2·γ_p.
+    #[test]
+    fn a_partner_material_gives_the_wall_damping() {
+        let (gamma_pair, cn) = (7.79e-3, 2.0 * 7.79e-3);
+        let gamma_wall = 2f64.sqrt() * gamma_pair;
+        let c = yade_viscel_partner(cn, gamma_wall).unwrap();
+        assert!((cn * c / (cn + c) - gamma_wall).abs() < 1e-15);
+        assert_eq!(yade_viscel_partner(cn, cn), None);
     }
 
     /// liggghts-lammps.md §4.2: for e = 0.5, e' = 0.3666513615687179.

@@ -138,3 +138,16 @@ pub fn gone(pid: i32) -> bool {
             .is_some_and(|(_, rest)| rest.trim_start().starts_with('Z')),
     }
 }
+
+/// `dembench check PATH`: its exit code and stderr, which never holds a panic.
+pub fn check(path: &Path) -> (Option<i32>, String) {
+    let out = Command::cargo_bin("dembench")
+        .unwrap()
+        .arg("check")
+        .arg(path)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    (out.status.code(), stderr)
+}

@@ -37,6 +37,7 @@ pub(super) fn check_kind(
         CaseKind::Motion => bodies == (1, 1),
         CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Cyclic | CaseKind::Staged => true,
         CaseKind::Cooling | CaseKind::Agglomeration => bodies.1 == 0,
+        CaseKind::Silo => true,
     };
     if !bodies_ok {
         let expected = match f.case.kind {
@@ -86,6 +87,37 @@ pub(super) fn check_kind(
                 "motion",
                 "only a motion case takes [motion]",
             ))
+        }
+        _ => {}
+    }
+    match (f.case.kind, &f.silo) {
+        (CaseKind::Silo, None) => {
+            return Err(CaseError::new(
+                path,
+                "silo",
+                "a silo case needs a [silo] table (width, height, orifice)",
+            ))
+        }
+        (k, Some(_)) if k != CaseKind::Silo => {
+            return Err(CaseError::new(
+                path,
+                "silo",
+                "only a silo case takes [silo]",
+            ))
+        }
+        (_, Some(s)) => {
+            // An orifice no wider than a particle lets nothing through: refused, not run.
+            let widest = particles.radius.iter().fold(0.0f64, |a, r| a.max(2.0 * r));
+            if s.orifice > 0.0 && s.orifice <= widest {
+                return Err(CaseError::new(
+                    path,
+                    "silo.orifice",
+                    format!(
+                        "an orifice of {:?} m is no wider than the largest particle (diameter {widest:?} m): nothing can flow; expected a diameter above it (Beverloo's law needs D > k·d, k ≈ 1.5)",
+                        s.orifice
+                    ),
+                ));
+            }
         }
         _ => {}
     }

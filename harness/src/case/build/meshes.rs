@@ -1,7 +1,7 @@
 //! The mesh walls of a case: STL files read (with the `stl_io` crate, ASCII or binary), scaled,
 //! shifted and checked.
 
-use super::{finite3, positive, Materials};
+use super::{finite3, non_negative, positive, Materials};
 use crate::case::load::{Case, CaseError};
 use engine::dimension::Dimension;
 use engine::material::Elastic;
@@ -91,6 +91,68 @@ pub(super) fn build(
             Some(name) => elastic[materials.lookup(field("material"), name)?],
         });
         meshes.push(mesh);
+    }
+    if let Some(spec) = &f.silo {
+        let err = |name: &str, message: String| {
+            CaseError::new(&case.path, format!("silo.{name}"), message)
+        };
+        if dimension == Dimension::Two {
+            return Err(err(
+                "width",
+                "expected a 3D scene: the silo is a mesh".into(),
+            ));
+        }
+        positive(case, "silo.width", spec.width, "the box's inner side [m]")?;
+        positive(
+            case,
+            "silo.height",
+            spec.height,
+            "the side walls' height [m]",
+        )?;
+        if !(spec.orifice >= 0.0 && spec.orifice < spec.width) {
+            return Err(err(
+                "orifice",
+                format!(
+                    "expected a diameter in [0, width = {:?}) m (0 closes the floor), got {:?}",
+                    spec.width, spec.orifice
+                ),
+            ));
+        }
+        if spec.segments < 8 || !spec.segments.is_multiple_of(8) {
+            return Err(err(
+                "segments",
+                format!(
+                    "expected a multiple of 8, at least 8, got {}",
+                    spec.segments
+                ),
+            ));
+        }
+        if !(0.0..1.0).contains(&spec.steady_from) {
+            return Err(err(
+                "steady_from",
+                format!(
+                    "expected a fraction of the run in [0, 1), got {:?}",
+                    spec.steady_from
+                ),
+            ));
+        }
+        non_negative(case, "silo.catch", spec.catch, "depth of the bin [m]")?;
+        let bin = crate::case::silo::bin_triangles(spec);
+        for (name, triangles) in [("silo", crate::case::silo::triangles(spec)), ("bin", bin)] {
+            if triangles.is_empty() {
+                continue;
+            }
+            let partner = elastic.len();
+            let mut mesh = TriangleMesh::new(name, &triangles, partner)
+                .map_err(|e| err("width", e.to_string()))?;
+            mesh.frictionless = spec.frictionless;
+            mesh.reduced_radius_factor = reduced_radius_factor;
+            elastic.push(match &spec.material {
+                None => Some(Elastic::RIGID),
+                Some(name) => elastic[materials.lookup("silo.material".into(), name)?],
+            });
+            meshes.push(mesh);
+        }
     }
     Ok(meshes)
 }

@@ -54,6 +54,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         CaseKind::Staged => &["pressure_held", "wall_stress_balance"],
         CaseKind::Cooling => &["cooling_time", "momentum_balance", "leaves_haff"],
         CaseKind::Agglomeration => &["momentum_balance"],
+        CaseKind::Silo => &["flow_rate"],
         CaseKind::Motion => &[
             "slip_deceleration",
             "slip_duration",
@@ -478,11 +479,16 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         origins,
         advice,
         vtk: false,
-        particle_frames: None,
+        // A silo's report draws the flow field from particle frames.
+        particle_frames: (case.file.case.kind == CaseKind::Silo).then_some(SILO_FRAMES),
         stages: stage_list,
         checkpoints: Checkpoints::default(),
     })
 }
+
+/// The particle frames a silo case writes in every code that can: its report draws the flow
+/// field from them.
+pub const SILO_FRAMES: u64 = 4;
 
 /// The contact law checks its own parameters; what it needs of the scene is checked here.
 fn check_law(case: &Case, dimension: Dimension) -> Result<(), CaseError> {
