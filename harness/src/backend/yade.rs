@@ -61,7 +61,7 @@ pub(super) fn pair_damping(scene: &Scene, stiffness: f64, damping: LinearDamping
 
 /// The material constructor for material (or wall) partner k.
 fn material(scene: &Scene, k: usize, density: f64) -> String {
-    let (law, s) = (&scene.law, &scene.particles);
+    let law = &scene.law;
     let kt = law.sliding().map_or(0.0, |t| t.stiffness);
     let mu = family::friction_coefficient(law);
     let angle = translate::yade_friction_angle(mu);
@@ -77,9 +77,10 @@ fn material(scene: &Scene, k: usize, density: f64) -> String {
         NormalModel::Linear(p) => {
             let (stiffness, damping) = (p.stiffness, p.damping_kind());
             let (kn, mut cn) = translate::yade_viscel(stiffness, pair_damping(scene, stiffness, damping));
-            // Facets among many spheres: the sphere–facet γ of m* = m, not the pair's m/2.
-            if let (true, LinearDamping::Calibrated(c)) = (k >= scene.materials() && scene.walls.is_empty() && s.len() >= 2, damping) {
-                cn = translate::yade_viscel_partner(cn, c * (s.mass[0] * stiffness).sqrt()).unwrap_or(cn);
+            // A mesh partner: the facets' cn for the sphere–facet γ of m* = m.
+            let facet = super::yade_facets::facet_damping(scene, stiffness, damping);
+            if let Some(gamma) = facet.filter(|_| k >= scene.materials()) {
+                cn = translate::yade_viscel_partner(cn, gamma).unwrap_or(cn);
             }
             format!(
                 "ViscElMat(kn={kn:?}, cn={cn:?}, ks={:?}, cs=0.0, density={density:?}, frictionAngle={angle:?})",

@@ -4,6 +4,7 @@
 //! `Ig2_Facet_Sphere_ScGeom` with the law of the sphere–sphere contacts.
 
 use crate::case::CaseKind;
+use engine::contact::normal::LinearDamping;
 use engine::simulation::Scene;
 use std::fmt::Write;
 
@@ -16,6 +17,22 @@ use std::fmt::Write;
 pub const FACETS_MEET: &str = "YADE's facets each push on a sphere that touches them (edges \
      and corners included), so a sphere on a seam of this mesh is pushed once per facet (measured: \
      3 × its weight on a seam); a mesh is compared in YADE only where no two triangles meet";
+
+/// The sphere–facet damping γ of a calibrated dashpot (m* = m) where it is not the pair value
+/// that [`super::yade::pair_damping`] gives every material: in a scene of meshes (no plane
+/// walls) and several spheres, whose pairs have m* = m/2. The facets' material then carries the
+/// `cn` whose series with the spheres' gives this γ.
+pub fn facet_damping(scene: &Scene, stiffness: f64, damping: LinearDamping) -> Option<f64> {
+    let s = &scene.particles;
+    match damping {
+        LinearDamping::Calibrated(c)
+            if !scene.meshes.is_empty() && scene.walls.is_empty() && s.len() >= 2 =>
+        {
+            Some(c * (s.mass[0] * stiffness).sqrt())
+        }
+        _ => None,
+    }
+}
 
 /// Whether YADE's facets represent the scene's meshes: when no two triangles of a mesh meet,
 /// and without rolling and twisting moments (`Ig2_Facet_Sphere_ScGeom` makes no ScGeom6D).

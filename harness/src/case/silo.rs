@@ -19,11 +19,7 @@ pub fn triangles(spec: &SiloSpec) -> Vec<[Vec3; 3]> {
     let half = 0.5 * spec.width;
     let centre = Vec3::new(half, half, 0.0);
     let radius = 0.5 * spec.orifice;
-    let angle = |k: usize| std::f64::consts::TAU * (k % n) as f64 / n as f64;
-    let ring = |k: usize, r: f64| {
-        let (s, c) = angle(k).sin_cos();
-        centre + Vec3::new(c, s, 0.0) * r
-    };
+    let ring = |k: usize, r: f64| centre + direction(n, k) * r;
     let square = |k: usize| square(spec, k);
     let mut out = Vec::with_capacity(4 * n);
     for k in 0..n {
@@ -58,15 +54,20 @@ pub fn bin_triangles(spec: &SiloSpec) -> Vec<[Vec3; 3]> {
     out
 }
 
+/// The unit vector in the floor at θ_k = 2πk/n.
+fn direction(n: usize, k: usize) -> Vec3 {
+    let (s, c) = (std::f64::consts::TAU * (k % n) as f64 / n as f64).sin_cos();
+    Vec3::new(c, s, 0.0)
+}
+
 /// The square's point on the ray from the floor's centre at θ_k = 2πk/n; exactly on the side
 /// that the ray meets.
 fn square(spec: &SiloSpec, k: usize) -> Vec3 {
-    let n = spec.segments;
     let w = spec.width;
     let half = 0.5 * w;
-    let (s, c) = (std::f64::consts::TAU * (k % n) as f64 / n as f64).sin_cos();
-    let t = half / c.abs().max(s.abs());
-    let mut p = Vec3::new(half, half, 0.0) + Vec3::new(c, s, 0.0) * t;
+    let u = direction(spec.segments, k);
+    let t = half / u.x.abs().max(u.y.abs());
+    let mut p = Vec3::new(half, half, 0.0) + u * t;
     for a in 0..2 {
         if p[a].abs() < 1e-12 * w {
             p[a] = 0.0;

@@ -62,11 +62,10 @@ pub fn measure(
     steady_from: f64,
     total_mass: f64,
 ) -> Result<BTreeMap<String, f64>, String> {
-    for n in COLUMNS.iter().take(2) {
-        series.column(n).ok_or(format!("no column `{n}`"))?;
-    }
-    let m = series.column("discharged_mass").unwrap_or_default();
-    let (from, x, y) = window(series, steady_from).ok_or("empty series")?;
+    let m = series
+        .column("discharged_mass")
+        .ok_or("no column `discharged_mass`")?;
+    let (from, x, y) = window(series, steady_from).ok_or("no column `t`, or no rows")?;
     let (a, b) = line(&x, &y).ok_or(format!(
         "fewer than 3 rows after t = {from:?} s: no flow rate (write more rows)"
     ))?;
