@@ -1,4 +1,5 @@
-//! `dembench prepare` for a silo case: the fill its discharge starts from, in every code.
+//! `dembench prepare` for a silo case: the fill its discharge starts from, in every code; and
+//! for a pile case, the bed it is pushed into (the same pour, into a closed box).
 //!
 //! The `[silo.fill]` lattice is dropped into the silo with its floor closed (the orifice's
 //! polygon filled by a fan of the same outer corners), under gravity and with the case's full
@@ -9,7 +10,7 @@
 
 use crate::case::build::{self, packing_path};
 use crate::case::packing::Packing;
-use crate::case::schema::CaseKind;
+use crate::case::schema::{CaseKind, SiloSpec};
 use crate::case::Case;
 use engine::observe::{Observer, StepView};
 use std::path::Path;
@@ -65,11 +66,17 @@ pub fn core_fraction(positions: &[[f64; 4]], width: f64) -> (f64, f64) {
 pub fn fill(case: &Case, out: Option<&Path>) -> Result<Filled, String> {
     let f = &case.file;
     let shown = case.path.display();
-    let spec = f.silo.as_ref().ok_or(format!("{shown}: no [silo] table"))?;
-    let fill = spec
-        .fill
+    // A pile's bed is poured into its box: the silo with a closed floor.
+    let pile_box = f.pile.as_ref().map(crate::case::pile::box_spec);
+    let table = if pile_box.is_some() { "pile" } else { "silo" };
+    let spec = f
+        .silo
         .as_ref()
-        .ok_or(format!("{shown}: no [silo.fill] table (duration, lattice)"))?;
+        .or(pile_box.as_ref())
+        .ok_or(format!("{shown}: no [silo] or [pile] table"))?;
+    let fill = spec.fill.as_ref().ok_or(format!(
+        "{shown}: no [{table}.fill] table (duration, lattice)"
+    ))?;
     let pack = f
         .packing
         .as_ref()
@@ -84,9 +91,11 @@ pub fn fill(case: &Case, out: Option<&Path>) -> Result<Filled, String> {
     p.compare.clear();
     p.output = Default::default();
     p.time.duration = fill.duration;
-    if let Some(s) = &mut p.silo {
-        s.orifice = 0.0;
-    }
+    p.pile = None;
+    p.silo = Some(SiloSpec {
+        orifice: 0.0,
+        ..spec.clone()
+    });
     let built = build::build(&prep).map_err(|e| format!("fill: {e}"))?;
     let mut last = Last::default();
     let stats = engine::simulation::run(&built.scene, &mut last)

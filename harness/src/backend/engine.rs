@@ -237,6 +237,7 @@ impl Observer for Recorder {
                 (None, CaseKind::Bulk) => super::engine_rows::bulk(view),
                 (None, CaseKind::Cooling) => Self::cooling_row(view, self.dimension),
                 (None, CaseKind::Silo) => super::engine_rows::silo(view),
+                (None, CaseKind::Pile) => super::engine_rows::pile(view),
                 (None, CaseKind::Agglomeration) => {
                     // The cooling row, the clusters, then the contacts.
                     let mut row = Self::cooling_row(view, self.dimension);
@@ -327,6 +328,10 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     let columns = match kind {
         CaseKind::Bulk => BULK_COLUMNS.iter().map(|s| s.to_string()).collect(),
         CaseKind::Silo => silo::COLUMNS.iter().map(|s| s.to_string()).collect(),
+        CaseKind::Pile => crate::measure::pile::COLUMNS
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
         CaseKind::Cooling => cooling::COLUMNS
             .iter()
             .chain(&["contacts"])

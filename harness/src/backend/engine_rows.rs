@@ -39,3 +39,10 @@ pub fn silo(view: &StepView<'_>) -> Vec<f64> {
         .sum();
     vec![view.time, discharged, s.translational_energy()]
 }
+
+/// t, the particles' force on the pile (the last mesh) along z, ½Σmv²
+/// ([`crate::measure::pile::COLUMNS`]).
+pub fn pile(view: &StepView<'_>) -> Vec<f64> {
+    let force = view.mesh_forces.last().map_or(0.0, |f| f.z);
+    vec![view.time, force, view.state.translational_energy()]
+}

@@ -121,6 +121,10 @@ pub fn summarize(
             let total: f64 = scene.particles.mass.iter().sum();
             measured = crate::measure::silo::measure(series, spec.steady_from, total)?;
         }
+        CaseKind::Pile => {
+            let setup = crate::measure::pile::Setup::of(case, scene)?;
+            measured = crate::measure::pile::measure(series, &setup)?;
+        }
         CaseKind::Loop => {
             let col = |n: &str| series.column(n).ok_or(format!("no column `{n}`"));
             let (d, f) = (col("overlap")?, col("normal_force")?);

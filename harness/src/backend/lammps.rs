@@ -247,6 +247,10 @@ impl ExternalCode for Lammps {
                 "LAMMPS 29 Sep 2021 has no triangle-mesh walls, and its region walls cannot cut \
                  an orifice into a flat floor without the convex union edges its manual warns of",
             ),
+            CaseKind::Pile => Err(
+                "LAMMPS 29 Sep 2021 has no triangle-mesh walls; the pile as a moving region \
+                 (wall/gran/region on a cylinder and a cone) is not mapped yet",
+            ),
             CaseKind::Staged => Err(
                 "LAMMPS has no stress-controlled wall (fix wall/gran moves walls only by wiggle \
                  or shear)",

@@ -453,6 +453,7 @@ pub fn tail(case: &Case, scene: &Scene, liggghts: bool) -> String {
             }
         }
         CaseKind::Silo => d += &super::thermo::silo_tail(case.series_every(scene.steps)),
+        CaseKind::Pile => d += &super::thermo::pile_tail(case.series_every(scene.steps), scene),
         _ => {
             // Positions, velocities, forces and spins, from which the two-body series come.
             let every = case.series_every(scene.steps);
@@ -507,6 +508,7 @@ pub fn parse(case: &Case, built: &BuiltCase, dir: &Path) -> Result<Series, Strin
         CaseKind::Bulk => thermo_series(&dir.join("log.txt"), built.scene.dt),
         CaseKind::Cooling => cooling_series(&dir.join("log.txt"), &built.scene),
         CaseKind::Silo => silo_series(&dir.join("log.txt"), built.scene.dt),
+        CaseKind::Pile => super::thermo::pile_series(&dir.join("log.txt"), built.scene.dt),
         CaseKind::Agglomeration => {
             let scene = &built.scene;
             let frames = dump::read_positions(&dir.join("frames.txt"), scene.particles.len())?;

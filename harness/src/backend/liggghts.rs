@@ -227,9 +227,15 @@ fn meshes(scene: &Scene, model: &str, tangential: &str, options: &str) -> String
     }
     let mut ids = Vec::new();
     for (k, m) in scene.meshes.iter().enumerate() {
+        // A moving mesh's force is recorded: `mesh/surface/stress` sums it.
+        let stress = if m.velocity != engine::Vec3::zeros() {
+            "/stress"
+        } else {
+            ""
+        };
         let _ = writeln!(
             d,
-            "fix             m{k} all mesh/surface file {} type {}",
+            "fix             m{k} all mesh/surface{stress} file {} type {}",
             super::stl::file_name(k),
             m.partner + 1
         );
@@ -395,7 +401,7 @@ impl ExternalCode for Liggghts {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Deck),
-            CaseKind::Agglomeration | CaseKind::Silo => Ok(&Deck),
+            CaseKind::Agglomeration | CaseKind::Silo | CaseKind::Pile => Ok(&Deck),
             CaseKind::Biaxial | CaseKind::Cyclic => Ok(&liggghts_biaxial::Deck),
             CaseKind::Loop => Ok(&Deck),
             CaseKind::Motion => Ok(&Deck),

@@ -48,6 +48,28 @@ pub fn silo_series(log: &Path, dt: f64) -> Result<Series, String> {
     Ok(series)
 }
 
+/// The thermo commands of a pile case: the force of the particles on the pile (the last mesh,
+/// `fix mesh/surface/stress`, whose global vector holds the mesh's force and torque) and ½Σmv²,
+/// every `every` steps.
+pub fn pile_tail(every: u64, scene: &Scene) -> String {
+    let pile = scene.meshes.len().saturating_sub(1);
+    format!(
+        "compute         tke all ke\n\
+         thermo_style    custom step atoms f_m{pile}[3] c_tke\n\
+         thermo          {every}\n\
+         thermo_modify   norm no format float %.15g\n"
+    )
+}
+
+/// A pile case's series from the thermo table (`step atoms f_m<k>[3] c_tke`).
+pub fn pile_series(log: &Path, dt: f64) -> Result<Series, String> {
+    let mut series = Series::new(&crate::measure::pile::COLUMNS);
+    for v in thermo_rows(log, 4)? {
+        series.rows.push(vec![v[0] * dt, v[2], v[3]]);
+    }
+    Ok(series)
+}
+
 /// The thermo table (`step atoms c_tke c_rke`) of a log as a bulk series.
 pub fn thermo_series(log: &Path, dt: f64) -> Result<Series, String> {
     let mut series = Series::new(&["t", "kinetic_energy", "rotational_energy"]);

@@ -209,17 +209,18 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         CaseKind::Bulk => ((scene.steps / 20).max(1), "bulk"),
         CaseKind::Cooling => (case.series_every(scene.steps), "cooling"),
         CaseKind::Agglomeration => (case.series_every(scene.steps), "agglomeration"),
-        CaseKind::Silo => (case.series_every(scene.steps), "silo"),
+        k @ (CaseKind::Silo | CaseKind::Pile) => (case.series_every(scene.steps), k.as_str()),
         _ => (case.series_every(scene.steps), "bodies"),
     };
     let _ = write!(
         py,
         "rows = []\nframes = []\n\
          def record():\n    \
-             if '{record}' == 'silo':\n        \
-                 md = sum(O.bodies[i].state.mass for i in bodies if O.bodies[i].state.pos[2] < 0.0)\n        \
+             if '{record}' in ('silo', 'pile'):\n        \
+                 if '{record}' == 'pile': first = sum(O.forces.f(i)[2] for i in facets[-1])\n        \
+                 else: first = sum(O.bodies[i].state.mass for i in bodies if O.bodies[i].state.pos[2] < 0.0)\n        \
                  ke = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in bodies)\n        \
-                 rows.append([O.iter, md, ke])\n        \
+                 rows.append([O.iter, first, ke])\n        \
                  return\n    \
              if '{record}' == 'agglomeration':\n        \
                  frames.append([c for i in bodies for c in O.bodies[i].state.pos])\n    \
@@ -422,8 +423,13 @@ impl CaseWriter for Script {
             }
             return Ok(s);
         }
-        if rows.kind == "silo" {
-            return Ok(super::yade_rows::silo_series(&rows, dt));
+        let columns: &[&str] = match rows.kind.as_str() {
+            "silo" => &crate::measure::silo::COLUMNS,
+            "pile" => &crate::measure::pile::COLUMNS,
+            _ => &[],
+        };
+        if !columns.is_empty() {
+            return Ok(super::yade_rows::series(&rows, dt, columns));
         }
         if rows.kind == "bulk" {
             let mut s = Series::new(&["t", "kinetic_energy", "rotational_energy"]);
@@ -476,7 +482,7 @@ impl ExternalCode for Yade {
     fn writer(&self, kind: CaseKind) -> Result<&'static dyn CaseWriter, &'static str> {
         match kind {
             CaseKind::Collision | CaseKind::Bulk | CaseKind::Cooling => Ok(&Script),
-            CaseKind::Agglomeration | CaseKind::Silo => Ok(&Script),
+            CaseKind::Agglomeration | CaseKind::Silo | CaseKind::Pile => Ok(&Script),
             CaseKind::Biaxial | CaseKind::Cyclic => Ok(&super::yade_biaxial::Script),
             CaseKind::Loop => Err(family::LOOPS_ENGINE_ONLY),
             CaseKind::Motion => Ok(&Script),

@@ -43,7 +43,9 @@ pub fn facet_damping(scene: &Scene, stiffness: f64, damping: LinearDamping) -> O
 /// discharge rate is compared against the spread of the engine's own nudged reruns, which
 /// measures whether that band matters.
 pub fn maps(kind: CaseKind, scene: &Scene) -> Result<(), String> {
-    if kind != CaseKind::Silo && scene.meshes.iter().any(|m| m.shared_vertices() > 0) {
+    if !matches!(kind, CaseKind::Silo | CaseKind::Pile)
+        && scene.meshes.iter().any(|m| m.shared_vertices() > 0)
+    {
         return Err(FACETS_MEET.into());
     }
     if super::yade_cohfrict::cohfrict(scene).is_some() {
@@ -62,12 +64,13 @@ pub fn bodies(scene: &Scene) -> String {
     if scene.meshes.is_empty() {
         return py;
     }
-    py.push_str("from yade import ymport\n");
+    // The facets' ids by mesh, `facets[k]`: a moving mesh's force is their sum.
+    py.push_str("from yade import ymport\nfacets = []\n");
     for (k, m) in scene.meshes.iter().enumerate() {
         let v = m.velocity;
         let _ = writeln!(
             py,
-            "for f in ymport.stl('{}', material=m{}):\n    f.state.vel = Vector3({:?}, {:?}, {:?})\n    O.bodies.append(f)",
+            "facets.append([])\nfor f in ymport.stl('{}', material=m{}):\n    f.state.vel = Vector3({:?}, {:?}, {:?})\n    facets[-1].append(O.bodies.append(f))",
             super::stl::file_name(k),
             m.partner,
             v.x,

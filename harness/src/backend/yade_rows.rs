@@ -70,9 +70,10 @@ pub fn read_rows(dir: &Path) -> Result<Rows, String> {
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// A silo's rows `[iter, discharged mass, kinetic energy]` as its series.
-pub fn silo_series(rows: &Rows, dt: f64) -> crate::series::Series {
-    let mut s = crate::series::Series::new(&crate::measure::silo::COLUMNS);
+/// A silo's rows `[iter, discharged mass, kinetic energy]` or a pile's `[iter, force on the
+/// pile along z, kinetic energy]` as its series with `columns`.
+pub fn series(rows: &Rows, dt: f64, columns: &[&str]) -> crate::series::Series {
+    let mut s = crate::series::Series::new(columns);
     s.rows = rows
         .rows
         .iter()

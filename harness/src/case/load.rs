@@ -22,9 +22,11 @@ impl Case {
             .output
             .every
             .unwrap_or(match self.file.case.kind {
-                CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Staged | CaseKind::Silo => {
-                    (steps / 400).max(1)
-                }
+                CaseKind::Bulk
+                | CaseKind::Biaxial
+                | CaseKind::Staged
+                | CaseKind::Silo
+                | CaseKind::Pile => (steps / 400).max(1),
                 CaseKind::Cyclic => (steps / 1600).max(1),
                 CaseKind::Motion => (steps / 4000).max(1),
                 _ => 1,

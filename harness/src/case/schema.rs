@@ -36,6 +36,7 @@
 
 pub use super::schema_gas::{CoolingSpec, GasSpec, PeriodicSpec};
 pub use super::schema_mesh::MeshSpec;
+pub use super::schema_pile::{PileSpec, Tip};
 pub use super::schema_run::{Integrator, PrecisionSpec, RunSpec, TimeSpec, UnstableDt};
 pub use super::schema_silo::{FillSpec, SiloSpec};
 use engine::contact::LawSpec;
@@ -74,6 +75,8 @@ pub struct CaseFile {
     pub meshes: Vec<MeshSpec>,
     /// `[silo]`: a flat-bottomed silo with an orifice, as one generated mesh.
     pub silo: Option<SiloSpec>,
+    /// `[pile]`: a pile pushed into a bed in a closed box, as two generated meshes.
+    pub pile: Option<PileSpec>,
     #[serde(default)]
     pub output: OutputSpec,
     #[serde(rename = "loop")]
@@ -140,6 +143,8 @@ pub enum CaseKind {
     /// A silo discharging through its orifice; measures the mass flow rate against Beverloo's
     /// law.
     Silo,
+    /// A pile pushed at constant speed into a settled bed; measures the force against depth.
+    Pile,
 }
 
 impl CaseKind {
@@ -155,6 +160,7 @@ impl CaseKind {
             CaseKind::Cooling => "cooling",
             CaseKind::Agglomeration => "agglomeration",
             CaseKind::Silo => "silo",
+            CaseKind::Pile => "pile",
         }
     }
 }

@@ -1,4 +1,4 @@
-//! `dembench prepare CASE`: the packing a biaxial case starts from, or a silo's fill.
+//! `dembench prepare CASE`: the packing a biaxial case starts from, or a silo's or a pile's fill.
 
 use super::bad_input;
 use harness::case;
@@ -10,7 +10,10 @@ pub fn run(path: &Path, out: Option<&Path>) -> ExitCode {
         Ok(c) => c,
         Err(e) => return bad_input(e),
     };
-    if case.file.case.kind == case::CaseKind::Silo {
+    if matches!(
+        case.file.case.kind,
+        case::CaseKind::Silo | case::CaseKind::Pile
+    ) {
         return match harness::prepare_silo::fill(&case, out) {
             Ok(p) => {
                 println!(

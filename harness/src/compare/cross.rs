@@ -237,6 +237,7 @@ pub fn checks(
     let staged = case.file.case.kind == crate::case::CaseKind::Staged;
     let cyclic = case.file.case.kind == crate::case::CaseKind::Cyclic;
     let silo = case.file.case.kind == crate::case::CaseKind::Silo;
+    let pile = case.file.case.kind == crate::case::CaseKind::Pile;
     let cooling = case.file.case.kind.is_gas();
     let agglomeration = case.file.case.kind == crate::case::CaseKind::Agglomeration;
     for (q, e) in engine {
@@ -245,7 +246,7 @@ pub fn checks(
         }
         // A staged case compares what its [compare] tables give a tolerance for (set from the
         // sample's measured divergence): its chaotic bulk has no default.
-        if (staged || cyclic || cooling || silo) && !has_tolerance(case, code, q) {
+        if (staged || cyclic || cooling || silo || pile) && !has_tolerance(case, code, q) {
             continue;
         }
         let Some(m) = other(q) else { continue };
@@ -303,6 +304,13 @@ pub fn checks(
         // contacts carry no force in their first step).
         let (e, o) = if staged {
             (after_start(e), after_start(o))
+        } else if let (true, Some(spec)) = (pile, &case.file.pile) {
+            // Piles are compared on the work done on the bed, ∫F dz (measure::pile).
+            let work = |s: &Series| crate::measure::pile::with_work(s, spec.speed);
+            match (work(e), work(o)) {
+                (Some(e), Some(o)) => (e, o),
+                _ => (e.clone(), o.clone()),
+            }
         } else {
             (e.clone(), o.clone())
         };
@@ -313,6 +321,8 @@ pub fn checks(
             ("t", &["axial_stress", "solid_fraction"])
         } else if silo {
             ("t", &["discharged_mass"])
+        } else if pile {
+            ("t", &["work"])
         } else if cyclic {
             // ε_a(t) too: under load control the axial strain is the response.
             (
@@ -324,14 +334,14 @@ pub fn checks(
         };
         for column in columns {
             if let Some((max, rms)) = curve_difference_on(e, o, x, column) {
-                let short = if biaxial || staged || cyclic || silo {
+                let short = if biaxial || staged || cyclic || silo || pile {
                     column.split('_').next().unwrap_or(column)
                 } else {
                     column.split('_').next_back().unwrap_or(column)
                 };
                 for (name, value) in [("max", max), ("rms", rms)] {
                     let q = format!("{short}_curve_{name}");
-                    if (staged || cyclic || silo) && !has_tolerance(case, code, &q) {
+                    if (staged || cyclic || silo || pile) && !has_tolerance(case, code, &q) {
                         continue;
                     }
                     let tol = tolerance(case, code, &q);

@@ -38,6 +38,8 @@ pub fn default_tolerance(kind: CaseKind, model: &str, quantity: &str) -> f64 {
         (CaseKind::Agglomeration, _, _) => 1e-2,
         // Beverloo's C and k spread over 0.55–0.65 and 1–2: a case sets its band at its D/d.
         (CaseKind::Silo, _, _) => 0.3,
+        // 1 − R² of the force's straight line: 0.02 is R² ≥ 0.98 (applications.md §4.1).
+        (CaseKind::Pile, _, _) => 0.02,
     }
 }
 

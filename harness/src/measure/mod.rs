@@ -9,5 +9,6 @@ pub mod cooling;
 pub mod cyclic;
 pub mod fabric;
 pub mod motion;
+pub mod pile;
 pub mod silo;
 pub mod staged;

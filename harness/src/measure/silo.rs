@@ -23,7 +23,7 @@ pub const COLUMNS: [&str; 3] = ["t", "discharged_mass", "kinetic_energy"];
 pub const MOST: f64 = 0.8;
 
 /// The least-squares line y = a + b·x: (a, b).
-fn line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
+pub(crate) fn line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
     let n = x.len() as f64;
     if x.len() < 3 {
         return None;

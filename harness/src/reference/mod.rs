@@ -77,6 +77,11 @@ pub fn of_case(case: &crate::case::Case) -> Result<Vec<Reference>, String> {
         CaseKind::Motion => motion::references(case),
         CaseKind::Cooling => haff::references(&case.file),
         CaseKind::Silo => beverloo::references(case),
+        CaseKind::Pile => Ok(vec![reference(
+            "force_linearity",
+            "a linear rise of the resistance with depth past the transient (Kang et al. 2018, \
+             Brzinski, Mayor & Durian 2013): 1 − R² of F = F₀ + K·z over z ≥ fit_from",
+        )]),
         CaseKind::Agglomeration => sticking::references(&case.file),
         CaseKind::Biaxial | CaseKind::Cyclic => Ok(vec![
             reference(

@@ -21,7 +21,7 @@ pub fn code_colour(code: &str) -> RGBColor {
         "engine kinetic" | "engine axial" | "engine k̂2" => RGBColor(0, 0, 0),
         "engine elastic" | "engine lateral" | "engine kc" => RGBColor(255, 127, 14),
         "engine k1" => RGBColor(148, 103, 189),
-        super::cooling::HAFF | super::silo::BEVERLOO => RGBColor(127, 127, 127),
+        super::cooling::HAFF | super::silo::BEVERLOO | super::pile::FIT => RGBColor(127, 127, 127),
         // A cyclic case's cycles, in order along a sequential ramp (orange to purple), so that
         // a reader sees the loops drift cycle by cycle.
         other if other.starts_with("engine cycle ") => {

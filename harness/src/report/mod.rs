@@ -23,6 +23,7 @@ pub mod junit;
 pub mod markdown;
 pub mod packing;
 pub mod page;
+pub mod pile;
 pub mod plot;
 pub mod semilog;
 pub mod silo;
@@ -44,6 +45,7 @@ pub fn write(run_dir: &Path) -> Result<PathBuf, String> {
     }
     figures.extend(staged::family_figures(&run.verify.cases, &plots_dir)?);
     figures.extend(silo::sweep_figures(&run.verify.cases, &plots_dir)?);
+    figures.extend(pile::friction_figures(&run.verify.cases, &plots_dir)?);
     let index = run_dir.join("index.html");
     std::fs::write(&index, html::page(&run, &figures))
         .map_err(|e| format!("{}: {e}", index.display()))?;

@@ -294,6 +294,10 @@ pub fn case_figures(
                 .extend(super::packing::snapshots(case, plots_dir)?);
         }
         "cyclic" => super::cyclic::plots(case, &series, &mut plots),
+        "pile" => {
+            super::pile::plots(case, &series, &mut plots);
+            out.figures.extend(super::pile::snapshots(case, plots_dir)?);
+        }
         "silo" => {
             super::silo::plots(case, &series, &mut plots);
             out.figures.extend(super::silo::snapshots(case, plots_dir)?);

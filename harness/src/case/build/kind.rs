@@ -37,7 +37,7 @@ pub(super) fn check_kind(
         CaseKind::Motion => bodies == (1, 1),
         CaseKind::Bulk | CaseKind::Biaxial | CaseKind::Cyclic | CaseKind::Staged => true,
         CaseKind::Cooling | CaseKind::Agglomeration => bodies.1 == 0,
-        CaseKind::Silo => true,
+        CaseKind::Silo | CaseKind::Pile => true,
     };
     if !bodies_ok {
         let expected = match f.case.kind {
@@ -86,6 +86,23 @@ pub(super) fn check_kind(
                 path,
                 "motion",
                 "only a motion case takes [motion]",
+            ))
+        }
+        _ => {}
+    }
+    match (f.case.kind, &f.pile) {
+        (CaseKind::Pile, None) => {
+            return Err(CaseError::new(
+                path,
+                "pile",
+                "a pile case needs a [pile] table (width, height, diameter, tip, length, speed)",
+            ))
+        }
+        (k, Some(_)) if k != CaseKind::Pile => {
+            return Err(CaseError::new(
+                path,
+                "pile",
+                "only a pile case takes [pile]",
             ))
         }
         _ => {}

@@ -53,6 +53,7 @@ pub(super) fn build(
     elastic: &mut Vec<Option<Elastic>>,
     dimension: Dimension,
     reduced_radius_factor: f64,
+    bed: &engine::state::ParticleState,
 ) -> Result<Vec<TriangleMesh>, CaseError> {
     let f = &case.file;
     let mut meshes = Vec::new();
@@ -92,9 +93,12 @@ pub(super) fn build(
         });
         meshes.push(mesh);
     }
-    if let Some(spec) = &f.silo {
+    let pile_box = f.pile.as_ref().map(crate::case::pile::box_spec);
+    if let Some(spec) = f.silo.as_ref().or(pile_box.as_ref()) {
+        // A pile's box is a closed silo: its faults are named in [pile].
+        let table = if f.silo.is_some() { "silo" } else { "pile" };
         let err = |name: &str, message: String| {
-            CaseError::new(&case.path, format!("silo.{name}"), message)
+            CaseError::new(&case.path, format!("{table}.{name}"), message)
         };
         if dimension == Dimension::Two {
             return Err(err(
@@ -102,10 +106,15 @@ pub(super) fn build(
                 "expected a 3D scene: the silo is a mesh".into(),
             ));
         }
-        positive(case, "silo.width", spec.width, "the box's inner side [m]")?;
         positive(
             case,
-            "silo.height",
+            &format!("{table}.width"),
+            spec.width,
+            "the box's inner side [m]",
+        )?;
+        positive(
+            case,
+            &format!("{table}.height"),
             spec.height,
             "the side walls' height [m]",
         )?;
@@ -138,7 +147,8 @@ pub(super) fn build(
         }
         non_negative(case, "silo.catch", spec.catch, "depth of the bin [m]")?;
         let bin = crate::case::silo::bin_triangles(spec);
-        for (name, triangles) in [("silo", crate::case::silo::triangles(spec)), ("bin", bin)] {
+        let main = if f.silo.is_some() { "silo" } else { "box" };
+        for (name, triangles) in [(main, crate::case::silo::triangles(spec)), ("bin", bin)] {
             if triangles.is_empty() {
                 continue;
             }
@@ -149,10 +159,20 @@ pub(super) fn build(
             mesh.reduced_radius_factor = reduced_radius_factor;
             elastic.push(match &spec.material {
                 None => Some(Elastic::RIGID),
-                Some(name) => elastic[materials.lookup("silo.material".into(), name)?],
+                Some(name) => elastic[materials.lookup(format!("{table}.material"), name)?],
             });
             meshes.push(mesh);
         }
+    }
+    if let Some(spec) = &f.pile {
+        let material = match &spec.material {
+            None => Some(Elastic::RIGID),
+            Some(name) => elastic[materials.lookup("pile.material".into(), name)?],
+        };
+        let mut mesh = super::pile::mesh(case, spec, bed, elastic.len())?;
+        mesh.reduced_radius_factor = reduced_radius_factor;
+        elastic.push(material);
+        meshes.push(mesh);
     }
     Ok(meshes)
 }

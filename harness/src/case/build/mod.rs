@@ -16,6 +16,7 @@ mod kind;
 mod meshes;
 mod particles;
 mod periodic;
+mod pile;
 mod stages;
 mod walls;
 
@@ -55,6 +56,7 @@ pub fn known_quantities(kind: CaseKind) -> &'static [&'static str] {
         CaseKind::Cooling => &["cooling_time", "momentum_balance", "leaves_haff"],
         CaseKind::Agglomeration => &["momentum_balance"],
         CaseKind::Silo => &["flow_rate"],
+        CaseKind::Pile => &["force_linearity"],
         CaseKind::Motion => &[
             "slip_deceleration",
             "slip_duration",
@@ -343,6 +345,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         &mut elastic,
         dimension,
         f.scene.wall_reduced_radius.factor(),
+        &particles,
     )?;
     if let Some(b) = &domain {
         periodic::check_walls(case, b, &walls)?;
@@ -480,7 +483,8 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         advice,
         vtk: false,
         // A silo's report draws the flow field from particle frames.
-        particle_frames: (case.file.case.kind == CaseKind::Silo).then_some(SILO_FRAMES),
+        particle_frames: matches!(case.file.case.kind, CaseKind::Silo | CaseKind::Pile)
+            .then_some(SILO_FRAMES),
         stages: stage_list,
         checkpoints: Checkpoints::default(),
     })
