@@ -12,38 +12,10 @@ fn root() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../cases")
 }
 
-/// `dembench check` on the shipped case with `case` as its text, in a copy of the cases' layout
-/// (the packing beside it); returns the exit code and stderr.
-fn check(case: &str) -> (Option<i32>, String) {
-    let dir = tempfile::tempdir().unwrap();
-    let (pile, packings) = (dir.path().join("pile"), dir.path().join("packings"));
-    std::fs::create_dir_all(&pile).unwrap();
-    std::fs::create_dir_all(&packings).unwrap();
-    std::fs::copy(
-        root().join("packings/pile-box16-fill.json"),
-        packings.join("pile-box16-fill.json"),
-    )
-    .unwrap();
-    let path = pile.join("case.toml");
-    std::fs::write(&path, case).unwrap();
-    common::check(&path)
-}
-
+/// The shipped case with `case` as its text, refused by `dembench check` in one line.
 fn refused(case: &str, field: &str, says: &str) {
-    let (code, e) = check(case);
-    assert_eq!(code, Some(2), "{e}");
-    let lines: Vec<&str> = e
-        .trim_end()
-        .lines()
-        .filter(|l| !l.starts_with("warning:"))
-        .collect();
-    assert_eq!(lines.len(), 1, "one line: {e}");
-    assert!(lines[0].contains("case.toml"), "names the case file: {e}");
-    assert!(
-        lines[0].contains(&format!("field `{field}`")),
-        "{field}: {e}"
-    );
-    assert!(lines[0].contains(says), "{says}: {e}");
+    let (_dir, path) = common::layout(case, "pile", "pile-box16-fill.json");
+    common::refused_at(&path, field, says);
 }
 
 #[test]
@@ -110,12 +82,8 @@ fn the_shipped_pile_case_builds() {
     let x = &built.scene.particles.position;
     let r = &built.scene.particles.radius;
     let top = (0..x.len()).map(|k| x[k].z + r[k]).fold(0.0, f64::max);
-    let surface = harness::case::pile::surface(
-        &(0..x.len())
-            .map(|k| [x[k].x, x[k].y, x[k].z, r[k]])
-            .collect::<Vec<_>>(),
-        0.016,
-    );
+    let surface =
+        harness::case::pile::surface(&harness::case::pile::rows(&built.scene.particles), 0.016);
     // The surface lies below the highest sphere, within the top layer.
     assert!(surface < top && surface > top - 3e-3, "{surface} {top}");
 }

@@ -14,42 +14,13 @@ fn root() -> std::path::PathBuf {
 
 /// `case` as the text of a case file in a copy of the cases' layout (the packing beside it).
 fn layout(case: &str) -> (tempfile::TempDir, std::path::PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    let (silo, packings) = (dir.path().join("silo"), dir.path().join("packings"));
-    std::fs::create_dir_all(&silo).unwrap();
-    std::fs::create_dir_all(&packings).unwrap();
-    std::fs::copy(
-        root().join("packings/silo-box16-fill.json"),
-        packings.join("silo-box16-fill.json"),
-    )
-    .unwrap();
-    let path = silo.join("case.toml");
-    std::fs::write(&path, case).unwrap();
-    (dir, path)
+    common::layout(case, "silo", "silo-box16-fill.json")
 }
 
-/// `dembench check` on the shipped case with `case` as its text; returns the exit code and
-/// stderr.
-fn check(case: &str) -> (Option<i32>, String) {
-    let (_dir, path) = layout(case);
-    common::check(&path)
-}
-
+/// The shipped case with `case` as its text, refused by `dembench check` in one line.
 fn refused(case: &str, field: &str, says: &str) {
-    let (code, e) = check(case);
-    assert_eq!(code, Some(2), "{e}");
-    let lines: Vec<&str> = e
-        .trim_end()
-        .lines()
-        .filter(|l| !l.starts_with("warning:"))
-        .collect();
-    assert_eq!(lines.len(), 1, "one line: {e}");
-    assert!(lines[0].contains("case.toml"), "names the case file: {e}");
-    assert!(
-        lines[0].contains(&format!("field `{field}`")),
-        "{field}: {e}"
-    );
-    assert!(lines[0].contains(says), "{says}: {e}");
+    let (_dir, path) = layout(case);
+    common::refused_at(&path, field, says);
 }
 
 #[test]

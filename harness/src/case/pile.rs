@@ -112,6 +112,21 @@ pub fn footprint_top(spec: &PileSpec, positions: &[[f64; 4]]) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// The centres and radii of particles, `[x, y, z, r]`, as the surface and the fill's fraction
+/// take them.
+pub fn rows(p: &engine::state::ParticleState) -> Vec<[f64; 4]> {
+    (0..p.len())
+        .map(|k| {
+            [
+                p.position[k].x,
+                p.position[k].y,
+                p.position[k].z,
+                p.radius[k],
+            ]
+        })
+        .collect()
+}
+
 /// The tip's depth below the surface at time t [m].
 pub fn depth(spec: &PileSpec, t: f64) -> f64 {
     spec.speed * t - spec.start

@@ -17,10 +17,15 @@ pub fn run(path: &Path, out: Option<&Path>) -> ExitCode {
         return match harness::prepare_silo::fill(&case, out) {
             Ok(p) => {
                 println!(
-                    "{}: {} particles poured into the closed silo in {:.1} s: top at {:.4e} m, \
+                    "{}: {} particles poured into the closed {} in {:.1} s: top at {:.4e} m, \
                      core solid fraction {:.4}, kinetic energy/(M·g·d) {:.2e}; wrote {}",
                     case.name(),
                     p.packing.particles.len(),
+                    if case.file.pile.is_some() {
+                        "box"
+                    } else {
+                        "silo"
+                    },
                     p.wall_seconds,
                     p.top,
                     p.packing.solid_fraction,

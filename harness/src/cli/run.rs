@@ -53,7 +53,7 @@ pub fn run(path: &Path, out: &Path, codes: Option<Vec<String>>, options: Options
         return bad_input(format!("{}: {e}", path.display()));
     }
     built.vtk = vtk;
-    // A silo writes its frames unasked; a checkpointed run writes none (a resumed run could
+    // A silo or a pile writes its frames unasked; a checkpointed run writes none (a resumed run could
     // not continue them).
     if particles.is_some() || checkpoint_every.is_some() || resume.is_some() {
         built.particle_frames = particles;

@@ -48,16 +48,7 @@ impl Setup {
     pub fn of(case: &crate::case::Case, scene: &engine::simulation::Scene) -> Result<Self, String> {
         let spec = case.file.pile.as_ref().ok_or("a pile case needs [pile]")?;
         let p = &scene.particles;
-        let rows: Vec<[f64; 4]> = (0..p.len())
-            .map(|k| {
-                [
-                    p.position[k].x,
-                    p.position[k].y,
-                    p.position[k].z,
-                    p.radius[k],
-                ]
-            })
-            .collect();
+        let rows = crate::case::pile::rows(p);
         let (phi, _) = crate::prepare_silo::core_fraction(&rows, spec.width);
         let volume: f64 = p
             .radius

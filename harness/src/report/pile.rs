@@ -46,16 +46,7 @@ fn pile_of(case: &Case) -> Option<Pile> {
     let spec = file.file.pile.clone()?;
     let setup = Setup::of(&file, &built.scene).ok()?;
     let p = &built.scene.particles;
-    let rows: Vec<[f64; 4]> = (0..p.len())
-        .map(|k| {
-            [
-                p.position[k].x,
-                p.position[k].y,
-                p.position[k].z,
-                p.radius[k],
-            ]
-        })
-        .collect();
+    let rows = crate::case::pile::rows(p);
     let tip_z = crate::case::pile::surface(&rows, spec.width) + spec.start;
     Some(Pile {
         spec,
@@ -364,18 +355,7 @@ fn svg(p: &Pile, rows: &[Row], title: &str) -> String {
             pz(top)
         );
     }
-    let _ = writeln!(
-        out,
-        "<text x=\"{margin}\" y=\"{:.0}\" font-family=\"sans-serif\" font-size=\"11\">{}</text>",
-        height - 22.0,
-        super::page::esc(title)
-    );
-    let _ = writeln!(
-        out,
-        "<text x=\"{margin}\" y=\"{:.0}\" font-family=\"sans-serif\" font-size=\"11\">x across, z up; the panel is {} mm wide</text>\n</svg>",
-        height - 8.0,
-        tick(spec.width * 1e3)
-    );
+    super::silo::footer(&mut out, (margin, height), title, spec.width);
     out
 }
 

@@ -221,6 +221,12 @@ pub fn svg(spec: &SiloSpec, radius: &[f64], rows: &[Row], scale: f64, title: &st
             "<path d=\"{path}\" fill=\"none\" stroke=\"#555\" stroke-width=\"2\"/>"
         );
     }
+    footer(&mut out, (margin, height), title, spec.width);
+    out
+}
+
+/// A panel picture's last lines: its title (escaped) and its axes, and the closing tag.
+pub(super) fn footer(out: &mut String, (margin, height): (f64, f64), title: &str, width: f64) {
     let _ = writeln!(
         out,
         "<text x=\"{margin}\" y=\"{:.0}\" font-family=\"sans-serif\" font-size=\"11\">{}</text>",
@@ -231,9 +237,8 @@ pub fn svg(spec: &SiloSpec, radius: &[f64], rows: &[Row], scale: f64, title: &st
         out,
         "<text x=\"{margin}\" y=\"{:.0}\" font-family=\"sans-serif\" font-size=\"11\">x across, z up; the panel is {} mm wide</text>\n</svg>",
         height - 8.0,
-        tick(spec.width * 1e3)
+        tick(width * 1e3)
     );
-    out
 }
 
 /// One code's points (D [m], W [kg/s]) of a sweep, with what the fit needs: ρ_b, g and d.

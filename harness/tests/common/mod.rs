@@ -151,3 +151,39 @@ pub fn check(path: &Path) -> (Option<i32>, String) {
     assert!(!stderr.contains("panicked"), "{stderr}");
     (out.status.code(), stderr)
 }
+
+/// A case's text as `<folder>/case.toml` in a copy of the cases' layout, its packing
+/// `packings/<packing>` beside it; the temporary directory (kept alive) and the case's path.
+pub fn layout(case: &str, folder: &str, packing: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let (cases, packings) = (dir.path().join(folder), dir.path().join("packings"));
+    std::fs::create_dir_all(&cases).unwrap();
+    std::fs::create_dir_all(&packings).unwrap();
+    std::fs::copy(
+        root().join("cases/packings").join(packing),
+        packings.join(packing),
+    )
+    .unwrap();
+    let path = cases.join("case.toml");
+    std::fs::write(&path, case).unwrap();
+    (dir, path)
+}
+
+/// `dembench check` refuses the case at `path` (exit 2) in one line that names the case file,
+/// the field and says `says` (warnings aside).
+pub fn refused_at(path: &Path, field: &str, says: &str) {
+    let (code, e) = check(path);
+    assert_eq!(code, Some(2), "{e}");
+    let lines: Vec<&str> = e
+        .trim_end()
+        .lines()
+        .filter(|l| !l.starts_with("warning:"))
+        .collect();
+    assert_eq!(lines.len(), 1, "one line: {e}");
+    assert!(lines[0].contains("case.toml"), "names the case file: {e}");
+    assert!(
+        lines[0].contains(&format!("field `{field}`")),
+        "{field}: {e}"
+    );
+    assert!(lines[0].contains(says), "{says}: {e}");
+}

@@ -482,7 +482,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         origins,
         advice,
         vtk: false,
-        // A silo's report draws the flow field from particle frames.
+        // A silo's report draws the flow field from particle frames, a pile's the displaced bed.
         particle_frames: matches!(case.file.case.kind, CaseKind::Silo | CaseKind::Pile)
             .then_some(SILO_FRAMES),
         stages: stage_list,
@@ -490,8 +490,8 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
     })
 }
 
-/// The particle frames a silo case writes in every code that can: its report draws the flow
-/// field from them.
+/// The particle frames a silo or a pile case writes in every code that can: its report draws
+/// the flow field or the displaced bed from them.
 pub const SILO_FRAMES: u64 = 4;
 
 /// The contact law checks its own parameters; what it needs of the scene is checked here.

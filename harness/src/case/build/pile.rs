@@ -8,16 +8,6 @@ use engine::state::ParticleState;
 use engine::wall::TriangleMesh;
 use engine::Vec3;
 
-/// The positions and radii of the bed, `[x, y, z, r]`.
-pub fn bed_rows(bed: &ParticleState) -> Vec<[f64; 4]> {
-    (0..bed.len())
-        .map(|k| {
-            let p = bed.position[k];
-            [p.x, p.y, p.z, bed.radius[k]]
-        })
-        .collect()
-}
-
 /// The pile's mesh, its tip `start` above the bed's surface and moving down at `speed`, after
 /// the spec's checks.
 pub fn mesh(
@@ -73,7 +63,7 @@ pub fn mesh(
             "expected a bed: a [packing] (dembench prepare pours [pile.fill]) or particles".into(),
         ));
     }
-    let rows = bed_rows(bed);
+    let rows = pile::rows(bed);
     let surface = pile::surface(&rows, spec.width);
     let d = 2.0 * bed.radius.iter().fold(0.0f64, |a, r| a.max(*r));
     let duration = case.file.time.duration;
