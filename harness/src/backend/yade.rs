@@ -423,13 +423,8 @@ impl CaseWriter for Script {
             }
             return Ok(s);
         }
-        let columns: &[&str] = match rows.kind.as_str() {
-            "silo" => &crate::measure::silo::COLUMNS,
-            "pile" => &crate::measure::pile::COLUMNS,
-            _ => &[],
-        };
-        if !columns.is_empty() {
-            return Ok(super::yade_rows::series(&rows, dt, columns));
+        if let Some(s) = super::yade_rows::series(&rows, dt) {
+            return Ok(s);
         }
         if rows.kind == "bulk" {
             let mut s = Series::new(&["t", "kinetic_energy", "rotational_energy"]);

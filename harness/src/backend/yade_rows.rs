@@ -71,13 +71,18 @@ pub fn read_rows(dir: &Path) -> Result<Rows, String> {
 }
 
 /// A silo's rows `[iter, discharged mass, kinetic energy]` or a pile's `[iter, force on the
-/// pile along z, kinetic energy]` as its series with `columns`.
-pub fn series(rows: &Rows, dt: f64, columns: &[&str]) -> crate::series::Series {
+/// pile along z, kinetic energy]` as its series; `None` for the other kinds.
+pub fn series(rows: &Rows, dt: f64) -> Option<crate::series::Series> {
+    let columns: &[&str] = match rows.kind.as_str() {
+        "silo" => &crate::measure::silo::COLUMNS,
+        "pile" => &crate::measure::pile::COLUMNS,
+        _ => return None,
+    };
     let mut s = crate::series::Series::new(columns);
     s.rows = rows
         .rows
         .iter()
         .map(|r| vec![r[0] * dt, r[1], r[2]])
         .collect();
-    s
+    Some(s)
 }

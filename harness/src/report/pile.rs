@@ -56,8 +56,21 @@ fn pile_of(case: &Case) -> Option<Pile> {
     })
 }
 
+/// A pile case's plots and its displaced-bed pictures.
+pub(super) fn figures(
+    case: &Case,
+    series: &[(String, Series)],
+    plots_dir: &Path,
+    plots: &mut Vec<Plot>,
+    out: &mut CaseFigures,
+) -> Result<(), String> {
+    self::plots(case, series, plots);
+    out.figures.extend(snapshots(case, plots_dir)?);
+    Ok(())
+}
+
 /// The force and work plots.
-pub(super) fn plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>) {
+fn plots(case: &Case, series: &[(String, Series)], plots: &mut Vec<Plot>) {
     let Some(p) = pile_of(case) else { return };
     let shallow = Setup {
         fit_from: 0.0,
@@ -160,9 +173,7 @@ pub fn friction_figures(cases: &[Case], plots_dir: &Path) -> Result<Vec<CaseFigu
     }
     let mut out = Vec::new();
     for (family, points) in sweeps {
-        let mut codes: Vec<String> = points.iter().map(|p| p.0.clone()).collect();
-        codes.sort_by_key(|c| (c != "engine", c.clone()));
-        codes.dedup();
+        let codes = super::silo::engine_first(points.iter().map(|p| &p.0));
         let curves: Vec<Curve> = codes
             .iter()
             .map(|code| {
@@ -207,19 +218,17 @@ pub fn friction_figures(cases: &[Case], plots_dir: &Path) -> Result<Vec<CaseFigu
             "κ = K/(ρ_b g A)",
             &curves,
         )?;
-        out.push(CaseFigures {
-            case: format!("{family}-mu* friction sweep"),
-            figures: vec![Figure {
-                file: format!("plots/{name}"),
-                caption,
-            }],
-        });
+        out.push(super::silo::sweep_figure(
+            format!("{family}-mu* friction sweep"),
+            &name,
+            caption,
+        ));
     }
     Ok(out)
 }
 
 /// The displaced-bed pictures of every code that wrote frames.
-pub(super) fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
+fn snapshots(case: &Case, plots_dir: &Path) -> Result<Vec<Figure>, String> {
     let Some(p) = pile_of(case) else {
         return Ok(Vec::new());
     };

@@ -294,10 +294,7 @@ pub fn case_figures(
                 .extend(super::packing::snapshots(case, plots_dir)?);
         }
         "cyclic" => super::cyclic::plots(case, &series, &mut plots),
-        "pile" => {
-            super::pile::plots(case, &series, &mut plots);
-            out.figures.extend(super::pile::snapshots(case, plots_dir)?);
-        }
+        "pile" => super::pile::figures(case, &series, plots_dir, &mut plots, &mut out)?,
         "silo" => {
             super::silo::plots(case, &series, &mut plots);
             out.figures.extend(super::silo::snapshots(case, plots_dir)?);

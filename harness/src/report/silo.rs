@@ -303,10 +303,7 @@ pub fn sweep_figures(cases: &[Case], plots_dir: &Path) -> Result<Vec<CaseFigures
     }
     let mut out = Vec::new();
     for (family, sweep) in sweeps {
-        // The engine first, then the others by name.
-        let mut codes: Vec<String> = sweep.points.iter().map(|p| p.0.clone()).collect();
-        codes.sort_by_key(|c| (c != "engine", c.clone()));
-        codes.dedup();
+        let codes = engine_first(sweep.points.iter().map(|p| &p.0));
         let fits: Vec<Fit> = codes
             .iter()
             .map(|code| {
@@ -336,15 +333,32 @@ pub fn sweep_figures(cases: &[Case], plots_dir: &Path) -> Result<Vec<CaseFigures
             beverloo::K
         );
         sweep_plot(&plots_dir.join(&name), &family, &sweep, &fits)?;
-        out.push(CaseFigures {
-            case: format!("{family}-d* Beverloo sweep"),
-            figures: vec![Figure {
-                file: format!("plots/{name}"),
-                caption,
-            }],
-        });
+        out.push(sweep_figure(
+            format!("{family}-d* Beverloo sweep"),
+            &name,
+            caption,
+        ));
     }
     Ok(out)
+}
+
+/// The codes among `names`, each once: the engine first, then the others by name.
+pub(super) fn engine_first<'a>(names: impl Iterator<Item = &'a String>) -> Vec<String> {
+    let mut codes: Vec<String> = names.cloned().collect();
+    codes.sort_by_key(|c| (c != "engine", c.clone()));
+    codes.dedup();
+    codes
+}
+
+/// A figure across the cases of a sweep, drawn into `plots/<name>`.
+pub(super) fn sweep_figure(case: String, name: &str, caption: String) -> CaseFigures {
+    CaseFigures {
+        case,
+        figures: vec![Figure {
+            file: format!("plots/{name}"),
+            caption,
+        }],
+    }
 }
 
 /// W against D/d: each code's points and fitted law, and the reference law in grey.
