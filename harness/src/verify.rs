@@ -293,7 +293,8 @@ fn judge_done(
 /// Loads, builds, runs and checks each case file, and calls `done` with each verdict as it
 /// comes; the verdicts in the order of `paths` (those a signal stopped left out).
 ///
-/// The engine runs the cases in turn, each with its sweep, on the calling thread. The external
+/// The engine runs the cases in turn, each with its sweep, on the calling thread (on one rayon
+/// thread while external runs are queued or under way). The external
 /// codes' runs of every case are queued at the start, the most expensive first (particle-steps
 /// times [`relative_cost`]), and as many of them run at once as the machine has cores, beside
 /// the engine; each is a process of its own, mostly on one core. A case is judged once its
@@ -375,8 +376,22 @@ pub fn verify_paths(
                 }
             }
             let mut pending = runner::Pending::new(&r.case, &r.dir);
+            // Beside external runs (one per core) the engine takes one thread: a second one
+            // only adds rayon's joins to a machine that is already full (on 2 cores a dense
+            // case cost 50 CPU-s on 2 threads against 42 on 1). Its sums are fixed-order, so
+            // the results are the same.
+            let busy = {
+                let q = lock.lock().unwrap_or_else(|p| p.into_inner());
+                q.running > 0 || !q.jobs.is_empty()
+            };
+            let one_thread = (busy && !r.quiet)
+                .then(|| rayon::ThreadPoolBuilder::new().num_threads(1).build().ok())
+                .flatten();
             let going_on = match r.clear() {
-                Ok(()) => pending.engine(&r.case, &r.built, &r.dir),
+                Ok(()) => match &one_thread {
+                    Some(pool) => pool.install(|| pending.engine(&r.case, &r.built, &r.dir)),
+                    None => pending.engine(&r.case, &r.built, &r.dir),
+                },
                 Err(e) => {
                     pending.verdict.message = Some(e.clone());
                     false
