@@ -174,7 +174,7 @@ pub fn script(case: &Case, scene: &Scene) -> String {
         }
     }
     py += &super::yade_facets::bodies(scene);
-    let (facet_bound, facet_geometry) = super::yade_facets::functors(scene);
+    let (facet_bound, facet_geometry, facets_apart) = super::yade_facets::functors(scene);
     let (ip2, law2) = match law.normal {
         _ if moments => (
             "Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()".to_string(),
@@ -234,7 +234,7 @@ pub fn script(case: &Case, scene: &Scene) -> String {
                  b = O.bodies[i]; f = O.forces.f(i); p = b.state.pos; v = b.state.vel; w = b.state.angVel\n        \
                  rows.append([O.iter, i + 1, p[0], p[1], p[2], v[0], v[1], v[2], f[0], f[1], f[2], w[0], w[1], w[2]])\n\
          O.engines = [\n    ForceResetter(),\n    \
-             InsertionSortCollider([Bo1_Sphere_Aabb(), {bo1}{facet_bound}], verletDist={skin:?}),\n    \
+             InsertionSortCollider([Bo1_Sphere_Aabb(), {bo1}{facet_bound}], verletDist={skin:?}{facets_apart}),\n    \
              InteractionLoop([{ig2}{facet_geometry}], [{ip2}], [{law2}]),\n    \
              PyRunner(command='record()', iterPeriod={every}, initRun=True),\n    \
              NewtonIntegrator(damping=0.0, gravity=({:?}, {:?}, {:?})),\n]\n\

@@ -70,7 +70,7 @@ pub fn bodies(scene: &Scene) -> String {
         let v = m.velocity;
         let _ = writeln!(
             py,
-            "facets.append([])\nfor f in ymport.stl('{}', material=m{}):\n    f.state.vel = Vector3({:?}, {:?}, {:?})\n    facets[-1].append(O.bodies.append(f))",
+            "facets.append([])\nfor f in ymport.stl('{}', material=m{}):\n    f.groupMask = 3\n    f.state.vel = Vector3({:?}, {:?}, {:?})\n    facets[-1].append(O.bodies.append(f))",
             super::stl::file_name(k),
             m.partner,
             v.x,
@@ -81,11 +81,22 @@ pub fn bodies(scene: &Scene) -> String {
     py
 }
 
-/// The bound and geometry functors the facets add, each with its leading ", ".
-pub fn functors(scene: &Scene) -> (&'static str, &'static str) {
+/// The bound and geometry functors the facets add, and the collider's option that keeps
+/// facets from pairing with facets, each with its leading ", ".
+///
+/// The facets' `groupMask` is 3 and the spheres' 1: a pair interacts when its masks share a
+/// bit, and `avoidSelfInteractionMask = 2` drops a pair whose masks both hold bit 2, which only
+/// two facets do. Without it the collider keeps every two facets whose boxes touch as a pair
+/// with no functor that the interaction loop visits each step: 33 908 of the silo's 105 601
+/// (`silo/box-d6`, 200 steps), and 26 % of its loop's time.
+pub fn functors(scene: &Scene) -> (&'static str, &'static str, &'static str) {
     if scene.meshes.is_empty() {
-        ("", "")
+        ("", "", "")
     } else {
-        (", Bo1_Facet_Aabb()", ", Ig2_Facet_Sphere_ScGeom()")
+        (
+            ", Bo1_Facet_Aabb()",
+            ", Ig2_Facet_Sphere_ScGeom()",
+            ", avoidSelfInteractionMask=2",
+        )
     }
 }
