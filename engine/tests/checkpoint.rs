@@ -13,7 +13,7 @@ use engine::integrate::IntegratorKind;
 use engine::observe::{Observer, StepView};
 use engine::simulation::{resume, run, Checkpoint, Scene, SpatialSort};
 use engine::state::{ParticleInit, ParticleState};
-use engine::wall::{PlaneWall, Pressure, StressControl, WallArea, WallControl, WallStage};
+use engine::wall::{Pressure, StressControl, Wall, WallArea, WallControl, WallStage};
 use engine::Vec3;
 
 const STEPS: u64 = 2400;
@@ -44,7 +44,7 @@ fn luding() -> NormalModel {
 /// stress-controlled one whose pressure steps up at step 1500.
 fn scene(normal: NormalModel) -> Scene {
     let particles = common::sphere_column([6, 6, 12], 7, Some(50.0));
-    let wall = |name: &str, p: Vec3, n: Vec3, k| PlaneWall::new(name, p, n, k).unwrap();
+    let wall = |name: &str, p: Vec3, n: Vec3, k| Wall::new(name, p, n, k).unwrap();
     let servo = |p: f64| {
         WallControl::Stress(StressControl {
             pressure: Pressure::Constant(p),

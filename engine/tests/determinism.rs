@@ -11,14 +11,14 @@ use engine::contact::{Law, LawSpec, LawVisitor, NormalModel, TangentialModel};
 use engine::observe::{NoObserver, Observer, StepView};
 use engine::simulation::{run, Scene, Simulation};
 
-use engine::wall::PlaneWall;
+use engine::wall::Wall;
 use engine::wall::{Pressure, StressControl, WallArea, WallControl};
 use engine::Vec3;
 
 /// A dense, polydisperse column of spheres falling into a box.
 fn scene(steps: u64) -> Scene {
     let particles = common::sphere_column([12, 12, 12], 99, None);
-    let wall = |name: &str, p: Vec3, n: Vec3, k| PlaneWall::new(name, p, n, k).unwrap();
+    let wall = |name: &str, p: Vec3, n: Vec3, k| Wall::new(name, p, n, k).unwrap();
     Scene {
         particles,
         walls: vec![

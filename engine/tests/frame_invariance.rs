@@ -10,7 +10,7 @@ use engine::contact::{LawSpec, NormalModel, StepContext, TangentialModel};
 use engine::observe::{Observer, StepView};
 use engine::simulation::{run, Scene};
 use engine::state::{ParticleInit, ParticleState};
-use engine::wall::PlaneWall;
+use engine::wall::Wall;
 use engine::Vec3;
 use nalgebra::{Rotation3, Unit};
 
@@ -95,7 +95,7 @@ fn scene(rotation: &Rotation3<f64>, shift: Vec3) -> Scene {
             material: 0,
         });
     }
-    let floor = PlaneWall::new("floor", shift, rotation * Vec3::z(), 1).unwrap();
+    let floor = Wall::new("floor", shift, rotation * Vec3::z(), 1).unwrap();
     Scene {
         particles,
         walls: vec![floor],

@@ -6,7 +6,7 @@ use engine::contact::{LawSpec, NormalModel, TangentialModel};
 use engine::observe::{Observer, StepView};
 use engine::simulation::{run, Scene};
 use engine::state::{ParticleInit, ParticleState};
-use engine::wall::{MeshError, MeshGrid, PlaneWall, TriangleMesh};
+use engine::wall::{MeshError, MeshGrid, TriangleMesh, Wall};
 use engine::Vec3;
 
 fn spring(k: f64, mu: f64) -> CoulombParams {
@@ -114,7 +114,7 @@ fn scene(particles: ParticleState, law: LawSpec, dt: f64, steps: u64) -> Scene {
 }
 
 fn with_plane(mut s: Scene) -> Scene {
-    s.walls = vec![PlaneWall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap()];
+    s.walls = vec![Wall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap()];
     s
 }
 

@@ -8,7 +8,7 @@ use engine::dimension::Dimension;
 use engine::observe::{Observer, StepView};
 use engine::simulation::{run, Scene};
 use engine::state::{ParticleInit, ParticleState};
-use engine::wall::{PlaneWall, WallControl};
+use engine::wall::{Wall, WallControl};
 use engine::Vec3;
 
 const R: f64 = 5.0e-4;
@@ -71,7 +71,7 @@ fn a_sphere_under_its_weight_follows_its_stiffening_contact() {
     };
     let scene = Scene {
         particles,
-        walls: vec![PlaneWall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap()],
+        walls: vec![Wall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap()],
         wall_controls: vec![WallControl::Fixed],
         meshes: Vec::new(),
         wall_stages: Vec::new(),

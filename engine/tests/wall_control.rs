@@ -6,7 +6,7 @@ use engine::dimension::Dimension;
 use engine::observe::{stress, Observer, StepView};
 use engine::simulation::{run, Scene};
 use engine::state::{ParticleInit, ParticleState};
-use engine::wall::PlaneWall;
+use engine::wall::Wall;
 use engine::wall::{Pressure, StressControl, WallArea, WallControl, WallMotion};
 use engine::Vec3;
 
@@ -32,8 +32,8 @@ fn column(dimension: Dimension, control: WallControl, steps: u64) -> Scene {
     Scene {
         particles,
         walls: vec![
-            PlaneWall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap(),
-            PlaneWall::new("lid", Vec3::new(0.0, 0.0, 2.0 * R), -Vec3::z(), 2).unwrap(),
+            Wall::new("floor", Vec3::zeros(), Vec3::z(), 1).unwrap(),
+            Wall::new("lid", Vec3::new(0.0, 0.0, 2.0 * R), -Vec3::z(), 2).unwrap(),
         ],
         wall_controls: vec![WallControl::Fixed, control],
         meshes: Vec::new(),

@@ -528,7 +528,7 @@ mod tests {
             for wall in &c.file.walls {
                 let p = wall.point.unwrap();
                 for axis in 0..2 {
-                    if wall.normal[axis] < 0.0 {
+                    if wall.normal.unwrap()[axis] < 0.0 {
                         let expect = count[axis] as f64 * lattice.spacing;
                         assert!((p[axis] - expect).abs() < 1e-12, "{}: {p:?}", wall.name);
                     }

@@ -57,8 +57,9 @@ impl Observer for Final {
         }
         let s = view.state;
         let span = |a: usize| {
-            let lo = view.walls.iter().find(|w| w.normal[a] > 0.5);
-            let hi = view.walls.iter().find(|w| w.normal[a] < -0.5);
+            let planes = || view.walls.iter().filter(|w| w.is_plane());
+            let lo = planes().find(|w| w.normal[a] > 0.5);
+            let hi = planes().find(|w| w.normal[a] < -0.5);
             match (lo, hi) {
                 (Some(l), Some(h)) => h.point[a] - l.point[a],
                 _ => 1.0,
@@ -161,7 +162,13 @@ pub fn prepare(case: &Case, out: Option<&Path>) -> Result<Prepared, String> {
                 frictionless: f.walls.iter().any(|c| c.name == w.name && c.frictionless),
                 name: w.name,
                 point: Some(w.point),
-                normal: w.normal,
+                normal: Some(w.normal),
+                shape: Default::default(),
+                edge: None,
+                size: None,
+                axis: None,
+                radius: None,
+                span: None,
             }
         })
         .collect();

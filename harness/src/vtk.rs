@@ -114,7 +114,8 @@ pub fn contacts_vtp(view: &StepView<'_>) -> String {
         let b = match c.b {
             Body::Particle(b) => id(b),
             Body::Wall(w) => {
-                points.push(s.position[c.a] - view.walls[w].normal * (s.radius[c.a] - c.overlap));
+                let n = view.walls[w].nearest(&s.position[c.a]).normal;
+                points.push(s.position[c.a] + n * (s.radius[c.a] - c.overlap));
                 points.len() - 1
             }
         };

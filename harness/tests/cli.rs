@@ -890,6 +890,6 @@ fn bad_periodic_boxes_and_gases() {
             1,
         ),
         "wall[0].normal",
-        "faces along x, which is periodic",
+        "cuts x, which is periodic",
     );
 }

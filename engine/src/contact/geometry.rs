@@ -21,7 +21,7 @@
 //! for them.
 
 use super::real::{cast3, Real};
-use crate::wall::PlaneWall;
+use crate::wall::Wall;
 use crate::Vec3;
 use nalgebra::Vector3;
 
@@ -146,7 +146,7 @@ impl PairProperties<f64> {
 
     /// The properties of particle i against a wall: m* = m, R* = r.
     #[inline(always)]
-    pub fn of_wall(s: &crate::state::ParticleState, i: usize, wall: &PlaneWall) -> Self {
+    pub fn of_wall(s: &crate::state::ParticleState, i: usize, wall: &Wall) -> Self {
         PairProperties {
             reduced_mass: s.mass[i],
             reduced_radius: s.radius[i] * wall.reduced_radius_factor,
@@ -218,12 +218,13 @@ pub fn sphere_sphere_at(
 
 /// Sphere–wall kinematics, or `None` when the sphere is farther from the wall than r + range.
 #[inline(always)]
-pub fn sphere_wall(a: BodyState<'_>, wall: &PlaneWall, range: f64) -> Option<ContactKinematics> {
-    let overlap = a.radius - wall.distance(a.position);
+pub fn sphere_wall(a: BodyState<'_>, wall: &Wall, range: f64) -> Option<ContactKinematics> {
+    let nearest = wall.nearest(a.position);
+    let overlap = a.radius - nearest.distance;
     if overlap <= -range {
         return None;
     }
-    let normal = -wall.normal;
+    let normal = nearest.normal;
     Some(ContactKinematics {
         normal,
         overlap,
@@ -315,7 +316,7 @@ mod tests {
 
     #[test]
     fn sphere_on_floor() {
-        let floor = PlaneWall::new("floor", Vec3::zeros(), Vec3::new(0.0, 0.0, 1.0), 1).unwrap();
+        let floor = Wall::new("floor", Vec3::zeros(), Vec3::new(0.0, 0.0, 1.0), 1).unwrap();
         let spin = Vec3::new(0.0, 100.0, 0.0);
         let k = sphere_wall(
             BodyState::new(

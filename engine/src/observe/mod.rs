@@ -12,7 +12,7 @@ pub mod stress;
 
 use crate::boundary::PeriodicBox;
 use crate::state::ParticleState;
-use crate::wall::PlaneWall;
+use crate::wall::Wall;
 use crate::Vec3;
 
 /// The outcome of a candidate pair (or a particle–wall pair) at the last force evaluation.
@@ -69,7 +69,7 @@ pub struct StepView<'a> {
     pub gravity: Vec3,
     pub state: &'a ParticleState,
     /// The walls at their current positions and velocities.
-    pub walls: &'a [PlaneWall],
+    pub walls: &'a [Wall],
     /// The force the particles exert on each wall [N].
     pub wall_forces: &'a [Vec3],
     /// The mesh walls (at t = 0; each is displaced by its velocity × t), and the force and the

@@ -28,7 +28,10 @@ pub fn contact_stress(view: &StepView<'_>, volume: f64) -> Matrix3<f64> {
     for c in view.contacts() {
         let branch = match c.b {
             Body::Particle(b) => view.separation(c.a, b),
-            Body::Wall(w) => -view.walls[w].normal * (r[c.a] - c.overlap),
+            Body::Wall(w) => {
+                let x = &view.state.position[c.a];
+                view.walls[w].nearest(x).normal * (r[c.a] - c.overlap)
+            }
         };
         sum += c.force_on_a * branch.transpose();
     }

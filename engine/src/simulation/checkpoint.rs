@@ -22,7 +22,7 @@ use crate::contact::{Law, LawVisitor, PairProperties};
 use crate::integrate::gear::GearState;
 use crate::observe::{Observer, PairResult};
 use crate::state::ParticleState;
-use crate::wall::{PlaneWall, WallControl, WallDrive};
+use crate::wall::{Wall, WallControl, WallDrive};
 use crate::Vec3;
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
@@ -31,7 +31,7 @@ use serde::{de::DeserializeOwned, Deserialize, Serialize};
 #[serde(bound = "H: Serialize + DeserializeOwned")]
 struct Saved<H> {
     state: ParticleState,
-    walls: Vec<PlaneWall>,
+    walls: Vec<Wall>,
     controls: Vec<WallControl>,
     drive: WallDrive,
     next_stage: usize,

@@ -36,7 +36,7 @@ use crate::material::Elastic;
 use crate::observe::Observer;
 use crate::stability::Instability;
 use crate::state::ParticleState;
-use crate::wall::{PlaneWall, TriangleMesh, WallControl, WallStage};
+use crate::wall::{TriangleMesh, Wall, WallControl, WallStage};
 use crate::Vec3;
 use std::fmt;
 
@@ -44,7 +44,7 @@ use std::fmt;
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub particles: ParticleState,
-    pub walls: Vec<PlaneWall>,
+    pub walls: Vec<Wall>,
     /// How each wall moves, index by index; missing entries are fixed walls.
     pub wall_controls: Vec<WallControl>,
     /// Triangle-mesh walls, each fixed or moving at its velocity.

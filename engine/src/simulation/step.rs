@@ -9,7 +9,7 @@ use crate::neighbor::NeighborList;
 use crate::observe::{Observer, PairResult, StepView};
 use crate::stability::Instability;
 use crate::state::ParticleState;
-use crate::wall::{MeshGrid, PlaneWall, WallControl, WallDrive};
+use crate::wall::{MeshGrid, Wall, WallControl, WallDrive};
 use crate::Vec3;
 use std::time::Instant;
 
@@ -25,7 +25,7 @@ pub struct Simulation<'a, L: Law> {
     pub(super) law: L,
     pub(super) state: ParticleState,
     /// The walls at their current positions and velocities.
-    pub(super) walls: Vec<PlaneWall>,
+    pub(super) walls: Vec<Wall>,
     pub(super) controls: Vec<WallControl>,
     pub(super) drive: WallDrive,
     /// The next entry of the scene's wall stages to start.
@@ -307,7 +307,7 @@ impl<'a, L: Law> Simulation<'a, L> {
     }
 
     /// The walls at their current positions.
-    pub fn walls(&self) -> &[PlaneWall] {
+    pub fn walls(&self) -> &[Wall] {
         &self.walls
     }
 

@@ -32,7 +32,7 @@
 //! stress-controlled wall keeps its speed across the change; a wall that turns prescribed or
 //! fixed takes its stage's speed (zero at a cosine profile's start).
 
-use super::PlaneWall;
+use super::Wall;
 use crate::Vec3;
 
 /// A prescribed displacement s(t) along the wall normal.
@@ -206,7 +206,7 @@ pub enum WallArea {
 
 impl WallArea {
     /// A [m²] for the walls' current positions.
-    pub fn of(&self, walls: &[PlaneWall]) -> f64 {
+    pub fn of(&self, walls: &[Wall]) -> f64 {
         match self {
             WallArea::Constant(a) => *a,
             WallArea::Spans { pairs, depth } => pairs.iter().fold(*depth, |acc, [a, b]| {
@@ -271,7 +271,7 @@ pub struct WallDrive {
 
 impl WallDrive {
     /// The drive of walls at their initial points.
-    pub fn new(walls: &[PlaneWall], controls: &[WallControl]) -> Self {
+    pub fn new(walls: &[Wall], controls: &[WallControl]) -> Self {
         WallDrive {
             origin: walls.iter().map(|w| w.point).collect(),
             displacement: vec![0.0; walls.len()],
@@ -283,7 +283,7 @@ impl WallDrive {
     }
 
     /// The drive of walls whose controls change at `stages`: active if any stage moves a wall.
-    pub fn staged(walls: &[PlaneWall], controls: &[WallControl], stages: &[WallStage]) -> Self {
+    pub fn staged(walls: &[Wall], controls: &[WallControl], stages: &[WallStage]) -> Self {
         let mut drive = WallDrive::new(walls, controls);
         drive.active |= stages
             .iter()
@@ -294,7 +294,7 @@ impl WallDrive {
     /// Starts a stage at time t: each wall's profile now runs from its current displacement;
     /// walls that are not stress-controlled in the new stage stop (a prescribed motion sets its
     /// own speed on the next step).
-    pub fn begin_stage(&mut self, walls: &mut [PlaneWall], controls: &[WallControl], t: f64) {
+    pub fn begin_stage(&mut self, walls: &mut [Wall], controls: &[WallControl], t: f64) {
         self.base.clone_from(&self.displacement);
         self.stage_start = t;
         for (k, w) in walls.iter_mut().enumerate() {
@@ -319,7 +319,7 @@ impl WallDrive {
     /// the wall.
     fn acceleration(
         &self,
-        walls: &[PlaneWall],
+        walls: &[Wall],
         k: usize,
         c: &StressControl,
         force: &Vec3,
@@ -335,7 +335,7 @@ impl WallDrive {
     /// the particles' force on each wall at t.
     pub fn kick_drift(
         &mut self,
-        walls: &mut [PlaneWall],
+        walls: &mut [Wall],
         controls: &[WallControl],
         forces: &[Vec3],
         t: f64,
@@ -368,7 +368,7 @@ impl WallDrive {
     /// Step 3: the second half kick of the stress-controlled walls, from the forces at t + Δt.
     pub fn kick(
         &mut self,
-        walls: &mut [PlaneWall],
+        walls: &mut [Wall],
         controls: &[WallControl],
         forces: &[Vec3],
         t_next: f64,
@@ -471,9 +471,8 @@ mod tests {
 
     #[test]
     fn area_is_the_product_of_spans() {
-        let wall = |p: [f64; 3], n: [f64; 3]| {
-            PlaneWall::new("w", Vec3::from(p), Vec3::from(n), 0).unwrap()
-        };
+        let wall =
+            |p: [f64; 3], n: [f64; 3]| Wall::new("w", Vec3::from(p), Vec3::from(n), 0).unwrap();
         let walls = [
             wall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
             wall([0.0, 0.0, 3.0], [0.0, 0.0, -1.0]),
@@ -515,7 +514,7 @@ mod tests {
         assert!((pressure.at(0.5) - 5.0).abs() < 1e-15);
         assert!((pressure.at(0.625) - 7.0).abs() < 1e-15);
         assert!((pressure.at(1.5) - 5.0).abs() < 1e-12);
-        let mut walls = [PlaneWall::new("w", Vec3::zeros(), Vec3::z(), 0).unwrap()];
+        let mut walls = [Wall::new("w", Vec3::zeros(), Vec3::z(), 0).unwrap()];
         let controls = [WallControl::Stress(StressControl {
             pressure,
             mass: 4.0,
@@ -539,7 +538,7 @@ mod tests {
     /// exact for a constant force.
     #[test]
     fn free_stress_wall_accelerates_at_p_a_over_m() {
-        let mut walls = [PlaneWall::new("w", Vec3::zeros(), Vec3::z(), 0).unwrap()];
+        let mut walls = [Wall::new("w", Vec3::zeros(), Vec3::z(), 0).unwrap()];
         let controls = [WallControl::Stress(StressControl {
             pressure: Pressure::Constant(2.0),
             mass: 4.0,

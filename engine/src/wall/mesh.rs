@@ -20,7 +20,7 @@
 //! **The contact** is the one with a plane through q: normal n = (q − p)/|q − p| from the
 //! sphere into the wall (in the face region, the triangle's normal, signed to the sphere's side,
 //! with the plane's distance (p − a)·n̂), overlap δ = r − |q − p|, the wall's velocity that of the
-//! mesh, R* = r (or r/2, as for plane walls, see [`super::PlaneWall::reduced_radius_factor`]).
+//! mesh, R* = r (or r/2, as for plane walls, see [`super::Wall::reduced_radius_factor`]).
 //!
 //! **Motion.** The mesh translates at `velocity`: at time t its points are x + velocity·t.
 //!
@@ -48,7 +48,7 @@ pub struct TriangleMesh {
     pub origin: Vec3,
     /// Only the normal part of the law acts.
     pub frictionless: bool,
-    /// R* as a fraction of the particle's radius (see [`super::PlaneWall`]).
+    /// R* as a fraction of the particle's radius (see [`super::Wall`]).
     pub reduced_radius_factor: f64,
     normals: Vec<Vec3>,
     /// Each triangle's edges (global edge ids), edge k from vertex k to vertex k + 1.

@@ -8,8 +8,9 @@
 use engine::simulation::Scene;
 use std::fmt::Write;
 
-/// The simulation box: the particles' extent, the wall points, the meshes (where they start and
-/// end), and a margin of ten radii; the
+/// The simulation box: the particles' extent, the wall points (a cylinder's axis point ± its
+/// radius along x, y and z), the meshes (where they start and end), and a margin of ten radii;
+/// the
 /// periodic box itself along its periodic axes.
 pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
     let s = &scene.particles;
@@ -20,6 +21,7 @@ pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
         .iter()
         .chain(scene.walls.iter().map(|w| &w.point))
         .copied()
+        .chain(cylinder_reach(scene))
         .chain(mesh_reach(scene))
     {
         for k in 0..3 {
@@ -35,6 +37,21 @@ pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
         }
     }
     b
+}
+
+/// Each cylinder's axis point moved by ± its radius along x, y and z.
+fn cylinder_reach(scene: &Scene) -> impl Iterator<Item = engine::Vec3> + '_ {
+    scene.walls.iter().flat_map(|w| {
+        let r = match w.shape {
+            engine::wall::WallShape::Cylinder { radius, .. } => radius,
+            _ => 0.0,
+        };
+        (0..6).map(move |k| {
+            let mut p = w.point;
+            p[k / 2] += if k % 2 == 0 { r } else { -r };
+            p
+        })
+    })
 }
 
 /// The corners of every mesh's box at the start and at the end of the run.

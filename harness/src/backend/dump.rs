@@ -286,11 +286,12 @@ pub fn two_body_series(frames: &[Frame], scene: &Scene) -> Result<Series, String
                 (d, if d > 0.0 { contact_force.dot(&n) } else { 0.0 })
             }
             (Some(w), _) => {
-                let d = s.radius[0] - w.distance(&a[0].x);
+                let nearest = w.nearest(&a[0].x);
+                let d = s.radius[0] - nearest.distance;
                 (
                     d,
                     if d > 0.0 {
-                        contact_force.dot(&w.normal)
+                        -contact_force.dot(&nearest.normal)
                     } else {
                         0.0
                     },

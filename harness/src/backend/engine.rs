@@ -114,7 +114,7 @@ impl Recorder {
             }
             (wall, _) => {
                 let overlap = match wall {
-                    Some(w) => s.radius[p0] - w.distance(&s.position[p0]),
+                    Some(w) => s.radius[p0] - w.nearest(&s.position[p0]).distance,
                     None => s.radius[p0] + s.radius[p1] - view.separation(p0, p1).norm(),
                 };
                 let force = view

@@ -64,7 +64,7 @@ pub fn summarize(
             let bodies = TwoBodies {
                 mass: scene.particles.mass.clone(),
                 inertia: scene.particles.inertia.clone(),
-                wall_normal: scene.walls.first().map(|w| w.normal),
+                wall: scene.walls.first().cloned(),
                 periodic: scene.periodic,
             };
             collision_summary = Some(collision::measure(series, &bodies)?);

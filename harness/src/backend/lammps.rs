@@ -18,6 +18,7 @@
 //! LAMMPS puts the contact point at r, not r − δ/2 (liggghts-lammps.md §6.3): spins after an
 //! oblique impact differ from the engine's by about δ/(2r).
 
+use super::deck_walls::{deck_wall, lammps_cylinder_region, DeckWall};
 use super::{lammps_family as family, CaseWriter, ExternalCode};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
@@ -25,7 +26,7 @@ use crate::series::Series;
 use crate::translate;
 use engine::contact::friction::MindlinHistory;
 use engine::contact::normal::LinearDamping;
-use engine::contact::NormalModel;
+use engine::contact::{NormalModel, TangentialModel};
 use engine::simulation::Scene;
 use std::fmt::Write;
 use std::path::Path;
@@ -155,21 +156,71 @@ pub fn deck(case: &Case, scene: &Scene) -> String {
         }
     }
     for (k, w) in scene.walls.iter().enumerate() {
-        let (axis, c, sign) = family::axis_plane(&w.normal, &w.point).expect("checked by supports");
-        let bounds = if sign > 0.0 {
-            format!("{c:?} NULL")
-        } else {
-            format!("NULL {c:?}")
-        };
         let particle_type = scene.particles.material.first().copied().unwrap_or(0);
-        let _ = writeln!(
-            d,
-            "fix             w{k} all wall/gran granular {} {}plane {bounds}",
-            model(scene, particle_type, w.partner),
-            ["x", "y", "z"][axis]
-        );
+        let model = model(scene, particle_type, w.partner);
+        match deck_wall(w, &scene.particles.position).expect("checked by supports") {
+            DeckWall::Plane { axis, c, sign } => {
+                let bounds = if sign > 0.0 {
+                    format!("{c:?} NULL")
+                } else {
+                    format!("NULL {c:?}")
+                };
+                let _ = writeln!(
+                    d,
+                    "fix             w{k} all wall/gran granular {model} {}plane {bounds}",
+                    ["x", "y", "z"][axis]
+                );
+            }
+            DeckWall::Cylinder {
+                axis,
+                point,
+                radius,
+                inside,
+            } => {
+                let region = lammps_cylinder_region(axis, &point, radius, inside != Some(false));
+                let _ = writeln!(
+                    d,
+                    "region          c{k} {region}\n\
+                     fix             w{k} all wall/gran/region granular {model} region c{k}"
+                );
+            }
+        }
     }
     d + &family::tail(case, scene, false)
+}
+
+/// Whether LAMMPS runs the case's cylinders as the engine does: every particle on one side
+/// (its region has one), and a law that R* does not enter, since LAMMPS gives the cylinder a
+/// contact radius of ∓2R where the engine and LIGGGHTS take R* = r: the linear normal law with
+/// sliding friction only (Hertz's stiffness, Mindlin's and the rolling and twisting springs
+/// all scale with R*).
+fn cylinders_map(scene: &Scene) -> Result<(), String> {
+    for w in &scene.walls {
+        let DeckWall::Cylinder { inside, .. } = deck_wall(w, &scene.particles.position)? else {
+            continue;
+        };
+        if inside.is_none() {
+            return Err(format!(
+                "wall '{}' has particles on both sides: a LAMMPS region cylinder is one-sided",
+                w.name
+            ));
+        }
+        let law = &scene.law;
+        let sliding = matches!(law.tangential, None | Some(TangentialModel::Sliding(_)));
+        if !matches!(law.normal, NormalModel::Linear(_))
+            || !sliding
+            || law.rolling.is_some()
+            || law.torsion.is_some()
+        {
+            return Err(format!(
+                "wall '{}' is a cylinder, whose contact radius in LAMMPS is ∓2R (R* = r against \
+                 the engine's and LIGGGHTS's cylinders): only the linear law with sliding \
+                 friction, which R* does not enter, is mapped on it",
+                w.name
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The deck of a collision or bulk case: `pair_style granular` and `fix wall/gran` planes.
@@ -198,7 +249,7 @@ impl CaseWriter for Deck {
                     .into(),
             );
         }
-        Ok(())
+        cylinders_map(scene)
     }
 
     fn prepare(&self, case: &Case, built: &BuiltCase, dir: &Path) -> Result<(), String> {

@@ -157,9 +157,7 @@ pub fn supports_with(_case: &Case, built: &BuiltCase, friction: Friction) -> Res
         }
     }
     for w in &built.scene.walls {
-        if axis_plane(&w.normal, &w.point).is_none() {
-            return Err(format!("wall '{}' is not axis-aligned", w.name));
-        }
+        crate::backend::deck_walls::deck_wall(w, &built.scene.particles.position)?;
     }
     if let NormalModel::Linear(p) = law.normal {
         if let LinearDamping::Calibrated(_) = p.damping_kind() {

@@ -14,6 +14,7 @@
 //!
 //! LIGGGHTS uses the contact point at r − δ/2, like the engine (liggghts-lammps.md §6.3).
 
+use super::deck_walls::{deck_wall, liggghts_cylinder, DeckWall};
 use super::{lammps_family as family, liggghts_biaxial, CaseWriter, ExternalCode};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
@@ -205,12 +206,19 @@ pub fn deck_with(case: &Case, scene: &Scene, luding: LudingModel) -> String {
     );
     d.push_str("pair_coeff      * *\n");
     for (k, w) in scene.walls.iter().enumerate() {
-        let (axis, c, _) = family::axis_plane(&w.normal, &w.point).expect("checked by supports");
+        let shape = match deck_wall(w, &scene.particles.position).expect("checked by supports") {
+            DeckWall::Plane { axis, c, .. } => format!("{}plane {c:?}", ["x", "y", "z"][axis]),
+            DeckWall::Cylinder {
+                axis,
+                point,
+                radius,
+                ..
+            } => liggghts_cylinder(axis, &point, radius),
+        };
         let _ = writeln!(
             d,
-            "fix             w{k} all wall/gran model {model} tangential {tangential} primitive type {} {}plane {c:?}{options}",
+            "fix             w{k} all wall/gran model {model} tangential {tangential} primitive type {} {shape}{options}",
             w.partner + 1,
-            ["x", "y", "z"][axis]
         );
     }
     d += &meshes(scene, model, &tangential, &options);

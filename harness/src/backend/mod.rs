@@ -19,6 +19,7 @@
 
 pub mod biaxial_walls;
 pub mod data_file;
+pub mod deck_walls;
 pub mod dump;
 pub mod engine;
 pub mod engine_biaxial;

@@ -22,7 +22,9 @@
 //!                   random gas filling the periodic box (kind = "cooling" or "agglomeration")
 //! [cooling]         fit_until: the T/T₀ down to which Haff's law is fitted
 //! [[wall]]          name, point [m] (or from the packing), normal, material (optional; rigid
-//!                   without), control = { mode = "fixed" | "strain" | "stress", ... }
+//!                   without), control = { mode = "fixed" | "strain" | "stress", ... };
+//!                   shape = "plane" (default) | "rectangle" (edge, size [m]) | "cylinder"
+//!                   (axis, radius [m], span [m]: point is on the axis)
 //! [[mesh]]          name, file (STL), scale, translate, material, velocity, frictionless
 //! [packing]         file (a packing written by `dembench prepare`), material (kind = "biaxial")
 //! [preparation]     count, radius = [min, max], solid_fraction, aspect, pressure, wall_mass,
@@ -407,10 +409,24 @@ pub(super) fn default_seed() -> u64 {
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
     pub name: String,
-    /// A point on the plane [m]; taken from the packing (by name) when absent.
+    /// A point on the plane, the rectangle's centre or a point on the cylinder's axis [m];
+    /// taken from the packing (by name) when absent.
     pub point: Option<[f64; 3]>,
-    /// The normal, pointing towards the particles (normalised on load).
-    pub normal: [f64; 3],
+    /// A plane's or a rectangle's normal, towards the particles (normalised on load).
+    pub normal: Option<[f64; 3]>,
+    /// The wall's shape (`[[wall]] shape`); an infinite plane when absent.
+    #[serde(default)]
+    pub shape: WallShapeKind,
+    /// A rectangle's edge direction (its part in the plane counts).
+    pub edge: Option<[f64; 3]>,
+    /// A rectangle's side lengths along the edge and along normal × edge [m].
+    pub size: Option<[f64; 2]>,
+    /// A cylinder's axis direction.
+    pub axis: Option<[f64; 3]>,
+    /// A cylinder's radius [m].
+    pub radius: Option<f64>,
+    /// A cylinder's axial extent from the point, [from, to] [m]; infinite when absent.
+    pub span: Option<[f64; 2]>,
     /// The wall's material; a wall without one is rigid.
     pub material: Option<String>,
     /// How the wall moves; fixed when absent.
@@ -419,6 +435,19 @@ pub struct WallSpec {
     /// Only the normal part of the contact law acts on the wall's contacts.
     #[serde(default)]
     pub frictionless: bool,
+}
+
+/// `[[wall]] shape`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum WallShapeKind {
+    /// The infinite plane through `point` with `normal`.
+    #[default]
+    Plane,
+    /// A finite rectangle centred on `point`: `normal`, `edge` and `size`.
+    Rectangle,
+    /// A cylinder about the axis through `point`: `axis`, `radius` and `span`.
+    Cylinder,
 }
 
 /// `control = { mode = ... }` of a wall.

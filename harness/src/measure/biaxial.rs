@@ -16,7 +16,7 @@
 
 use crate::series::Series;
 use engine::simulation::Scene;
-use engine::wall::PlaneWall;
+use engine::wall::Wall;
 use engine::wall::WallControl;
 use std::collections::BTreeMap;
 
@@ -141,7 +141,7 @@ impl BiaxialBox {
     }
 
     /// The box's extents along x, y, z [m]; 1 along y in 2D (unit thickness).
-    pub fn spans(&self, walls: &[PlaneWall]) -> [f64; 3] {
+    pub fn spans(&self, walls: &[Wall]) -> [f64; 3] {
         [0, 1, 2].map(|a| match self.pairs[a] {
             Some([lo, hi]) => walls[hi].point[a] - walls[lo].point[a],
             None => 1.0,
@@ -149,7 +149,7 @@ impl BiaxialBox {
     }
 
     /// The face area of wall k for these spans.
-    pub fn face_area(&self, walls: &[PlaneWall], k: usize, spans: &[f64; 3]) -> f64 {
+    pub fn face_area(&self, walls: &[Wall], k: usize, spans: &[f64; 3]) -> f64 {
         let a = walls[k].axis().unwrap_or(0);
         (0..3).filter(|&b| b != a).map(|b| spans[b]).product()
     }
@@ -157,7 +157,7 @@ impl BiaxialBox {
     /// σ = −F·n/A of wall k [Pa], F the particles' force on it.
     pub fn wall_stress(
         &self,
-        walls: &[PlaneWall],
+        walls: &[Wall],
         forces: &[engine::Vec3],
         k: usize,
         spans: &[f64; 3],
@@ -169,7 +169,7 @@ impl BiaxialBox {
     pub fn row(
         &self,
         time: f64,
-        walls: &[PlaneWall],
+        walls: &[Wall],
         forces: &[engine::Vec3],
         spans0: &[f64; 3],
     ) -> Vec<f64> {

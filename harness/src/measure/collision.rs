@@ -23,8 +23,9 @@ pub struct TwoBodies {
     /// Masses and moments of inertia; one entry for a sphere–wall case.
     pub mass: Vec<f64>,
     pub inertia: Vec<f64>,
-    /// For a sphere–wall case, the wall normal pointing at the sphere.
-    pub wall_normal: Option<Vec3>,
+    /// For a sphere–wall case, the wall: its normal at the sphere (from the nearest point of
+    /// its surface, for a plane its normal) is the contact's.
+    pub wall: Option<engine::wall::Wall>,
     /// The periodic box the two spheres meet in, if any: their separation goes through the
     /// nearest image.
     pub periodic: Option<engine::boundary::PeriodicBox>,
@@ -34,6 +35,11 @@ impl TwoBodies {
     /// x₂ − x₁, through the nearest image in a periodic box.
     fn separation(&self, x1: &Vec3, x2: &Vec3) -> Vec3 {
         self.periodic.map_or(x2 - x1, |p| p.separation(x1, x2))
+    }
+
+    /// The wall's unit normal pointing at a sphere centred at x.
+    fn wall_normal(&self, x: &Vec3) -> Option<Vec3> {
+        self.wall.as_ref().map(|w| -w.nearest(x).normal)
     }
 }
 
@@ -108,7 +114,7 @@ fn kinetic_energy(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64
 /// NaN with a wall.
 fn angular_momentum_balance(series: &Series, bodies: &TwoBodies) -> Result<f64, String> {
     // Σ x × m·v has no meaning across periodic faces.
-    if bodies.wall_normal.is_some() || bodies.periodic.is_some() || series.rows.len() < 2 {
+    if bodies.wall.is_some() || bodies.periodic.is_some() || series.rows.len() < 2 {
         return Ok(f64::NAN);
     }
     let at = |row: usize| -> Result<(Vec3, f64), String> {
@@ -126,31 +132,33 @@ fn angular_momentum_balance(series: &Series, bodies: &TwoBodies) -> Result<f64, 
     Ok((l1 - l0).norm() / (s0 + s1))
 }
 
+/// The unit normal at a row: the wall's at body 1, or the line of centres from body 1 to 2.
+fn normal_at(series: &Series, bodies: &TwoBodies, row: usize) -> Result<Vec3, String> {
+    let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
+    match bodies.wall_normal(&x1) {
+        Some(n) => Ok(n),
+        None => {
+            let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
+            Ok(bodies.separation(&x1, &x2).normalize())
+        }
+    }
+}
+
 /// The normal relative speed at a row, positive when approaching.
 fn approach_speed(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64, String> {
     let v1 = vec_at(series, row, names(&body(1, 'v', true)))?;
-    match bodies.wall_normal {
-        Some(n) => Ok(-v1.dot(&n)),
-        None => {
-            let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
-            let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
-            let v2 = vec_at(series, row, names(&body(2, 'v', true)))?;
-            Ok((v1 - v2).dot(&bodies.separation(&x1, &x2).normalize()))
-        }
+    let n = normal_at(series, bodies, row)?;
+    if bodies.wall.is_some() {
+        return Ok(-v1.dot(&n));
     }
+    let v2 = vec_at(series, row, names(&body(2, 'v', true)))?;
+    Ok((v1 - v2).dot(&n))
 }
 
 /// The speed of body 1 across the normal at a row.
 fn tangential_speed(series: &Series, bodies: &TwoBodies, row: usize) -> Result<f64, String> {
     let v1 = vec_at(series, row, names(&body(1, 'v', true)))?;
-    let n = match bodies.wall_normal {
-        Some(n) => n,
-        None => {
-            let x1 = vec_at(series, row, names(&body(1, 'x', false)))?;
-            let x2 = vec_at(series, row, names(&body(2, 'x', false)))?;
-            bodies.separation(&x1, &x2).normalize()
-        }
-    };
+    let n = normal_at(series, bodies, row)?;
     Ok((v1 - v1.dot(&n) * n).norm())
 }
 

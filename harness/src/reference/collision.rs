@@ -77,7 +77,7 @@ pub fn pair(file: &CaseFile) -> Result<Pair, String> {
             })
         }
         ([a], [w]) => {
-            let n = Vec3::from(w.normal).normalize();
+            let n = super::wall_normal(w, Vec3::from(a.position))?;
             let wall_compliance = match &w.material {
                 None => Some(0.0),
                 Some(name) => compliance(name)?,
@@ -115,7 +115,10 @@ fn central(file: &CaseFile) -> bool {
         .any(|p| Vec3::from(p.angular_velocity).norm() > 0.0);
     let normal = match (file.particles.as_slice(), file.walls.as_slice()) {
         ([a, b], []) => separation(file, a, b).normalize(),
-        (_, [w]) => Vec3::from(w.normal).normalize(),
+        ([a], [w]) => match super::wall_normal(w, Vec3::from(a.position)) {
+            Ok(n) => n,
+            Err(_) => return false,
+        },
         _ => return false,
     };
     let v = match file.particles.as_slice() {
@@ -177,7 +180,9 @@ pub fn gross_sliding(file: &CaseFile, p: &Pair) -> Vec<Reference> {
     if w.material.is_some() || Vec3::from(a.angular_velocity) != Vec3::zeros() {
         return Vec::new();
     }
-    let n = Vec3::from(w.normal).normalize();
+    let Ok(n) = super::wall_normal(w, Vec3::from(a.position)) else {
+        return Vec::new();
+    };
     let v = Vec3::from(a.velocity);
     let v_t = (v - v.dot(&n) * n).norm();
     let speed = p.speed;

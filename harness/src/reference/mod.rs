@@ -30,6 +30,59 @@ pub mod ode;
 pub mod sintering;
 pub mod sticking;
 
+/// The unit normal of a `[[wall]]` pointing at a sphere centred at `x`, from the case's own
+/// fields (not the engine's shapes): a plane's normal; for a rectangle and a cylinder, the
+/// direction from the surface point nearest to x (the rectangle's in-plane coordinates clamped
+/// to its half-sides; the cylinder's axial coordinate clamped to its span, at its radius).
+pub(crate) fn wall_normal(
+    w: &crate::case::schema::WallSpec,
+    x: engine::Vec3,
+) -> Result<engine::Vec3, String> {
+    use crate::case::schema::WallShapeKind;
+    use engine::Vec3;
+    let missing = |what: &str| format!("wall `{}` has no {what}", w.name);
+    let unit = |v: Option<[f64; 3]>, what: &str| {
+        v.map(|v| Vec3::from(v).normalize())
+            .ok_or_else(|| missing(what))
+    };
+    let towards = |q: Vec3| {
+        let d = x - q;
+        if d.norm() > 0.0 {
+            Ok(d.normalize())
+        } else {
+            Err(format!("the sphere's centre is on wall `{}`", w.name))
+        }
+    };
+    if w.shape == WallShapeKind::Plane {
+        return unit(w.normal, "normal");
+    }
+    let p = Vec3::from(w.point.ok_or_else(|| missing("point"))?);
+    let r = x - p;
+    match w.shape {
+        WallShapeKind::Rectangle => {
+            let n = unit(w.normal, "normal")?;
+            let e = unit(w.edge, "edge")?;
+            let u = (e - n * e.dot(&n)).normalize();
+            let v = n.cross(&u);
+            let size = w.size.ok_or_else(|| missing("size"))?;
+            let su = r.dot(&u).clamp(-size[0] / 2.0, size[0] / 2.0);
+            let sv = r.dot(&v).clamp(-size[1] / 2.0, size[1] / 2.0);
+            towards(p + u * su + v * sv)
+        }
+        _ => {
+            let a = unit(w.axis, "axis")?;
+            let radius = w.radius.ok_or_else(|| missing("radius"))?;
+            let s = r.dot(&a);
+            let radial = r - a * s;
+            if radial.norm() == 0.0 {
+                return Err(format!("the sphere is on the axis of wall `{}`", w.name));
+            }
+            let span = w.span.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]);
+            towards(p + a * s.clamp(span[0], span[1]) + radial.normalize() * radius)
+        }
+    }
+}
+
 /// A reference value and where it comes from.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Reference {

@@ -19,7 +19,7 @@
 
 use super::Reference;
 use crate::case::load::Case;
-use crate::case::schema::{MeshSpec, MotionKind};
+use crate::case::schema::{MeshSpec, MotionKind, WallShapeKind};
 use engine::Vec3;
 
 fn reference(quantity: &str, value: f64, source: &str) -> Reference {
@@ -57,7 +57,9 @@ pub fn references(case: &Case) -> Result<Vec<Reference>, String> {
         file.walls.as_slice(),
         file.meshes.as_slice(),
     ) {
-        ([p], [w], []) => (p, Vec3::from(w.normal).normalize()),
+        ([p], [w], []) if w.shape == WallShapeKind::Plane => {
+            (p, super::wall_normal(w, Vec3::from(p.position))?)
+        }
         ([p], [], [m]) => (p, mesh_normal(case, m, Vec3::from(p.position))?),
         _ => {
             return Err("a motion case needs one particle and one wall (a plane or a mesh)".into())

@@ -4,13 +4,13 @@
 use crate::case::load::{Case, CaseError};
 use crate::case::schema::CaseKind;
 use engine::state::ParticleState;
-use engine::wall::PlaneWall;
+use engine::wall::Wall;
 
 /// The bodies and tables each kind of case needs.
 pub(super) fn check_kind(
     case: &Case,
     particles: &ParticleState,
-    walls: &[PlaneWall],
+    walls: &[Wall],
     meshes: usize,
 ) -> Result<(), CaseError> {
     let f = &case.file;

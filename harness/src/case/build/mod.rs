@@ -18,6 +18,7 @@ mod particles;
 mod periodic;
 mod pile;
 mod stages;
+mod wall_shapes;
 mod walls;
 
 pub use checkpoints::Checkpoints;

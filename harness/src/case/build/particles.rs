@@ -9,7 +9,7 @@ use engine::boundary::PeriodicBox;
 use engine::dimension::Dimension;
 use engine::neighbor::CellList;
 use engine::state::{ParticleInit, ParticleState};
-use engine::wall::PlaneWall;
+use engine::wall::Wall;
 use engine::Vec3;
 
 /// The particles of a case, where each came from (`particle[3]`, `lattice[0] sphere 17`), and
@@ -243,7 +243,7 @@ pub(super) fn build(
 pub(super) fn check_initial_overlaps(
     case: &Case,
     particles: &ParticleState,
-    walls: &[PlaneWall],
+    walls: &[Wall],
     origins: &[String],
     domain: Option<&PeriodicBox>,
 ) -> Result<(), CaseError> {
@@ -286,7 +286,7 @@ pub(super) fn check_initial_overlaps(
     }
     for (i, xi) in x.iter().enumerate() {
         for (k, w) in walls.iter().enumerate() {
-            let overlap = r[i] - w.distance(xi);
+            let overlap = r[i] - w.nearest(xi).distance;
             if overlap > tol * r[i] {
                 return Err(CaseError::new(
                     &case.path,

@@ -5,7 +5,7 @@ use crate::case::load::{Case, CaseError};
 use engine::boundary::PeriodicBox;
 use engine::dimension::Dimension;
 use engine::state::ParticleState;
-use engine::wall::PlaneWall;
+use engine::wall::{Wall, WallShape};
 use engine::Vec3;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -136,20 +136,31 @@ pub(super) fn check_gas(case: &Case) -> Result<(), CaseError> {
 }
 
 /// No wall across a periodic direction: a plane whose normal has a component along a periodic
-/// axis would cut the box that repeats (a floor under a box periodic in x and y is fine).
+/// axis would cut the box that repeats (a floor under a box periodic in x and y is fine); a
+/// rectangle cuts every periodic direction, and a cylinder every one but its axis when it is
+/// infinite.
 pub(super) fn check_walls(
     case: &Case,
     domain: &PeriodicBox,
-    walls: &[PlaneWall],
+    walls: &[Wall],
 ) -> Result<(), CaseError> {
     for (i, w) in walls.iter().enumerate() {
-        if let Some(k) = (0..3).find(|&k| domain.periodic[k] && w.normal[k].abs() > 1e-12) {
+        // A cylinder along a periodic axis repeats with the box (a pipe); across one it is cut.
+        let cuts = |k: usize| match w.shape {
+            WallShape::Cylinder { span, .. } => {
+                span[0].is_finite() || (w.normal[k].abs() - 1.0).abs() > 1e-12
+            }
+            WallShape::Rectangle { .. } => true,
+            WallShape::Plane => w.normal[k].abs() > 1e-12,
+        };
+        if let Some(k) = (0..3).find(|&k| domain.periodic[k] && cuts(k)) {
             return Err(CaseError::new(
                 &case.path,
                 format!("wall[{i}].normal"),
                 format!(
-                    "wall `{}` faces along {}, which is periodic in [scene.periodic]: expected a \
-                     normal with no {} component (a wall cannot cut a direction that repeats)",
+                    "wall `{}` cuts {}, which is periodic in [scene.periodic]: expected a \
+                     plane with no {} component in its normal, or an infinite cylinder along it \
+                     (a wall cannot cut a direction that repeats)",
                     w.name, AXES[k], AXES[k]
                 ),
             ));

@@ -20,7 +20,7 @@ use crate::case::schema::{CaseKind, WallControlSpec};
 use engine::contact::normal::sintering::{Program, MAX_ROWS};
 use engine::contact::NormalModel;
 use engine::dimension::Dimension;
-use engine::wall::{PlaneWall, WallControl, WallStage};
+use engine::wall::{Wall, WallControl, WallStage};
 
 /// One stage of a built case.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,7 +63,7 @@ pub(super) struct Stages {
 /// Checks and builds the stages of a case (none for a case without `[[stage]]`).
 pub(super) fn build(
     case: &Case,
-    walls: &[PlaneWall],
+    walls: &[Wall],
     dimension: Dimension,
 ) -> Result<Option<Stages>, CaseError> {
     let f = &case.file;
@@ -103,7 +103,7 @@ pub(super) fn build(
     // The axial wall: the upper z wall (normal −z), as the measures take it.
     let top = walls
         .iter()
-        .position(|w| w.axis() == Some(2) && w.normal.z < 0.0)
+        .position(|w| w.is_plane() && w.axis() == Some(2) && w.normal.z < 0.0)
         .unwrap_or(usize::MAX);
     let mut stages = Vec::new();
     let mut controls = Vec::new();

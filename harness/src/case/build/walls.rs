@@ -1,5 +1,5 @@
-//! The walls of a case: planes, their materials, how they move, and the closed box of a
-//! biaxial case.
+//! The walls of a case: planes and the simple shapes ([`super::wall_shapes`]), their
+//! materials, how they move (planes only), and the closed box of a biaxial case.
 
 use super::{finite3, non_negative, positive, Materials};
 use crate::case::load::{Case, CaseError};
@@ -7,7 +7,7 @@ use crate::case::packing::Packing;
 use crate::case::schema::{StrainProfile, WallControlSpec, WaveSpec};
 use engine::dimension::Dimension;
 use engine::material::Elastic;
-use engine::wall::{PlaneWall, Pressure, StressControl, WallArea, WallControl, WallMotion};
+use engine::wall::{Pressure, StressControl, Wall, WallArea, WallControl, WallMotion};
 use engine::Vec3;
 
 /// The walls, and the elastic constants of every contact partner: the materials, then one
@@ -17,7 +17,7 @@ pub(super) fn build(
     materials: &Materials<'_>,
     packing: Option<&Packing>,
     dimension: Dimension,
-) -> Result<(Vec<PlaneWall>, Vec<Option<Elastic>>), CaseError> {
+) -> Result<(Vec<Wall>, Vec<Option<Elastic>>), CaseError> {
     let f = &case.file;
     let path = &case.path;
     let lookup = |field: String, name: &str| materials.lookup(field, name);
@@ -44,26 +44,12 @@ pub(super) fn build(
                 ))
             }
         };
-        let normal = finite3(case, &format!("wall[{k}].normal"), &w.normal)?;
         let partner = f.materials.len() + k;
-        let mut wall = PlaneWall::new(&w.name, point, normal, partner).ok_or_else(|| {
-            CaseError::new(
-                path,
-                format!("wall[{k}].normal"),
-                "expected a non-zero normal",
-            )
-        })?;
+        let mut wall = super::wall_shapes::wall(case, k, w, point, partner, dimension)?;
         elastic.push(match &w.material {
             None => Some(Elastic::RIGID),
             Some(name) => elastic[lookup(format!("wall[{k}].material"), name)?],
         });
-        if dimension == Dimension::Two && wall.normal.y != 0.0 {
-            return Err(CaseError::new(
-                path,
-                format!("wall[{k}].normal"),
-                "expected a normal in the x–z plane in 2D",
-            ));
-        }
         wall.frictionless = w.frictionless;
         wall.reduced_radius_factor = f.scene.wall_reduced_radius.factor();
         walls.push(wall);
@@ -71,20 +57,16 @@ pub(super) fn build(
     Ok((walls, elastic))
 }
 
-/// The index of the wall opposite wall k: the one whose normal is antiparallel to k's.
-pub fn opposite_wall(walls: &[PlaneWall], k: usize) -> Option<usize> {
+/// The index of the plane opposite wall k: the one whose normal is antiparallel to k's.
+pub fn opposite_wall(walls: &[Wall], k: usize) -> Option<usize> {
     walls
         .iter()
-        .position(|w| (w.normal + walls[k].normal).norm() < 1e-9)
+        .position(|w| w.is_plane() && (w.normal + walls[k].normal).norm() < 1e-9)
 }
 
 /// The pairs of opposite walls across the box's other in-plane axes: what the area of a face
 /// normal to `axis` spans.
-pub fn face_spans(
-    walls: &[PlaneWall],
-    axis: usize,
-    dimension: Dimension,
-) -> Option<Vec<[usize; 2]>> {
+pub fn face_spans(walls: &[Wall], axis: usize, dimension: Dimension) -> Option<Vec<[usize; 2]>> {
     let mut pairs = Vec::new();
     for other in 0..3 {
         if other == axis || (dimension == Dimension::Two && other == 1) {
@@ -92,10 +74,10 @@ pub fn face_spans(
         }
         let low = walls
             .iter()
-            .position(|w| w.axis() == Some(other) && w.normal[other] > 0.0)?;
+            .position(|w| w.is_plane() && w.axis() == Some(other) && w.normal[other] > 0.0)?;
         let high = walls
             .iter()
-            .position(|w| w.axis() == Some(other) && w.normal[other] < 0.0)?;
+            .position(|w| w.is_plane() && w.axis() == Some(other) && w.normal[other] < 0.0)?;
         pairs.push([low, high]);
     }
     Some(pairs)
@@ -104,7 +86,7 @@ pub fn face_spans(
 /// The engine's wall controls from the case's `control` tables.
 pub(super) fn controls(
     case: &Case,
-    walls: &[PlaneWall],
+    walls: &[Wall],
     dimension: Dimension,
 ) -> Result<Vec<WallControl>, CaseError> {
     let f = &case.file;
@@ -130,7 +112,7 @@ pub(super) fn controls(
 /// over `default_duration` unless the table gives its own.
 pub(super) fn control(
     case: &Case,
-    walls: &[PlaneWall],
+    walls: &[Wall],
     dimension: Dimension,
     k: usize,
     spec: &WallControlSpec,
@@ -138,6 +120,17 @@ pub(super) fn control(
     default_duration: f64,
 ) -> Result<WallControl, CaseError> {
     let path = &case.path;
+    if !walls[k].is_plane() && *spec != WallControlSpec::Fixed {
+        return Err(CaseError::new(
+            path,
+            field,
+            format!(
+                "wall `{}` is a rectangle or a cylinder, which stay fixed: only a plane wall \
+                 moves (a moving shape is a [[mesh]] with a velocity)",
+                walls[k].name
+            ),
+        ));
+    }
     let control = match spec {
         WallControlSpec::Fixed => WallControl::Fixed,
         WallControlSpec::Strain {
@@ -359,7 +352,7 @@ pub(super) fn control(
 /// strain-controlled wall and at least one stress-controlled wall on another axis.
 pub(super) fn check_biaxial_box(
     case: &Case,
-    walls: &[PlaneWall],
+    walls: &[Wall],
     controls: &[WallControl],
     dimension: Dimension,
 ) -> Result<(), CaseError> {
