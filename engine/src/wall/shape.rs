@@ -86,16 +86,11 @@ impl WallShape {
                     perpendicular(normal)
                 };
                 if s >= span[0] && s <= span[1] {
-                    if rho <= radius {
-                        Nearest {
-                            normal: e,
-                            distance: radius - rho,
-                        }
-                    } else {
-                        Nearest {
-                            normal: -e,
-                            distance: rho - radius,
-                        }
+                    // Inside (gap ≥ 0) the wall lies outwards along ê, outside inwards.
+                    let gap = radius - rho;
+                    Nearest {
+                        normal: if gap >= 0.0 { e } else { -e },
+                        distance: gap.abs(),
                     }
                 } else {
                     let q = normal * s.clamp(span[0], span[1]) + e * radius;

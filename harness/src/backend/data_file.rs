@@ -41,13 +41,13 @@ pub fn bounding_box(scene: &Scene, margin_radii: f64) -> [(f64, f64); 3] {
 
 /// Each cylinder's axis point moved by ± its radius along x, y and z.
 fn cylinder_reach(scene: &Scene) -> impl Iterator<Item = engine::Vec3> + '_ {
-    scene.walls.iter().flat_map(|w| {
-        let r = match w.shape {
-            engine::wall::WallShape::Cylinder { radius, .. } => radius,
-            _ => 0.0,
-        };
+    let cylinders = scene.walls.iter().filter_map(|w| match w.shape {
+        engine::wall::WallShape::Cylinder { radius, .. } => Some((w.point, radius)),
+        _ => None,
+    });
+    cylinders.flat_map(|(point, r)| {
         (0..6).map(move |k| {
-            let mut p = w.point;
+            let mut p = point;
             p[k / 2] += if k % 2 == 0 { r } else { -r };
             p
         })

@@ -91,19 +91,25 @@ pub fn lammps_cylinder_region(axis: usize, point: &Vec3, radius: f64, inside: bo
     )
 }
 
-/// Why a code that maps planes only (YADE) cannot run a case with another shape.
-pub fn planes_only(walls: &[Wall]) -> Result<(), String> {
-    let Some(w) = walls.iter().find(|w| !w.is_plane()) else {
-        return Ok(());
-    };
-    let (shape, instead) = match w.shape {
-        WallShape::Cylinder { .. } => ("cylinder", "its facets would only approximate one"),
-        _ => ("rectangle", "a finite plane is a [[mesh]] of two facets"),
-    };
-    Err(format!(
-        "wall '{}' is a {shape}: YADE's `Wall` is an infinite plane ({instead})",
-        w.name
-    ))
+/// Why a code that maps axis-aligned planes only (YADE) cannot run a case's walls.
+pub fn axis_planes_only(walls: &[Wall]) -> Result<(), String> {
+    for w in walls {
+        let (shape, instead) = match w.shape {
+            WallShape::Plane => match axis_plane(&w.normal, &w.point) {
+                Some(_) => continue,
+                None => return Err(format!("wall '{}' is not axis-aligned", w.name)),
+            },
+            WallShape::Cylinder { .. } => ("cylinder", "its facets would only approximate one"),
+            WallShape::Rectangle { .. } => {
+                ("rectangle", "a finite plane is a [[mesh]] of two facets")
+            }
+        };
+        return Err(format!(
+            "wall '{}' is a {shape}: YADE's `Wall` is an infinite plane ({instead})",
+            w.name
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

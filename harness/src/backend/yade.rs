@@ -316,13 +316,7 @@ pub fn supports_friction(built: &BuiltCase) -> Result<(), String> {
             ))
         }
     }
-    crate::backend::deck_walls::planes_only(&scene.walls)?;
-    for w in &scene.walls {
-        if family::axis_plane(&w.normal, &w.point).is_none() {
-            return Err(format!("wall '{}' is not axis-aligned", w.name));
-        }
-    }
-    Ok(())
+    crate::backend::deck_walls::axis_planes_only(&scene.walls)
 }
 
 /// The script of a collision or bulk case.
