@@ -9,6 +9,7 @@ use crate::case::{self, Case};
 use crate::outcome::{case_dir, CaseStatus, CaseVerdict, Check, VerifyReport, Version};
 use crate::runner;
 use crate::study;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Condvar, Mutex, OnceLock};
 use std::time::Duration;
@@ -16,6 +17,9 @@ use std::time::Duration;
 /// The fitted orders (to ±0.2) and the stability boundary (to 2 %) of a case's `[sweep]`.
 fn sweep_checks(case: &Case, spec: &SweepSpec, out_dir: &Path) -> Result<Vec<Check>, String> {
     let mut checks = Vec::new();
+    if study::bulk_sweep::macroscopic(case.file.case.kind).is_some() {
+        return bulk_sweep_checks(case, spec, out_dir);
+    }
     if !spec.divisions.is_empty() {
         // Every integrator in f64, the case's own first, and the case's integrator in f32: the
         // report's cheapest settings compare them; the predicted orders are those of the case's
@@ -80,6 +84,83 @@ fn sweep_checks(case: &Case, spec: &SweepSpec, out_dir: &Path) -> Result<Vec<Che
             found,
             0.02,
             "stability sweep: the first unstable value after a stable one",
+        ));
+    }
+    Ok(checks)
+}
+
+/// A bulk case's `[sweep]`: the dt sweep against its finest run and noise floor, with the
+/// fitted order of each quantity in `orders` (±0.2, over the runs whose error is above
+/// round-off), the largest error of each quantity in `limits` over the dt runs within
+/// max(its floor, the limit), and each of `threads` and `skins` at the case's own Δt with every
+/// value the one-thread run's to the bit.
+fn bulk_sweep_checks(case: &Case, spec: &SweepSpec, out: &Path) -> Result<Vec<Check>, String> {
+    let axes = study::bulk_sweep::Axes {
+        divisions: spec.divisions.clone(),
+        threads: spec.threads.clone(),
+        skins: spec.skins.clone(),
+        reference: spec.reference,
+        nudges: spec.nudges.unwrap_or(1),
+        ..Default::default()
+    };
+    let report = study::bulk_sweep::sweep(&case.path, &axes, &[], &out.join("sweep-bulk"))?;
+    let engine = || report.runs.iter().filter(|r| r.code == "engine");
+    let mut checks = Vec::new();
+    for (q, expected) in &spec.orders {
+        let points: Vec<(f64, f64)> = engine()
+            .filter(|r| r.axis == "dt")
+            .filter_map(|r| r.errors.get(q).map(|e| (r.dt, *e)))
+            .collect();
+        let fitted = study::dt_sweep::fitted_order(&points).ok_or(format!(
+            "no fitted order for `{q}` (fewer than 3 errors above round-off)"
+        ))?;
+        checks.push(Check::absolute(
+            &format!("order[{q}]"),
+            *expected,
+            fitted,
+            0.2,
+            "bulk dt sweep: fitted slope of log(error against the finest run) against log(dt), ±0.2",
+        ));
+    }
+    let floor = report.floors.get("engine").cloned().unwrap_or_default();
+    for (q, limit) in &spec.limits {
+        let worst = engine()
+            .filter(|r| r.axis == "dt")
+            .filter_map(|r| r.errors.get(q))
+            .fold(f64::NAN, |a, b| b.max(a));
+        let allowed = floor.get(q).copied().unwrap_or(0.0).max(*limit);
+        checks.push(Check::absolute(
+            &format!("largest_error[{q}]"),
+            0.0,
+            worst,
+            allowed,
+            "bulk dt sweep: the largest error of the dt runs against the finest, within \
+             max(floor, limit)",
+        ));
+    }
+    for r in engine().filter(|r| matches!(r.axis.as_str(), "threads" | "skin")) {
+        // Its twin: the same setting on one thread with the case's skin.
+        let one = engine()
+            .filter(|o| o.nudged.is_none() && o.setting.threads == 1)
+            .filter(|o| !matches!(o.axis.as_str(), "threads" | "skin"))
+            .find(|o| o.setting.divisions == r.setting.divisions)
+            .ok_or("no one-thread run beside the thread counts and skins")?;
+        // Every value and every error against the same setting on one thread.
+        let change = |a: &BTreeMap<String, f64>, b: &BTreeMap<String, f64>| {
+            a.iter()
+                .map(|(q, v)| b.get(q).map_or(f64::INFINITY, |w| (v - w).abs()))
+                .fold(0.0, f64::max)
+        };
+        let moved = change(&r.values, &one.values).max(change(&r.errors, &one.errors));
+        checks.push(Check::absolute(
+            &match r.axis.as_str() {
+                "threads" => format!("threads[{}]", r.setting.threads),
+                _ => format!("skin[{}]", r.setting.skin),
+            },
+            0.0,
+            moved,
+            0.0,
+            "bulk sweep: the largest change of any value against one thread (bitwise the same)",
         ));
     }
     Ok(checks)

@@ -18,6 +18,7 @@ mod schema_mesh;
 mod schema_pile;
 mod schema_run;
 mod schema_silo;
+mod schema_sweep;
 pub mod silo;
 
 pub use load::{load, Case, CaseError};

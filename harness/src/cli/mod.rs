@@ -38,10 +38,10 @@ mod verify;
 
 use clap::{Parser, Subcommand};
 use harness::backend::{self, Code};
-use harness::case::schema::{Integrator, Parameter, PrecisionSpec};
 use harness::outcome::in_ci;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use sweep::SweepKind;
 
 #[derive(Parser)]
 #[command(
@@ -227,47 +227,6 @@ enum Command {
     List {
         #[arg(long)]
         cases: Option<PathBuf>,
-    },
-}
-
-#[derive(Subcommand)]
-enum SweepKind {
-    /// Run a case at Δt = t_c/n for each n; report errors, costs and fitted orders.
-    Dt {
-        case: PathBuf,
-        /// The n of Δt = t_c/n, comma-separated.
-        #[arg(long, value_delimiter = ',')]
-        divisions: Option<Vec<f64>>,
-        /// Engine integrators to compare.
-        #[arg(long, value_delimiter = ',')]
-        integrators: Option<Vec<Integrator>>,
-        /// Precisions of the contact laws to compare.
-        #[arg(long, value_delimiter = ',')]
-        precisions: Option<Vec<PrecisionSpec>>,
-        #[arg(long, value_delimiter = ',', value_parser = code_name)]
-        codes: Option<Vec<String>>,
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Write the plan of this sweep (one run per setting and Δt) to FILE for `run-plan`,
-        /// and run nothing.
-        #[arg(long, value_name = "FILE")]
-        plan: Option<PathBuf>,
-    },
-    /// Sweep one parameter of a case to its extremes and classify each run.
-    Stability {
-        case: PathBuf,
-        #[arg(long, value_enum, default_value = "dt_omega")]
-        parameter: Parameter,
-        #[arg(long, value_delimiter = ',')]
-        values: Option<Vec<f64>>,
-        #[arg(long, value_delimiter = ',', value_parser = code_name)]
-        codes: Option<Vec<String>>,
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Write the plan of this sweep (one run per value) to FILE for `run-plan`, and run
-        /// nothing.
-        #[arg(long, value_name = "FILE")]
-        plan: Option<PathBuf>,
     },
 }
 

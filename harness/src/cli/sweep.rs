@@ -1,11 +1,145 @@
 //! `dembench sweep dt|stability CASE`.
 
-use super::{bad_input, emit_json, engine_unless, out_dir, SweepKind};
-use harness::study::{dt_sweep, stability};
+use super::{bad_input, code_name, emit_json, engine_unless, out_dir};
+use clap::Subcommand;
+use harness::case::schema::{Integrator, Parameter, PrecisionSpec};
+use harness::study::bulk_sweep::{self, Axes};
+use harness::study::{bulk_report, dt_sweep, stability};
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+#[derive(Subcommand)]
+pub enum SweepKind {
+    /// Run a case at Δt = t_c/n for each n; report errors, costs and fitted orders.
+    Dt {
+        case: PathBuf,
+        /// The n of Δt = t_c/n, comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        divisions: Option<Vec<f64>>,
+        /// Engine integrators to compare.
+        #[arg(long, value_delimiter = ',')]
+        integrators: Option<Vec<Integrator>>,
+        /// Precisions of the contact laws to compare.
+        #[arg(long, value_delimiter = ',')]
+        precisions: Option<Vec<PrecisionSpec>>,
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the plan of this sweep (one run per setting and Δt) to FILE for `run-plan`,
+        /// and run nothing.
+        #[arg(long, value_name = "FILE")]
+        plan: Option<PathBuf>,
+        /// A bulk case's reference: the n of its finest run (the largest of --divisions).
+        #[arg(long)]
+        reference: Option<f64>,
+        /// A bulk case's noise floor: how many runs with one particle moved by 1e-12 m (each
+        /// a sample of the chaos; a new sample passes the largest of k with odds 1/(k+1)).
+        #[arg(long, default_value_t = 3)]
+        nudges: usize,
+    },
+    /// A bulk case with each engine setting varied alone around its own (integrator,
+    /// precision, Verlet skin, thread count), against its finest run and its noise floor.
+    Settings {
+        case: PathBuf,
+        /// The n of Δt = t_c/n of the settings (the case's own Δt when absent).
+        #[arg(long)]
+        divisions: Option<f64>,
+        #[arg(long, value_delimiter = ',')]
+        integrators: Option<Vec<Integrator>>,
+        #[arg(long, value_delimiter = ',')]
+        precisions: Option<Vec<PrecisionSpec>>,
+        /// Verlet skins as multiples of the largest radius (the default is 0.4).
+        #[arg(long, value_delimiter = ',')]
+        skins: Option<Vec<f64>>,
+        /// Thread counts: a cost axis (the trajectories are the same on any count).
+        #[arg(long, value_delimiter = ',')]
+        threads: Option<Vec<usize>>,
+        /// The n of the reference run, Δt = t_c/n.
+        #[arg(long, default_value_t = 200.0)]
+        reference: f64,
+        #[arg(long, default_value_t = 3)]
+        nudges: usize,
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Sweep one parameter of a case to its extremes and classify each run.
+    Stability {
+        case: PathBuf,
+        #[arg(long, value_enum, default_value = "dt_omega")]
+        parameter: Parameter,
+        #[arg(long, value_delimiter = ',')]
+        values: Option<Vec<f64>>,
+        #[arg(long, value_delimiter = ',', value_parser = code_name)]
+        codes: Option<Vec<String>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the plan of this sweep (one run per value) to FILE for `run-plan`, and run
+        /// nothing.
+        #[arg(long, value_name = "FILE")]
+        plan: Option<PathBuf>,
+    },
+}
+
+/// Whether the case is a bulk case with macroscopic quantities (the bulk sweep's).
+fn bulk(case: &std::path::Path) -> bool {
+    harness::case::load(case).is_ok_and(|c| bulk_sweep::macroscopic(c.file.case.kind).is_some())
+}
+
+fn bulk_run(
+    case: &std::path::Path,
+    axes: &Axes,
+    codes: Option<Vec<String>>,
+    out: Option<PathBuf>,
+) -> ExitCode {
+    let codes = engine_unless(codes);
+    let out = out_dir(out, "sweep-");
+    match bulk_sweep::sweep(case, axes, &codes, &out) {
+        Ok(r) => {
+            say!("{}", bulk_report::table(&r));
+            sayln!("wrote {}", out.join("index.html").display());
+            emit_json(&r);
+            ExitCode::SUCCESS
+        }
+        Err(e) => bad_input(e),
+    }
+}
 
 pub fn run(what: SweepKind) -> ExitCode {
     match what {
+        SweepKind::Settings {
+            case,
+            divisions,
+            integrators,
+            precisions,
+            skins,
+            threads,
+            reference,
+            nudges,
+            codes,
+            out,
+        } => {
+            if !bulk(&case) {
+                return bad_input(format!(
+                    "{}: case.kind: a settings sweep needs a biaxial, cyclic, cooling or silo \
+                     case (use `sweep dt` for the others)",
+                    case.display()
+                ));
+            }
+            let axes = Axes {
+                divisions: divisions.into_iter().collect(),
+                integrators: integrators.unwrap_or_default(),
+                precisions: precisions.unwrap_or_default(),
+                skins: skins.unwrap_or_default(),
+                threads: threads.unwrap_or_default(),
+                reference: Some(reference),
+                nudges,
+                settings: true,
+            };
+            bulk_run(&case, &axes, codes, out)
+        }
         SweepKind::Stability {
             case,
             parameter,
@@ -41,7 +175,26 @@ pub fn run(what: SweepKind) -> ExitCode {
             codes,
             out,
             plan,
+            reference,
+            nudges,
         } => {
+            if bulk(&case) {
+                if plan.is_some() {
+                    return bad_input(format!(
+                        "{}: --plan: a bulk sweep runs in one process, expected no --plan",
+                        case.display()
+                    ));
+                }
+                let axes = Axes {
+                    divisions: divisions.unwrap_or_default(),
+                    integrators: integrators.unwrap_or_default(),
+                    precisions: precisions.unwrap_or_default(),
+                    reference,
+                    nudges,
+                    ..Axes::default()
+                };
+                return bulk_run(&case, &axes, codes, out);
+            }
             let time = match harness::case::load(&case) {
                 Ok(c) => c.file.time,
                 Err(e) => return bad_input(e),

@@ -15,7 +15,8 @@ pub mod summary;
 
 pub use bench::{BenchReport, BenchResult, BenchSuite};
 pub use study::{
-    Cheapest, Order, StabilityClass, StabilityReport, StabilityRun, SweepReport, SweepRun,
+    BulkCheapest, BulkRun, BulkSetting, BulkSweepReport, Cheapest, Order, StabilityClass,
+    StabilityReport, StabilityRun, SweepReport, SweepRun,
 };
 pub use summary::{BulkSummary, CollisionSummary, Phases, Summary};
 

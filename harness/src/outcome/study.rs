@@ -100,3 +100,62 @@ pub struct StabilityReport {
     /// Per code, the first value at which a stable run is followed by an unstable one.
     pub boundaries: Vec<(String, Option<f64>)>,
 }
+
+/// The engine setting of one run of a bulk sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BulkSetting {
+    /// n in Δt = t_c/n (t_c of the stiffest pair).
+    pub divisions: f64,
+    pub integrator: crate::case::schema::Integrator,
+    pub precision: crate::case::schema::PrecisionSpec,
+    /// The Verlet skin as a multiple of the largest radius.
+    pub skin: f64,
+    pub threads: usize,
+}
+
+/// One run of a bulk sweep, for one code, with its errors against that code's reference.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BulkRun {
+    pub code: String,
+    /// The run's folder under the sweep's.
+    pub label: String,
+    /// "reference", "floor", "dt", "case", "integrator", "precision", "skin" or "threads".
+    pub axis: String,
+    pub setting: BulkSetting,
+    /// The particle a floor run moved by 1e-12 m.
+    pub nudged: Option<usize>,
+    pub dt: f64,
+    pub steps: u64,
+    pub cpu_seconds: f64,
+    pub wall_seconds: f64,
+    pub values: BTreeMap<String, f64>,
+    pub errors: BTreeMap<String, f64>,
+    /// Every error at most its quantity's floor.
+    pub within_floor: bool,
+    /// No other run of the code is both cheaper and more accurate (largest error).
+    pub pareto: bool,
+}
+
+/// The cheapest run of a code whose every error is within max(floor, level).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BulkCheapest {
+    pub code: String,
+    /// 0 for the floor alone, else 0.01 or 0.05.
+    pub level: f64,
+    pub label: Option<String>,
+    pub cpu_seconds: Option<f64>,
+}
+
+/// A whole bulk sweep, as written to `sweep.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BulkSweepReport {
+    pub case: String,
+    /// π/ω of the stiffest pair [s].
+    pub contact_time: f64,
+    /// The quantities whose errors count, scalars then curves.
+    pub quantities: Vec<String>,
+    /// Per code, each quantity's noise floor: the largest error of the nudged runs.
+    pub floors: BTreeMap<String, BTreeMap<String, f64>>,
+    pub runs: Vec<BulkRun>,
+    pub cheapest: Vec<BulkCheapest>,
+}

@@ -498,18 +498,8 @@ pub fn log_plot(
             (1e-12, 1.0)
         }
     };
-    let x = span(
-        curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.0))
-            .collect(),
-    );
-    let y = span(
-        curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.1))
-            .collect(),
-    );
+    let all = |f: fn(&(f64, f64)) -> f64| curves.iter().flat_map(move |c| c.points.iter().map(f));
+    let (x, y) = (span(all(|p| p.0).collect()), span(all(|p| p.1).collect()));
     let root = SVGBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
@@ -527,17 +517,19 @@ pub fn log_plot(
         .y_label_formatter(&|v| tick(*v))
         .draw()
         .map_err(|e| err(&e))?;
-    // Codes in their fixed colours when every curve is one code; else a palette.
-    let by_code = curves.iter().all(|c| {
-        crate::backend::all_code_names().contains(&c.code.as_str())
-            || c.code == super::cooling::HAFF
-    });
+    // Codes in their fixed colours when every curve is one code, or a code's noise floor
+    // ("<code> floor", thin); else a palette.
+    let floor = |c: &Curve| c.code.ends_with(" floor");
+    let code = |c: &Curve| c.code.trim_end_matches(" floor").to_string();
+    let names = crate::backend::all_code_names();
+    let by_code = (curves.iter())
+        .all(|c| names.contains(&code(c).as_str()) || c.code == super::cooling::HAFF);
     for (k, c) in curves.iter().enumerate() {
-        let colour = if by_code {
-            code_colour(&c.code).to_rgba()
-        } else {
-            Palette99::pick(k).to_rgba()
+        let colour = match by_code {
+            true => code_colour(&code(c)).to_rgba(),
+            false => Palette99::pick(k).to_rgba(),
         };
+        let width = if floor(c) { 1 } else { 2 };
         let points: Vec<(f64, f64)> = c
             .points
             .iter()
@@ -547,16 +539,16 @@ pub fn log_plot(
         chart
             .draw_series(LineSeries::new(
                 points.iter().copied(),
-                colour.stroke_width(2),
+                colour.stroke_width(width),
             ))
             .map_err(|e| err(&e))?
             .label(c.code.clone())
             .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(width))
             });
         // Markers where a curve is a few measured points (a convergence study), not on a
         // sampled curve.
-        if points.len() <= MARKED_POINTS {
+        if points.len() <= MARKED_POINTS && !floor(c) {
             chart
                 .draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))
                 .map_err(|e| err(&e))?;

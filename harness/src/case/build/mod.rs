@@ -18,6 +18,7 @@ mod particles;
 mod periodic;
 mod pile;
 mod stages;
+mod sweep_spec;
 mod wall_shapes;
 mod walls;
 
@@ -372,45 +373,7 @@ pub fn build(case: &Case) -> Result<BuiltCase, CaseError> {
         stage_list = s.stages;
     }
     if let Some(sweep) = &f.sweep {
-        for (k, n) in sweep.divisions.iter().enumerate() {
-            positive(
-                case,
-                &format!("sweep.divisions[{k}]"),
-                *n,
-                "n of Δt = t_c/n",
-            )?;
-        }
-        if sweep.divisions.is_empty() != sweep.orders.is_empty() {
-            return Err(CaseError::new(
-                path,
-                "sweep",
-                "expected `divisions` and `orders` together (a dt sweep), or neither",
-            ));
-        }
-        for (q, order) in &sweep.orders {
-            positive(
-                case,
-                &format!("sweep.orders.{q}"),
-                *order,
-                "convergence order",
-            )?;
-        }
-        if sweep.parameter.is_some() != sweep.boundary.is_some() {
-            return Err(CaseError::new(
-                path,
-                "sweep",
-                "expected `parameter`, `values` and `boundary` together (a stability sweep)",
-            ));
-        }
-        for (k, v) in sweep.values.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(CaseError::new(
-                    path,
-                    format!("sweep.values[{k}]"),
-                    format!("expected a finite value, got {v}"),
-                ));
-            }
-        }
+        sweep_spec::check(case, sweep)?;
     }
     if f.output.every == Some(0) {
         return Err(CaseError::new(
