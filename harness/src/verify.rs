@@ -382,7 +382,7 @@ fn judge_done(
 /// engine run and its external runs are done. Nothing a run computes depends on the others:
 /// each code starts from the built case in a folder of its own, and the engine's sums are
 /// fixed-order. A case that counts the harness's heap (`heap_growth`) runs in the engine with
-/// nothing beside it, after the engine's other cases (the verdicts keep the paths' order). The speeds a verdict records are therefore not benchmarks: `dembench
+/// nothing beside it, before everything else (the verdicts keep the paths' order). The speeds a verdict records are therefore not benchmarks: `dembench
 /// bench` and `dembench run` run one code at a time.
 pub fn verify_paths(
     paths: &[PathBuf],
@@ -392,6 +392,7 @@ pub fn verify_paths(
 ) -> Vec<CaseVerdict> {
     let cases: Vec<_> = paths.iter().map(|p| load(p, out, codes)).collect();
     let mut queue = Queue {
+        quiet: cases.iter().any(|r| r.as_ref().is_ok_and(|r| r.quiet)),
         statuses: cases
             .iter()
             .map(|_| codes.iter().map(|_| None).collect())
@@ -430,12 +431,13 @@ pub fn verify_paths(
                 verdicts[c] = Some(v);
             })
         };
-        // A case that counts the heap goes last: it waits for the external runs under way, and
-        // at the end that holds none of the engine's other cases back.
+        // A case that counts the heap goes first, before any external run starts (the queue
+        // starts quiet): at the end it would wait for the runs under way to drain, with cores
+        // idle, and then hold the queued ones back.
         let quiet = |c: &usize| cases[*c].as_ref().is_ok_and(|r| r.quiet);
         let order = (0..cases.len())
-            .filter(|c| !quiet(c))
-            .chain((0..cases.len()).filter(quiet));
+            .filter(quiet)
+            .chain((0..cases.len()).filter(|c| !quiet(c)));
         for c in order {
             let ready = &cases[c];
             if crate::interrupt::received().is_some() {

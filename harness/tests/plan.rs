@@ -249,11 +249,11 @@ fn bad_shards_are_refused() {
     );
 }
 
-/// A case that counts the harness's heap runs after the engine's other cases (it waits for the
-/// external runs under way, and at the end that holds nothing back), and its verdict keeps its
-/// place among the paths.
+/// A case that counts the harness's heap runs before the engine's other cases (before any
+/// external run starts, so it waits for none), and its verdict keeps its place among the
+/// paths.
 #[test]
-fn a_heap_counting_case_runs_last_and_keeps_its_place() {
+fn a_heap_counting_case_runs_first_and_keeps_its_place() {
     let dir = tempfile::tempdir().unwrap();
     let root = common::root().join("cases");
     let (a, b) = (dir.path().join("a.toml"), dir.path().join("b.toml"));
@@ -267,10 +267,10 @@ fn a_heap_counting_case_runs_last_and_keeps_its_place() {
     std::fs::copy(root.join("collision/linear-e0.9.toml"), &b).unwrap();
     let mut seen = Vec::new();
     let verdicts =
-        harness::verify::verify_paths(&[a.clone(), b.clone()], &dir.path().join("out"), &[], |v| {
+        harness::verify::verify_paths(&[b.clone(), a.clone()], &dir.path().join("out"), &[], |v| {
             seen.push(v.path.clone())
         });
-    assert_eq!(seen, [b.clone(), a.clone()]);
+    assert_eq!(seen, [a.clone(), b.clone()]);
     let paths: Vec<_> = verdicts.iter().map(|v| v.path.clone()).collect();
-    assert_eq!(paths, [a, b]);
+    assert_eq!(paths, [b, a]);
 }
