@@ -17,10 +17,10 @@ use std::time::Duration;
 /// The fitted orders (to ±0.2) and the stability boundary (to 2 %) of a case's `[sweep]`.
 fn sweep_checks(case: &Case, spec: &SweepSpec, out_dir: &Path) -> Result<Vec<Check>, String> {
     let mut checks = Vec::new();
-    if study::bulk_sweep::macroscopic(case.file.case.kind).is_some() {
-        return bulk_sweep_checks(case, spec, out_dir);
-    }
-    if !spec.divisions.is_empty() {
+    let bulk = study::bulk_sweep::macroscopic(case.file.case.kind).is_some();
+    if bulk && !spec.divisions.is_empty() {
+        checks.extend(bulk_sweep_checks(case, spec, out_dir)?);
+    } else if !spec.divisions.is_empty() {
         // Every integrator in f64, the case's own first, and the case's integrator in f32: the
         // report's cheapest settings compare them; the predicted orders are those of the case's
         // own setting.

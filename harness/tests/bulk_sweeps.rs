@@ -96,7 +96,12 @@ fn settings_sweep_measures_a_floor_and_threads_and_skins_change_nothing() {
 fn bad_axes_get_one_line() {
     let dir = tempfile::tempdir().unwrap();
     let case = short_biaxial(dir.path());
-    for (flag, value) in [("--skins", "0"), ("--threads", "0"), ("--divisions", "0.5")] {
+    for (flag, value) in [
+        ("--skins", "0"),
+        ("--threads", "0"),
+        ("--divisions", "0.5"),
+        ("--nudges", "0"),
+    ] {
         let out = assert_cmd::Command::cargo_bin("dembench")
             .unwrap()
             .args(["sweep", "settings"])

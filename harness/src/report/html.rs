@@ -2,7 +2,7 @@
 //! matrix with time steps and run times, the bench table, the cheapest settings) and one
 //! section per case (plots, then the check table), written with [`Page`].
 
-use super::input::{cheapest, Run};
+use super::input::{bulk_sweep, cheapest, Run};
 use super::page::{esc, Cell, Page};
 use super::plot::{code_colour, stem, CaseFigures, HEIGHT, WIDTH};
 use crate::baseline::{Change, Comparison};
@@ -254,6 +254,50 @@ fn baseline_cell(b: &Comparison, case: &CaseVerdict) -> Cell {
 }
 
 /// The changes against the baseline, one row each, with the baseline's directory and tolerance.
+/// The bulk speed–accuracy trade: each bulk regression sweep's cheapest run per code within its
+/// noise floor, max(floor, 1 %) and max(floor, 5 %), beside its finest run's cost.
+fn bulk_trades(page: &mut Page, cases: &[CaseVerdict]) {
+    let sweeps: Vec<_> = cases
+        .iter()
+        .filter_map(|c| bulk_sweep(c).map(|s| (c, s)))
+        .collect();
+    if sweeps.is_empty() {
+        return;
+    }
+    page.heading("Bulk speed–accuracy").paragraph(
+        "From each bulk case's regression sweep: every run's macroscopic errors against its \
+         code's finest run, and the noise floor, the largest error of that run with one particle \
+         moved by 1e-12 m. The cheapest run whose every error is within the level; the finest \
+         run's CPU-seconds beside it.",
+    );
+    let rows = sweeps.iter().flat_map(|(case, s)| {
+        s.cheapest.iter().map(move |c| {
+            let finest = s
+                .runs
+                .iter()
+                .find(|r| r.code == c.code && r.axis == "reference")
+                .map_or("-".into(), |r| format!("{:.1}", r.cpu_seconds));
+            vec![
+                Cell::link(&case.name, &stem(&case.name)),
+                Cell::coloured(&c.code, &colour(&c.code)),
+                Cell::text(&crate::study::bulk_report::level_name(c.level)),
+                Cell::text(c.label.as_deref().unwrap_or("none")),
+                Cell::text(&c.cpu_seconds.map_or("-".into(), |s| format!("{s:.1}"))),
+                Cell::text(&finest),
+            ]
+        })
+    });
+    let header = [
+        "case",
+        "code",
+        "every error within",
+        "cheapest run",
+        "CPU-s",
+        "finest CPU-s",
+    ];
+    page.table(&header, rows);
+}
+
 fn baseline_section(page: &mut Page, b: &Comparison) {
     page.heading("Against the baseline").paragraph(&format!(
         "Every measured quantity and series column of each case and code that ran in both this \
@@ -402,6 +446,7 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
         });
         page.table(&["case", "error level", "integrator", "Δt", "CPU-s"], rows);
     }
+    bulk_trades(&mut page, &v.cases);
     // One section per case.
     for case in &v.cases {
         page.section(&stem(&case.name), &case.name);

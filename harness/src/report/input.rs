@@ -2,7 +2,9 @@
 //! and code, each case's regression sweep, and `bench.json` when the directory has one, all
 //! through the types that wrote them ([`crate::outcome`]).
 
-use crate::outcome::{case_dir, BenchSuite, CaseVerdict, Cheapest, SweepReport, VerifyReport};
+use crate::outcome::{
+    case_dir, BenchSuite, BulkSweepReport, CaseVerdict, Cheapest, SweepReport, VerifyReport,
+};
 use std::path::Path;
 
 /// A whole run.
@@ -41,6 +43,12 @@ pub fn cheapest(case: &CaseVerdict) -> Option<Vec<Cheapest>> {
     serde_json::from_str::<SweepReport>(&text)
         .ok()
         .map(|f| f.cheapest)
+}
+
+/// A bulk case's regression sweep (`sweep-bulk/sweep.json`), when verify ran one.
+pub fn bulk_sweep(case: &CaseVerdict) -> Option<BulkSweepReport> {
+    let text = std::fs::read_to_string(case.out_dir.join("sweep-bulk/sweep.json")).ok()?;
+    serde_json::from_str(&text).ok()
 }
 
 /// Every `*.json` file of a folder, in name order, each read as a `T`: the engine's snapshots.

@@ -51,11 +51,7 @@ pub fn tick(v: f64) -> String {
         let digits = (3 - a.log10().floor() as i32).max(0) as usize;
         let s = format!("{v:.digits$}");
         let t = trim(&s);
-        if t == "-0" {
-            "0".into()
-        } else {
-            t.to_string()
-        }
+        (if t == "-0" { "0" } else { t }).to_string()
     } else {
         let s = format!("{v:.3e}");
         let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
@@ -439,6 +435,16 @@ pub fn case_figures(
             "stability-map.svg",
             "Stability map (regression sweep)",
         ),
+        (
+            "sweep-bulk",
+            "pareto.svg",
+            "Largest error against cost (bulk regression sweep)",
+        ),
+        (
+            "sweep-bulk",
+            "error-dt-engine.svg",
+            "Error against time step (bulk regression sweep)",
+        ),
     ] {
         let path = case.out_dir.join(sub).join("plots").join(file);
         if path.exists() {
@@ -487,19 +493,9 @@ pub fn log_plot(
 ) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    let span = |vals: Vec<f64>| {
-        let (lo, hi) = vals
-            .into_iter()
-            .filter(|v| positive(*v))
-            .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
-        if lo.is_finite() && hi > 0.0 {
-            (lo / 1.5, hi * 1.5)
-        } else {
-            (1e-12, 1.0)
-        }
-    };
     let all = |f: fn(&(f64, f64)) -> f64| curves.iter().flat_map(move |c| c.points.iter().map(f));
-    let (x, y) = (span(all(|p| p.0).collect()), span(all(|p| p.1).collect()));
+    let span = super::semilog::log_span;
+    let (x, y) = (span(all(|p| p.0)), span(all(|p| p.1)));
     let root = SVGBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)

@@ -6,6 +6,23 @@ use crate::particles::RunComparison;
 use plotters::prelude::*;
 use std::path::Path;
 
+/// A log axis's range for these values: the positive finite ones with a margin of 1.5, out to
+/// the decades around them where that would hold fewer than two decade ticks (a log axis labels
+/// its decades only).
+pub fn log_span(vals: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = vals
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    let (a, b) = (lo / 1.5, hi * 1.5);
+    if !(lo.is_finite() && hi > 0.0) {
+        (1e-12, 1.0)
+    } else if b.log10().floor() - a.log10().ceil() < 1.0 {
+        (10f64.powf(a.log10().floor()), 10f64.powf(b.log10().ceil()))
+    } else {
+        (a, b)
+    }
+}
+
 /// Draws the curves' positive points, t linear and y logarithmic, each code in its colour.
 pub fn semilog_plot(
     path: &Path,
@@ -100,4 +117,20 @@ pub fn particle_distances(c: &RunComparison) -> Result<(), String> {
         "max |Δx| [m]",
         &curves,
     )
+}
+
+#[cfg(test)]
+mod span_tests {
+    use super::log_span;
+
+    #[test]
+    fn a_log_axis_always_holds_two_decades() {
+        // Within one decade: out to the decades around it.
+        assert_eq!(log_span([0.02, 0.045].into_iter()), (1e-2, 1e-1));
+        assert_eq!(log_span([2.2, 16.7].into_iter()), (1.0, 100.0));
+        // Across decades: the values with a margin of 1.5; non-positive values left out.
+        let (a, b) = log_span([1e-6, 0.0, -1.0, 1e-2].into_iter());
+        assert!((a - 1e-6 / 1.5).abs() < 1e-20 && (b - 1.5e-2).abs() < 1e-15);
+        assert_eq!(log_span([f64::NAN].into_iter()), (1e-12, 1.0));
+    }
 }

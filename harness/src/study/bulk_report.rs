@@ -16,7 +16,8 @@ fn codes(report: &BulkSweepReport) -> Vec<String> {
     report.floors.keys().cloned().collect()
 }
 
-fn level_name(level: f64) -> String {
+/// "the floor" for level 0, else "max(floor, 1 %)".
+pub fn level_name(level: f64) -> String {
     if level == 0.0 {
         "the floor".into()
     } else {

@@ -153,12 +153,13 @@ fn setting_name(s: &BulkSetting) -> String {
         PrecisionSpec::F64 => "",
         PrecisionSpec::F32 => "-f32",
     };
+    // The case's own n is rarely whole: four digits name it.
     format!(
         "{}{p}-skin{}-t{}/dt-tc-over-{}",
         s.integrator.as_str(),
         s.skin,
         s.threads,
-        s.divisions
+        crate::report::plot::tick(s.divisions)
     )
 }
 
@@ -198,10 +199,11 @@ impl BulkPlan {
             ("--skins", axes.skins.iter().any(|s| !(*s > 0.0))),
             ("--threads", axes.threads.contains(&0)),
             ("--reference", axes.reference.is_some_and(|n| !(n >= 1.0))),
+            ("--nudges", axes.nudges == 0),
         ] {
             if bad {
                 return Err(format!(
-                    "{field}: expected positive values (divisions and threads at least 1)"
+                    "{field}: expected positive values (divisions, threads and nudges at least 1)"
                 ));
             }
         }
@@ -355,10 +357,7 @@ impl BulkPlan {
             built.scene.particles.position[i].x += NUDGE;
         }
         let dir = out.join(&p.label);
-        eprintln!(
-            "sweep: {}, dt = t_c/{} = {:.4e} s",
-            p.label, s.divisions, c.file.time.dt
-        );
+        eprintln!("sweep: {}, dt = {:.4e} s", p.label, c.file.time.dt);
         let codes: &[&dyn Code] = if p.externals { codes } else { &[] };
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(s.threads)

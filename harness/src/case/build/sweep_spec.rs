@@ -14,6 +14,14 @@ pub(super) fn check(case: &Case, sweep: &SweepSpec) -> Result<(), CaseError> {
             || !sweep.limits.is_empty()
             || !sweep.threads.is_empty()
             || !sweep.skins.is_empty();
+        let given = checked || sweep.reference.is_some() || sweep.nudges.is_some();
+        if sweep.divisions.is_empty() && given {
+            return Err(CaseError::new(
+                path,
+                "sweep.divisions",
+                "expected the n of Δt = t_c/n of the bulk dt sweep",
+            ));
+        }
         if !sweep.divisions.is_empty() && !checked {
             return Err(CaseError::new(
                 path,
