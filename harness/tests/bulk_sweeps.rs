@@ -101,6 +101,7 @@ fn bad_axes_get_one_line() {
         ("--threads", "0"),
         ("--divisions", "0.5"),
         ("--nudges", "0"),
+        ("--reference", "10"),
     ] {
         let out = assert_cmd::Command::cargo_bin("dembench")
             .unwrap()

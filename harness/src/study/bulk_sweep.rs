@@ -211,6 +211,21 @@ impl BulkPlan {
             .reference
             .or_else(|| axes.divisions.iter().copied().reduce(f64::max))
             .unwrap_or(BULK_DIVISIONS[BULK_DIVISIONS.len() - 1]);
+        // A settings sweep without --divisions runs at the case's own Δt.
+        let own_n = (axes.settings && axes.divisions.is_empty()).then_some(own.divisions);
+        let finest = axes
+            .divisions
+            .iter()
+            .copied()
+            .chain(own_n)
+            .fold(0.0, f64::max);
+        if finest > n_ref {
+            return Err(format!(
+                "--reference: expected the finest run, n at least {} (the finest Δt = t_c/n \
+                 swept), got {n_ref}",
+                crate::report::plot::tick(finest)
+            ));
+        }
         let reference = BulkSetting {
             divisions: n_ref,
             ..own.clone()
