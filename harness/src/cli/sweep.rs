@@ -16,16 +16,10 @@ pub enum SweepKind {
         /// The n of Δt = t_c/n, comma-separated.
         #[arg(long, value_delimiter = ',')]
         divisions: Option<Vec<f64>>,
-        /// Engine integrators to compare.
-        #[arg(long, value_delimiter = ',')]
-        integrators: Option<Vec<Integrator>>,
-        /// Precisions of the contact laws to compare.
-        #[arg(long, value_delimiter = ',')]
-        precisions: Option<Vec<PrecisionSpec>>,
-        #[arg(long, value_delimiter = ',', value_parser = code_name)]
-        codes: Option<Vec<String>>,
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        engine: EngineAxes,
+        #[command(flatten)]
+        target: Target,
         /// Write the plan of this sweep (one run per setting and Δt) to FILE for `run-plan`,
         /// and run nothing.
         #[arg(long, value_name = "FILE")]
@@ -45,10 +39,8 @@ pub enum SweepKind {
         /// The n of Δt = t_c/n of the settings (the case's own Δt when absent).
         #[arg(long)]
         divisions: Option<f64>,
-        #[arg(long, value_delimiter = ',')]
-        integrators: Option<Vec<Integrator>>,
-        #[arg(long, value_delimiter = ',')]
-        precisions: Option<Vec<PrecisionSpec>>,
+        #[command(flatten)]
+        engine: EngineAxes,
         /// Verlet skins as multiples of the largest radius (the default is 0.4).
         #[arg(long, value_delimiter = ',')]
         skins: Option<Vec<f64>>,
@@ -60,10 +52,8 @@ pub enum SweepKind {
         reference: f64,
         #[arg(long, default_value_t = 3)]
         nudges: usize,
-        #[arg(long, value_delimiter = ',', value_parser = code_name)]
-        codes: Option<Vec<String>>,
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        target: Target,
     },
     /// Sweep one parameter of a case to its extremes and classify each run.
     Stability {
@@ -72,15 +62,33 @@ pub enum SweepKind {
         parameter: Parameter,
         #[arg(long, value_delimiter = ',')]
         values: Option<Vec<f64>>,
-        #[arg(long, value_delimiter = ',', value_parser = code_name)]
-        codes: Option<Vec<String>>,
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        target: Target,
         /// Write the plan of this sweep (one run per value) to FILE for `run-plan`, and run
         /// nothing.
         #[arg(long, value_name = "FILE")]
         plan: Option<PathBuf>,
     },
+}
+
+/// The engine settings a sweep compares.
+#[derive(clap::Args)]
+pub struct EngineAxes {
+    /// Engine integrators to compare.
+    #[arg(long, value_delimiter = ',')]
+    integrators: Option<Vec<Integrator>>,
+    /// Precisions of the contact laws to compare.
+    #[arg(long, value_delimiter = ',')]
+    precisions: Option<Vec<PrecisionSpec>>,
+}
+
+/// The codes a sweep runs in, and its folder.
+#[derive(clap::Args)]
+pub struct Target {
+    #[arg(long, value_delimiter = ',', value_parser = code_name)]
+    codes: Option<Vec<String>>,
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 /// Whether the case is a bulk case with macroscopic quantities (the bulk sweep's).
@@ -96,9 +104,19 @@ fn bulk_run(
 ) -> ExitCode {
     let codes = engine_unless(codes);
     let out = out_dir(out, "sweep-");
-    match bulk_sweep::sweep(case, axes, &codes, &out) {
+    let result = bulk_sweep::sweep(case, axes, &codes, &out);
+    finish(result, bulk_report::table, &out)
+}
+
+/// Prints a sweep's table, where its page is and (under `--json`) its report; or the error.
+fn finish<T: serde::Serialize>(
+    result: Result<T, String>,
+    table: fn(&T) -> String,
+    out: &std::path::Path,
+) -> ExitCode {
+    match result {
         Ok(r) => {
-            say!("{}", bulk_report::table(&r));
+            say!("{}", table(&r));
             sayln!("wrote {}", out.join("index.html").display());
             emit_json(&r);
             ExitCode::SUCCESS
@@ -112,14 +130,16 @@ pub fn run(what: SweepKind) -> ExitCode {
         SweepKind::Settings {
             case,
             divisions,
-            integrators,
-            precisions,
+            engine:
+                EngineAxes {
+                    integrators,
+                    precisions,
+                },
             skins,
             threads,
             reference,
             nudges,
-            codes,
-            out,
+            target: Target { codes, out },
         } => {
             if !bulk(&case) {
                 return bad_input(format!(
@@ -144,8 +164,7 @@ pub fn run(what: SweepKind) -> ExitCode {
             case,
             parameter,
             values,
-            codes,
-            out,
+            target: Target { codes, out },
             plan,
         } => {
             let values = values.unwrap_or_else(|| stability::default_values(parameter));
@@ -157,23 +176,18 @@ pub fn run(what: SweepKind) -> ExitCode {
             }
             let codes = engine_unless(codes);
             let out = out_dir(out, "stability-");
-            match stability::sweep(&case, parameter, &values, &codes, &out) {
-                Ok(r) => {
-                    say!("{}", stability::table(&r));
-                    sayln!("wrote {}", out.join("index.html").display());
-                    emit_json(&r);
-                    ExitCode::SUCCESS
-                }
-                Err(e) => bad_input(e),
-            }
+            let result = stability::sweep(&case, parameter, &values, &codes, &out);
+            finish(result, stability::table, &out)
         }
         SweepKind::Dt {
             case,
             divisions,
-            integrators,
-            precisions,
-            codes,
-            out,
+            engine:
+                EngineAxes {
+                    integrators,
+                    precisions,
+                },
+            target: Target { codes, out },
             plan,
             reference,
             nudges,
@@ -214,15 +228,8 @@ pub fn run(what: SweepKind) -> ExitCode {
             }
             let codes = engine_unless(codes);
             let out = out_dir(out, "sweep-");
-            match dt_sweep::dt_sweep(&case, &divisions, &codes, &settings, &out) {
-                Ok(r) => {
-                    say!("{}", dt_sweep::table(&r));
-                    sayln!("wrote {}", out.join("index.html").display());
-                    emit_json(&r);
-                    ExitCode::SUCCESS
-                }
-                Err(e) => bad_input(e),
-            }
+            let result = dt_sweep::dt_sweep(&case, &divisions, &codes, &settings, &out);
+            finish(result, dt_sweep::table, &out)
         }
     }
 }
