@@ -6,7 +6,9 @@ use crate::backend::RunStatus;
 use crate::case::build;
 use crate::case::schema::{Integrator, PrecisionSpec, SweepSpec};
 use crate::case::{self, Case};
-use crate::outcome::{case_dir, CaseStatus, CaseVerdict, Check, VerifyReport, Version};
+use crate::outcome::{
+    case_dir, BulkSetting, CaseStatus, CaseVerdict, Check, VerifyReport, Version,
+};
 use crate::runner;
 use crate::study;
 use std::collections::BTreeMap;
@@ -92,8 +94,8 @@ fn sweep_checks(case: &Case, spec: &SweepSpec, out_dir: &Path) -> Result<Vec<Che
 /// A bulk case's `[sweep]`: the dt sweep against its finest run and noise floor, with the
 /// fitted order of each quantity in `orders` (±0.2, over the runs whose error is above
 /// round-off), the largest error of each quantity in `limits` over the dt runs within
-/// max(its floor, the limit), and each of `threads` and `skins` at the case's own Δt with every
-/// value the one-thread run's to the bit.
+/// max(its floor, the limit), and each of `threads` and `skins` at the coarsest Δt with every
+/// value the run's of the same setting on one thread with the case's skin, to the bit.
 fn bulk_sweep_checks(case: &Case, spec: &SweepSpec, out: &Path) -> Result<Vec<Check>, String> {
     let axes = study::bulk_sweep::Axes {
         divisions: spec.divisions.clone(),
@@ -127,6 +129,7 @@ fn bulk_sweep_checks(case: &Case, spec: &SweepSpec, out: &Path) -> Result<Vec<Ch
         let worst = engine()
             .filter(|r| r.axis == "dt")
             .filter_map(|r| r.errors.get(q))
+            // NaN (a failing check) only when no dt run measured q.
             .fold(f64::NAN, |a, b| b.max(a));
         let allowed = floor.get(q).copied().unwrap_or(0.0).max(*limit);
         checks.push(Check::absolute(
@@ -140,10 +143,14 @@ fn bulk_sweep_checks(case: &Case, spec: &SweepSpec, out: &Path) -> Result<Vec<Ch
     }
     for r in engine().filter(|r| matches!(r.axis.as_str(), "threads" | "skin")) {
         // Its twin: the same setting on one thread with the case's skin.
+        let s = &r.setting;
+        let twin = |t: &BulkSetting| {
+            (t.divisions, t.integrator, t.precision, t.threads)
+                == (s.divisions, s.integrator, s.precision, 1)
+        };
         let one = engine()
-            .filter(|o| o.nudged.is_none() && o.setting.threads == 1)
-            .filter(|o| !matches!(o.axis.as_str(), "threads" | "skin"))
-            .find(|o| o.setting.divisions == r.setting.divisions)
+            .filter(|o| o.nudged.is_none() && !matches!(o.axis.as_str(), "threads" | "skin"))
+            .find(|o| twin(&o.setting))
             .ok_or("no one-thread run beside the thread counts and skins")?;
         // Every value and every error against the same setting on one thread.
         let change = |a: &BTreeMap<String, f64>, b: &BTreeMap<String, f64>| {

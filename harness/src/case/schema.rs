@@ -41,7 +41,7 @@ pub use super::schema_mesh::MeshSpec;
 pub use super::schema_pile::{PileSpec, Tip};
 pub use super::schema_run::{Integrator, PrecisionSpec, RunSpec, TimeSpec, UnstableDt};
 pub use super::schema_silo::{FillSpec, SiloSpec};
-pub use super::schema_sweep::{Parameter, SweepSpec};
+pub use super::schema_sweep::{macroscopic, Macroscopic, Parameter, SweepSpec};
 use engine::contact::LawSpec;
 use serde::Deserialize;
 use std::collections::BTreeMap;

@@ -1,6 +1,7 @@
-//! `[sweep]`: the fixed sweep a case runs in `verify`, and the parameters a stability sweep
-//! can vary.
+//! `[sweep]`: the fixed sweep a case runs in `verify`, the parameters a stability sweep can
+//! vary, and the quantities a bulk sweep measures of each kind of case ([`macroscopic`]).
 
+use super::CaseKind;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -30,8 +31,8 @@ pub struct SweepSpec {
     #[serde(default)]
     pub limits: BTreeMap<String, f64>,
     /// A bulk case's thread counts and Verlet skins (× the largest radius), each run at the
-    /// case's own Δt: cost axes, so every value must be the one-thread run's to the bit (the
-    /// engine's sums are fixed-order).
+    /// coarsest of `divisions`: cost axes, so every value must be that Δt's run's (one thread,
+    /// the case's skin) to the bit (the engine's sums are fixed-order).
     #[serde(default)]
     pub threads: Vec<usize>,
     #[serde(default)]
@@ -74,5 +75,79 @@ impl Parameter {
             Parameter::K1Ratio => "k1_ratio",
             Parameter::Adhesion => "adhesion",
         }
+    }
+}
+
+/// What a bulk sweep measures of a kind of case: the summary's scalars, and the response curves
+/// as (abscissa, column) of the series, compared relative to the reference's largest |value|,
+/// or point by point when `relative`.
+pub struct Macroscopic {
+    pub scalars: &'static [&'static str],
+    pub x: &'static str,
+    pub curves: &'static [&'static str],
+    pub relative: bool,
+}
+
+/// The quantities a user reads from each kind of bulk case.
+pub fn macroscopic(kind: CaseKind) -> Option<Macroscopic> {
+    Some(match kind {
+        // φ_peak, the large-strain friction angle, E, ν, ψ, and the q(ε_a), ε_v(ε_a) curves.
+        CaseKind::Biaxial => Macroscopic {
+            scalars: &[
+                "peak_friction_angle",
+                "residual_friction_angle",
+                "initial_modulus",
+                "poisson_ratio",
+                "dilatancy_angle",
+            ],
+            x: "axial_strain",
+            curves: &["deviatoric_stress", "volumetric_strain"],
+            relative: false,
+        },
+        CaseKind::Cyclic => Macroscopic {
+            scalars: &[
+                "unloading_modulus_last",
+                "reloading_modulus_last",
+                "poisson_ratio_last",
+                "loop_area_last",
+                "accumulated_volumetric_strain_last",
+            ],
+            x: "t",
+            curves: &["deviatoric_stress", "volumetric_strain"],
+            relative: false,
+        },
+        // Haff's τ and T(t).
+        CaseKind::Cooling => Macroscopic {
+            scalars: &["cooling_time"],
+            x: "t",
+            curves: &["temperature"],
+            relative: true,
+        },
+        // Beverloo's W and M(t).
+        CaseKind::Silo => Macroscopic {
+            scalars: &["flow_rate"],
+            x: "t",
+            curves: &["discharged_mass"],
+            relative: false,
+        },
+        _ => return None,
+    })
+}
+
+impl Macroscopic {
+    /// The name of a curve's error: `deviatoric_curve_rms` for `deviatoric_stress`.
+    pub fn curve_quantity(column: &str) -> String {
+        format!("{}_curve_rms", column.split('_').next().unwrap_or(column))
+    }
+
+    /// Every quantity a bulk sweep measures, scalars then curves: those a bulk `[sweep]` may
+    /// name in `orders` and `limits`.
+    pub fn quantities(&self) -> Vec<String> {
+        let curves = self.curves.iter().map(|c| Self::curve_quantity(c));
+        self.scalars
+            .iter()
+            .map(|s| s.to_string())
+            .chain(curves)
+            .collect()
     }
 }

@@ -26,8 +26,9 @@
 
 use super::bulk_report::worst;
 use crate::backend::Code;
+pub use crate::case::schema::{macroscopic, Macroscopic};
 use crate::case::schema::{Integrator, PrecisionSpec};
-use crate::case::{self, build, Case, CaseKind};
+use crate::case::{self, build, Case};
 use crate::compare::cross::{curve_difference_on, relative_curve_difference};
 use crate::outcome::{BulkCheapest, BulkRun, BulkSetting, BulkSweepReport};
 use crate::runner;
@@ -40,67 +41,6 @@ pub const BULK_DIVISIONS: [f64; 5] = [10.0, 20.0, 50.0, 100.0, 200.0];
 
 /// How far a nudge moves a particle along x [m].
 pub const NUDGE: f64 = 1.0e-12;
-
-/// What a bulk sweep measures of a kind of case: the summary's scalars, and the response curves
-/// as (abscissa, column) of the series, compared relative to the reference's largest |value|,
-/// or point by point when `relative`.
-pub struct Macroscopic {
-    pub scalars: &'static [&'static str],
-    pub x: &'static str,
-    pub curves: &'static [&'static str],
-    pub relative: bool,
-}
-
-/// The quantities a user reads from each kind of bulk case.
-pub fn macroscopic(kind: CaseKind) -> Option<Macroscopic> {
-    Some(match kind {
-        // φ_peak, the large-strain friction angle, E, ν, ψ, and the q(ε_a), ε_v(ε_a) curves.
-        CaseKind::Biaxial => Macroscopic {
-            scalars: &[
-                "peak_friction_angle",
-                "residual_friction_angle",
-                "initial_modulus",
-                "poisson_ratio",
-                "dilatancy_angle",
-            ],
-            x: "axial_strain",
-            curves: &["deviatoric_stress", "volumetric_strain"],
-            relative: false,
-        },
-        CaseKind::Cyclic => Macroscopic {
-            scalars: &[
-                "unloading_modulus_last",
-                "reloading_modulus_last",
-                "poisson_ratio_last",
-                "loop_area_last",
-                "accumulated_volumetric_strain_last",
-            ],
-            x: "t",
-            curves: &["deviatoric_stress", "volumetric_strain"],
-            relative: false,
-        },
-        // Haff's τ and T(t).
-        CaseKind::Cooling => Macroscopic {
-            scalars: &["cooling_time"],
-            x: "t",
-            curves: &["temperature"],
-            relative: true,
-        },
-        // Beverloo's W and M(t).
-        CaseKind::Silo => Macroscopic {
-            scalars: &["flow_rate"],
-            x: "t",
-            curves: &["discharged_mass"],
-            relative: false,
-        },
-        _ => return None,
-    })
-}
-
-/// The name of a curve's error: `deviatoric_curve_rms` for `deviatoric_stress`.
-pub fn curve_quantity(column: &str) -> String {
-    format!("{}_curve_rms", column.split('_').next().unwrap_or(column))
-}
 
 /// Why a run is in the sweep.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -436,13 +376,13 @@ fn or_own<T: Copy>(v: &[T], own: T) -> Vec<T> {
     }
 }
 
-/// The errors of one run against the reference: its scalars and its curves (read from the
-/// runs' series under `out`).
+/// The errors of one run against the reference: its scalars, and its curves against the
+/// reference's series `a` (when both series were read).
 fn errors(
     m: &Macroscopic,
     run: &BulkRun,
     reference: &BulkRun,
-    series: &dyn Fn(&BulkRun) -> Option<Series>,
+    (a, b): (Option<&Series>, Option<Series>),
 ) -> BTreeMap<String, f64> {
     let mut e = BTreeMap::new();
     for q in m.scalars {
@@ -452,15 +392,15 @@ fn errors(
             }
         }
     }
-    if let (Some(a), Some(b)) = (series(reference), series(run)) {
+    if let (Some(a), Some(b)) = (a, b) {
         for c in m.curves {
             let d = if m.relative {
-                relative_curve_difference(&a, &b, c)
+                relative_curve_difference(a, &b, c)
             } else {
-                curve_difference_on(&a, &b, m.x, c)
+                curve_difference_on(a, &b, m.x, c)
             };
             if let Some((_, rms)) = d {
-                e.insert(curve_quantity(c), rms);
+                e.insert(Macroscopic::curve_quantity(c), rms);
             }
         }
     }
@@ -499,8 +439,9 @@ pub fn assess(
         else {
             continue;
         };
+        let reference_series = series(&reference);
         for r in runs.iter_mut().filter(|r| &r.code == code) {
-            r.errors = errors(m, r, &reference, &series);
+            r.errors = errors(m, r, &reference, (reference_series.as_ref(), series(r)));
         }
         let mut floor: BTreeMap<String, f64> = BTreeMap::new();
         for r in runs
@@ -543,12 +484,7 @@ pub fn assess(
     BulkSweepReport {
         case: case.into(),
         contact_time: tc,
-        quantities: m
-            .scalars
-            .iter()
-            .map(|s| s.to_string())
-            .chain(m.curves.iter().map(|c| curve_quantity(c)))
-            .collect(),
+        quantities: m.quantities(),
         floors,
         runs,
         cheapest,

@@ -8,7 +8,7 @@ use crate::case::Case;
 
 pub(super) fn check(case: &Case, sweep: &SweepSpec) -> Result<(), CaseError> {
     let path = &case.path;
-    let bulk = crate::study::bulk_sweep::macroscopic(case.file.case.kind);
+    let bulk = crate::case::schema::macroscopic(case.file.case.kind);
     if let Some(m) = &bulk {
         let checked = !sweep.orders.is_empty()
             || !sweep.limits.is_empty()
@@ -30,16 +30,7 @@ pub(super) fn check(case: &Case, sweep: &SweepSpec) -> Result<(), CaseError> {
                  bulk sweep checks)",
             ));
         }
-        let known: Vec<String> = m
-            .scalars
-            .iter()
-            .map(|s| s.to_string())
-            .chain(
-                m.curves
-                    .iter()
-                    .map(|c| crate::study::bulk_sweep::curve_quantity(c)),
-            )
-            .collect();
+        let known = m.quantities();
         for (table, q, v) in sweep
             .orders
             .iter()
