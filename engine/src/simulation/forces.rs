@@ -139,6 +139,8 @@ impl<L: Law> Simulation<'_, L> {
             .fold(0.0, |m, c| max_nan(m, c.max_fraction));
         self.contacts = pair_contacts + walls_contacts;
         self.max_overlap_fraction = max_nan(pair_fraction, walls_fraction);
+        self.stats.max_overlap_fraction =
+            max_nan(self.stats.max_overlap_fraction, self.max_overlap_fraction);
         self.stats.max_contacts = self.stats.max_contacts.max(pair_contacts);
         self.stats.contact_steps += self.contacts as u64;
         self.chunks.iter().fold(KickReport::identity(), |a, c| {

@@ -211,6 +211,10 @@ pub struct RunStats {
     pub max_contacts: usize,
     /// Σ over steps of the number of active contacts (sphere–sphere and sphere–wall).
     pub contact_steps: u64,
+    /// The largest overlap at any step, as a fraction of the smaller radius of its pair (of
+    /// the sphere's at a wall); NaN once an overlap was not finite.
+    #[serde(default)]
+    pub max_overlap_fraction: f64,
     /// Where the wall time went.
     pub phases: PhaseTimes,
 }

@@ -509,6 +509,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     };
     match summarize(case, built, "engine", &recorder.series, timing, bulk) {
         Ok(mut summary) => {
+            summary.largest_overlap = Some(stats.max_overlap_fraction);
             if kind.is_gas() {
                 summary.measured.insert(
                     "momentum_balance".into(),

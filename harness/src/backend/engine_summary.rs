@@ -157,6 +157,7 @@ pub fn summarize(
         contact_steps: timing.contact_steps,
         phases: timing.phases,
         peak_memory_bytes: timing.peak_memory_bytes,
+        largest_overlap: None,
         collision: collision_summary,
         bulk: bulk_summary,
         measured,

@@ -1,5 +1,6 @@
 //! The seeded generator for a `[gas]`: equal spheres (discs in 2D) at random in a periodic
-//! box, with Maxwellian velocities.
+//! box, with Maxwellian velocities. (A bidisperse gas, `size_ratio`, shrinks every second one
+//! at build.)
 //!
 //! - **Positions** by random sequential addition: each centre is drawn uniformly in the box and
 //!   kept when it overlaps no sphere placed before (nearest images, through a grid of cells one
@@ -197,6 +198,8 @@ mod tests {
             temperature: 2.0,
             spin_temperature: 0.5,
             seed: 3,
+            size_ratio: None,
+            small_material: None,
         }
     }
 

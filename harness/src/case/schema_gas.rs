@@ -36,6 +36,33 @@ pub struct GasSpec {
     pub spin_temperature: f64,
     #[serde(default = "super::schema::default_seed")]
     pub seed: u64,
+    /// A bidisperse gas: every second particle (odd index) has the radius r/size_ratio, the
+    /// others r. 1 (equal particles) when absent. The positions are drawn for the large
+    /// radius, so the small particles start apart too; every particle has the same velocity
+    /// distribution (the temperature is mass-free), and the small ones spin at size_ratio
+    /// times the large ones' angular speeds, so that both have the spin temperature.
+    #[serde(default)]
+    pub size_ratio: Option<f64>,
+    /// The material of the small particles (the gas's when absent): one material per size,
+    /// so that a code whose restitution maps to one damping per type pair (LIGGGHTS, LAMMPS)
+    /// can take a bidisperse gas.
+    #[serde(default)]
+    pub small_material: Option<String>,
+}
+
+impl GasSpec {
+    /// The size ratio r_large/r_small, 1 when absent.
+    pub fn ratio(&self) -> f64 {
+        self.size_ratio.unwrap_or(1.0)
+    }
+
+    /// The radius of particle `n`.
+    pub fn radius_of(&self, n: usize) -> f64 {
+        match n % 2 {
+            1 => self.radius / self.ratio(),
+            _ => self.radius,
+        }
+    }
 }
 
 /// `[cooling]`

@@ -113,6 +113,10 @@ pub struct Summary {
     /// The MPI ranks of an external code run under mpirun (`--ranks`); none for one process.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ranks: Option<usize>,
+    /// The largest overlap of the run over the smaller radius of its pair (of the sphere's at
+    /// a wall). Engine only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub largest_overlap: Option<f64>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub collision: Option<CollisionSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
@@ -150,6 +154,8 @@ struct SummaryFile {
     peak_memory_bytes: Option<u64>,
     #[serde(default)]
     ranks: Option<usize>,
+    #[serde(default)]
+    largest_overlap: Option<f64>,
     #[serde(flatten)]
     rest: serde_json::Map<String, serde_json::Value>,
 }
@@ -189,6 +195,7 @@ impl TryFrom<SummaryFile> for Summary {
             phases: f.phases,
             peak_memory_bytes: f.peak_memory_bytes,
             ranks: f.ranks,
+            largest_overlap: f.largest_overlap,
             collision,
             bulk,
             measured,
@@ -295,6 +302,7 @@ mod tests {
             phases: None,
             peak_memory_bytes: Some(12_345),
             ranks: Some(2),
+            largest_overlap: None,
             collision: Some(collision),
             bulk: None,
             measured: BTreeMap::new(),

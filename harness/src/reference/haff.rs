@@ -278,6 +278,11 @@ pub fn references(file: &CaseFile) -> Result<Vec<Reference>, String> {
     if matches!(c.normal, NormalModel::Luding(_) | NormalModel::Sintering(_)) {
         return Ok(vec![momentum]);
     }
+    // Haff's law here is of equal particles; a bidisperse gas has two temperatures (a
+    // mixture's cooling is another closed form), checked across codes.
+    if file.gas.as_ref().is_some_and(|g| g.ratio() != 1.0) {
+        return Ok(vec![momentum]);
+    }
     let gas = Gas::of(file)?;
     // An elastic gas keeps its temperature: no τ, no instability.
     if !(gas.restitution < 1.0) {

@@ -174,6 +174,10 @@ pub(super) fn build(
     if let Some(g) = &f.gas {
         super::periodic::check_gas(case)?;
         let material = lookup("gas.material".into(), &g.material)?;
+        let small = match &g.small_material {
+            Some(name) => lookup("gas.small_material".into(), name)?,
+            None => material,
+        };
         let domain = super::periodic::gas_domain(case, domain, dimension)?;
         let total = (particles.len() as u64).saturating_add(g.count as u64);
         if total > f.scene.max_particles {
@@ -193,15 +197,17 @@ pub(super) fn build(
         let gas = crate::case::gas::generate(g, &domain, dimension, inertia_per_mass)
             .map_err(|e| CaseError::new(path, "gas", e))?;
         for (n, p) in gas.into_iter().enumerate() {
+            let kind = if n % 2 == 1 { small } else { material };
             push(
                 &mut particles,
                 ParticleInit {
                     position: p.position,
                     velocity: p.velocity,
-                    angular_velocity: p.angular_velocity,
-                    radius: g.radius,
-                    density: f.materials[material].density,
-                    material,
+                    // r/r_n times the large particles' spin: the same spin temperature.
+                    angular_velocity: p.angular_velocity * (g.radius / g.radius_of(n)),
+                    radius: g.radius_of(n),
+                    density: f.materials[kind].density,
+                    material: kind,
                 },
             );
             origins.push(format!("gas particle {n}"));

@@ -122,6 +122,15 @@ pub(super) fn check_gas(case: &Case) -> Result<(), CaseError> {
             ),
         ));
     }
+    if let Some(q) = g.size_ratio {
+        if !(q >= 1.0 && q.is_finite()) {
+            return Err(CaseError::new(
+                &case.path,
+                "gas.size_ratio",
+                format!("expected r_large/r_small, a finite number at least 1, got {q}"),
+            ));
+        }
+    }
     if g.count == 0 || g.count as u64 > case.file.scene.max_particles {
         return Err(CaseError::new(
             &case.path,
