@@ -66,7 +66,15 @@ fn sweep_checks(case: &Case, spec: &SweepSpec, out_dir: &Path) -> Result<Vec<Che
             ));
         }
     }
-    if let (Some(parameter), Some(expected)) = (&spec.parameter, spec.boundary) {
+    if let (true, Some(parameter), Some(expected)) = (
+        bulk && !spec.dt_omega.is_empty(),
+        spec.parameter,
+        spec.boundary,
+    ) {
+        checks.extend(study::bulk_map::checks(
+            case, spec, parameter, expected, out_dir,
+        )?);
+    } else if let (Some(parameter), Some(expected)) = (&spec.parameter, spec.boundary) {
         let report = study::stability::sweep(
             &case.path,
             *parameter,

@@ -37,6 +37,11 @@ pub struct SweepSpec {
     pub threads: Vec<usize>,
     #[serde(default)]
     pub skins: Vec<f64>,
+    /// A bulk case's stability map: `parameter` at each of `values`, each run at these
+    /// Δt·ω_max (ω_max of each value's stiffest pair); `boundary` is then the first unstable
+    /// Δt·ω_max expected at every value, and every run below it must be stable.
+    #[serde(default)]
+    pub dt_omega: Vec<f64>,
 }
 
 /// The parameters a stability sweep can vary (`[sweep] parameter`, `--parameter`).
@@ -119,6 +124,13 @@ pub fn macroscopic(kind: CaseKind) -> Option<Macroscopic> {
         // Haff's τ and T(t).
         CaseKind::Cooling => Macroscopic {
             scalars: &["cooling_time"],
+            x: "t",
+            curves: &["temperature"],
+            relative: true,
+        },
+        // The final coordination and cluster fraction, the time N_c halves, and T(t).
+        CaseKind::Agglomeration => Macroscopic {
+            scalars: &["coordination", "cluster_fraction", "halving_time"],
             x: "t",
             curves: &["temperature"],
             relative: true,

@@ -1,10 +1,10 @@
-//! `dembench sweep dt|stability CASE`.
+//! `dembench sweep dt|settings|stability|map CASE`.
 
 use super::{bad_input, code_name, emit_json, engine_unless, out_dir};
 use clap::Subcommand;
 use harness::case::schema::{Integrator, Parameter, PrecisionSpec};
 use harness::study::bulk_sweep::{self, Axes};
-use harness::study::{bulk_report, dt_sweep, stability};
+use harness::study::{bulk_map, bulk_report, dt_sweep, map_report, stability};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -52,6 +52,27 @@ pub enum SweepKind {
         reference: f64,
         #[arg(long, default_value_t = 3)]
         nudges: usize,
+        #[command(flatten)]
+        target: Target,
+    },
+    /// A bulk case's stability map: one parameter to its extremes against Δt·ω_max, each run
+    /// stable, inaccurate (against the value's finest run and noise floor) or unstable.
+    Map {
+        case: PathBuf,
+        #[arg(long, value_enum)]
+        parameter: Parameter,
+        #[arg(long, value_delimiter = ',', required = true)]
+        values: Vec<f64>,
+        /// Δt·ω_max of the runs, ω_max of each value's stiffest pair; the smallest is the
+        /// reference.
+        #[arg(long, value_delimiter = ',')]
+        dt_omega: Option<Vec<f64>>,
+        /// Runs per value with one particle moved by 1e-12 m: the noise floor.
+        #[arg(long, default_value_t = 1)]
+        nudges: usize,
+        /// A run is accurate when every error is within max(floor, limit).
+        #[arg(long, default_value_t = 0.05)]
+        limit: f64,
         #[command(flatten)]
         target: Target,
     },
@@ -143,7 +164,7 @@ pub fn run(what: SweepKind) -> ExitCode {
         } => {
             if !bulk(&case) {
                 return bad_input(format!(
-                    "{}: case.kind: a settings sweep needs a biaxial, cyclic, cooling or silo \
+                    "{}: case.kind: a settings sweep needs a biaxial, cyclic, cooling, agglomeration or silo \
                      case (use `sweep dt` for the others)",
                     case.display()
                 ));
@@ -159,6 +180,27 @@ pub fn run(what: SweepKind) -> ExitCode {
                 settings: true,
             };
             bulk_run(&case, &axes, codes, out)
+        }
+        SweepKind::Map {
+            case,
+            parameter,
+            values,
+            dt_omega,
+            nudges,
+            limit,
+            target: Target { codes, out },
+        } => {
+            let spec = bulk_map::MapSpec {
+                parameter,
+                values,
+                dt_omega: dt_omega.unwrap_or_else(|| bulk_map::DT_OMEGA.to_vec()),
+                nudges,
+                limit,
+            };
+            let codes = engine_unless(codes);
+            let out = out_dir(out, "map-");
+            let result = bulk_map::sweep(&case, spec, &codes, &out);
+            finish(result, map_report::table, &out)
         }
         SweepKind::Stability {
             case,

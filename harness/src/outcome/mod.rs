@@ -15,8 +15,8 @@ pub mod summary;
 
 pub use bench::{BenchReport, BenchResult, BenchSuite};
 pub use study::{
-    BulkCheapest, BulkRun, BulkSetting, BulkSweepReport, Cheapest, Order, StabilityClass,
-    StabilityReport, StabilityRun, SweepReport, SweepRun,
+    BulkCheapest, BulkMapReport, BulkRun, BulkSetting, BulkSweepReport, Cheapest, MapBoundary,
+    MapRun, Order, StabilityClass, StabilityReport, StabilityRun, SweepReport, SweepRun,
 };
 pub use summary::{BulkSummary, CollisionSummary, Phases, Summary};
 

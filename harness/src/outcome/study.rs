@@ -159,3 +159,49 @@ pub struct BulkSweepReport {
     pub runs: Vec<BulkRun>,
     pub cheapest: Vec<BulkCheapest>,
 }
+
+/// One run of a bulk stability map: one code at one value of the parameter and one Δt·ω_max.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MapRun {
+    pub code: String,
+    pub value: f64,
+    /// Δt·ω_max, ω_max of the stiffest pair of this value's scene.
+    pub dt_omega: f64,
+    pub dt: f64,
+    /// The particle a floor run moved by 1e-12 m.
+    pub nudged: Option<usize>,
+    pub class: StabilityClass,
+    /// Each macroscopic quantity's error against the value's finest run in the same code.
+    pub errors: BTreeMap<String, f64>,
+    /// The largest overlap over the smaller radius of its pair (engine only).
+    pub largest_overlap: Option<f64>,
+    pub cpu_seconds: f64,
+    pub message: Option<String>,
+}
+
+/// Where one code's runs of one value stop being accurate and stop being stable.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MapBoundary {
+    pub code: String,
+    pub value: f64,
+    /// The largest Δt·ω_max up to which every run is stable and accurate.
+    pub accurate_up_to: Option<f64>,
+    /// The largest Δt·ω_max up to which no run is unstable.
+    pub stable_up_to: Option<f64>,
+    /// The first unstable Δt·ω_max.
+    pub unstable_from: Option<f64>,
+    /// Each quantity's noise floor at this value.
+    pub floor: BTreeMap<String, f64>,
+}
+
+/// A bulk stability map, as written to `map.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BulkMapReport {
+    pub case: String,
+    pub parameter: crate::case::schema::Parameter,
+    /// A run is accurate when every error is within max(floor, limit).
+    pub limit: f64,
+    pub dt_omega: Vec<f64>,
+    pub runs: Vec<MapRun>,
+    pub boundaries: Vec<MapBoundary>,
+}

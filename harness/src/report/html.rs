@@ -2,7 +2,7 @@
 //! matrix with time steps and run times, the bench table, the cheapest settings) and one
 //! section per case (plots, then the check table), written with [`Page`].
 
-use super::input::{bulk_sweep, cheapest, Run};
+use super::input::{bulk_map, bulk_sweep, cheapest, Run};
 use super::page::{esc, Cell, Page};
 use super::plot::{code_colour, stem, CaseFigures, HEIGHT, WIDTH};
 use crate::baseline::{Change, Comparison};
@@ -298,6 +298,44 @@ fn bulk_trades(page: &mut Page, cases: &[CaseVerdict]) {
     page.table(&header, rows);
 }
 
+/// The bulk stability maps: per case, code and value of the parameter, the largest Δt·ω_max
+/// up to which the runs stay accurate and stable, and the first unstable one.
+fn bulk_stability(page: &mut Page, cases: &[CaseVerdict]) {
+    let maps: Vec<_> = cases
+        .iter()
+        .filter_map(|c| bulk_map(c).map(|m| (c, m)))
+        .collect();
+    if maps.is_empty() {
+        return;
+    }
+    page.heading("Bulk stability").paragraph(
+        "From each bulk case's regression map: one parameter at each value, run at a range of          Δt·ω_max (ω_max of that value's stiffest pair). Accurate: every macroscopic error          against the value's finest run within max(noise floor, limit). Unstable: the run          stopped or created energy.",
+    );
+    let tick = super::plot::tick;
+    let opt = |v: Option<f64>| v.map_or("-".into(), tick);
+    let rows = maps.iter().flat_map(|(case, m)| {
+        m.boundaries.iter().map(move |b| {
+            vec![
+                Cell::link(&case.name, &stem(&case.name)),
+                Cell::coloured(&b.code, &colour(&b.code)),
+                Cell::text(&format!("{} = {}", m.parameter.as_str(), tick(b.value))),
+                Cell::text(&opt(b.accurate_up_to)),
+                Cell::text(&opt(b.stable_up_to)),
+                Cell::text(&opt(b.unstable_from)),
+            ]
+        })
+    });
+    let header = [
+        "case",
+        "code",
+        "value",
+        "accurate up to Δt·ω",
+        "stable up to Δt·ω",
+        "unstable from Δt·ω",
+    ];
+    page.table(&header, rows);
+}
+
 fn baseline_section(page: &mut Page, b: &Comparison) {
     page.heading("Against the baseline").paragraph(&format!(
         "Every measured quantity and series column of each case and code that ran in both this \
@@ -447,6 +485,7 @@ pub fn page(run: &Run, figures: &[CaseFigures]) -> String {
         page.table(&["case", "error level", "integrator", "Δt", "CPU-s"], rows);
     }
     bulk_trades(&mut page, &v.cases);
+    bulk_stability(&mut page, &v.cases);
     // One section per case.
     for case in &v.cases {
         page.section(&stem(&case.name), &case.name);

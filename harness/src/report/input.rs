@@ -3,7 +3,8 @@
 //! through the types that wrote them ([`crate::outcome`]).
 
 use crate::outcome::{
-    case_dir, BenchSuite, BulkSweepReport, CaseVerdict, Cheapest, SweepReport, VerifyReport,
+    case_dir, BenchSuite, BulkMapReport, BulkSweepReport, CaseVerdict, Cheapest, SweepReport,
+    VerifyReport,
 };
 use std::path::Path;
 
@@ -48,6 +49,12 @@ pub fn cheapest(case: &CaseVerdict) -> Option<Vec<Cheapest>> {
 /// A bulk case's regression sweep (`sweep-bulk/sweep.json`), when verify ran one.
 pub fn bulk_sweep(case: &CaseVerdict) -> Option<BulkSweepReport> {
     let text = std::fs::read_to_string(case.out_dir.join("sweep-bulk/sweep.json")).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// A bulk case's regression stability map (`sweep-map/map.json`), when verify ran one.
+pub fn bulk_map(case: &CaseVerdict) -> Option<BulkMapReport> {
+    let text = std::fs::read_to_string(case.out_dir.join("sweep-map/map.json")).ok()?;
     serde_json::from_str(&text).ok()
 }
 

@@ -441,6 +441,11 @@ pub fn case_figures(
             "Largest error against cost (bulk regression sweep)",
         ),
         (
+            "sweep-map",
+            "stability-map.svg",
+            "Stability map against Δt·ω_max (bulk regression map)",
+        ),
+        (
             "sweep-bulk",
             "error-dt-engine.svg",
             "Error against time step (bulk regression sweep)",

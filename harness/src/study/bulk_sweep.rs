@@ -1,5 +1,5 @@
 //! The speed–accuracy trade of a bulk case: `dembench sweep dt` and `dembench sweep settings` on
-//! a biaxial, cyclic, cooling or silo case.
+//! a biaxial, cyclic, cooling, agglomeration or silo case.
 //!
 //! A bulk case has no closed form and is chaotic: a sheared packing or a cooling gas forgets its
 //! round-off within a few hundred steps, so a run's answer is one sample of the sample's own
@@ -110,7 +110,7 @@ impl BulkPlan {
         if macroscopic(kind).is_none() {
             return Err(format!(
                 "{}: case.kind = \"{}\" has no macroscopic quantities to sweep, expected a \
-                 biaxial, cyclic, cooling or silo case",
+                 biaxial, cyclic, cooling, agglomeration or silo case",
                 path.display(),
                 kind.as_str()
             ));
@@ -320,30 +320,13 @@ impl BulkPlan {
             .map_err(|e| e.to_string())?;
         let verdict = pool.install(|| runner::run_case(&c, &built, &dir, codes));
         let mut out = Vec::new();
+        let nudged = match p.role {
+            Role::Floor(i) => Some(i),
+            _ => None,
+        };
         let mut push = |code: &str, summary: Option<&crate::outcome::Summary>| {
             let Some(sum) = summary else { return };
-            out.push(BulkRun {
-                code: code.into(),
-                label: p.label.clone(),
-                axis: p.axis.into(),
-                setting: s.clone(),
-                nudged: match p.role {
-                    Role::Floor(i) => Some(i),
-                    _ => None,
-                },
-                dt: sum.dt,
-                steps: sum.steps,
-                cpu_seconds: sum.cpu_seconds,
-                wall_seconds: sum.wall_seconds,
-                values: sum
-                    .comparable()
-                    .into_iter()
-                    .filter(|v| v.1.is_finite())
-                    .collect(),
-                errors: BTreeMap::new(),
-                within_floor: false,
-                pareto: false,
-            });
+            out.push(bulk_run(code, (&p.label, p.axis), s, nudged, sum));
         };
         push("engine", verdict.summary.as_ref());
         for r in &verdict.codes {
@@ -365,6 +348,35 @@ impl BulkPlan {
         let report = assess(self.base.name(), self.tc, &m, runs, out);
         super::bulk_report::write(&report, out)?;
         Ok(report)
+    }
+}
+
+/// A finished run on a bulk sweep's axis, before its errors: its cost and its finite values.
+pub(super) fn bulk_run(
+    code: &str,
+    (label, axis): (&str, &str),
+    setting: &BulkSetting,
+    nudged: Option<usize>,
+    sum: &crate::outcome::Summary,
+) -> BulkRun {
+    BulkRun {
+        code: code.into(),
+        label: label.into(),
+        axis: axis.into(),
+        setting: setting.clone(),
+        nudged,
+        dt: sum.dt,
+        steps: sum.steps,
+        cpu_seconds: sum.cpu_seconds,
+        wall_seconds: sum.wall_seconds,
+        values: sum
+            .comparable()
+            .into_iter()
+            .filter(|v| v.1.is_finite())
+            .collect(),
+        errors: BTreeMap::new(),
+        within_floor: false,
+        pareto: false,
     }
 }
 

@@ -7,10 +7,10 @@
 //! |---|---|---|
 //! | `dt_omega` | Δt = value/ω of the stiffest contact (velocity Verlet is stable below 2) | 0.5 … 3 |
 //! | `stiffness` | every stiffness (linear k, Hertz E, Luding k1, k̂2, kc) × value, Δt fixed | 1e-3 … 1e3 |
-//! | `speed` | every velocity × value | 0.1 … 100 |
+//! | `speed` | every velocity × value (a gas's temperatures × value²) | 0.1 … 100 |
 //! | `restitution` | e = value (linear and Hertz) | 0.01 … 1 |
 //! | `friction` | μ_s = μ_d = value | 0 … 10 |
-//! | `size_ratio` | the second particle's radius = the first's / value, same gap | 1 … 100 |
+//! | `size_ratio` | the second particle's radius = the first's / value, same gap; in a gas, every second particle's | 1 … 100 |
 //! | `k1_ratio` | Luding k1 = value × k̂2 | 0.01 … 0.99 |
 //! | `adhesion` | Luding kc = value × k1 | 0 … 10 |
 
@@ -88,6 +88,11 @@ pub fn vary(base: &Case, parameter: Parameter, value: f64) -> Result<Case, Strin
             for p in &mut f.particles {
                 p.velocity = p.velocity.map(|v| v * value);
             }
+            // A gas's velocities are drawn at build: its temperatures scale with the square.
+            if let Some(g) = &mut f.gas {
+                g.temperature *= value * value;
+                g.spin_temperature *= value * value;
+            }
         }
         Parameter::Restitution => match &mut f.contact.normal {
             NormalModel::Linear(p) => {
@@ -109,9 +114,29 @@ pub fn vary(base: &Case, parameter: Parameter, value: f64) -> Result<Case, Strin
             t.mu_static = value;
             t.mu_dynamic = Some(value);
         }
+        Parameter::SizeRatio if f.gas.is_some() => {
+            // A bidisperse gas: every second particle r/value, of a material of its own (the
+            // gas's, copied) so that every material has one size.
+            let g = f.gas.as_mut().ok_or("size_ratio: no gas")?;
+            g.size_ratio = Some(value);
+            if g.small_material.is_none() && value != 1.0 {
+                let name = format!("{}-small", g.material);
+                let m = f
+                    .materials
+                    .iter()
+                    .find(|m| m.name == g.material)
+                    .ok_or("size_ratio: the gas's material is not defined")?;
+                let small = crate::case::schema::MaterialSpec {
+                    name: name.clone(),
+                    ..m.clone()
+                };
+                f.materials.push(small);
+                g.small_material = Some(name);
+            }
+        }
         Parameter::SizeRatio => {
             let [a, b] = f.particles.as_mut_slice() else {
-                return Err("size_ratio: needs a two-particle case".into());
+                return Err("size_ratio: needs a two-particle case or a [gas]".into());
             };
             let (xa, xb) = (
                 engine::Vec3::from(a.position),
@@ -136,10 +161,10 @@ pub fn vary(base: &Case, parameter: Parameter, value: f64) -> Result<Case, Strin
 
 /// A run creates energy when its kinetic (plus gravitational) energy grows by more than this
 /// fraction: a collision's KE ratio above 1 + this, a bulk run's energy gain above this.
-const ENERGY_GROWTH: f64 = 1e-2;
+pub(super) const ENERGY_GROWTH: f64 = 1e-2;
 
 /// Whether a summary shows energy created by the integration.
-fn creates_energy(s: &Summary) -> bool {
+pub(super) fn creates_energy(s: &Summary) -> bool {
     let collision = s
         .collision
         .as_ref()

@@ -1,6 +1,6 @@
 //! `[sweep]`: a dt sweep (`divisions` + `orders`), a bulk case's dt sweep (`divisions` with
 //! `orders`, `limits`, `threads` or `skins`, and its `reference` and `nudges`), or a stability
-//! sweep (`parameter` + `values` + `boundary`).
+//! sweep (`parameter` + `values` + `boundary`; in a bulk case with `dt_omega`, a stability map).
 
 use super::{positive, CaseError};
 use crate::case::schema::SweepSpec;
@@ -80,8 +80,19 @@ pub(super) fn check(case: &Case, sweep: &SweepSpec) -> Result<(), CaseError> {
                 "skin (× the largest radius)",
             )?;
         }
+        if !sweep.dt_omega.is_empty() && sweep.parameter.is_none() {
+            return Err(CaseError::new(
+                path,
+                "sweep.parameter",
+                "expected the parameter of the stability map beside `dt_omega`",
+            ));
+        }
+        for (k, d) in sweep.dt_omega.iter().enumerate() {
+            positive(case, &format!("sweep.dt_omega[{k}]"), *d, "Δt·ω_max")?;
+        }
     } else {
         for (field, given) in [
+            ("dt_omega", !sweep.dt_omega.is_empty()),
             ("reference", sweep.reference.is_some()),
             ("nudges", sweep.nudges.is_some()),
             ("limits", !sweep.limits.is_empty()),
@@ -92,7 +103,7 @@ pub(super) fn check(case: &Case, sweep: &SweepSpec) -> Result<(), CaseError> {
                 return Err(CaseError::new(
                     path,
                     format!("sweep.{field}"),
-                    "expected it only in a biaxial, cyclic, cooling or silo case (a bulk sweep)",
+                    "expected it only in a biaxial, cyclic, cooling, agglomeration or silo case (a bulk sweep)",
                 ));
             }
         }
