@@ -253,7 +253,15 @@ fn baseline_cell(b: &Comparison, case: &CaseVerdict) -> Cell {
     }
 }
 
-/// The changes against the baseline, one row each, with the baseline's directory and tolerance.
+/// "the floor" for level 0, else "max(floor, 1 %)".
+pub fn level_name(level: f64) -> String {
+    if level == 0.0 {
+        "the floor".into()
+    } else {
+        format!("max(floor, {} %)", super::plot::tick(level * 100.0))
+    }
+}
+
 /// The bulk speed–accuracy trade: each bulk regression sweep's cheapest run per code within its
 /// noise floor, max(floor, 1 %) and max(floor, 5 %), beside its finest run's cost.
 fn bulk_trades(page: &mut Page, cases: &[CaseVerdict]) {
@@ -280,7 +288,7 @@ fn bulk_trades(page: &mut Page, cases: &[CaseVerdict]) {
             vec![
                 Cell::link(&case.name, &stem(&case.name)),
                 Cell::coloured(&c.code, &colour(&c.code)),
-                Cell::text(&crate::study::bulk_report::level_name(c.level)),
+                Cell::text(&level_name(c.level)),
                 Cell::text(c.label.as_deref().unwrap_or("none")),
                 Cell::text(&c.cpu_seconds.map_or("-".into(), |s| format!("{s:.1}"))),
                 Cell::text(&finest),
@@ -336,6 +344,7 @@ fn bulk_stability(page: &mut Page, cases: &[CaseVerdict]) {
     page.table(&header, rows);
 }
 
+/// The changes against the baseline, one row each, with the baseline's directory and tolerance.
 fn baseline_section(page: &mut Page, b: &Comparison) {
     page.heading("Against the baseline").paragraph(&format!(
         "Every measured quantity and series column of each case and code that ran in both this \

@@ -3,6 +3,7 @@
 //! cheapest-setting table and `index.html`.
 
 use crate::outcome::{BulkRun, BulkSweepReport};
+use crate::report::html::level_name;
 use crate::report::page::{Cell, Page};
 use crate::report::plot::{self, Curve};
 use std::path::Path;
@@ -14,15 +15,6 @@ pub fn worst(r: &BulkRun) -> f64 {
 
 fn codes(report: &BulkSweepReport) -> Vec<String> {
     report.floors.keys().cloned().collect()
-}
-
-/// "the floor" for level 0, else "max(floor, 1 %)".
-pub fn level_name(level: f64) -> String {
-    if level == 0.0 {
-        "the floor".into()
-    } else {
-        format!("max(floor, {} %)", plot::tick(level * 100.0))
-    }
 }
 
 /// "reference", "floor" (a nudged run), else whether every error is within the floor.
