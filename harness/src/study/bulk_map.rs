@@ -25,7 +25,7 @@ use super::bulk_sweep::{assess, within, NUDGE};
 use super::stability::{creates_energy, vary, ENERGY_GROWTH};
 use crate::backend::Code;
 use crate::case::schema::SweepSpec;
-pub use crate::case::schema::{macroscopic, Parameter};
+use crate::case::schema::{macroscopic, Parameter};
 use crate::case::{self, build, Case};
 use crate::outcome::{
     BulkMapReport, BulkRun, BulkSetting, Check, CodeStatus, Failure, MapBoundary, MapRun,
@@ -235,29 +235,29 @@ impl MapPlan {
             let bulk: Vec<BulkRun> = mine.iter().filter_map(|d| d.bulk.clone()).collect();
             let tc = PI * self.scenes[i].1 / 2.0;
             let assessed = assess(self.base.name(), tc, &m, bulk, out);
-            let mut value_runs: Vec<MapRun> = mine.iter().map(|d| d.map.clone()).collect();
-            for r in &mut value_runs {
-                let label = self.label_of(r);
-                let Some(b) = assessed
-                    .runs
-                    .iter()
-                    .find(|b| b.code == r.code && b.label == label)
-                else {
-                    continue;
-                };
-                r.errors = b.errors.clone();
-                let floor = assessed.floors.get(&r.code);
-                match floor {
-                    Some(f) if !f.is_empty() => {
-                        if !within(f, b, self.spec.limit) {
+            let mut value_runs = Vec::new();
+            for d in &mine {
+                let mut r = d.map.clone();
+                // A finished run's errors: its bulk run, as assessed against the finest.
+                let assessed_run = d.bulk.as_ref().and_then(|own| {
+                    (assessed.runs.iter()).find(|b| b.code == own.code && b.label == own.label)
+                });
+                if let Some(b) = assessed_run {
+                    r.errors = b.errors.clone();
+                    match assessed.floors.get(&r.code) {
+                        Some(f) if !f.is_empty() => {
+                            if !within(f, b, self.spec.limit) {
+                                r.class = StabilityClass::Inaccurate;
+                            }
+                        }
+                        _ => {
                             r.class = StabilityClass::Inaccurate;
+                            r.message =
+                                Some("no noise floor: the finest or nudged run failed".into());
                         }
                     }
-                    _ => {
-                        r.class = StabilityClass::Inaccurate;
-                        r.message = Some("no noise floor: the finest or nudged run failed".into());
-                    }
                 }
+                value_runs.push(r);
             }
             let mut codes: Vec<String> = value_runs.iter().map(|r| r.code.clone()).collect();
             codes.sort();
@@ -286,14 +286,6 @@ impl MapPlan {
         };
         super::map_report::write(&report, out)?;
         Ok(report)
-    }
-
-    fn label_of(&self, r: &MapRun) -> String {
-        let tag = format!("{}-{}", self.spec.parameter.as_str(), r.value);
-        match r.nudged {
-            Some(p) => format!("{tag}/floor-nudge-{p}"),
-            None => format!("{tag}/dt-omega-{}", r.dt_omega),
-        }
     }
 }
 
