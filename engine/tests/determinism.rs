@@ -320,3 +320,29 @@ fn sorted(mut scene: Scene, sort: engine::simulation::SpatialSort) -> ById {
         })
         .unwrap()
 }
+
+/// The particle pass tests a particle only against the walls found within r + range + skin of
+/// it at the last list rebuild, while no wall moves; past 32 walls it tests every wall. With
+/// the side wall fixed and 30 far walls added (33 in all, none in reach), the column must
+/// settle exactly as with its three walls alone, across rebuilds and with walls touched.
+#[test]
+fn candidate_walls_give_the_sum_over_every_wall() {
+    let mut few = scene(3000);
+    few.wall_controls[2] = WallControl::Fixed;
+    let mut many = few.clone();
+    for k in 0..30 {
+        let below = Vec3::new(0.0, 0.0, -1.0 - k as f64);
+        many.walls
+            .push(Wall::new(format!("far{k}"), below, Vec3::z(), 1).unwrap());
+        many.wall_controls.push(WallControl::Fixed);
+    }
+    assert!(many.walls.len() > 32);
+    let a = final_state_of(1, few);
+    let b = final_state_of(1, many);
+    assert!(
+        a.0.iter().any(|x| x.z < 6.0e-4),
+        "the floor must be touched"
+    );
+    assert_eq!(a.0, b.0, "positions");
+    assert_eq!(a.1, b.1, "velocities");
+}

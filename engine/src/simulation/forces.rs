@@ -46,6 +46,10 @@ fn prefetch<T>(x: &T) {
     let _ = x;
 }
 
+/// The most walls a particle's candidate set holds (one bit each); past them every particle is
+/// tested against every wall.
+const MAX_CANDIDATE_WALLS: usize = 32;
+
 /// Pairs per block of the pair pass.
 const PAIR_BLOCK: usize = 512;
 
@@ -215,10 +219,62 @@ impl<L: Law> Simulation<'_, L> {
             .reduce(|| (0.0, 0), |p, q| (max_nan(p.0, q.0), p.1 + q.1))
     }
 
+    /// Whether the particle pass may test each particle against its candidate walls only, after
+    /// finding them anew when the list was rebuilt since. Exact: between rebuilds a particle
+    /// moves less than skin/2 from where the list was built, and it was within skin/2 of that
+    /// place when its candidates were found, so a wall farther than r + range + skin then cannot
+    /// reach it before the next rebuild, while the walls stay where they were. A wall that moved
+    /// since the last step sends every particle to every wall (the snapshot then follows it);
+    /// so does a scene of more than [`MAX_CANDIDATE_WALLS`] walls.
+    fn wall_candidates(&mut self) -> bool {
+        let walls = &self.walls;
+        if walls.is_empty() || walls.len() > MAX_CANDIDATE_WALLS {
+            return false;
+        }
+        let same = self.wall_snapshot.len() == walls.len()
+            && walls
+                .iter()
+                .zip(&self.wall_snapshot)
+                .all(|(w, s)| (w.point, w.normal, w.shape) == *s);
+        if !same {
+            self.wall_snapshot.clear();
+            self.wall_snapshot
+                .extend(walls.iter().map(|w| (w.point, w.normal, w.shape)));
+            self.wall_candidates_at = None;
+            return false;
+        }
+        if self.wall_candidates_at == Some(self.neighbors.rebuilds) {
+            return true;
+        }
+        let reach = self.law.range() + self.neighbors.skin;
+        let s = &self.state;
+        let stride = self.wall_stride;
+        let active = &self.wall_active;
+        self.wall_candidates.clear();
+        self.wall_candidates.extend((0..s.len()).map(|i| {
+            let me = BodyState::new(
+                &s.position[i],
+                &s.velocity[i],
+                &s.angular_velocity[i],
+                s.radius[i],
+            );
+            walls.iter().enumerate().fold(0u32, |bits, (k, wall)| {
+                let near = sphere_wall(me, wall, reach).is_some() || active[i * stride + k];
+                bits | (u32::from(near) << k)
+            })
+        }));
+        self.wall_candidates_at = Some(self.neighbors.rebuilds);
+        true
+    }
+
     /// Every particle's total force and torque: gravity, its pairs and its walls; with
     /// `half_kick`, then velocity Verlet's second half kick of that particle, v += (Δt/2)·F/m,
     /// ω += (Δt/2)·T/I, and its finiteness and momentum.
     fn particle_pass(&mut self, step: &StepContext<'_>, half_kick: bool) {
+        let candidates = self.wall_candidates();
+        let by_bits = self.walls.len() <= MAX_CANDIDATE_WALLS;
+        let all_walls = (1u64 << self.walls.len().min(MAX_CANDIDATE_WALLS)).wrapping_sub(1) as u32;
+        let wall_bits = &self.wall_candidates;
         let law = &self.law;
         let range = law.range();
         let walls = &self.walls;
@@ -294,7 +350,26 @@ impl<L: Law> Simulation<'_, L> {
                             ti += [&res.torque_on_a, &res.torque_on_b][side];
                         }
                         let me = BodyState::new(&x[i], &vs[j], &ws[j], r[i]);
-                        for (k, wall) in walls.iter().enumerate() {
+                        // The candidate walls in index order: the same sum as over all of them, as
+                        // the others are out of reach.
+                        // Past 32 walls every wall, in order.
+                        let mut bits = if candidates { wall_bits[i] } else { all_walls };
+                        let mut next = 0;
+                        loop {
+                            let k = if by_bits {
+                                if bits == 0 {
+                                    break;
+                                }
+                                let k = bits.trailing_zeros() as usize;
+                                bits &= bits - 1;
+                                k
+                            } else if next < walls.len() {
+                                next += 1;
+                                next - 1
+                            } else {
+                                break;
+                            };
+                            let wall = &walls[k];
                             match sphere_wall(me, wall, range) {
                                 Some(kin) => {
                                     let pair = PairProperties {

@@ -55,6 +55,12 @@ pub struct Simulation<'a, L: Law> {
     pub(super) wall_results: Vec<PairResult>,
     pub(super) wall_active: Vec<bool>,
     pub(super) wall_stride: usize,
+    /// Each particle's candidate walls, one bit per wall: those within r + range + skin of it
+    /// (or in contact) when they were found, at the list rebuild `wall_candidates_at`, with the
+    /// walls where `wall_snapshot` has them. See `forces::Simulation::wall_candidates`.
+    pub(super) wall_candidates: Vec<u32>,
+    pub(super) wall_candidates_at: Option<u64>,
+    pub(super) wall_snapshot: Vec<(Vec3, Vec3, crate::wall::WallShape)>,
     /// Each mesh's triangles binned for the search, its contacts per chunk of the particle
     /// pass, and the force and torque (about its origin) the particles exert on it [N, N·m].
     pub(super) mesh_grids: Vec<MeshGrid>,
@@ -126,6 +132,9 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_results: vec![PairResult::default(); n * wall_stride],
             wall_active: vec![false; n * wall_stride],
             wall_stride,
+            wall_candidates: Vec::new(),
+            wall_candidates_at: None,
+            wall_snapshot: Vec::new(),
             mesh_grids: scene
                 .meshes
                 .iter()
