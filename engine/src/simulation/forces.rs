@@ -50,6 +50,12 @@ fn prefetch<T>(x: &T) {
 /// tested against every wall.
 const MAX_CANDIDATE_WALLS: usize = 32;
 
+/// The bits of the first `n` walls of a group (all 32 from n = 32 on).
+#[inline(always)]
+fn every_wall(n: usize) -> u32 {
+    u32::MAX >> MAX_CANDIDATE_WALLS.saturating_sub(n)
+}
+
 /// Pairs per block of the pair pass.
 const PAIR_BLOCK: usize = 512;
 
@@ -272,8 +278,6 @@ impl<L: Law> Simulation<'_, L> {
     /// ω += (Δt/2)·T/I, and its finiteness and momentum.
     fn particle_pass(&mut self, step: &StepContext<'_>, half_kick: bool) {
         let candidates = self.wall_candidates();
-        let by_bits = self.walls.len() <= MAX_CANDIDATE_WALLS;
-        let all_walls = (1u64 << self.walls.len().min(MAX_CANDIDATE_WALLS)).wrapping_sub(1) as u32;
         let wall_bits = &self.wall_candidates;
         let law = &self.law;
         let range = law.range();
@@ -350,61 +354,55 @@ impl<L: Law> Simulation<'_, L> {
                             ti += [&res.torque_on_a, &res.torque_on_b][side];
                         }
                         let me = BodyState::new(&x[i], &vs[j], &ws[j], r[i]);
-                        // The candidate walls in index order: the same sum as over all of them, as
-                        // the others are out of reach.
-                        // Past 32 walls every wall, in order.
-                        let mut bits = if candidates { wall_bits[i] } else { all_walls };
-                        let mut next = 0;
-                        loop {
-                            let k = if by_bits {
-                                if bits == 0 {
-                                    break;
-                                }
-                                let k = bits.trailing_zeros() as usize;
-                                bits &= bits - 1;
-                                k
-                            } else if next < walls.len() {
-                                next += 1;
-                                next - 1
+                        // The walls in index order, a group of 32 at a time: the particle's
+                        // candidates (the same sum as over all walls, as the others are out of
+                        // reach), else every wall of the group.
+                        for base in (0..walls.len()).step_by(MAX_CANDIDATE_WALLS) {
+                            let mut bits = if candidates {
+                                wall_bits[i]
                             } else {
-                                break;
+                                every_wall(walls.len() - base)
                             };
-                            let wall = &walls[k];
-                            match sphere_wall(me, wall, range) {
-                                Some(kin) => {
-                                    let pair = PairProperties {
-                                        reduced_mass: m[i],
-                                        reduced_radius: r[i] * wall.reduced_radius_factor,
-                                        partner_a: mat[i],
-                                        partner_b: wall.partner,
-                                        frictionless: wall.frictionless,
-                                        wall: true,
-                                    };
-                                    let context = ContactContext {
-                                        step,
-                                        a: i,
-                                        b: None,
-                                    };
-                                    let f = law.evaluate(&kin, &pair, &context, &mut whist[k]);
-                                    fi += f.force_on_a;
-                                    ti += f.torque_on_a;
-                                    sums.walls.push((id[i], k as u32, f.force_on_a));
-                                    contacts += 1;
-                                    max_fraction = max_nan(max_fraction, kin.overlap / r[i]);
-                                    wres[k] = PairResult {
-                                        force_on_a: f.force_on_a,
-                                        torque_on_a: f.torque_on_a,
-                                        torque_on_b: Vec3::zeros(),
-                                        normal_force: f.normal_force,
-                                        overlap: kin.overlap,
-                                    };
-                                    wact[k] = true;
-                                }
-                                None => {
-                                    if wact[k] {
-                                        whist[k] = L::History::default();
-                                        wres[k] = PairResult::default();
-                                        wact[k] = false;
+                            while bits != 0 {
+                                let k = base + bits.trailing_zeros() as usize;
+                                bits &= bits - 1;
+                                let wall = &walls[k];
+                                match sphere_wall(me, wall, range) {
+                                    Some(kin) => {
+                                        let pair = PairProperties {
+                                            reduced_mass: m[i],
+                                            reduced_radius: r[i] * wall.reduced_radius_factor,
+                                            partner_a: mat[i],
+                                            partner_b: wall.partner,
+                                            frictionless: wall.frictionless,
+                                            wall: true,
+                                        };
+                                        let context = ContactContext {
+                                            step,
+                                            a: i,
+                                            b: None,
+                                        };
+                                        let f = law.evaluate(&kin, &pair, &context, &mut whist[k]);
+                                        fi += f.force_on_a;
+                                        ti += f.torque_on_a;
+                                        sums.walls.push((id[i], k as u32, f.force_on_a));
+                                        contacts += 1;
+                                        max_fraction = max_nan(max_fraction, kin.overlap / r[i]);
+                                        wres[k] = PairResult {
+                                            force_on_a: f.force_on_a,
+                                            torque_on_a: f.torque_on_a,
+                                            torque_on_b: Vec3::zeros(),
+                                            normal_force: f.normal_force,
+                                            overlap: kin.overlap,
+                                        };
+                                        wact[k] = true;
+                                    }
+                                    None => {
+                                        if wact[k] {
+                                            whist[k] = L::History::default();
+                                            wres[k] = PairResult::default();
+                                            wact[k] = false;
+                                        }
                                     }
                                 }
                             }
