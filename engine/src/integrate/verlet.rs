@@ -65,10 +65,13 @@ pub fn kick_drift(s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {
         .zip(reference.par_iter())
         .with_min_len(MIN_CHUNK)
         .map(|(((((((x, v), w), f), t), m), i), x0)| {
-            *v += (h / m) * f;
+            // In locals, each stored once (a value read back from a store in two parts stalls).
+            let vn = *v + (h / m) * f;
+            let xn = *x + dt * vn;
+            *v = vn;
             *w += (h / i) * t;
-            *x += dt * *v;
-            (*x - x0).norm_squared()
+            *x = xn;
+            (xn - x0).norm_squared()
         })
         .reduce(|| 0.0, f64::max)
 }
@@ -87,9 +90,10 @@ pub fn kick(s: &mut ParticleState, dt: f64) -> KickReport {
         .zip(s.position.par_iter())
         .with_min_len(MIN_CHUNK)
         .map(|((((((v, w), f), t), m), i), x)| {
-            *v += (h / m) * f;
-            *w += (h / i) * t;
-            KickReport::of(x, v, w, *m)
+            let (vn, wn) = (*v + (h / m) * f, *w + (h / i) * t);
+            *v = vn;
+            *w = wn;
+            KickReport::of(x, &vn, &wn, *m)
         })
         .reduce(KickReport::identity, KickReport::merge)
 }

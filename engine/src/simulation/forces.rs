@@ -416,13 +416,18 @@ impl<L: Law> Simulation<'_, L> {
                             contacts += on.contacts;
                             max_fraction = max_nan(max_fraction, on.max_fraction);
                         }
-                        fs[j] = dimension.project_force(fi);
-                        ts[j] = dimension.project_torque(ti);
+                        // In locals, and stored once: read back from memory, a vector the
+                        // loop just stored in two parts stalls the load (store forwarding).
+                        let (f, t) = (dimension.project_force(fi), dimension.project_torque(ti));
+                        fs[j] = f;
+                        ts[j] = t;
                         if half_kick {
-                            vs[j] += (h / m[i]) * fs[j];
-                            ws[j] += (h / inertia[i]) * ts[j];
-                            finite_sum += x[i] + vs[j] + ws[j];
-                            momentum += m[i] * vs[j];
+                            let v = vs[j] + (h / m[i]) * f;
+                            let w = ws[j] + (h / inertia[i]) * t;
+                            vs[j] = v;
+                            ws[j] = w;
+                            finite_sum += x[i] + v + w;
+                            momentum += m[i] * v;
                         }
                     }
                     sums.contacts = contacts;
