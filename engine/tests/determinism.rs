@@ -7,9 +7,9 @@ mod common;
 
 use engine::contact::friction::CoulombParams;
 use engine::contact::normal::LinearParams;
-use engine::contact::{Law, LawSpec, LawVisitor, NormalModel, TangentialModel};
+use engine::contact::{LawSpec, NormalModel, TangentialModel};
 use engine::observe::{NoObserver, Observer, StepView};
-use engine::simulation::{run, Scene, Simulation};
+use engine::simulation::{run, Scene, Stepper};
 
 use engine::wall::Wall;
 use engine::wall::{Pressure, StressControl, WallArea, WallControl};
@@ -223,7 +223,7 @@ struct ById {
 }
 
 impl ById {
-    fn of<L: Law>(sim: &Simulation<'_, L>) -> Self {
+    fn of(sim: &dyn Stepper) -> Self {
         let s = sim.state();
         let n = s.len();
         let mut out = ById {
@@ -243,27 +243,18 @@ impl ById {
 }
 
 /// Runs the scene's steps, reordering the particles by `order` after `at` steps.
-struct Reordered<'a> {
-    scene: &'a Scene,
-    at: u64,
-    order: Option<Vec<usize>>,
-}
-
-impl LawVisitor for Reordered<'_> {
-    type Output = ById;
-    fn visit<L: Law + 'static>(self, law: L) -> ById {
-        let mut sim = Simulation::new(self.scene, law).unwrap();
-        sim.start().unwrap();
-        for k in 0..self.scene.steps {
-            if k == self.at {
-                if let Some(order) = &self.order {
-                    sim.reorder(order);
-                }
+fn reordered(scene: &Scene, at: u64, order: Option<Vec<usize>>) -> ById {
+    let mut sim = scene.stepper().unwrap();
+    sim.start().unwrap();
+    for k in 0..scene.steps {
+        if k == at {
+            if let Some(order) = &order {
+                sim.reorder(order);
             }
-            sim.step().unwrap();
         }
-        ById::of(&sim)
+        sim.step().unwrap();
     }
+    ById::of(&*sim)
 }
 
 /// Reordering the particles in the middle of a run (reversed, then shuffled, so that most pairs
@@ -282,15 +273,7 @@ fn reordering_the_particles_mid_run_changes_nothing() {
             .wrapping_add(1442695040888963407);
         order.swap(k, (seed >> 33) as usize % (k + 1));
     }
-    let run = |order: Option<Vec<usize>>| {
-        scene
-            .with_law(Reordered {
-                scene: &scene,
-                at: 1500,
-                order,
-            })
-            .unwrap()
-    };
+    let run = |order: Option<Vec<usize>>| reordered(&scene, 1500, order);
     let straight = run(None);
     let reordered = run(Some(order));
     let moved = (0..n)
@@ -312,13 +295,7 @@ fn spatial_sorting_changes_nothing() {
 /// The final state, by id, of a scene run with the given spatial sorting.
 fn sorted(mut scene: Scene, sort: engine::simulation::SpatialSort) -> ById {
     scene.spatial_sort = sort;
-    scene
-        .with_law(Reordered {
-            scene: &scene,
-            at: u64::MAX,
-            order: None,
-        })
-        .unwrap()
+    reordered(&scene, u64::MAX, None)
 }
 
 /// The particle pass tests a particle only against the walls found within r + range + skin of

@@ -412,30 +412,22 @@ fn degenerate_and_empty_meshes_are_refused() {
 
 /// Runs the scene, reversing the particles' order in memory at each step in `at`; returns each
 /// particle's velocity and spin by id at the end.
-struct Reversed<'a> {
-    scene: &'a Scene,
-    at: &'a [u64],
-}
-
-impl engine::contact::LawVisitor for Reversed<'_> {
-    type Output = Vec<(Vec3, Vec3)>;
-    fn visit<L: engine::contact::Law + 'static>(self, law: L) -> Self::Output {
-        let mut sim = engine::simulation::Simulation::new(self.scene, law).unwrap();
-        sim.start().unwrap();
-        let n = self.scene.particles.len();
-        for k in 0..self.scene.steps {
-            if self.at.contains(&k) {
-                sim.reorder(&(0..n).rev().collect::<Vec<_>>());
-            }
-            sim.step().unwrap();
+fn reversed(scene: &Scene, at: &[u64]) -> Vec<(Vec3, Vec3)> {
+    let mut sim = scene.stepper().unwrap();
+    sim.start().unwrap();
+    let n = scene.particles.len();
+    for k in 0..scene.steps {
+        if at.contains(&k) {
+            sim.reorder(&(0..n).rev().collect::<Vec<_>>());
         }
-        let s = sim.state();
-        let mut out = vec![(Vec3::zeros(), Vec3::zeros()); n];
-        for (k, &id) in s.id.iter().enumerate() {
-            out[id as usize] = (s.velocity[k], s.angular_velocity[k]);
-        }
-        out
+        sim.step().unwrap();
     }
+    let s = sim.state();
+    let mut out = vec![(Vec3::zeros(), Vec3::zeros()); n];
+    for (k, &id) in s.id.iter().enumerate() {
+        out[id as usize] = (s.velocity[k], s.angular_velocity[k]);
+    }
+    out
 }
 
 #[test]
@@ -455,12 +447,7 @@ fn mesh_contacts_keep_their_history_when_the_particles_are_reordered() {
         &tiled_floor(8.0e-3, 30),
         Vec3::zeros(),
     );
-    let straight = s.with_law(Reversed { scene: &s, at: &[] }).unwrap();
-    let reversed = s
-        .with_law(Reversed {
-            scene: &s,
-            at: &[1000, 1001, 2001],
-        })
-        .unwrap();
-    assert_eq!(straight, reversed, "bitwise the same motion");
+    let straight = reversed(&s, &[]);
+    let twice = reversed(&s, &[1000, 1001, 2001]);
+    assert_eq!(straight, twice, "bitwise the same motion");
 }

@@ -283,3 +283,91 @@ pub fn run_with<L: Law>(
         .run(observer)
         .map_err(RunError::Unstable)
 }
+
+/// A simulation of a scene with its own law, driven step by step through a trait object.
+///
+/// For a caller that steps, reorders or inspects a run itself without naming the law's type.
+/// A [`LawVisitor`] would compile the whole engine again in the caller's crate, once for every
+/// law the scene could select; this compiles it once, here. A test crate that did that took
+/// 84–130 s to build in release (cargo's timings, 2026-12-24).
+///
+/// ```
+/// use engine::contact::normal::LinearParams;
+/// use engine::contact::{LawSpec, NormalModel};
+/// use engine::simulation::Scene;
+/// use engine::state::{ParticleInit, ParticleState};
+/// use engine::Vec3;
+/// let mut particles = ParticleState::default();
+/// particles.push_sphere(ParticleInit {
+///     position: Vec3::zeros(),
+///     velocity: Vec3::new(0.1, 0.0, 0.0),
+///     angular_velocity: Vec3::zeros(),
+///     radius: 1.0e-3,
+///     density: 2500.0,
+///     material: 0,
+/// });
+/// let law = LawSpec {
+///     normal: NormalModel::Linear(LinearParams {
+///         stiffness: 1000.0,
+///         damping: Some(0.0),
+///         restitution: None,
+///         limit_force: false,
+///         restitution_rule: Default::default(),
+///     }),
+///     tangential: None,
+///     rolling: None,
+///     torsion: None,
+///     friction_load: Default::default(),
+/// };
+/// let scene = Scene::new(particles, law, 1.0e-5, 10);
+/// let mut sim = scene.stepper().unwrap();
+/// for _ in 0..scene.steps {
+///     sim.step().unwrap();
+/// }
+/// // A free sphere drifts at its speed: 10 steps of 1e-5 s at 0.1 m/s.
+/// assert!((sim.state().position[0].x - 1.0e-5).abs() < 1e-18);
+/// ```
+pub trait Stepper {
+    /// See [`Simulation::start`].
+    fn start(&mut self) -> Result<(), Instability>;
+    /// See [`Simulation::step`].
+    fn step(&mut self) -> Result<(), Instability>;
+    /// See [`Simulation::reorder`].
+    fn reorder(&mut self, order: &[usize]);
+    /// See [`Simulation::state`].
+    fn state(&self) -> &ParticleState;
+    /// See [`Simulation::walls`].
+    fn walls(&self) -> &[Wall];
+}
+
+impl<L: Law> Stepper for Simulation<'_, L> {
+    fn start(&mut self) -> Result<(), Instability> {
+        Simulation::start(self)
+    }
+    fn step(&mut self) -> Result<(), Instability> {
+        Simulation::step(self)
+    }
+    fn reorder(&mut self, order: &[usize]) {
+        Simulation::reorder(self, order)
+    }
+    fn state(&self) -> &ParticleState {
+        Simulation::state(self)
+    }
+    fn walls(&self) -> &[Wall] {
+        Simulation::walls(self)
+    }
+}
+
+impl Scene {
+    /// A simulation of this scene with its own law, as a [`Stepper`].
+    pub fn stepper(&self) -> Result<Box<dyn Stepper + '_>, RunError> {
+        struct Make<'a>(&'a Scene);
+        impl<'a> LawVisitor for Make<'a> {
+            type Output = Result<Box<dyn Stepper + 'a>, RunError>;
+            fn visit<L: Law + 'static>(self, law: L) -> Self::Output {
+                Ok(Box::new(Simulation::new(self.0, law)?))
+            }
+        }
+        self.with_law(Make(self))?
+    }
+}
