@@ -41,6 +41,18 @@ pub fn permute<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
     v.extend(order.iter().map(|&i| old[i].clone()));
 }
 
+/// Sets `v` to `n` copies of `value`. A vector too small for them is freed first and allocated
+/// at exactly `n` (a `resize` would grow it to twice its old capacity, and hold the old block
+/// while it copies): the neighbour list's arrays are the engine's largest, and its memory
+/// figure is their peak.
+pub fn fit<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
+    v.clear();
+    if v.capacity() < n {
+        *v = Vec::with_capacity(n);
+    }
+    v.resize(n, value);
+}
+
 /// One particle as given by a caller, before it is stored in the arrays.
 #[derive(Clone, Copy, Debug)]
 pub struct ParticleInit {

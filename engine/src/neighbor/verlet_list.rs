@@ -8,8 +8,12 @@
 
 use super::CellList;
 use crate::boundary::PeriodicBox;
+use crate::state::fit;
 use crate::Vec3;
 use rayon::prelude::*;
+
+/// Particles per block of the pair search (a job for one thread, and one vector of pairs).
+const BUILD_BLOCK: usize = 1024;
 
 /// A Verlet neighbour list with its rebuild criterion.
 #[derive(Clone, Debug, Default)]
@@ -99,33 +103,46 @@ impl NeighborList {
         let skin = self.range + self.skin;
         self.cells.build(positions, 2.0 * r_max + skin, periodic);
         let cells = &self.cells;
-        let per_particle: Vec<Vec<u32>> = positions
-            .par_iter()
+        // Found in blocks of particles, each block's pairs in one vector (a vector per particle
+        // would cost its header and its spare capacity, per particle, at every rebuild).
+        let blocks: Vec<Vec<[u32; 2]>> = positions
+            .par_chunks(BUILD_BLOCK)
             .enumerate()
-            .map(|(i, xi)| {
+            .map(|(block, xs)| {
+                let mut found = Vec::new();
                 let mut near = Vec::new();
-                cells.for_each_near(xi, |items| {
-                    for &j in items {
-                        let j_us = j as usize;
-                        if j_us > i {
-                            let reach = radii[i] + radii[j_us] + skin;
-                            let d = match periodic {
-                                Some(b) => b.separation(xi, &positions[j_us]),
-                                None => positions[j_us] - xi,
-                            };
-                            if d.norm_squared() < reach * reach {
-                                near.push(j);
+                for (k, xi) in xs.iter().enumerate() {
+                    let i = block * BUILD_BLOCK + k;
+                    near.clear();
+                    cells.for_each_near(xi, |items| {
+                        for &j in items {
+                            let j_us = j as usize;
+                            if j_us > i {
+                                let reach = radii[i] + radii[j_us] + skin;
+                                let d = match periodic {
+                                    Some(b) => b.separation(xi, &positions[j_us]),
+                                    None => positions[j_us] - xi,
+                                };
+                                if d.norm_squared() < reach * reach {
+                                    near.push(j);
+                                }
                             }
                         }
-                    }
-                });
-                near.sort_unstable();
-                near
+                    });
+                    near.sort_unstable();
+                    found.extend(near.iter().map(|&j| [i as u32, j]));
+                }
+                found.shrink_to_fit();
+                found
             })
             .collect();
+        let total = blocks.iter().map(Vec::len).sum();
         self.pairs.clear();
-        for (i, near) in per_particle.iter().enumerate() {
-            self.pairs.extend(near.iter().map(|&j| [i as u32, j]));
+        if self.pairs.capacity() < total {
+            self.pairs = Vec::with_capacity(total);
+        }
+        for block in blocks {
+            self.pairs.extend_from_slice(&block);
         }
         self.build_incidence(positions.len(), ids);
         self.reference.clear();
@@ -158,8 +175,7 @@ impl NeighborList {
         for k in 0..n {
             self.incidence_start[k + 1] += self.incidence_start[k];
         }
-        self.incidence.clear();
-        self.incidence.resize(2 * self.pairs.len(), 0);
+        fit(&mut self.incidence, 2 * self.pairs.len(), 0);
         let mut fill = self.incidence_start.clone();
         for (p, [i, j]) in self.pairs.iter().enumerate() {
             for (side, body) in [(0, *i), (1, *j)] {

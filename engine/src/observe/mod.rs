@@ -41,6 +41,32 @@ impl PairResult {
     }
 }
 
+/// A sphere's contact with a wall at the last force evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WallContact {
+    /// The particle's current index.
+    pub particle: u32,
+    /// The wall's index in the scene.
+    pub wall: u32,
+    pub result: PairResult,
+}
+
+/// The wall contacts of one chunk of particles (`PARTICLE_CHUNK` consecutive indices), in
+/// index then wall order. Only the contacts are kept, so a particle far from every wall costs
+/// nothing; while a force evaluation runs, the last one's contacts are kept beside them.
+#[derive(Clone, Debug, Default)]
+pub struct WallContacts {
+    pub(crate) new: Vec<WallContact>,
+    pub(crate) old: Vec<WallContact>,
+}
+
+impl WallContacts {
+    /// The chunk's contacts at the last force evaluation.
+    pub fn current(&self) -> &[WallContact] {
+        &self.new
+    }
+}
+
 /// The second body of a contact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Body {
@@ -82,10 +108,8 @@ pub struct StepView<'a> {
     /// Whether each candidate pair interacts (touches, or is within the law's range); the
     /// results of the others are zero.
     pub pair_active: &'a [bool],
-    /// Particle-major: the result for particle i and wall w is at `i * wall_stride + w`.
-    pub wall_results: &'a [PairResult],
-    pub wall_active: &'a [bool],
-    pub wall_stride: usize,
+    /// The sphere–wall contacts, by chunks of particles, in index then wall order.
+    pub wall_contacts: &'a [WallContacts],
     /// The current index of the particle with each id (the scene's index).
     pub index_of: &'a [u32],
     /// The periodic box, if the scene has one.
@@ -150,19 +174,17 @@ impl StepView<'_> {
                 normal_force: r.normal_force,
                 force_on_a: r.force_on_a,
             });
-        let walls = (0..self.state.len()).flat_map(move |i| {
-            (0..self.walls.len()).filter_map(move |w| {
-                let k = i * self.wall_stride + w;
-                let r = &self.wall_results[k];
-                self.wall_active[k].then_some(ContactRecord {
-                    a: i,
-                    b: Body::Wall(w),
-                    overlap: r.overlap,
-                    normal_force: r.normal_force,
-                    force_on_a: r.force_on_a,
-                })
-            })
-        });
+        let walls = self
+            .wall_contacts
+            .iter()
+            .flat_map(WallContacts::current)
+            .map(|c| ContactRecord {
+                a: c.particle as usize,
+                b: Body::Wall(c.wall as usize),
+                overlap: c.result.overlap,
+                normal_force: c.result.normal_force,
+                force_on_a: c.result.force_on_a,
+            });
         pairs.chain(walls)
     }
 }

@@ -20,7 +20,7 @@ use super::step::Simulation;
 use super::{RunError, RunStats, Scene};
 use crate::contact::{Law, LawVisitor, PairProperties};
 use crate::integrate::gear::GearState;
-use crate::observe::{Observer, PairResult};
+use crate::observe::{Observer, PairResult, WallContact};
 use crate::state::ParticleState;
 use crate::wall::{Wall, WallControl, WallDrive};
 use crate::Vec3;
@@ -43,9 +43,7 @@ struct Saved<H> {
     pair_history: Vec<H>,
     pair_results: Vec<PairResult>,
     pair_active: Vec<bool>,
-    wall_history: Vec<H>,
-    wall_results: Vec<PairResult>,
-    wall_active: Vec<bool>,
+    wall_contacts: Vec<(WallContact, H)>,
     mesh_contacts: Vec<MeshContact<H>>,
     mesh_forces: Vec<Vec3>,
     mesh_torques: Vec<Vec3>,
@@ -79,9 +77,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             pair_history: self.pair_history.clone(),
             pair_results: self.pair_results.clone(),
             pair_active: self.pair_active.clone(),
-            wall_history: self.wall_history.clone(),
-            wall_results: self.wall_results.clone(),
-            wall_active: self.wall_active.clone(),
+            wall_contacts: self.wall_contact_list(),
             mesh_contacts: self.mesh_contacts(),
             mesh_forces: self.mesh_forces.clone(),
             mesh_torques: self.mesh_torques.clone(),
@@ -144,7 +140,6 @@ impl<'a, L: Law> Simulation<'a, L> {
         let s: Saved<L::History> = postcard::from_bytes(&checkpoint.state)
             .map_err(|e| RunError::InvalidScene(format!("checkpoint: cannot decode: {e}")))?;
         let n = sim.state.len();
-        let rows = n * sim.wall_stride;
         let pairs = s.pairs.len();
         let consistent = s.state.len() == n
             && s.state.id.len() == n
@@ -161,11 +156,7 @@ impl<'a, L: Law> Simulation<'a, L> {
                 s.pair_results.len(),
                 s.pair_active.len(),
             ] == [pairs; 3]
-            && [
-                s.wall_history.len(),
-                s.wall_results.len(),
-                s.wall_active.len(),
-            ] == [rows; 3]
+            && Self::wall_contacts_fit(&s.wall_contacts, n, sim.walls.len())
             && s.mesh_forces.len() == scene.meshes.len()
             && s.mesh_torques.len() == scene.meshes.len()
             && s.mesh_contacts
@@ -199,9 +190,7 @@ impl<'a, L: Law> Simulation<'a, L> {
         sim.pair_history = s.pair_history;
         sim.pair_results = s.pair_results;
         sim.pair_active = s.pair_active;
-        sim.wall_history = s.wall_history;
-        sim.wall_results = s.wall_results;
-        sim.wall_active = s.wall_active;
+        sim.place_wall_contacts(s.wall_contacts);
         sim.place_mesh_contacts(s.mesh_contacts);
         sim.mesh_forces = s.mesh_forces;
         sim.mesh_torques = s.mesh_torques;

@@ -2,7 +2,7 @@
 
 use super::step::Simulation;
 use crate::contact::{Law, PairProperties};
-use crate::observe::energy;
+use crate::observe::{energy, WallContacts};
 use crate::stability::{Instability, Partner};
 
 impl<L: Law> Simulation<'_, L> {
@@ -17,16 +17,14 @@ impl<L: Law> Simulation<'_, L> {
             .filter(|(_, active)| **active)
             .map(|((r, pair), _)| self.law.elastic_energy(pair, r.overlap))
             .sum();
-        let stride = self.wall_stride;
         let walls: f64 = self
-            .wall_results
+            .wall_contacts
             .iter()
-            .enumerate()
-            .filter(|(k, _)| self.wall_active[*k] && k % stride < self.walls.len())
-            .map(|(k, r)| {
-                let i = k / stride;
-                let pair = PairProperties::of_wall(s, i, &self.walls[k % stride]);
-                self.law.elastic_energy(&pair, r.overlap)
+            .flat_map(WallContacts::current)
+            .map(|c| {
+                let pair =
+                    PairProperties::of_wall(s, c.particle as usize, &self.walls[c.wall as usize]);
+                self.law.elastic_energy(&pair, c.result.overlap)
             })
             .sum();
         pairs + walls
@@ -62,12 +60,12 @@ impl<L: Law> Simulation<'_, L> {
                 worst = (fraction, self.id_of(a), Partner::Particle(self.id_of(b)));
             }
         }
-        let stride = self.wall_stride;
-        for (k, res) in self.wall_results.iter().enumerate() {
-            let fraction = res.overlap / r[k / stride];
-            if fraction > worst.0 && k % stride < self.walls.len() {
-                let wall = self.walls[k % stride].name.clone();
-                worst = (fraction, self.id_of(k / stride), Partner::Wall(wall));
+        for c in self.wall_contacts.iter().flat_map(WallContacts::current) {
+            let i = c.particle as usize;
+            let fraction = c.result.overlap / r[i];
+            if fraction > worst.0 {
+                let wall = self.walls[c.wall as usize].name.clone();
+                worst = (fraction, self.id_of(i), Partner::Wall(wall));
             }
         }
         Instability::ExcessiveOverlap {
@@ -117,7 +115,12 @@ impl<L: Law> Simulation<'_, L> {
         let elastic: f64 = self
             .pair_results
             .iter()
-            .chain(&self.wall_results)
+            .chain(
+                self.wall_contacts
+                    .iter()
+                    .flat_map(WallContacts::current)
+                    .map(|c| &c.result),
+            )
             .map(|r| (r.normal_force * r.overlap).abs())
             .sum();
         // At the start the state and the walls are the scene's own.

@@ -14,11 +14,12 @@
 
 use super::meshes::{particle_on_meshes, Meshes};
 use super::step::Simulation;
+use super::walls;
 use crate::boundary::PeriodicBox;
 use crate::contact::geometry::{sphere_sphere_at, sphere_wall, BodyState};
 use crate::contact::{ContactContext, Law, PairProperties, StepContext};
 use crate::integrate::KickReport;
-use crate::observe::PairResult;
+use crate::observe::{PairResult, WallContact, WallContacts};
 use crate::Vec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -254,8 +255,6 @@ impl<L: Law> Simulation<'_, L> {
         }
         let reach = self.law.range() + self.neighbors.skin;
         let s = &self.state;
-        let stride = self.wall_stride;
-        let active = &self.wall_active;
         self.wall_candidates.clear();
         self.wall_candidates.extend((0..s.len()).map(|i| {
             let me = BodyState::new(
@@ -265,10 +264,13 @@ impl<L: Law> Simulation<'_, L> {
                 s.radius[i],
             );
             walls.iter().enumerate().fold(0u32, |bits, (k, wall)| {
-                let near = sphere_wall(me, wall, reach).is_some() || active[i * stride + k];
-                bits | (u32::from(near) << k)
+                bits | (u32::from(sphere_wall(me, wall, reach).is_some()) << k)
             })
         }));
+        // The walls in contact, too.
+        for c in self.wall_contacts.iter().flat_map(WallContacts::current) {
+            self.wall_candidates[c.particle as usize] |= 1 << c.wall;
+        }
         self.wall_candidates_at = Some(self.neighbors.rebuilds);
         true
     }
@@ -287,7 +289,6 @@ impl<L: Law> Simulation<'_, L> {
         let h = 0.5 * self.scene.dt;
         let pair_results = &self.pair_results;
         let neighbors = &self.neighbors;
-        let stride = self.wall_stride;
         let s = &mut self.state;
         let (x, r, m, inertia, mat, id) = (
             &s.position,
@@ -303,27 +304,32 @@ impl<L: Law> Simulation<'_, L> {
             .resize_with(n.div_ceil(PARTICLE_CHUNK).max(1), ChunkSums::default);
         self.mesh_chunks
             .resize_with(self.chunks.len(), Default::default);
+        self.wall_contacts
+            .resize_with(self.chunks.len(), Default::default);
+        self.wall_histories
+            .resize_with(self.chunks.len(), Default::default);
         let meshes = Meshes {
             meshes: &self.scene.meshes,
             grids: &self.mesh_grids,
         };
-        let wall_rows = PARTICLE_CHUNK * stride;
         s.force
             .par_chunks_mut(PARTICLE_CHUNK)
             .zip(s.torque.par_chunks_mut(PARTICLE_CHUNK))
             .zip(s.velocity.par_chunks_mut(PARTICLE_CHUNK))
             .zip(s.angular_velocity.par_chunks_mut(PARTICLE_CHUNK))
-            .zip(self.wall_results.par_chunks_mut(wall_rows))
-            .zip(self.wall_history.par_chunks_mut(wall_rows))
-            .zip(self.wall_active.par_chunks_mut(wall_rows))
+            .zip(self.wall_contacts.par_iter_mut())
+            .zip(self.wall_histories.par_iter_mut())
             .zip(self.chunks.par_iter_mut())
             .zip(self.mesh_chunks.par_iter_mut())
             .enumerate()
             .with_min_len(PARTICLE_CHUNKS_PER_JOB)
             .for_each(
-                |(c, ((((((((fs, ts), vs), ws), wress), whists), wacts), sums), mesh_chunk))| {
+                |(c, (((((((fs, ts), vs), ws), wcs), whs), sums), mesh_chunk))| {
                     sums.walls.clear();
                     mesh_chunk.begin();
+                    walls::begin(wcs, whs);
+                    // The next of the last evaluation's wall contacts.
+                    let mut cursor = 0;
                     // Locals, written into the chunk's sums once at its end.
                     let (mut contacts, mut max_fraction) = (0, 0.0f64);
                     // Σ(x + v + ω) over the chunk is finite unless some component is not (or the
@@ -332,9 +338,11 @@ impl<L: Law> Simulation<'_, L> {
                     let (mut finite_sum, mut momentum) = (Vec3::zeros(), Vec3::zeros());
                     for j in 0..fs.len() {
                         let i = c * PARTICLE_CHUNK + j;
-                        let wres = &mut wress[j * stride..(j + 1) * stride];
-                        let whist = &mut whists[j * stride..(j + 1) * stride];
-                        let wact = &mut wacts[j * stride..(j + 1) * stride];
+                        // This particle's old wall contacts are old[o..end], in wall order.
+                        let mut o = cursor;
+                        while cursor < wcs.old.len() && wcs.old[cursor].particle as usize == i {
+                            cursor += 1;
+                        }
                         let mut fi = m[i] * gravity;
                         let mut ti = Vec3::zeros();
                         // The pairs of a particle a few ahead are loaded meanwhile: a pair on
@@ -367,43 +375,47 @@ impl<L: Law> Simulation<'_, L> {
                                 let k = base + bits.trailing_zeros() as usize;
                                 bits &= bits - 1;
                                 let wall = &walls[k];
-                                match sphere_wall(me, wall, range) {
-                                    Some(kin) => {
-                                        let pair = PairProperties {
-                                            reduced_mass: m[i],
-                                            reduced_radius: r[i] * wall.reduced_radius_factor,
-                                            partner_a: mat[i],
-                                            partner_b: wall.partner,
-                                            frictionless: wall.frictionless,
-                                            wall: true,
-                                        };
-                                        let context = ContactContext {
-                                            step,
-                                            a: i,
-                                            b: None,
-                                        };
-                                        let f = law.evaluate(&kin, &pair, &context, &mut whist[k]);
-                                        fi += f.force_on_a;
-                                        ti += f.torque_on_a;
-                                        sums.walls.push((id[i], k as u32, f.force_on_a));
-                                        contacts += 1;
-                                        max_fraction = max_nan(max_fraction, kin.overlap / r[i]);
-                                        wres[k] = PairResult {
+                                while o < cursor && (wcs.old[o].wall as usize) < k {
+                                    o += 1;
+                                }
+                                if let Some(kin) = sphere_wall(me, wall, range) {
+                                    let pair = PairProperties {
+                                        reduced_mass: m[i],
+                                        reduced_radius: r[i] * wall.reduced_radius_factor,
+                                        partner_a: mat[i],
+                                        partner_b: wall.partner,
+                                        frictionless: wall.frictionless,
+                                        wall: true,
+                                    };
+                                    let context = ContactContext {
+                                        step,
+                                        a: i,
+                                        b: None,
+                                    };
+                                    let mut history = if o < cursor && wcs.old[o].wall as usize == k
+                                    {
+                                        whs.old[o]
+                                    } else {
+                                        L::History::default()
+                                    };
+                                    let f = law.evaluate(&kin, &pair, &context, &mut history);
+                                    fi += f.force_on_a;
+                                    ti += f.torque_on_a;
+                                    sums.walls.push((id[i], k as u32, f.force_on_a));
+                                    contacts += 1;
+                                    max_fraction = max_nan(max_fraction, kin.overlap / r[i]);
+                                    wcs.new.push(WallContact {
+                                        particle: i as u32,
+                                        wall: k as u32,
+                                        result: PairResult {
                                             force_on_a: f.force_on_a,
                                             torque_on_a: f.torque_on_a,
                                             torque_on_b: Vec3::zeros(),
                                             normal_force: f.normal_force,
                                             overlap: kin.overlap,
-                                        };
-                                        wact[k] = true;
-                                    }
-                                    None => {
-                                        if wact[k] {
-                                            whist[k] = L::History::default();
-                                            wres[k] = PairResult::default();
-                                            wact[k] = false;
-                                        }
-                                    }
+                                        },
+                                    });
+                                    whs.new.push(history);
                                 }
                             }
                         }

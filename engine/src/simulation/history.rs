@@ -11,11 +11,34 @@
 use super::step::Simulation;
 use crate::contact::{Law, PairProperties};
 use crate::observe::PairResult;
-use crate::state::permute;
+use crate::state::{fit, permute};
 
-/// An interacting pair of the old list: (smaller id, larger id), whether its first body had
-/// the smaller id, and its slot in the old arrays.
-type Carried = ((u32, u32), bool, u32);
+/// An interacting pair of the old list, keyed by (smaller id, larger id): whether its first
+/// body had the smaller id, its history, and where its last result is in [`Carry::results`]
+/// when the results are carried too. Only the interacting pairs are kept, so a rebuild holds
+/// no second copy of the list's arrays.
+struct Carried<H> {
+    key: (u32, u32),
+    forward: bool,
+    result: u32,
+    history: H,
+}
+
+/// What a rebuild carries: the interacting pairs, sorted by key, and their results (empty when
+/// they are not carried).
+struct Carry<H> {
+    pairs: Vec<Carried<H>>,
+    results: Vec<PairResult>,
+}
+
+impl<H> Carry<H> {
+    fn none() -> Self {
+        Carry {
+            pairs: Vec::new(),
+            results: Vec::new(),
+        }
+    }
+}
 
 impl<L: Law> Simulation<'_, L> {
     /// Rebuilds the Verlet list, carrying the history of every interacting pair, and first
@@ -23,10 +46,12 @@ impl<L: Law> Simulation<'_, L> {
     /// near-sequentially). A law without history carries nothing: the force evaluation that
     /// follows rewrites every result.
     pub(super) fn rebuild_neighbors(&mut self) {
+        // The force evaluation that follows every in-step rebuild rewrites every interacting
+        // pair's result, so only the history is carried; a law without history carries nothing.
         let carried = if std::mem::size_of::<L::History>() > 0 {
-            self.carry_out()
+            self.carry_out(false)
         } else {
-            Vec::new()
+            Carry::none()
         };
         self.wrap_positions();
         if self.scene.spatial_sort.applies(self.state.len()) {
@@ -43,7 +68,8 @@ impl<L: Law> Simulation<'_, L> {
     /// permutation of 0..n). Trajectories do not change, bit for bit: pair sums follow ids, and
     /// the wall forces are summed in id order (`forces`).
     pub fn reorder(&mut self, order: &[usize]) {
-        let carried = self.carry_out();
+        // Between steps the results are what an observer sees, so they are carried too.
+        let carried = self.carry_out(true);
         self.wrap_positions();
         self.permute_particles(order);
         self.rebuild_with(&carried);
@@ -64,14 +90,7 @@ impl<L: Law> Simulation<'_, L> {
     fn permute_particles(&mut self, order: &[usize]) {
         self.state.permute(order);
         self.integrator.permute(order);
-        let stride = self.wall_stride;
-        let rows: Vec<usize> = order
-            .iter()
-            .flat_map(|&i| i * stride..(i + 1) * stride)
-            .collect();
-        permute(&mut self.wall_history, &rows);
-        permute(&mut self.wall_results, &rows);
-        permute(&mut self.wall_active, &rows);
+        self.permute_wall_contacts(order);
         if !self.scene.meshes.is_empty() {
             self.permute_mesh_contacts(order);
         }
@@ -83,47 +102,55 @@ impl<L: Law> Simulation<'_, L> {
         }
     }
 
-    /// The pairs that interact, keyed by ids, sorted.
-    fn carry_out(&self) -> Vec<Carried> {
+    /// The pairs that interact, keyed by ids, sorted; with `results`, their results too.
+    fn carry_out(&self, results: bool) -> Carry<L::History> {
         let ids = &self.state.id;
-        let mut carried: Vec<Carried> = self
-            .neighbors
-            .pairs
-            .iter()
-            .zip(&self.pair_active)
-            .enumerate()
-            .filter(|(_, (_, active))| **active)
-            .map(|(slot, ([a, b], _))| {
-                let (p, q) = (ids[*a as usize], ids[*b as usize]);
-                ((p.min(q), p.max(q)), p < q, slot as u32)
-            })
-            .collect();
-        carried.sort_unstable_by_key(|c| c.0);
-        carried
+        let n = self.pair_active.iter().filter(|a| **a).count();
+        let mut carry = Carry {
+            pairs: Vec::with_capacity(n),
+            results: Vec::with_capacity(if results { n } else { 0 }),
+        };
+        for (slot, [a, b]) in self.neighbors.pairs.iter().enumerate() {
+            if !self.pair_active[slot] {
+                continue;
+            }
+            let (p, q) = (ids[*a as usize], ids[*b as usize]);
+            carry.pairs.push(Carried {
+                key: (p.min(q), p.max(q)),
+                forward: p < q,
+                result: carry.results.len() as u32,
+                history: self.pair_history[slot],
+            });
+            if results {
+                carry.results.push(self.pair_results[slot]);
+            }
+        }
+        carry.pairs.sort_unstable_by_key(|c| c.key);
+        carry
     }
 
-    /// Builds the list at the current positions and puts the carried pairs' history and
-    /// results back, seen from the new first body.
-    fn rebuild_with(&mut self, carried: &[Carried]) {
-        std::mem::swap(&mut self.pair_history, &mut self.old_history);
-        std::mem::swap(&mut self.pair_results, &mut self.old_results);
+    /// Builds the list at the current positions and puts the carried pairs' history (and
+    /// results) back, seen from the new first body. The pair arrays are sized to the new list
+    /// exactly (see [`fit`](crate::state::fit)).
+    fn rebuild_with(&mut self, carry: &Carry<L::History>) {
         let s = &self.state;
         self.neighbors
             .build(&s.position, &s.radius, &s.id, self.scene.periodic.as_ref());
         let n_pairs = self.neighbors.pairs.len();
-        self.pair_history.clear();
-        self.pair_history.resize(n_pairs, L::History::default());
-        self.pair_results.clear();
-        self.pair_results.resize(n_pairs, PairResult::default());
-        self.pair_active.clear();
-        self.pair_active.resize(n_pairs, false);
+        fit(&mut self.pair_history, n_pairs, L::History::default());
+        fit(&mut self.pair_results, n_pairs, PairResult::default());
+        fit(&mut self.pair_active, n_pairs, false);
         self.pair_props.clear();
+        if self.pair_props.capacity() < n_pairs {
+            self.pair_props = Vec::with_capacity(n_pairs);
+        }
         self.pair_props.extend(
             self.neighbors
                 .pairs
                 .iter()
                 .map(|[a, b]| PairProperties::of_particles(s, *a as usize, *b as usize)),
         );
+        let carried = &carry.pairs;
         if carried.is_empty() {
             return;
         }
@@ -131,13 +158,17 @@ impl<L: Law> Simulation<'_, L> {
         for (slot, [a, b]) in self.neighbors.pairs.iter().enumerate() {
             let (p, q) = (ids[*a as usize], ids[*b as usize]);
             let key = (p.min(q), p.max(q));
-            let Ok(k) = carried.binary_search_by_key(&key, |c| c.0) else {
+            let Ok(k) = carried.binary_search_by_key(&key, |c| c.key) else {
                 continue;
             };
-            let (_, forward, old) = carried[k];
-            let mut history = self.old_history[old as usize];
-            let mut result = self.old_results[old as usize];
-            if forward != (p < q) {
+            let c = &carried[k];
+            let mut history = c.history;
+            let mut result = carry
+                .results
+                .get(c.result as usize)
+                .copied()
+                .unwrap_or_default();
+            if c.forward != (p < q) {
                 L::swap_bodies(&mut history);
                 result = result.swapped();
             }

@@ -23,6 +23,7 @@ mod forces;
 mod history;
 mod meshes;
 pub mod step;
+mod walls;
 
 pub use checkpoint::{resume, Checkpoint};
 pub use step::Simulation;

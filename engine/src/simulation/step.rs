@@ -2,11 +2,12 @@
 
 use super::forces::ChunkSums;
 use super::meshes::MeshChunk;
+use super::walls::WallHistories;
 use super::{RunError, RunStats, Scene};
 use crate::contact::{Law, PairProperties};
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
-use crate::observe::{Observer, PairResult, StepView};
+use crate::observe::{Observer, PairResult, StepView, WallContacts};
 use crate::stability::Instability;
 use crate::state::ParticleState;
 use crate::wall::{MeshGrid, Wall, WallControl, WallDrive};
@@ -47,14 +48,10 @@ pub struct Simulation<'a, L: Law> {
     pub(super) pair_active: Vec<bool>,
     /// m*, R* and partners of each candidate pair, from the last rebuild.
     pub(super) pair_props: Vec<PairProperties>,
-    /// The previous list's history and results, kept to carry them across a rebuild.
-    pub(super) old_history: Vec<L::History>,
-    pub(super) old_results: Vec<PairResult>,
-    /// Particle-major: particle i against wall w at `i * wall_stride + w`.
-    pub(super) wall_history: Vec<L::History>,
-    pub(super) wall_results: Vec<PairResult>,
-    pub(super) wall_active: Vec<bool>,
-    pub(super) wall_stride: usize,
+    /// The sphere–wall contacts by chunks of the particle pass, and their histories, entry
+    /// for entry (see `walls`).
+    pub(super) wall_contacts: Vec<WallContacts>,
+    pub(super) wall_histories: Vec<WallHistories<L::History>>,
     /// Each particle's candidate walls, one bit per wall: those within r + range + skin of it
     /// (or in contact) when they were found, at the list rebuild `wall_candidates_at`, with the
     /// walls where `wall_snapshot` has them. See `forces::Simulation::wall_candidates`.
@@ -97,7 +94,6 @@ impl<'a, L: Law> Simulation<'a, L> {
         let state = scene.particles.clone();
         let r_max = state.radius.iter().copied().fold(0.0, f64::max);
         let skin = scene.skin.unwrap_or(0.4 * r_max);
-        let wall_stride = scene.walls.len().max(1);
         let n = state.len();
         let walls = scene.walls.clone();
         let mut controls = scene.wall_controls.clone();
@@ -126,12 +122,8 @@ impl<'a, L: Law> Simulation<'a, L> {
             pair_results: Vec::new(),
             pair_active: Vec::new(),
             pair_props: Vec::new(),
-            old_history: Vec::new(),
-            old_results: Vec::new(),
-            wall_history: vec![L::History::default(); n * wall_stride],
-            wall_results: vec![PairResult::default(); n * wall_stride],
-            wall_active: vec![false; n * wall_stride],
-            wall_stride,
+            wall_contacts: Vec::new(),
+            wall_histories: Vec::new(),
             wall_candidates: Vec::new(),
             wall_candidates_at: None,
             wall_snapshot: Vec::new(),
@@ -345,9 +337,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             pairs: &self.neighbors.pairs,
             pair_results: &self.pair_results,
             pair_active: &self.pair_active,
-            wall_results: &self.wall_results,
-            wall_active: &self.wall_active,
-            wall_stride: self.wall_stride,
+            wall_contacts: &self.wall_contacts,
             index_of: &self.index_of,
             periodic: self.scene.periodic.as_ref(),
             image: &self.image,
