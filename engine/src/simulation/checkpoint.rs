@@ -18,7 +18,7 @@ pub use crate::checkpoint::Checkpoint;
 use super::meshes::MeshContact;
 use super::step::Simulation;
 use super::{RunError, RunStats, Scene};
-use crate::contact::{Law, LawVisitor, PairProperties};
+use crate::contact::{Law, LawVisitor};
 use crate::integrate::gear::GearState;
 use crate::observe::{Observer, PairResult, WallContact};
 use crate::state::ParticleState;
@@ -180,13 +180,7 @@ impl<'a, L: Law> Simulation<'a, L> {
         sim.wall_work = s.wall_work;
         sim.neighbors
             .restore(s.pairs, s.reference, s.rebuilds, &sim.state.id);
-        let st = &sim.state;
-        sim.pair_props = sim
-            .neighbors
-            .pairs
-            .iter()
-            .map(|[a, b]| PairProperties::of_particles(st, *a as usize, *b as usize))
-            .collect();
+        sim.reduce_pairs();
         sim.pair_history = s.pair_history;
         sim.pair_results = s.pair_results;
         sim.pair_active = s.pair_active;

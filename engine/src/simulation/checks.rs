@@ -12,10 +12,13 @@ impl<L: Law> Simulation<'_, L> {
         let pairs: f64 = self
             .pair_results
             .iter()
-            .zip(&self.pair_props)
+            .zip(&self.neighbors.pairs)
             .zip(&self.pair_active)
             .filter(|(_, active)| **active)
-            .map(|((r, pair), _)| self.law.elastic_energy(pair, r.overlap))
+            .map(|((r, [a, b]), _)| {
+                let pair = PairProperties::of_particles(s, *a as usize, *b as usize);
+                self.law.elastic_energy(&pair, r.overlap)
+            })
             .sum();
         let walls: f64 = self
             .wall_contacts

@@ -173,8 +173,9 @@ impl<L: Law> Simulation<'_, L> {
         let range = law.range();
         let s = &self.state;
         let (x, v, w, r) = (&s.position, &s.velocity, &s.angular_velocity, &s.radius);
+        let mat = &s.material;
         let pairs = &self.neighbors.pairs;
-        let props = &self.pair_props;
+        let reduced = &self.pair_reduced;
         self.pair_results
             .par_chunks_mut(PAIR_BLOCK)
             .zip(self.pair_history.par_chunks_mut(PAIR_BLOCK))
@@ -197,7 +198,16 @@ impl<L: Law> Simulation<'_, L> {
                                 a,
                                 b: Some(b),
                             };
-                            let f = law.evaluate(&kin, &props[base + k], &context, &mut hist[k]);
+                            let [reduced_mass, reduced_radius] = reduced[base + k];
+                            let pair = PairProperties {
+                                reduced_mass,
+                                reduced_radius,
+                                partner_a: mat[a],
+                                partner_b: mat[b],
+                                frictionless: false,
+                                wall: false,
+                            };
+                            let f = law.evaluate(&kin, &pair, &context, &mut hist[k]);
                             res[k] = PairResult {
                                 force_on_a: f.force_on_a,
                                 torque_on_a: f.torque_on_a,

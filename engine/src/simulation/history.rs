@@ -140,16 +140,8 @@ impl<L: Law> Simulation<'_, L> {
         fit(&mut self.pair_history, n_pairs, L::History::default());
         fit(&mut self.pair_results, n_pairs, PairResult::default());
         fit(&mut self.pair_active, n_pairs, false);
-        self.pair_props.clear();
-        if self.pair_props.capacity() < n_pairs {
-            self.pair_props = Vec::with_capacity(n_pairs);
-        }
-        self.pair_props.extend(
-            self.neighbors
-                .pairs
-                .iter()
-                .map(|[a, b]| PairProperties::of_particles(s, *a as usize, *b as usize)),
-        );
+        self.reduce_pairs();
+        let s = &self.state;
         let carried = &carry.pairs;
         if carried.is_empty() {
             return;
@@ -176,5 +168,20 @@ impl<L: Law> Simulation<'_, L> {
             self.pair_results[slot] = result;
             self.pair_active[slot] = true;
         }
+    }
+
+    /// Caches m* = m_a·m_b/(m_a + m_b) and R* = r_a·r_b/(r_a + r_b) of every candidate pair
+    /// (as [`PairProperties::of_particles`] has them), so that the pair pass does not divide.
+    pub(super) fn reduce_pairs(&mut self) {
+        let s = &self.state;
+        let pairs = &self.neighbors.pairs;
+        self.pair_reduced.clear();
+        if self.pair_reduced.capacity() < pairs.len() {
+            self.pair_reduced = Vec::with_capacity(pairs.len());
+        }
+        self.pair_reduced.extend(pairs.iter().map(|[a, b]| {
+            let p = PairProperties::of_particles(s, *a as usize, *b as usize);
+            [p.reduced_mass, p.reduced_radius]
+        }));
     }
 }

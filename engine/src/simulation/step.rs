@@ -4,7 +4,7 @@ use super::forces::ChunkSums;
 use super::meshes::MeshChunk;
 use super::walls::WallHistories;
 use super::{RunError, RunStats, Scene};
-use crate::contact::{Law, PairProperties};
+use crate::contact::Law;
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
 use crate::observe::{Observer, PairResult, StepView, WallContacts};
@@ -46,8 +46,8 @@ pub struct Simulation<'a, L: Law> {
     /// Whether each pair interacts; kept apart from the results so that a pair that stays apart
     /// costs one byte read and nothing written.
     pub(super) pair_active: Vec<bool>,
-    /// m*, R* and partners of each candidate pair, from the last rebuild.
-    pub(super) pair_props: Vec<PairProperties>,
+    /// m* and R* of each candidate pair, from the last rebuild [kg, m].
+    pub(super) pair_reduced: Vec<[f64; 2]>,
     /// The sphere–wall contacts by chunks of the particle pass, and their histories, entry
     /// for entry (see `walls`).
     pub(super) wall_contacts: Vec<WallContacts>,
@@ -121,7 +121,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             pair_history: Vec::new(),
             pair_results: Vec::new(),
             pair_active: Vec::new(),
-            pair_props: Vec::new(),
+            pair_reduced: Vec::new(),
             wall_contacts: Vec::new(),
             wall_histories: Vec::new(),
             wall_candidates: Vec::new(),
