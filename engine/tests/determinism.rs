@@ -323,3 +323,48 @@ fn candidate_walls_give_the_sum_over_every_wall() {
     assert_eq!(a.0, b.0, "positions");
     assert_eq!(a.1, b.1, "velocities");
 }
+
+/// The wall contacts the engine keeps (sparse, by chunks of particles) are exactly the spheres
+/// that overlap each plane, each listed once, in index then wall order, after every step: with
+/// the particles sorted in space at every rebuild, so that the lists are carried through
+/// reorderings, and with one wall moving (every wall tested then).
+#[test]
+fn wall_contacts_are_the_spheres_overlapping_each_wall() {
+    use engine::observe::Body;
+    struct Check {
+        most: usize,
+    }
+    impl Observer for Check {
+        fn observe(&mut self, view: &StepView<'_>) {
+            let s = view.state;
+            let mut expected = Vec::new();
+            for i in 0..s.len() {
+                for (w, wall) in view.walls.iter().enumerate() {
+                    let overlap = s.radius[i] - wall.distance(&s.position[i]);
+                    if overlap > 0.0 {
+                        expected.push((i, w, overlap));
+                    }
+                }
+            }
+            let listed: Vec<(usize, usize, f64)> = view
+                .contacts()
+                .filter_map(|c| match c.b {
+                    Body::Wall(w) => Some((c.a, w, c.overlap)),
+                    Body::Particle(_) => None,
+                })
+                .collect();
+            assert_eq!(listed.len(), expected.len(), "step {}", view.step);
+            for (l, e) in listed.iter().zip(&expected) {
+                assert_eq!((l.0, l.1), (e.0, e.1), "step {}", view.step);
+                assert!((l.2 - e.2).abs() <= 1e-12 * s.radius[e.0], "{l:?} {e:?}");
+            }
+            self.most = self.most.max(listed.len());
+        }
+    }
+    let mut s = scene(20000);
+    s.spatial_sort = engine::simulation::SpatialSort::Always;
+    let mut check = Check { most: 0 };
+    let stats = run(&s, &mut check).unwrap();
+    assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
+    assert!(check.most > 20, "wall contacts at most {}", check.most);
+}

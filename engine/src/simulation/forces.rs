@@ -348,7 +348,7 @@ impl<L: Law> Simulation<'_, L> {
                     let (mut finite_sum, mut momentum) = (Vec3::zeros(), Vec3::zeros());
                     for j in 0..fs.len() {
                         let i = c * PARTICLE_CHUNK + j;
-                        // This particle's old wall contacts are old[o..end], in wall order.
+                        // This particle's old wall contacts are old[o..cursor], in wall order.
                         let mut o = cursor;
                         while cursor < wcs.old.len() && wcs.old[cursor].particle as usize == i {
                             cursor += 1;
