@@ -106,6 +106,28 @@ pub(super) struct ChunkSums {
     momentum: Vec3,
 }
 
+/// A particle's pair sums, added to `f` and `t` in the order of its incidence entries. Kept out
+/// of line: inside the particle pass the running sums were kept on the stack, each add waiting
+/// on the last one's store.
+#[inline(never)]
+fn gather(results: &[PairResult], incident: &[u32], f: Vec3, t: Vec3) -> (Vec3, Vec3) {
+    // Component by component, in locals: the same adds as on the vectors.
+    let ([mut fx, mut fy, mut fz], [mut tx, mut ty, mut tz]) = ([f.x, f.y, f.z], [t.x, t.y, t.z]);
+    for &e in incident {
+        let res = &results[(e / 2) as usize];
+        let side = (e % 2) as usize;
+        let sign = [1.0, -1.0][side];
+        let torque = [&res.torque_on_a, &res.torque_on_b][side];
+        fx += res.force_on_a.x * sign;
+        fy += res.force_on_a.y * sign;
+        fz += res.force_on_a.z * sign;
+        tx += torque.x;
+        ty += torque.y;
+        tz += torque.z;
+    }
+    (Vec3::new(fx, fy, fz), Vec3::new(tx, ty, tz))
+}
+
 /// max that lets a NaN win, so that a NaN overlap is reported.
 #[inline(always)]
 pub(super) fn max_nan(a: f64, b: f64) -> f64 {
@@ -365,12 +387,7 @@ impl<L: Law> Simulation<'_, L> {
                         // Without a branch: a pair that does not interact holds a zero result, and
                         // the side picks the sign of the force and which torque (f·(−1) is −f
                         // exactly, so this is the same sum as subtracting).
-                        for &e in neighbors.incident(i) {
-                            let res = &pair_results[(e / 2) as usize];
-                            let side = (e % 2) as usize;
-                            fi += res.force_on_a * [1.0, -1.0][side];
-                            ti += [&res.torque_on_a, &res.torque_on_b][side];
-                        }
+                        (fi, ti) = gather(pair_results, neighbors.incident(i), fi, ti);
                         let me = BodyState::new(&x[i], &vs[j], &ws[j], r[i]);
                         // The walls in index order, a group of 32 at a time: the particle's
                         // candidates (the same sum as over all walls, as the others are out of
