@@ -90,9 +90,14 @@ impl<L: Law> Simulation<'_, L> {
     fn permute_particles(&mut self, order: &[usize]) {
         self.state.permute(order);
         self.integrator.permute(order);
-        self.permute_wall_contacts(order);
+        // The contact lists hold particle indices: each is mapped through the inverse order.
+        let mut new_of_old = vec![0u32; order.len()];
+        for (k, &o) in order.iter().enumerate() {
+            new_of_old[o] = k as u32;
+        }
+        self.permute_wall_contacts(&new_of_old);
         if !self.scene.meshes.is_empty() {
-            self.permute_mesh_contacts(order);
+            self.permute_mesh_contacts(&new_of_old);
         }
         if !self.image.is_empty() {
             permute(&mut self.image, order);

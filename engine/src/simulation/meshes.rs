@@ -207,13 +207,9 @@ impl<L: Law> Simulation<'_, L> {
         self.mesh_log = log;
     }
 
-    /// Moves the mesh contacts to the particles' new order: the new particle k is the old
-    /// particle `order[k]`.
-    pub(super) fn permute_mesh_contacts(&mut self, order: &[usize]) {
-        let mut new_of_old = vec![0u32; order.len()];
-        for (k, &o) in order.iter().enumerate() {
-            new_of_old[o] = k as u32;
-        }
+    /// Moves the mesh contacts to the particles' new order: the old particle k is the new
+    /// particle `new_of_old[k]`.
+    pub(super) fn permute_mesh_contacts(&mut self, new_of_old: &[u32]) {
         let mut all: Vec<MeshContact<L::History>> = Vec::new();
         for c in &mut self.mesh_chunks {
             all.append(&mut c.new);

@@ -50,13 +50,9 @@ impl<L: Law> Simulation<'_, L> {
             .collect()
     }
 
-    /// Moves the wall contacts to the particles' new order: the new particle k is the old
-    /// particle `order[k]`.
-    pub(super) fn permute_wall_contacts(&mut self, order: &[usize]) {
-        let mut new_of_old = vec![0u32; order.len()];
-        for (k, &o) in order.iter().enumerate() {
-            new_of_old[o] = k as u32;
-        }
+    /// Moves the wall contacts to the particles' new order: the old particle k is the new
+    /// particle `new_of_old[k]`.
+    pub(super) fn permute_wall_contacts(&mut self, new_of_old: &[u32]) {
         let mut all = self.wall_contact_list();
         for (c, _) in &mut all {
             c.particle = new_of_old[c.particle as usize];
