@@ -368,3 +368,67 @@ fn wall_contacts_are_the_spheres_overlapping_each_wall() {
     assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
     assert!(check.most > 20, "wall contacts at most {}", check.most);
 }
+
+/// The pair contacts the engine keeps (sparse, by blocks of neighbour-list slots) are exactly
+/// the pairs of spheres that overlap, each listed once, in slot order, with its overlap: checked
+/// against every pair of particles, every 100 steps, with the particles sorted in space at every
+/// rebuild, so that the contacts are carried through rebuilds and reorderings.
+#[test]
+fn pair_contacts_are_the_spheres_that_overlap() {
+    struct Check {
+        most: usize,
+        checked: usize,
+    }
+    impl Observer for Check {
+        fn observe(&mut self, view: &StepView<'_>) {
+            let listed: Vec<(usize, f64)> = view
+                .interacting_pairs()
+                .map(|(k, r)| (k, r.overlap))
+                .collect();
+            assert!(
+                listed.windows(2).all(|w| w[0].0 < w[1].0),
+                "slot order, each once"
+            );
+            let walls: usize = view.wall_contacts.iter().map(|c| c.current().len()).sum();
+            assert_eq!(listed.len() + walls, view.contacts, "step {}", view.step);
+            if !view.step.is_multiple_of(100) {
+                return;
+            }
+            let s = view.state;
+            let mut expected = Vec::new();
+            for a in 0..s.len() {
+                for b in a + 1..s.len() {
+                    let overlap = s.radius[a] + s.radius[b] - view.separation(a, b).norm();
+                    if overlap > 0.0 {
+                        expected.push(([a, b], overlap));
+                    }
+                }
+            }
+            let mut got: Vec<([usize; 2], f64)> = listed
+                .iter()
+                .map(|&(k, overlap)| {
+                    let [a, b] = view.pairs[k].map(|i| i as usize);
+                    ([a.min(b), a.max(b)], overlap)
+                })
+                .collect();
+            got.sort_by_key(|p| p.0);
+            assert_eq!(got.len(), expected.len(), "step {}", view.step);
+            for (g, e) in got.iter().zip(&expected) {
+                assert_eq!(g.0, e.0, "step {}", view.step);
+                assert!((g.1 - e.1).abs() <= 1e-12 * s.radius[e.0[0]], "{g:?} {e:?}");
+            }
+            self.most = self.most.max(got.len());
+            self.checked += 1;
+        }
+    }
+    let mut s = scene(20000);
+    s.spatial_sort = engine::simulation::SpatialSort::Always;
+    let mut check = Check {
+        most: 0,
+        checked: 0,
+    };
+    let stats = run(&s, &mut check).unwrap();
+    assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
+    assert!(check.checked > 100);
+    assert!(check.most > 200, "pair contacts at most {}", check.most);
+}

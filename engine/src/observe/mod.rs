@@ -67,6 +67,49 @@ impl WallContacts {
     }
 }
 
+/// The interacting pairs of one block of candidate slots (`PAIR_BLOCK` consecutive slots of
+/// the neighbour list) at the last force evaluation, in slot order. Only the interacting pairs
+/// are kept: a candidate pair apart costs no result.
+#[derive(Clone, Debug)]
+pub struct PairContacts {
+    /// The block's first slot.
+    pub(crate) base: usize,
+    /// Each contact's slot, less `base`.
+    pub(crate) slot: Vec<u16>,
+    /// `results[0]` is zero, what a slot apart reads; contact k's result is `results[k + 1]`.
+    pub(crate) results: Vec<PairResult>,
+}
+
+impl PairContacts {
+    /// The empty block that starts at slot `base`.
+    pub(crate) fn new(base: usize) -> Self {
+        PairContacts {
+            base,
+            slot: Vec::new(),
+            results: vec![PairResult::default()],
+        }
+    }
+
+    /// Each interacting pair's slot (an index into [`StepView::pairs`]) and result, in slot
+    /// order.
+    pub fn iter(&self) -> impl Iterator<Item = (usize, &PairResult)> + '_ {
+        let base = self.base;
+        self.slot
+            .iter()
+            .zip(&self.results[1..])
+            .map(move |(s, r)| (base + *s as usize, r))
+    }
+
+    /// The number of interacting pairs.
+    pub fn len(&self) -> usize {
+        self.slot.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.slot.is_empty()
+    }
+}
+
 /// The second body of a contact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Body {
@@ -104,10 +147,9 @@ pub struct StepView<'a> {
     pub mesh_forces: &'a [Vec3],
     pub mesh_torques: &'a [Vec3],
     pub pairs: &'a [[u32; 2]],
-    pub pair_results: &'a [PairResult],
-    /// Whether each candidate pair interacts (touches, or is within the law's range); the
-    /// results of the others are zero.
-    pub pair_active: &'a [bool],
+    /// The candidate pairs that interact (touch, or are within the law's range), by blocks of
+    /// slots; see [`StepView::interacting_pairs`].
+    pub pair_contacts: &'a [PairContacts],
     /// The sphere–wall contacts, by chunks of particles, in index then wall order.
     pub wall_contacts: &'a [WallContacts],
     /// The current index of the particle with each id (the scene's index).
@@ -158,22 +200,25 @@ impl StepView<'_> {
         }
     }
 
+    /// Every candidate pair that interacts now: its slot (an index into [`StepView::pairs`])
+    /// and its result, in slot order.
+    pub fn interacting_pairs(&self) -> impl Iterator<Item = (usize, &PairResult)> + '_ {
+        self.pair_contacts.iter().flat_map(PairContacts::iter)
+    }
+
     /// Every contact that interacts now (touches, or is within the law's range):
     /// sphere–sphere first, then sphere–wall.
     pub fn contacts(&self) -> impl Iterator<Item = ContactRecord> + '_ {
-        let pairs = self
-            .pairs
-            .iter()
-            .zip(self.pair_results)
-            .zip(self.pair_active)
-            .filter(|(_, active)| **active)
-            .map(|(([a, b], r), _)| ContactRecord {
-                a: *a as usize,
-                b: Body::Particle(*b as usize),
+        let pairs = self.interacting_pairs().map(|(k, r)| {
+            let [a, b] = self.pairs[k];
+            ContactRecord {
+                a: a as usize,
+                b: Body::Particle(b as usize),
                 overlap: r.overlap,
                 normal_force: r.normal_force,
                 force_on_a: r.force_on_a,
-            });
+            }
+        });
         let walls = self
             .wall_contacts
             .iter()

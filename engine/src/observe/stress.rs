@@ -44,7 +44,10 @@ pub fn coordination(view: &StepView<'_>) -> f64 {
     if n == 0 {
         return 0.0;
     }
-    let pairs = view.pair_results.iter().filter(|p| p.overlap > 0.0).count();
+    let pairs = view
+        .interacting_pairs()
+        .filter(|(_, p)| p.overlap > 0.0)
+        .count();
     2.0 * pairs as f64 / n as f64
 }
 
@@ -53,9 +56,10 @@ pub fn coordination(view: &StepView<'_>) -> f64 {
 pub fn fabric(view: &StepView<'_>) -> Matrix3<f64> {
     let mut sum = Matrix3::zeros();
     let mut count = 0usize;
-    for ([a, b], p) in view.pairs.iter().zip(view.pair_results) {
+    for (k, p) in view.interacting_pairs() {
         if p.overlap > 0.0 {
-            let n = view.separation(*a as usize, *b as usize).normalize();
+            let [a, b] = view.pairs[k];
+            let n = view.separation(a as usize, b as usize).normalize();
             sum += n * n.transpose();
             count += 1;
         }

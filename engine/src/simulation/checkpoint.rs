@@ -16,11 +16,12 @@
 pub use crate::checkpoint::Checkpoint;
 
 use super::meshes::MeshContact;
+use super::pairs::PairEntry;
 use super::step::Simulation;
 use super::{RunError, RunStats, Scene};
 use crate::contact::{Law, LawVisitor};
 use crate::integrate::gear::GearState;
-use crate::observe::{Observer, PairResult, WallContact};
+use crate::observe::{Observer, WallContact};
 use crate::state::ParticleState;
 use crate::wall::{Wall, WallControl, WallDrive};
 use crate::Vec3;
@@ -40,9 +41,7 @@ struct Saved<H> {
     pairs: Vec<[u32; 2]>,
     reference: Vec<Vec3>,
     rebuilds: u64,
-    pair_history: Vec<H>,
-    pair_results: Vec<PairResult>,
-    pair_active: Vec<bool>,
+    pair_contacts: Vec<PairEntry<H>>,
     wall_contacts: Vec<(WallContact, H)>,
     mesh_contacts: Vec<MeshContact<H>>,
     mesh_forces: Vec<Vec3>,
@@ -74,9 +73,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             pairs: self.neighbors.pairs.clone(),
             reference: self.neighbors.reference().to_vec(),
             rebuilds: self.neighbors.rebuilds,
-            pair_history: self.pair_history.clone(),
-            pair_results: self.pair_results.clone(),
-            pair_active: self.pair_active.clone(),
+            pair_contacts: self.pair_contact_list(),
             wall_contacts: self.wall_contact_list(),
             mesh_contacts: self.mesh_contacts(),
             mesh_forces: self.mesh_forces.clone(),
@@ -151,11 +148,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             && s.state.id.iter().all(|&id| (id as usize) < n)
             && s.index_of.len() == n
             && s.index_of.iter().all(|&k| (k as usize) < n)
-            && [
-                s.pair_history.len(),
-                s.pair_results.len(),
-                s.pair_active.len(),
-            ] == [pairs; 3]
+            && Self::pair_contacts_fit(&s.pair_contacts, pairs)
             && Self::wall_contacts_fit(&s.wall_contacts, n, sim.walls.len())
             && s.mesh_forces.len() == scene.meshes.len()
             && s.mesh_torques.len() == scene.meshes.len()
@@ -181,9 +174,7 @@ impl<'a, L: Law> Simulation<'a, L> {
         sim.neighbors
             .restore(s.pairs, s.reference, s.rebuilds, &sim.state.id);
         sim.reduce_pairs();
-        sim.pair_history = s.pair_history;
-        sim.pair_results = s.pair_results;
-        sim.pair_active = s.pair_active;
+        sim.place_pair_contacts(s.pair_contacts);
         sim.place_wall_contacts(s.wall_contacts);
         sim.place_mesh_contacts(s.mesh_contacts);
         sim.mesh_forces = s.mesh_forces;

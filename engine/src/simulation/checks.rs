@@ -2,7 +2,7 @@
 
 use super::step::Simulation;
 use crate::contact::{Law, PairProperties};
-use crate::observe::{energy, WallContacts};
+use crate::observe::{energy, PairContacts, WallContacts};
 use crate::stability::{Instability, Partner};
 
 impl<L: Law> Simulation<'_, L> {
@@ -10,13 +10,12 @@ impl<L: Law> Simulation<'_, L> {
     pub(super) fn elastic_energy(&self) -> f64 {
         let s = &self.state;
         let pairs: f64 = self
-            .pair_results
+            .pair_contacts
             .iter()
-            .zip(&self.neighbors.pairs)
-            .zip(&self.pair_active)
-            .filter(|(_, active)| **active)
-            .map(|((r, [a, b]), _)| {
-                let pair = PairProperties::of_particles(s, *a as usize, *b as usize);
+            .flat_map(PairContacts::iter)
+            .map(|(k, r)| {
+                let [a, b] = self.neighbors.pairs[k];
+                let pair = PairProperties::of_particles(s, a as usize, b as usize);
                 self.law.elastic_energy(&pair, r.overlap)
             })
             .sum();
@@ -56,8 +55,9 @@ impl<L: Law> Simulation<'_, L> {
         let limit = self.scene.max_overlap_fraction;
         let r = &self.state.radius;
         let mut worst = (f64::NEG_INFINITY, 0, Partner::Particle(0));
-        for (res, [a, b]) in self.pair_results.iter().zip(&self.neighbors.pairs) {
-            let (a, b) = (*a as usize, *b as usize);
+        for (k, res) in self.pair_contacts.iter().flat_map(PairContacts::iter) {
+            let [a, b] = self.neighbors.pairs[k];
+            let (a, b) = (a as usize, b as usize);
             let fraction = res.overlap / r[a].min(r[b]);
             if fraction > worst.0 || fraction.is_nan() {
                 worst = (fraction, self.id_of(a), Partner::Particle(self.id_of(b)));
@@ -116,8 +116,10 @@ impl<L: Law> Simulation<'_, L> {
     pub(super) fn init_energy_budget(&mut self) {
         self.energy0 = self.mechanical_energy();
         let elastic: f64 = self
-            .pair_results
+            .pair_contacts
             .iter()
+            .flat_map(PairContacts::iter)
+            .map(|(_, r)| r)
             .chain(
                 self.wall_contacts
                     .iter()

@@ -13,13 +13,14 @@
 //! keep their ids' order this is exactly the chunk-by-chunk sum).
 
 use super::meshes::{particle_on_meshes, Meshes};
+use super::pairs::PAIR_BLOCK;
 use super::step::Simulation;
 use super::walls;
 use crate::boundary::PeriodicBox;
 use crate::contact::geometry::{sphere_sphere_at, sphere_wall, BodyState};
 use crate::contact::{ContactContext, Law, PairProperties, StepContext};
 use crate::integrate::KickReport;
-use crate::observe::{PairResult, WallContact, WallContacts};
+use crate::observe::{PairContacts, PairResult, WallContact, WallContacts};
 use crate::Vec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -56,9 +57,6 @@ const MAX_CANDIDATE_WALLS: usize = 32;
 fn every_wall(n: usize) -> u32 {
     u32::MAX >> MAX_CANDIDATE_WALLS.saturating_sub(n)
 }
-
-/// Pairs per block of the pair pass.
-const PAIR_BLOCK: usize = 512;
 
 /// The fewest blocks of the pair pass, and chunks of the particle pass, that a thread is handed
 /// at once: a pass over less runs on the calling thread alone. Waking the other worker costs
@@ -110,11 +108,18 @@ pub(super) struct ChunkSums {
 /// of line: inside the particle pass the running sums were kept on the stack, each add waiting
 /// on the last one's store.
 #[inline(never)]
-fn gather(results: &[PairResult], incident: &[u32], f: Vec3, t: Vec3) -> (Vec3, Vec3) {
+fn gather(
+    contacts: &[PairContacts],
+    local: &[u16],
+    incident: &[u32],
+    f: Vec3,
+    t: Vec3,
+) -> (Vec3, Vec3) {
     // Component by component, in locals: the same adds as on the vectors.
     let ([mut fx, mut fy, mut fz], [mut tx, mut ty, mut tz]) = ([f.x, f.y, f.z], [t.x, t.y, t.z]);
     for &e in incident {
-        let res = &results[(e / 2) as usize];
+        let slot = (e / 2) as usize;
+        let res = &contacts[slot / PAIR_BLOCK].results[local[slot] as usize];
         let side = (e % 2) as usize;
         let sign = [1.0, -1.0][side];
         let torque = [&res.torque_on_a, &res.torque_on_b][side];
@@ -198,62 +203,61 @@ impl<L: Law> Simulation<'_, L> {
         let mat = &s.material;
         let pairs = &self.neighbors.pairs;
         let reduced = &self.pair_reduced;
-        self.pair_results
-            .par_chunks_mut(PAIR_BLOCK)
-            .zip(self.pair_history.par_chunks_mut(PAIR_BLOCK))
-            .zip(self.pair_active.par_chunks_mut(PAIR_BLOCK))
+        self.pair_scratch.size_to_pool();
+        let scratch = &self.pair_scratch;
+        self.pair_contacts
+            .par_iter_mut()
+            .zip(self.pair_histories.par_iter_mut())
+            .zip(self.pair_local.par_chunks_mut(PAIR_BLOCK))
             .enumerate()
             .with_min_len(PAIR_BLOCKS_PER_JOB)
-            .map(|(block, ((res, hist), active))| {
+            .map(|(block, ((contacts, hist), local))| {
+                let old = scratch.begin(contacts, hist);
                 let base = block * PAIR_BLOCK;
-                let (mut fraction, mut contacts, mut nan) = (0.0f64, 0, false);
-                for k in 0..res.len() {
+                let (mut fraction, mut nan) = (0.0f64, false);
+                for k in 0..local.len() {
                     let [a, b] = pairs[base + k];
                     let (a, b) = (a as usize, b as usize);
                     let d = images.separation(&x[a], &x[b]);
                     let body_a = BodyState::new(&x[a], &v[a], &w[a], r[a]);
                     let body_b = BodyState::new(&x[b], &v[b], &w[b], r[b]);
-                    match sphere_sphere_at(d, body_a, body_b, range) {
-                        Some(kin) => {
-                            let context = ContactContext {
-                                step,
-                                a,
-                                b: Some(b),
-                            };
-                            let [reduced_mass, reduced_radius] = reduced[base + k];
-                            let pair = PairProperties {
-                                reduced_mass,
-                                reduced_radius,
-                                partner_a: mat[a],
-                                partner_b: mat[b],
-                                frictionless: false,
-                                wall: false,
-                            };
-                            let f = law.evaluate(&kin, &pair, &context, &mut hist[k]);
-                            res[k] = PairResult {
-                                force_on_a: f.force_on_a,
-                                torque_on_a: f.torque_on_a,
-                                torque_on_b: f.torque_on_b,
-                                normal_force: f.normal_force,
-                                overlap: kin.overlap,
-                            };
-                            active[k] = true;
-                            let q = kin.overlap / r[a].min(r[b]);
-                            fraction = fraction.max(q);
-                            nan |= q.is_nan();
-                            contacts += 1;
-                        }
-                        None => {
-                            // A pair that stays apart writes nothing.
-                            if active[k] {
-                                hist[k] = L::History::default();
-                                res[k] = PairResult::default();
-                                active[k] = false;
-                            }
-                        }
-                    }
+                    // The last evaluation's local index: its history, or a fresh one.
+                    let was = local[k] as usize;
+                    let Some(kin) = sphere_sphere_at(d, body_a, body_b, range) else {
+                        local[k] = 0;
+                        continue;
+                    };
+                    let context = ContactContext {
+                        step,
+                        a,
+                        b: Some(b),
+                    };
+                    let [reduced_mass, reduced_radius] = reduced[base + k];
+                    let pair = PairProperties {
+                        reduced_mass,
+                        reduced_radius,
+                        partner_a: mat[a],
+                        partner_b: mat[b],
+                        frictionless: false,
+                        wall: false,
+                    };
+                    let mut history = old[was];
+                    let f = law.evaluate(&kin, &pair, &context, &mut history);
+                    contacts.slot.push(k as u16);
+                    contacts.results.push(PairResult {
+                        force_on_a: f.force_on_a,
+                        torque_on_a: f.torque_on_a,
+                        torque_on_b: f.torque_on_b,
+                        normal_force: f.normal_force,
+                        overlap: kin.overlap,
+                    });
+                    hist.push(history);
+                    local[k] = contacts.slot.len() as u16;
+                    let q = kin.overlap / r[a].min(r[b]);
+                    fraction = fraction.max(q);
+                    nan |= q.is_nan();
                 }
-                (if nan { f64::NAN } else { fraction }, contacts)
+                (if nan { f64::NAN } else { fraction }, contacts.len())
             })
             .reduce(|| (0.0, 0), |p, q| (max_nan(p.0, q.0), p.1 + q.1))
     }
@@ -319,7 +323,7 @@ impl<L: Law> Simulation<'_, L> {
         let gravity = self.scene.gravity;
         let dimension = self.scene.dimension;
         let h = 0.5 * self.scene.dt;
-        let pair_results = &self.pair_results;
+        let (pair_contacts, pair_local) = (&self.pair_contacts, &self.pair_local);
         let neighbors = &self.neighbors;
         let s = &mut self.state;
         let (x, r, m, inertia, mat, id) = (
@@ -381,13 +385,15 @@ impl<L: Law> Simulation<'_, L> {
                         // the far side of a particle sits a layer of the box away in memory.
                         if prefetching && i + PREFETCH_AHEAD < n {
                             for &e in neighbors.incident(i + PREFETCH_AHEAD) {
-                                prefetch(&pair_results[(e / 2) as usize]);
+                                let slot = (e / 2) as usize;
+                                let block = &pair_contacts[slot / PAIR_BLOCK];
+                                prefetch(&block.results[pair_local[slot] as usize]);
                             }
                         }
-                        // Without a branch: a pair that does not interact holds a zero result, and
-                        // the side picks the sign of the force and which torque (f·(−1) is −f
-                        // exactly, so this is the same sum as subtracting).
-                        (fi, ti) = gather(pair_results, neighbors.incident(i), fi, ti);
+                        // Without a branch: a pair that does not interact reads its block's zero
+                        // result, and the side picks the sign of the force and which torque
+                        // (f·(−1) is −f exactly, so this is the same sum as subtracting).
+                        (fi, ti) = gather(pair_contacts, pair_local, neighbors.incident(i), fi, ti);
                         let me = BodyState::new(&x[i], &vs[j], &ws[j], r[i]);
                         // The walls in index order, a group of 32 at a time: the particle's
                         // candidates (the same sum as over all walls, as the others are out of

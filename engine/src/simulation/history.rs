@@ -11,7 +11,7 @@
 use super::step::Simulation;
 use crate::contact::{Law, PairProperties};
 use crate::observe::PairResult;
-use crate::state::{fit, permute};
+use crate::state::permute;
 
 /// An interacting pair of the old list, keyed by (smaller id, larger id): whether its first
 /// body had the smaller id, its history, and where its last result is in [`Carry::results`]
@@ -110,24 +110,24 @@ impl<L: Law> Simulation<'_, L> {
     /// The pairs that interact, keyed by ids, sorted; with `results`, their results too.
     fn carry_out(&self, results: bool) -> Carry<L::History> {
         let ids = &self.state.id;
-        let n = self.pair_active.iter().filter(|a| **a).count();
+        let n = self.pair_contact_count();
         let mut carry = Carry {
             pairs: Vec::with_capacity(n),
             results: Vec::with_capacity(if results { n } else { 0 }),
         };
-        for (slot, [a, b]) in self.neighbors.pairs.iter().enumerate() {
-            if !self.pair_active[slot] {
-                continue;
-            }
-            let (p, q) = (ids[*a as usize], ids[*b as usize]);
-            carry.pairs.push(Carried {
-                key: (p.min(q), p.max(q)),
-                forward: p < q,
-                result: carry.results.len() as u32,
-                history: self.pair_history[slot],
-            });
-            if results {
-                carry.results.push(self.pair_results[slot]);
+        for (contacts, histories) in self.pair_contacts.iter().zip(&self.pair_histories) {
+            for ((slot, result), history) in contacts.iter().zip(&histories[1..]) {
+                let [a, b] = self.neighbors.pairs[slot];
+                let (p, q) = (ids[a as usize], ids[b as usize]);
+                carry.pairs.push(Carried {
+                    key: (p.min(q), p.max(q)),
+                    forward: p < q,
+                    result: carry.results.len() as u32,
+                    history: *history,
+                });
+                if results {
+                    carry.results.push(*result);
+                }
             }
         }
         carry.pairs.sort_unstable_by_key(|c| c.key);
@@ -135,25 +135,22 @@ impl<L: Law> Simulation<'_, L> {
     }
 
     /// Builds the list at the current positions and puts the carried pairs' history (and
-    /// results) back, seen from the new first body. The pair arrays are sized to the new list
-    /// exactly (see [`fit`](crate::state::fit)).
+    /// results) back, seen from the new first body. The per-slot arrays are sized to the new
+    /// list exactly (see [`fit`](crate::state::fit)).
     fn rebuild_with(&mut self, carry: &Carry<L::History>) {
         let s = &self.state;
         self.neighbors
             .build(&s.position, &s.radius, &s.id, self.scene.periodic.as_ref());
-        let n_pairs = self.neighbors.pairs.len();
-        fit(&mut self.pair_history, n_pairs, L::History::default());
-        fit(&mut self.pair_results, n_pairs, PairResult::default());
-        fit(&mut self.pair_active, n_pairs, false);
+        self.clear_pair_contacts();
         self.reduce_pairs();
-        let s = &self.state;
         let carried = &carry.pairs;
         if carried.is_empty() {
             return;
         }
-        let ids = &s.id;
-        for (slot, [a, b]) in self.neighbors.pairs.iter().enumerate() {
-            let (p, q) = (ids[*a as usize], ids[*b as usize]);
+        for slot in 0..self.neighbors.pairs.len() {
+            let [a, b] = self.neighbors.pairs[slot];
+            let ids = &self.state.id;
+            let (p, q) = (ids[a as usize], ids[b as usize]);
             let key = (p.min(q), p.max(q));
             let Ok(k) = carried.binary_search_by_key(&key, |c| c.key) else {
                 continue;
@@ -169,9 +166,7 @@ impl<L: Law> Simulation<'_, L> {
                 L::swap_bodies(&mut history);
                 result = result.swapped();
             }
-            self.pair_history[slot] = history;
-            self.pair_results[slot] = result;
-            self.pair_active[slot] = true;
+            self.place_pair_contact(slot, result, history);
         }
     }
 

@@ -22,6 +22,7 @@ mod checks;
 mod forces;
 mod history;
 mod meshes;
+mod pairs;
 pub mod step;
 mod walls;
 

@@ -2,12 +2,13 @@
 
 use super::forces::ChunkSums;
 use super::meshes::MeshChunk;
+use super::pairs::{PairHistories, Scratch};
 use super::walls::WallHistories;
 use super::{RunError, RunStats, Scene};
 use crate::contact::Law;
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
-use crate::observe::{Observer, PairResult, StepView, WallContacts};
+use crate::observe::{Observer, PairContacts, StepView, WallContacts};
 use crate::stability::Instability;
 use crate::state::ParticleState;
 use crate::wall::{MeshGrid, Wall, WallControl, WallDrive};
@@ -41,11 +42,12 @@ pub struct Simulation<'a, L: Law> {
     /// One block's partial wall forces (scratch).
     pub(super) wall_partial: Vec<Vec3>,
     pub(super) neighbors: NeighborList,
-    pub(super) pair_history: Vec<L::History>,
-    pub(super) pair_results: Vec<PairResult>,
-    /// Whether each pair interacts; kept apart from the results so that a pair that stays apart
-    /// costs one byte read and nothing written.
-    pub(super) pair_active: Vec<bool>,
+    /// The interacting pairs by blocks of slots, their histories entry for entry, and each
+    /// slot's index into its block's results (see `pairs`).
+    pub(super) pair_contacts: Vec<PairContacts>,
+    pub(super) pair_histories: Vec<PairHistories<L::History>>,
+    pub(super) pair_local: Vec<u16>,
+    pub(super) pair_scratch: Scratch<L::History>,
     /// m* and R* of each candidate pair, from the last rebuild [kg, m].
     pub(super) pair_reduced: Vec<[f64; 2]>,
     /// The sphere–wall contacts by chunks of the particle pass, and their histories, entry
@@ -118,9 +120,10 @@ impl<'a, L: Law> Simulation<'a, L> {
             wall_log: Vec::new(),
             wall_partial: vec![Vec3::zeros(); scene.walls.len()],
             neighbors: NeighborList::with_range(skin, range),
-            pair_history: Vec::new(),
-            pair_results: Vec::new(),
-            pair_active: Vec::new(),
+            pair_contacts: Vec::new(),
+            pair_histories: Vec::new(),
+            pair_local: Vec::new(),
+            pair_scratch: Scratch::new(),
             pair_reduced: Vec::new(),
             wall_contacts: Vec::new(),
             wall_histories: Vec::new(),
@@ -295,8 +298,7 @@ impl<'a, L: Law> Simulation<'a, L> {
     /// Shows the observer the state after the last step.
     pub fn observe(&self, observer: &mut dyn Observer) {
         let stiffness = |k: usize| {
-            self.pair_history
-                .get(k)
+            self.pair_history_at(k)
                 .and_then(|h| L::contact_stiffness(h))
         };
         observer.observe(&self.view(&|| self.elastic_energy(), &stiffness));
@@ -335,8 +337,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             mesh_forces: &self.mesh_forces,
             mesh_torques: &self.mesh_torques,
             pairs: &self.neighbors.pairs,
-            pair_results: &self.pair_results,
-            pair_active: &self.pair_active,
+            pair_contacts: &self.pair_contacts,
             wall_contacts: &self.wall_contacts,
             index_of: &self.index_of,
             periodic: self.scene.periodic.as_ref(),

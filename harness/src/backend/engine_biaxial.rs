@@ -177,7 +177,7 @@ impl BiaxialRecorder {
             let spans = self.geometry.spans(view.walls);
             let volume: f64 = spans.iter().product();
             let (mut sum, mut n) = ([0.0; 3], 0usize);
-            for k in (0..view.pairs.len()).filter(|&k| view.pair_active[k]) {
+            for (k, _) in view.interacting_pairs() {
                 if let Some(s) = (view.contact_stiffness)(k) {
                     (0..3).for_each(|i| sum[i] += s[i]);
                     n += 1;
@@ -253,9 +253,10 @@ impl BiaxialRecorder {
             })
             .collect();
         let contact_stiffness = if self.staged.is_some() {
-            let pairs = (0..view.pairs.len())
-                .filter(|&k| view.pair_active[k] && view.pair_results[k].normal_force > 0.0)
-                .map(|k| (view.contact_stiffness)(k).map(|s| s[2]));
+            let pairs = view
+                .interacting_pairs()
+                .filter(|(_, r)| r.normal_force > 0.0)
+                .map(|(k, _)| (view.contact_stiffness)(k).map(|s| s[2]));
             let walls = view
                 .contacts()
                 .filter(|c| matches!(c.b, Body::Wall(_)) && c.normal_force > 0.0)
