@@ -106,8 +106,9 @@ fn interpolate(t: &[f64], y: &[f64], x: f64) -> Option<f64> {
         return None;
     }
     let k = t.partition_point(|&v| v < x);
-    if k == 0 {
-        return Some(y[0]);
+    // On a sample time, its value exactly (the line through its neighbours rounds).
+    if t[k] == x {
+        return Some(y[k]);
     }
     let (t0, t1) = (t[k - 1], t[k]);
     if t1 == t0 {
@@ -396,6 +397,18 @@ mod tests {
         // b is a shifted copy of a, except near t = 4.5, where it is 0.1 high.
         assert!((max - 0.05 / 10.0).abs() < 1e-12, "{max}");
         assert!(rms > 0.0 && rms < max);
+    }
+
+    /// A curve against itself differs by nothing, to the last bit: on a sample time the value
+    /// is read, not interpolated (y0 + (y1 − y0)·1 rounds away from y1).
+    #[test]
+    fn a_curve_against_itself_differs_by_nothing() {
+        let mut a = Series::new(&["t", "v1x"]);
+        for k in 0..=1000 {
+            let t = k as f64 * 1.0e-7;
+            a.rows.push(vec![t, (t * 3.1e5).sin() * 1.0e-3 + 0.1 * t]);
+        }
+        assert_eq!(curve_difference(&a, &a, "v1x"), Some((0.0, 0.0)));
     }
 
     #[test]
