@@ -2,7 +2,7 @@
 
 use super::step::Simulation;
 use crate::contact::{Law, PairProperties};
-use crate::observe::{energy, PairContacts, WallContacts};
+use crate::observe::{energy, WallContacts};
 use crate::stability::{Instability, Partner};
 
 impl<L: Law> Simulation<'_, L> {
@@ -10,10 +10,8 @@ impl<L: Law> Simulation<'_, L> {
     pub(super) fn elastic_energy(&self) -> f64 {
         let s = &self.state;
         let pairs: f64 = self
-            .pair_contacts
-            .iter()
-            .flat_map(PairContacts::iter)
-            .map(|(k, r)| {
+            .interacting_pairs()
+            .map(|(k, r, _)| {
                 let [a, b] = self.neighbors.pairs[k];
                 let pair = PairProperties::of_particles(s, a as usize, b as usize);
                 self.law.elastic_energy(&pair, r.overlap)
@@ -55,7 +53,7 @@ impl<L: Law> Simulation<'_, L> {
         let limit = self.scene.max_overlap_fraction;
         let r = &self.state.radius;
         let mut worst = (f64::NEG_INFINITY, 0, Partner::Particle(0));
-        for (k, res) in self.pair_contacts.iter().flat_map(PairContacts::iter) {
+        for (k, res, _) in self.interacting_pairs() {
             let [a, b] = self.neighbors.pairs[k];
             let (a, b) = (a as usize, b as usize);
             let fraction = res.overlap / r[a].min(r[b]);
@@ -116,10 +114,8 @@ impl<L: Law> Simulation<'_, L> {
     pub(super) fn init_energy_budget(&mut self) {
         self.energy0 = self.mechanical_energy();
         let elastic: f64 = self
-            .pair_contacts
-            .iter()
-            .flat_map(PairContacts::iter)
-            .map(|(_, r)| r)
+            .interacting_pairs()
+            .map(|(_, r, _)| r)
             .chain(
                 self.wall_contacts
                     .iter()

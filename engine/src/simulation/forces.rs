@@ -13,7 +13,7 @@
 //! keep their ids' order this is exactly the chunk-by-chunk sum).
 
 use super::meshes::{particle_on_meshes, Meshes};
-use super::pairs::PAIR_BLOCK;
+use super::pairs::{result_at, PAIR_BLOCK};
 use super::step::Simulation;
 use super::walls;
 use crate::boundary::PeriodicBox;
@@ -118,8 +118,7 @@ fn gather(
     // Component by component, in locals: the same adds as on the vectors.
     let ([mut fx, mut fy, mut fz], [mut tx, mut ty, mut tz]) = ([f.x, f.y, f.z], [t.x, t.y, t.z]);
     for &e in incident {
-        let slot = (e / 2) as usize;
-        let res = &contacts[slot / PAIR_BLOCK].results[local[slot] as usize];
+        let res = result_at(contacts, local, (e / 2) as usize);
         let side = (e % 2) as usize;
         let sign = [1.0, -1.0][side];
         let torque = [&res.torque_on_a, &res.torque_on_b][side];
@@ -385,9 +384,7 @@ impl<L: Law> Simulation<'_, L> {
                         // the far side of a particle sits a layer of the box away in memory.
                         if prefetching && i + PREFETCH_AHEAD < n {
                             for &e in neighbors.incident(i + PREFETCH_AHEAD) {
-                                let slot = (e / 2) as usize;
-                                let block = &pair_contacts[slot / PAIR_BLOCK];
-                                prefetch(&block.results[pair_local[slot] as usize]);
+                                prefetch(result_at(pair_contacts, pair_local, (e / 2) as usize));
                             }
                         }
                         // Without a branch: a pair that does not interact reads its block's zero

@@ -115,19 +115,17 @@ impl<L: Law> Simulation<'_, L> {
             pairs: Vec::with_capacity(n),
             results: Vec::with_capacity(if results { n } else { 0 }),
         };
-        for (contacts, histories) in self.pair_contacts.iter().zip(&self.pair_histories) {
-            for ((slot, result), history) in contacts.iter().zip(&histories[1..]) {
-                let [a, b] = self.neighbors.pairs[slot];
-                let (p, q) = (ids[a as usize], ids[b as usize]);
-                carry.pairs.push(Carried {
-                    key: (p.min(q), p.max(q)),
-                    forward: p < q,
-                    result: carry.results.len() as u32,
-                    history: *history,
-                });
-                if results {
-                    carry.results.push(*result);
-                }
+        for (slot, result, history) in self.interacting_pairs() {
+            let [a, b] = self.neighbors.pairs[slot];
+            let (p, q) = (ids[a as usize], ids[b as usize]);
+            carry.pairs.push(Carried {
+                key: (p.min(q), p.max(q)),
+                forward: p < q,
+                result: carry.results.len() as u32,
+                history: *history,
+            });
+            if results {
+                carry.results.push(*result);
             }
         }
         carry.pairs.sort_unstable_by_key(|c| c.key);

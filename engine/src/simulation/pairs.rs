@@ -78,6 +78,16 @@ impl<H> Scratch<H> {
 /// A candidate pair in contact: its slot, its last result and its history.
 pub(super) type PairEntry<H> = (u32, PairResult, H);
 
+/// The result of the pair at `slot`: its block's zero entry for a pair apart.
+#[inline(always)]
+pub(super) fn result_at<'c>(
+    contacts: &'c [PairContacts],
+    local: &[u16],
+    slot: usize,
+) -> &'c PairResult {
+    &contacts[slot / PAIR_BLOCK].results[local[slot] as usize]
+}
+
 impl<L: Law> Simulation<'_, L> {
     /// Sizes the blocks and the local indices to the neighbour list, with no pair in contact.
     /// The blocks keep their arrays' capacity.
@@ -111,16 +121,20 @@ impl<L: Law> Simulation<'_, L> {
         self.pair_local[slot] = contacts.slot.len() as u16;
     }
 
-    /// Every interacting pair with its slot, result and history, in slot order.
-    pub(super) fn pair_contact_list(&self) -> Vec<PairEntry<L::History>> {
+    /// Every interacting pair: its slot, result and history, in slot order.
+    pub(super) fn interacting_pairs(
+        &self,
+    ) -> impl Iterator<Item = (usize, &PairResult, &L::History)> + '_ {
         self.pair_contacts
             .iter()
             .zip(&self.pair_histories)
-            .flat_map(|(c, h)| {
-                c.iter()
-                    .zip(&h[1..])
-                    .map(|((slot, r), h)| (slot as u32, *r, *h))
-            })
+            .flat_map(|(c, h)| c.iter().zip(&h[1..]).map(|((slot, r), h)| (slot, r, h)))
+    }
+
+    /// Every interacting pair with its slot, result and history, in slot order.
+    pub(super) fn pair_contact_list(&self) -> Vec<PairEntry<L::History>> {
+        self.interacting_pairs()
+            .map(|(slot, r, h)| (slot as u32, *r, *h))
             .collect()
     }
 

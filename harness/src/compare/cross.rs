@@ -106,8 +106,9 @@ fn interpolate(t: &[f64], y: &[f64], x: f64) -> Option<f64> {
         return None;
     }
     let k = t.partition_point(|&v| v < x);
-    // On a sample time, its value exactly (the line through its neighbours rounds).
-    if t[k] == x {
+    // On a sample time, its value exactly (the line through its neighbours rounds); k = 0 is
+    // x = t[0], or a NaN x, which passes the range test above.
+    if k == 0 || t[k] == x {
         return Some(y[k]);
     }
     let (t0, t1) = (t[k - 1], t[k]);
@@ -409,6 +410,8 @@ mod tests {
             a.rows.push(vec![t, (t * 3.1e5).sin() * 1.0e-3 + 0.1 * t]);
         }
         assert_eq!(curve_difference(&a, &a, "v1x"), Some((0.0, 0.0)));
+        // A NaN abscissa passes the range test; it reads the first sample, as before.
+        assert_eq!(interpolate(&[0.0, 1.0], &[2.0, 3.0], f64::NAN), Some(2.0));
     }
 
     #[test]
