@@ -119,12 +119,19 @@ fn gather(
     let ([mut fx, mut fy, mut fz], [mut tx, mut ty, mut tz]) = ([f.x, f.y, f.z], [t.x, t.y, t.z]);
     for &e in incident {
         let res = result_at(contacts, local, (e / 2) as usize);
-        let side = (e % 2) as usize;
-        let sign = [1.0, -1.0][side];
-        let torque = [&res.torque_on_a, &res.torque_on_b][side];
-        fx += res.force_on_a.x * sign;
-        fy += res.force_on_a.y * sign;
-        fz += res.force_on_a.z * sign;
+        // The second body's side flips the force's sign bit: −f exactly, as f·(−1) is. Picked
+        // by a select, not by indexing a two-element array (which went through the stack and
+        // stalled every iteration on the store).
+        let flip = u64::from(e % 2) << 63;
+        let signed = |c: f64| f64::from_bits(c.to_bits() ^ flip);
+        let torque = if e % 2 == 0 {
+            &res.torque_on_a
+        } else {
+            &res.torque_on_b
+        };
+        fx += signed(res.force_on_a.x);
+        fy += signed(res.force_on_a.y);
+        fz += signed(res.force_on_a.z);
         tx += torque.x;
         ty += torque.y;
         tz += torque.z;
@@ -389,7 +396,7 @@ impl<L: Law> Simulation<'_, L> {
                         }
                         // Without a branch: a pair that does not interact reads its block's zero
                         // result, and the side picks the sign of the force and which torque
-                        // (f·(−1) is −f exactly, so this is the same sum as subtracting).
+                        // (the same sum as subtracting).
                         (fi, ti) = gather(pair_contacts, pair_local, neighbors.incident(i), fi, ti);
                         let me = BodyState::new(&x[i], &vs[j], &ws[j], r[i]);
                         // The walls in index order, a group of 32 at a time: the particle's
