@@ -99,6 +99,11 @@ fn periodic_scene(steps: u64) -> Scene {
 struct Final(Vec<Vec3>, Vec<Vec3>, Vec3);
 
 impl Observer for Final {
+    /// The state after the last step only, so that the run drifts ahead everywhere else.
+    fn reads_state(&self, _step: u64) -> bool {
+        false
+    }
+
     fn observe(&mut self, view: &StepView<'_>) {
         if view.step == view.total_steps {
             self.0 = view.state.position.clone();
@@ -211,6 +216,90 @@ fn friction_history_survives_neighbor_rebuilds() {
     assert!(many > 20 * few, "rebuilds: {many} against {few}");
     assert_eq!(lazy.0, eager.0);
     assert_eq!(lazy.1, eager.1);
+}
+
+/// A hash of the bits of each array, by particle id.
+fn hash_by_id(view_ids: &[u32], arrays: &[&[Vec3]]) -> u64 {
+    let mut order: Vec<usize> = (0..view_ids.len()).collect();
+    order.sort_by_key(|&i| view_ids[i]);
+    // FNV-1a over every component's bits.
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for a in arrays {
+        for &i in &order {
+            for c in a[i].iter() {
+                h = (h ^ c.to_bits()).wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+    }
+    h
+}
+
+/// Per step: the hash of the positions, of positions, velocities and spins, and the
+/// stress-controlled wall's point; `reads` answers [`Observer::reads_state`].
+struct Hashes {
+    reads: fn(u64) -> bool,
+    x: Vec<u64>,
+    all: Vec<u64>,
+    wall: Vec<Vec3>,
+}
+
+impl Observer for Hashes {
+    fn reads_state(&self, step: u64) -> bool {
+        (self.reads)(step)
+    }
+
+    fn observe(&mut self, view: &StepView<'_>) {
+        let s = view.state;
+        self.x.push(hash_by_id(&s.id, &[&s.position]));
+        let all = [&s.position[..], &s.velocity, &s.angular_velocity];
+        self.all.push(hash_by_id(&s.id, &all));
+        self.wall.push(view.walls[2].point);
+    }
+}
+
+/// Where the observer reads no particle, the run does the next step's first half kick and drift
+/// inside this step's force pass. The steps it reads are bitwise those of whole steps taken one
+/// by one, across list rebuilds and the stress-controlled wall; a step it skips shows the next
+/// step's positions (except before an energy check, every 64 steps, and at the last step).
+#[test]
+fn drifting_ahead_changes_no_step_read() {
+    let scene = scene(3000);
+    let mut whole = Hashes {
+        reads: |_| true,
+        x: Vec::new(),
+        all: Vec::new(),
+        wall: Vec::new(),
+    };
+    let stats = run(&scene, &mut whole).unwrap();
+    assert!(stats.neighbor_rebuilds > 1, "the test must cross rebuilds");
+    let mut by_hand = scene.stepper().unwrap();
+    by_hand.start().unwrap();
+    for _ in 0..30 {
+        by_hand.step().unwrap();
+    }
+    let s = by_hand.state();
+    let all = [&s.position[..], &s.velocity, &s.angular_velocity];
+    assert_eq!(hash_by_id(&s.id, &all), whole.all[30]);
+    let mut sparse = Hashes {
+        reads: |step| step.is_multiple_of(10),
+        x: Vec::new(),
+        all: Vec::new(),
+        wall: Vec::new(),
+    };
+    run(&scene, &mut sparse).unwrap();
+    assert_eq!(sparse.all.len(), 3001);
+    let mut ahead = 0;
+    for step in 0..=3000usize {
+        assert_eq!(sparse.wall[step], whole.wall[step], "step {step}");
+        if step % 10 == 0 {
+            assert_eq!(sparse.all[step], whole.all[step], "step {step}");
+        } else if step % 64 != 0 && step < 3000 {
+            assert_eq!(sparse.x[step], whole.x[step + 1], "step {step}");
+            assert_ne!(sparse.x[step], whole.x[step], "step {step}");
+            ahead += 1;
+        }
+    }
+    assert!(ahead > 2500, "{ahead} steps drifted ahead");
 }
 
 /// The final state of a run, by particle id, and the stress-controlled wall's point.

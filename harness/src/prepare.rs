@@ -51,6 +51,11 @@ struct Final {
 }
 
 impl Observer for Final {
+    /// It reads the particles after the last step only, which is never drifted ahead.
+    fn reads_state(&self, _step: u64) -> bool {
+        false
+    }
+
     fn observe(&mut self, view: &StepView<'_>) {
         if view.step != view.total_steps {
             return;

@@ -52,6 +52,14 @@ pub trait Integrator: Send {
         false
     }
 
+    /// Whether [`before_forces`](Self::before_forces) is velocity Verlet's first half kick and
+    /// drift, v += (Δt/2)·F/m, ω += (Δt/2)·T/I, x += Δt·v for each particle on its own (and
+    /// [`fused_half_kick`](Self::fused_half_kick) holds). A run may then do it inside the last
+    /// step's force pass, right after that particle's second half kick: the same numbers.
+    fn fused_drift(&self) -> bool {
+        false
+    }
+
     /// Reorders the integrator's own per-particle state like the particles (see
     /// [`ParticleState::permute`]).
     fn permute(&mut self, _order: &[usize]) {}

@@ -39,6 +39,10 @@ impl Integrator for VelocityVerlet {
     fn fused_half_kick(&self) -> bool {
         true
     }
+
+    fn fused_drift(&self) -> bool {
+        true
+    }
 }
 
 /// Step 1: the first half kick and the drift. Returns the largest squared displacement since

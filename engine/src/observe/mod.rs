@@ -239,8 +239,10 @@ impl StepView<'_> {
 pub trait Observer: Send {
     fn observe(&mut self, view: &StepView<'_>);
     /// Asked after every observation: `true` ends the run there, with the steps done so far
-    /// (the run's step count then falls short of the scene's). An interrupted caller says
-    /// so here; the engine itself never stops early.
+    /// (the run's step count then falls short of the scene's). After a step whose state this
+    /// observer said it would not read ([`reads_state`](Self::reads_state)), the run first
+    /// finishes the next step, already begun, and ends after that one. An interrupted caller
+    /// says so here; the engine itself never stops early.
     fn stop(&self) -> bool {
         false
     }
@@ -253,6 +255,18 @@ pub trait Observer: Send {
     }
     /// Receives the state after a step that [`checkpoint_due`](Self::checkpoint_due) asked for.
     fn checkpoint(&mut self, _checkpoint: crate::checkpoint::Checkpoint) {}
+    /// Asked before each step: whether the observation after `step` reads the particles'
+    /// positions, velocities or angular velocities ([`StepView::state`]'s `position`,
+    /// `velocity` and `angular_velocity`), directly or through a method of the view. `false`
+    /// lets [`Simulation::run`](crate::simulation::Simulation::run) do the next step's first half
+    /// kick and drift inside this step's force pass (one pass over the particles fewer): the view
+    /// after `step` then shows those three arrays one drift ahead. Everything else the view holds
+    /// (forces, torques, the sums, the contacts, the walls, the masses and radii) is the step's
+    /// own. The view after the scene's last step is always whole. The default, `true`, never
+    /// lets it.
+    fn reads_state(&self, _step: u64) -> bool {
+        true
+    }
 }
 
 /// An observer that does nothing.

@@ -62,6 +62,10 @@ impl<'a, L: Law> Simulation<'a, L> {
     /// The state after the last step. Before [`start`](Self::start) there is nothing to keep
     /// beyond the scene: the checkpoint then restarts the run from t = 0.
     pub fn checkpoint(&self) -> Checkpoint {
+        debug_assert!(
+            self.drifted.is_none(),
+            "a checkpoint of a step drifted ahead"
+        );
         let saved = Saved {
             state: self.state.clone(),
             walls: self.walls.clone(),

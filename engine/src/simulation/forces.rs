@@ -102,6 +102,8 @@ pub(super) struct ChunkSums {
     /// After a fused half kick: whether every particle is finite, and Σ m·v.
     finite: bool,
     momentum: Vec3,
+    /// After a fused drift: the largest squared displacement since the list's reference.
+    moved: f64,
 }
 
 /// A particle's pair sums, added to `f` and `t` in the order of its incidence entries. Kept out
@@ -152,8 +154,9 @@ pub(super) fn max_nan(a: f64, b: f64) -> f64 {
 impl<L: Law> Simulation<'_, L> {
     /// Evaluates all contact forces and the total force and torque on every particle; with
     /// `half_kick`, also kicks every particle (see [`Self::particle_pass`]) and returns what the
-    /// kick saw.
-    pub(super) fn compute_forces(&mut self, half_kick: bool) -> KickReport {
+    /// kick saw; with `drift` as well, does the next step's first half kick and drift too, and
+    /// keeps the largest squared displacement in `drifted`.
+    pub(super) fn compute_forces(&mut self, half_kick: bool, drift: bool) -> KickReport {
         // The field is lent to the context while the passes write the forces.
         let temperature = std::mem::take(&mut self.state.temperature);
         let step = StepContext {
@@ -167,7 +170,7 @@ impl<L: Law> Simulation<'_, L> {
             None => self.pair_pass(&step, &Open),
         };
         let t1 = Instant::now();
-        self.particle_pass(&step, half_kick);
+        self.particle_pass(&step, half_kick, half_kick && drift);
         let t2 = Instant::now();
         self.state.temperature = temperature;
         self.sum_wall_forces();
@@ -187,6 +190,9 @@ impl<L: Law> Simulation<'_, L> {
             max_nan(self.stats.max_overlap_fraction, self.max_overlap_fraction);
         self.stats.max_contacts = self.stats.max_contacts.max(pair_contacts);
         self.stats.contact_steps += self.contacts as u64;
+        if half_kick && drift {
+            self.drifted = Some(self.chunks.iter().fold(0.0, |m, c| m.max(c.moved)));
+        }
         self.chunks.iter().fold(KickReport::identity(), |a, c| {
             KickReport::merge(
                 a,
@@ -319,8 +325,10 @@ impl<L: Law> Simulation<'_, L> {
 
     /// Every particle's total force and torque: gravity, its pairs and its walls; with
     /// `half_kick`, then velocity Verlet's second half kick of that particle, v += (Δt/2)·F/m,
-    /// ω += (Δt/2)·T/I, and its finiteness and momentum.
-    fn particle_pass(&mut self, step: &StepContext<'_>, half_kick: bool) {
+    /// ω += (Δt/2)·T/I, and its finiteness and momentum; with `drift`, then the next step's
+    /// first half kick and drift, the same again and x += Δt·v (as `verlet::kick_drift`), and
+    /// its displacement since the list's reference.
+    fn particle_pass(&mut self, step: &StepContext<'_>, half_kick: bool, drift: bool) {
         let candidates = self.wall_candidates();
         let wall_bits = &self.wall_candidates;
         let law = &self.law;
@@ -328,19 +336,14 @@ impl<L: Law> Simulation<'_, L> {
         let walls = &self.walls;
         let gravity = self.scene.gravity;
         let dimension = self.scene.dimension;
-        let h = 0.5 * self.scene.dt;
+        let (dt, h) = (self.scene.dt, 0.5 * self.scene.dt);
         let (pair_contacts, pair_local) = (&self.pair_contacts, &self.pair_local);
         let neighbors = &self.neighbors;
         let s = &mut self.state;
-        let (x, r, m, inertia, mat, id) = (
-            &s.position,
-            &s.radius,
-            &s.mass,
-            &s.inertia,
-            &s.material,
-            &s.id,
-        );
+        let (r, m, inertia, mat, id) = (&s.radius, &s.mass, &s.inertia, &s.material, &s.id);
         let n = s.len();
+        // The positions of the list's last build, unless the particles changed since.
+        let reference = Some(neighbors.reference()).filter(|x0| x0.len() == n);
         let prefetching = n >= PREFETCH_FROM;
         self.chunks
             .resize_with(n.div_ceil(PARTICLE_CHUNK).max(1), ChunkSums::default);
@@ -356,6 +359,7 @@ impl<L: Law> Simulation<'_, L> {
         };
         s.force
             .par_chunks_mut(PARTICLE_CHUNK)
+            .zip(s.position.par_chunks_mut(PARTICLE_CHUNK))
             .zip(s.torque.par_chunks_mut(PARTICLE_CHUNK))
             .zip(s.velocity.par_chunks_mut(PARTICLE_CHUNK))
             .zip(s.angular_velocity.par_chunks_mut(PARTICLE_CHUNK))
@@ -366,7 +370,7 @@ impl<L: Law> Simulation<'_, L> {
             .enumerate()
             .with_min_len(PARTICLE_CHUNKS_PER_JOB)
             .for_each(
-                |(c, (((((((fs, ts), vs), ws), wcs), whs), sums), mesh_chunk))| {
+                |(c, ((((((((fs, xs), ts), vs), ws), wcs), whs), sums), mesh_chunk))| {
                     sums.walls.clear();
                     mesh_chunk.begin();
                     walls::begin(wcs, whs);
@@ -378,6 +382,7 @@ impl<L: Law> Simulation<'_, L> {
                     // numbers are near f64::MAX, unstable anyway): one add per particle on the
                     // critical path instead of a nine-term sum and a test.
                     let (mut finite_sum, mut momentum) = (Vec3::zeros(), Vec3::zeros());
+                    let mut moved = 0.0f64;
                     for j in 0..fs.len() {
                         let i = c * PARTICLE_CHUNK + j;
                         // This particle's old wall contacts are old[o..cursor], in wall order.
@@ -398,7 +403,7 @@ impl<L: Law> Simulation<'_, L> {
                         // result, and the side picks the sign of the force and which torque
                         // (the same sum as subtracting).
                         (fi, ti) = gather(pair_contacts, pair_local, neighbors.incident(i), fi, ti);
-                        let me = BodyState::new(&x[i], &vs[j], &ws[j], r[i]);
+                        let me = BodyState::new(&xs[j], &vs[j], &ws[j], r[i]);
                         // The walls in index order, a group of 32 at a time: the particle's
                         // candidates (the same sum as over all walls, as the others are out of
                         // reach), else every wall of the group.
@@ -473,12 +478,25 @@ impl<L: Law> Simulation<'_, L> {
                         if half_kick {
                             let v = vs[j] + (h / m[i]) * f;
                             let w = ws[j] + (h / inertia[i]) * t;
-                            vs[j] = v;
-                            ws[j] = w;
-                            finite_sum += x[i] + v + w;
+                            finite_sum += xs[j] + v + w;
                             momentum += m[i] * v;
+                            if drift {
+                                let (v, w) = (v + (h / m[i]) * f, w + (h / inertia[i]) * t);
+                                let x = xs[j] + dt * v;
+                                (vs[j], ws[j], xs[j]) = (v, w, x);
+                                if let Some(x0) = reference {
+                                    moved = moved.max((x - x0[i]).norm_squared());
+                                }
+                            } else {
+                                (vs[j], ws[j]) = (v, w);
+                            }
                         }
                     }
+                    sums.moved = if reference.is_some() {
+                        moved
+                    } else {
+                        f64::INFINITY
+                    };
                     sums.contacts = contacts;
                     sums.max_fraction = max_fraction;
                     sums.finite = finite_sum.iter().all(|c| c.is_finite());

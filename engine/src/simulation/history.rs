@@ -68,6 +68,7 @@ impl<L: Law> Simulation<'_, L> {
     /// permutation of 0..n). Trajectories do not change, bit for bit: pair sums follow ids, and
     /// the wall forces are summed in id order (`forces`).
     pub fn reorder(&mut self, order: &[usize]) {
+        debug_assert!(self.drifted.is_none(), "a reorder of a step drifted ahead");
         // Between steps the results are what an observer sees, so they are carried too.
         let carried = self.carry_out(true);
         self.wrap_positions();

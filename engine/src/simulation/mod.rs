@@ -224,14 +224,15 @@ pub struct RunStats {
 /// Wall seconds of a run by phase of the step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PhaseTimes {
-    /// The integrator's passes (the first; the second where it is not fused into the particle
-    /// pass).
+    /// The integrator's passes: the first where it is not fused into the last step's particle
+    /// pass, the second where it is not fused into this step's.
     pub integrate: f64,
     /// Neighbour-list rebuilds, with the history carried across them.
     pub neighbors: f64,
     /// The pair pass: contact detection and the pair laws.
     pub pairs: f64,
-    /// The particle pass: sums of pair results, wall contacts, gravity (and the fused kick).
+    /// The particle pass: sums of pair results, wall contacts, gravity (and the fused kick, and
+    /// the next step's fused kick and drift).
     pub particles: f64,
     /// The wall forces summed in id order.
     pub walls: f64,

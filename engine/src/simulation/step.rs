@@ -85,6 +85,9 @@ pub struct Simulation<'a, L: Law> {
     /// The largest δ / min(r) of any contact at the last force evaluation.
     pub(super) max_overlap_fraction: f64,
     pub(super) started: bool,
+    /// `Some(largest squared displacement since the list's reference)` when the last force pass
+    /// also did this step's first half kick and drift (see [`Observer::reads_state`]).
+    pub(super) drifted: Option<f64>,
     /// Whether the simulation continues a checkpoint: its first state was seen before.
     pub(super) resumed: bool,
 }
@@ -156,6 +159,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             contacts: 0,
             max_overlap_fraction: 0.0,
             started: false,
+            drifted: None,
             resumed: false,
         })
     }
@@ -164,7 +168,7 @@ impl<'a, L: Law> Simulation<'a, L> {
     pub fn start(&mut self) -> Result<(), Instability> {
         self.started = true;
         self.rebuild_neighbors();
-        self.compute_forces(false);
+        self.compute_forces(false, false);
         self.momentum = self.state.momentum();
         if self.max_overlap_fraction > self.scene.max_overlap_fraction {
             return Err(self.excessive_overlap());
@@ -175,6 +179,13 @@ impl<'a, L: Law> Simulation<'a, L> {
 
     /// Advances the simulation by one time step.
     pub fn step(&mut self) -> Result<(), Instability> {
+        self.advance(false)
+    }
+
+    /// One time step; with `drift_next`, the next step's first half kick and drift are done in
+    /// this step's force pass where the integrator allows (velocity Verlet), unless this step
+    /// ends with an energy check or is the last.
+    fn advance(&mut self, drift_next: bool) -> Result<(), Instability> {
         if !self.started {
             self.start()?;
         }
@@ -185,10 +196,14 @@ impl<'a, L: Law> Simulation<'a, L> {
         self.drive
             .kick_drift(&mut self.walls, &self.controls, &self.wall_forces, t, dt);
         let t0 = Instant::now();
-        let reference = self.neighbors.reference();
-        let moved = self
-            .integrator
-            .before_forces(&mut self.state, dt, reference);
+        let moved = match self.drifted.take() {
+            Some(moved) => moved,
+            None => {
+                let reference = self.neighbors.reference();
+                self.integrator
+                    .before_forces(&mut self.state, dt, reference)
+            }
+        };
         let t1 = Instant::now();
         self.stats.phases.integrate += (t1 - t0).as_secs_f64();
         if self.neighbors.moved_too_far(moved) {
@@ -196,7 +211,11 @@ impl<'a, L: Law> Simulation<'a, L> {
             self.stats.phases.neighbors += t1.elapsed().as_secs_f64();
         }
         let fused = self.integrator.fused_half_kick();
-        let fused_report = self.compute_forces(fused);
+        let drift = drift_next
+            && self.integrator.fused_drift()
+            && self.step < self.scene.steps
+            && !self.step.is_multiple_of(ENERGY_CHECK_EVERY);
+        let fused_report = self.compute_forces(fused, drift);
         self.drive.kick(
             &mut self.walls,
             &self.controls,
@@ -257,6 +276,12 @@ impl<'a, L: Law> Simulation<'a, L> {
 
     /// Runs the remaining steps of the scene, calling the observer after the start and after
     /// every step.
+    ///
+    /// Before each step it asks the observer whether it will read the particles' positions and
+    /// velocities after it ([`Observer::reads_state`]); where not, the step's force pass also
+    /// does the next step's first half kick and drift (the trajectory is the same, bit for bit).
+    /// A checkpoint, a stop and the end of the run always see a whole step; after an
+    /// instability the state may stand one drift past the step named.
     pub fn run(&mut self, observer: &mut dyn Observer) -> Result<RunStats, Instability> {
         // The loop runs on a worker of the thread pool, so that every parallel pass starts from a
         // worker: started from outside the pool, each pass would hand its work over and wait for
@@ -273,14 +298,20 @@ impl<'a, L: Law> Simulation<'a, L> {
         if !std::mem::take(&mut self.resumed) {
             self.observe(observer);
         }
+        // A stop after a step that drifted ahead finishes the next step first.
+        let mut stop = false;
         while self.step < self.scene.steps {
-            if observer.stop() {
+            stop = stop || observer.stop();
+            if stop && self.drifted.is_none() {
                 if observer.checkpoint_due(self.step, true) {
                     observer.checkpoint(self.checkpoint());
                 }
                 break;
             }
-            self.step()?;
+            let next = self.step + 1;
+            let drift_next =
+                !stop && !observer.reads_state(next) && !observer.checkpoint_due(next, false);
+            self.advance(drift_next)?;
             let t = Instant::now();
             self.observe(observer);
             if self.step < self.scene.steps && observer.checkpoint_due(self.step, false) {
