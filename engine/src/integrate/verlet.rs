@@ -45,6 +45,14 @@ impl Integrator for VelocityVerlet {
     }
 }
 
+/// One particle's half kick: v + (h/m)·F and ω + (h/I)·T, with h = Δt/2. The passes that kick
+/// (here, and the particle pass that fuses both kicks, `simulation::forces`) all call it, so that
+/// each gives the same bits.
+#[inline(always)]
+pub fn half_kick(v: &Vec3, w: &Vec3, f: &Vec3, t: &Vec3, m: f64, i: f64, h: f64) -> (Vec3, Vec3) {
+    (v + (h / m) * f, w + (h / i) * t)
+}
+
 /// Step 1: the first half kick and the drift. Returns the largest squared displacement since
 /// `reference` (the positions of the last neighbour-list build), or infinity when `reference`
 /// does not match, so that the rebuild test costs no extra pass over the particles.
@@ -52,8 +60,10 @@ pub fn kick_drift(s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {
     let h = 0.5 * dt;
     if reference.len() != s.len() {
         for k in 0..s.len() {
-            s.velocity[k] += (h / s.mass[k]) * s.force[k];
-            s.angular_velocity[k] += (h / s.inertia[k]) * s.torque[k];
+            let (v, w) = (&s.velocity[k], &s.angular_velocity[k]);
+            let (f, t) = (&s.force[k], &s.torque[k]);
+            (s.velocity[k], s.angular_velocity[k]) =
+                half_kick(v, w, f, t, s.mass[k], s.inertia[k], h);
             s.position[k] += dt * s.velocity[k];
         }
         return f64::INFINITY;
@@ -70,11 +80,9 @@ pub fn kick_drift(s: &mut ParticleState, dt: f64, reference: &[Vec3]) -> f64 {
         .with_min_len(MIN_CHUNK)
         .map(|(((((((x, v), w), f), t), m), i), x0)| {
             // In locals, each stored once (a value read back from a store in two parts stalls).
-            let vn = *v + (h / m) * f;
+            let (vn, wn) = half_kick(v, w, f, t, *m, *i, h);
             let xn = *x + dt * vn;
-            *v = vn;
-            *w += (h / i) * t;
-            *x = xn;
+            (*v, *w, *x) = (vn, wn, xn);
             (xn - x0).norm_squared()
         })
         .reduce(|| 0.0, f64::max)
@@ -94,7 +102,7 @@ pub fn kick(s: &mut ParticleState, dt: f64) -> KickReport {
         .zip(s.position.par_iter())
         .with_min_len(MIN_CHUNK)
         .map(|((((((v, w), f), t), m), i), x)| {
-            let (vn, wn) = (*v + (h / m) * f, *w + (h / i) * t);
+            let (vn, wn) = half_kick(v, w, f, t, *m, *i, h);
             *v = vn;
             *w = wn;
             KickReport::of(x, &vn, &wn, *m)

@@ -258,8 +258,8 @@ pub trait Observer: Send {
     /// Asked before each step: whether the observation after `step` reads the particles'
     /// positions, velocities or angular velocities ([`StepView::state`]'s `position`,
     /// `velocity` and `angular_velocity`), directly or through a method of the view. `false`
-    /// lets [`Simulation::run`](crate::simulation::Simulation::run) do the next step's first half
-    /// kick and drift inside this step's force pass (one pass over the particles fewer): the view
+    /// lets `Simulation::run` do the next step's first half kick and drift inside this step's
+    /// force pass (one pass over the particles fewer): the view
     /// after `step` then shows those three arrays one drift ahead. Everything else the view holds
     /// (forces, torques, the sums, the contacts, the walls, the masses and radii) is the step's
     /// own. The view after the scene's last step is always whole. The default, `true`, never

@@ -19,7 +19,7 @@ use super::walls;
 use crate::boundary::PeriodicBox;
 use crate::contact::geometry::{sphere_sphere_at, sphere_wall, BodyState};
 use crate::contact::{ContactContext, Law, PairProperties, StepContext};
-use crate::integrate::KickReport;
+use crate::integrate::{verlet, KickReport};
 use crate::observe::{PairContacts, PairResult, WallContact, WallContacts};
 use crate::Vec3;
 use rayon::prelude::*;
@@ -476,12 +476,12 @@ impl<L: Law> Simulation<'_, L> {
                         fs[j] = f;
                         ts[j] = t;
                         if half_kick {
-                            let v = vs[j] + (h / m[i]) * f;
-                            let w = ws[j] + (h / inertia[i]) * t;
+                            let (v, w) =
+                                verlet::half_kick(&vs[j], &ws[j], &f, &t, m[i], inertia[i], h);
                             finite_sum += xs[j] + v + w;
                             momentum += m[i] * v;
                             if drift {
-                                let (v, w) = (v + (h / m[i]) * f, w + (h / inertia[i]) * t);
+                                let (v, w) = verlet::half_kick(&v, &w, &f, &t, m[i], inertia[i], h);
                                 let x = xs[j] + dt * v;
                                 (vs[j], ws[j], xs[j]) = (v, w, x);
                                 if let Some(x0) = reference {

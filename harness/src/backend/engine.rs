@@ -50,9 +50,7 @@ pub const BULK_COLUMNS: [&str; 8] = [
 /// Records series rows; writes them as they come.
 struct Recorder {
     kind: CaseKind,
-    /// A row every this many steps, and one at the last of `total_steps`.
     every: u64,
-    total_steps: u64,
     series: Series,
     writer: SeriesWriter,
     io_error: Option<std::io::Error>,
@@ -91,11 +89,6 @@ impl Recorder {
                 .iter()
                 .map(|r| r.capacity() * std::mem::size_of::<f64>())
                 .sum::<usize>()
-    }
-
-    /// Whether the series has a row after `step`.
-    fn row_due(&self, step: u64) -> bool {
-        step.is_multiple_of(self.every) || step == self.total_steps
     }
 
     fn push(&mut self, row: Vec<f64>) {
@@ -180,14 +173,14 @@ impl Observer for Recorder {
         self.save_checkpoint(checkpoint);
     }
 
-    /// The rows read the particles at their steps; the biaxial, VTK, particle and cluster
-    /// writers are asked nothing and read them at every step.
+    /// The rows read the particles at their steps (the last step's view is always whole); the
+    /// biaxial, VTK, particle and cluster writers are asked nothing and read them at every step.
     fn reads_state(&self, step: u64) -> bool {
         self.biaxial.is_some()
             || self.vtk.is_some()
             || self.particles.is_some()
             || self.clusters.is_some()
-            || self.row_due(step)
+            || step.is_multiple_of(self.every)
     }
 
     fn observe(&mut self, view: &StepView<'_>) {
@@ -248,7 +241,7 @@ impl Observer for Recorder {
                 self.io_error.get_or_insert(e);
             }
         }
-        if self.row_due(view.step) {
+        if view.step.is_multiple_of(self.every) || view.step == view.total_steps {
             let row = match (&self.biaxial, self.kind) {
                 (Some(b), _) => b.row(view),
                 (None, CaseKind::Bulk) => super::engine_rows::bulk(view),
@@ -390,7 +383,6 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
     let mut recorder = Recorder {
         kind,
         every,
-        total_steps: scene.steps,
         series: Series {
             columns,
             rows: Vec::new(),
