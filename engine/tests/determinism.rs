@@ -8,7 +8,7 @@ mod common;
 use engine::contact::friction::CoulombParams;
 use engine::contact::normal::LinearParams;
 use engine::contact::{LawSpec, NormalModel, TangentialModel};
-use engine::observe::{NoObserver, Observer, StepView};
+use engine::observe::{NoObserver, Observer, ParticleSums, StepView};
 use engine::simulation::{run, Scene, Stepper};
 
 use engine::wall::Wall;
@@ -300,6 +300,70 @@ fn drifting_ahead_changes_no_step_read() {
         }
     }
     assert!(ahead > 2500, "{ahead} steps drifted ahead");
+}
+
+/// Per step: the particle sums the view carries, and those summed over its state; `asked`
+/// answers [`Observer::reads_sums`] and the opposite to [`Observer::reads_state`].
+struct Sums {
+    asked: bool,
+    pass: Vec<Option<ParticleSums>>,
+    of_state: Vec<ParticleSums>,
+}
+
+impl Observer for Sums {
+    fn reads_state(&self, _step: u64) -> bool {
+        !self.asked
+    }
+
+    fn reads_sums(&self, _step: u64) -> bool {
+        self.asked
+    }
+
+    fn observe(&mut self, view: &StepView<'_>) {
+        self.pass.push(view.sums);
+        self.of_state.push(ParticleSums::of(view.state));
+    }
+}
+
+fn bits(s: &ParticleSums) -> [u64; 5] {
+    let x = s.mass_moment;
+    [s.translational_energy, s.rotational_energy, x.x, x.y, x.z].map(f64::to_bits)
+}
+
+/// The sums the force pass adds up where an observer asks for them (and reads nothing else of
+/// the particles, so that the run drifts ahead) are bitwise the sums over the state of whole
+/// steps, on one thread and on two; the drifted state's own sums are not.
+#[test]
+fn the_force_pass_sums_the_particles_as_the_state_does() {
+    let scene = scene(600);
+    let mut whole = Sums {
+        asked: false,
+        pass: Vec::new(),
+        of_state: Vec::new(),
+    };
+    run(&scene, &mut whole).unwrap();
+    assert!(whole.pass.iter().all(Option::is_none));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut fused = Sums {
+            asked: true,
+            pass: Vec::new(),
+            of_state: Vec::new(),
+        };
+        pool.install(|| run(&scene, &mut fused)).unwrap();
+        let mut ahead = 0;
+        for step in 1..=600 {
+            let pass = fused.pass[step].expect("the pass added the sums up");
+            assert_eq!(bits(&pass), bits(&whole.of_state[step]), "step {step}");
+            if bits(&fused.of_state[step]) != bits(&pass) {
+                ahead += 1;
+            }
+        }
+        assert!(ahead > 500, "{ahead} of 600 steps drifted ahead");
+    }
 }
 
 /// The final state of a run, by particle id, and the stress-controlled wall's point.

@@ -9,6 +9,9 @@
 
 pub mod energy;
 pub mod stress;
+mod sums;
+
+pub use sums::{ParticleSums, SUM_CHUNK};
 
 use crate::boundary::PeriodicBox;
 use crate::state::ParticleState;
@@ -161,6 +164,10 @@ pub struct StepView<'a> {
     pub image: &'a [[i32; 3]],
     /// Σ m·v after the step [kg·m/s].
     pub momentum: Vec3,
+    /// The particle sums after the step, where the force pass added them up (it does where the
+    /// observer asked, [`Observer::reads_sums`], and the integrator kicks inside the pass); read
+    /// them through [`StepView::particle_sums`].
+    pub sums: Option<ParticleSums>,
     /// The total force of the walls on the particles at the last evaluation [N].
     pub wall_force: Vec3,
     /// Active contacts, sphere–sphere and sphere–wall.
@@ -198,6 +205,13 @@ impl StepView<'_> {
             (Some(p), Some(image)) => p.unwrapped(&self.state.position[i], image),
             _ => self.state.position[i],
         }
+    }
+
+    /// Σ ½ m |v|², Σ ½ I |ω|² and Σ m x after the step: the force pass's, else summed over the
+    /// state now, the same bits either way ([`ParticleSums`]). Summed over the state, they are
+    /// a read of it in the sense of [`Observer::reads_state`].
+    pub fn particle_sums(&self) -> ParticleSums {
+        self.sums.unwrap_or_else(|| ParticleSums::of(self.state))
     }
 
     /// Every candidate pair that interacts now: its slot (an index into [`StepView::pairs`])
@@ -266,6 +280,14 @@ pub trait Observer: Send {
     /// lets it.
     fn reads_state(&self, _step: u64) -> bool {
         true
+    }
+    /// Asked before each step: whether the observation after `step` reads
+    /// [`StepView::particle_sums`]. `true` has the force pass add them up after its second half
+    /// kick, where it kicks (velocity Verlet), so that an observer that reads nothing else of
+    /// the particles can answer `false` to [`reads_state`](Self::reads_state) at that step.
+    /// The default is `false`.
+    fn reads_sums(&self, _step: u64) -> bool {
+        false
     }
 }
 

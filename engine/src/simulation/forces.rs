@@ -20,13 +20,17 @@ use crate::boundary::PeriodicBox;
 use crate::contact::geometry::{sphere_sphere_at, sphere_wall, BodyState};
 use crate::contact::{ContactContext, Law, PairProperties, StepContext};
 use crate::integrate::{verlet, KickReport};
-use crate::observe::{PairContacts, PairResult, WallContact, WallContacts};
+use crate::observe::{
+    PairContacts, PairResult, ParticleSums, WallContact, WallContacts, SUM_CHUNK,
+};
 use crate::Vec3;
 use rayon::prelude::*;
 use std::time::Instant;
 
 /// Particles per chunk of the particle pass.
 pub(super) const PARTICLE_CHUNK: usize = 256;
+// The particle sums are added up chunk by chunk in the pass (`ParticleSums`).
+const _: () = assert!(PARTICLE_CHUNK == SUM_CHUNK);
 
 /// How many particles ahead the particle pass asks for the pair results it will read.
 const PREFETCH_AHEAD: usize = 4;
@@ -104,6 +108,8 @@ pub(super) struct ChunkSums {
     momentum: Vec3,
     /// After a fused drift: the largest squared displacement since the list's reference.
     moved: f64,
+    /// After a fused half kick, where asked: the chunk's particle sums.
+    particle_sums: ParticleSums,
 }
 
 /// A particle's pair sums, added to `f` and `t` in the order of its incidence entries. Kept out
@@ -155,8 +161,14 @@ impl<L: Law> Simulation<'_, L> {
     /// Evaluates all contact forces and the total force and torque on every particle; with
     /// `half_kick`, also kicks every particle (see [`Self::particle_pass`]) and returns what the
     /// kick saw; with `drift` as well, does the next step's first half kick and drift too, and
-    /// keeps the largest squared displacement in `drifted`.
-    pub(super) fn compute_forces(&mut self, half_kick: bool, drift: bool) -> KickReport {
+    /// keeps the largest squared displacement in `drifted`; with `sums` as well as `half_kick`,
+    /// adds up the particle sums after the kick into `sums` (else `sums` is `None`).
+    pub(super) fn compute_forces(
+        &mut self,
+        half_kick: bool,
+        drift: bool,
+        sums: bool,
+    ) -> KickReport {
         // The field is lent to the context while the passes write the forces.
         let temperature = std::mem::take(&mut self.state.temperature);
         let step = StepContext {
@@ -170,7 +182,8 @@ impl<L: Law> Simulation<'_, L> {
             None => self.pair_pass(&step, &Open),
         };
         let t1 = Instant::now();
-        self.particle_pass(&step, half_kick, half_kick && drift);
+        let sums = half_kick && sums;
+        self.particle_pass(&step, half_kick, half_kick && drift, sums);
         let t2 = Instant::now();
         self.state.temperature = temperature;
         self.sum_wall_forces();
@@ -193,6 +206,13 @@ impl<L: Law> Simulation<'_, L> {
         if half_kick && drift {
             self.drifted = Some(self.chunks.iter().fold(0.0, |m, c| m.max(c.moved)));
         }
+        self.sums = sums.then(|| {
+            let mut total = ParticleSums::default();
+            for c in &self.chunks {
+                total.merge(&c.particle_sums);
+            }
+            total
+        });
         self.chunks.iter().fold(KickReport::identity(), |a, c| {
             KickReport::merge(
                 a,
@@ -327,8 +347,15 @@ impl<L: Law> Simulation<'_, L> {
     /// `half_kick`, then velocity Verlet's second half kick of that particle, v += (Δt/2)·F/m,
     /// ω += (Δt/2)·T/I, and its finiteness and momentum; with `drift`, then the next step's
     /// first half kick and drift, the same again and x += Δt·v (as `verlet::kick_drift`), and
-    /// its displacement since the list's reference.
-    fn particle_pass(&mut self, step: &StepContext<'_>, half_kick: bool, drift: bool) {
+    /// its displacement since the list's reference; with `add_sums` (and `half_kick`), each chunk's
+    /// particle sums right after the second half kick, before any drift.
+    fn particle_pass(
+        &mut self,
+        step: &StepContext<'_>,
+        half_kick: bool,
+        drift: bool,
+        add_sums: bool,
+    ) {
         let candidates = self.wall_candidates();
         let wall_bits = &self.wall_candidates;
         let law = &self.law;
@@ -383,6 +410,7 @@ impl<L: Law> Simulation<'_, L> {
                     // critical path instead of a nine-term sum and a test.
                     let (mut finite_sum, mut momentum) = (Vec3::zeros(), Vec3::zeros());
                     let mut moved = 0.0f64;
+                    let mut particle_sums = ParticleSums::default();
                     for j in 0..fs.len() {
                         let i = c * PARTICLE_CHUNK + j;
                         // This particle's old wall contacts are old[o..cursor], in wall order.
@@ -480,6 +508,9 @@ impl<L: Law> Simulation<'_, L> {
                                 verlet::half_kick(&vs[j], &ws[j], &f, &t, m[i], inertia[i], h);
                             finite_sum += xs[j] + v + w;
                             momentum += m[i] * v;
+                            if add_sums {
+                                particle_sums.add(m[i], inertia[i], &xs[j], &v, &w);
+                            }
                             if drift {
                                 let (v, w) = verlet::half_kick(&v, &w, &f, &t, m[i], inertia[i], h);
                                 let x = xs[j] + dt * v;
@@ -501,6 +532,7 @@ impl<L: Law> Simulation<'_, L> {
                     sums.max_fraction = max_fraction;
                     sums.finite = finite_sum.iter().all(|c| c.is_finite());
                     sums.momentum = momentum;
+                    sums.particle_sums = particle_sums;
                 },
             );
     }

@@ -8,7 +8,7 @@ use super::{RunError, RunStats, Scene};
 use crate::contact::Law;
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
-use crate::observe::{Observer, PairContacts, StepView, WallContacts};
+use crate::observe::{Observer, PairContacts, ParticleSums, StepView, WallContacts};
 use crate::stability::Instability;
 use crate::state::ParticleState;
 use crate::wall::{MeshGrid, Wall, WallControl, WallDrive};
@@ -88,6 +88,8 @@ pub struct Simulation<'a, L: Law> {
     /// `Some(largest squared displacement since the list's reference)` when the last force pass
     /// also did this step's first half kick and drift (see [`Observer::reads_state`]).
     pub(super) drifted: Option<f64>,
+    /// The particle sums the last force pass added up, where it was asked to.
+    pub(super) sums: Option<ParticleSums>,
     /// Whether the simulation continues a checkpoint: its first state was seen before.
     pub(super) resumed: bool,
 }
@@ -160,6 +162,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             max_overlap_fraction: 0.0,
             started: false,
             drifted: None,
+            sums: None,
             resumed: false,
         })
     }
@@ -168,7 +171,7 @@ impl<'a, L: Law> Simulation<'a, L> {
     pub fn start(&mut self) -> Result<(), Instability> {
         self.started = true;
         self.rebuild_neighbors();
-        self.compute_forces(false, false);
+        self.compute_forces(false, false, false);
         self.momentum = self.state.momentum();
         if self.max_overlap_fraction > self.scene.max_overlap_fraction {
             return Err(self.excessive_overlap());
@@ -179,13 +182,14 @@ impl<'a, L: Law> Simulation<'a, L> {
 
     /// Advances the simulation by one time step.
     pub fn step(&mut self) -> Result<(), Instability> {
-        self.advance(false)
+        self.advance(false, false)
     }
 
     /// One time step; with `drift_next`, the next step's first half kick and drift are done in
     /// this step's force pass where the integrator allows (velocity Verlet), unless this step
-    /// ends with an energy check or is the last.
-    fn advance(&mut self, drift_next: bool) -> Result<(), Instability> {
+    /// ends with an energy check or is the last; with `sums`, the force pass adds up the
+    /// particle sums where it kicks.
+    fn advance(&mut self, drift_next: bool, sums: bool) -> Result<(), Instability> {
         if !self.started {
             self.start()?;
         }
@@ -215,7 +219,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             && self.integrator.fused_drift()
             && self.step < self.scene.steps
             && !self.step.is_multiple_of(ENERGY_CHECK_EVERY);
-        let fused_report = self.compute_forces(fused, drift);
+        let fused_report = self.compute_forces(fused, drift, sums);
         self.drive.kick(
             &mut self.walls,
             &self.controls,
@@ -311,7 +315,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             let next = self.step + 1;
             let drift_next =
                 !stop && !observer.reads_state(next) && !observer.checkpoint_due(next, false);
-            self.advance(drift_next)?;
+            self.advance(drift_next, observer.reads_sums(next))?;
             let t = Instant::now();
             self.observe(observer);
             if self.step < self.scene.steps && observer.checkpoint_due(self.step, false) {
@@ -374,6 +378,7 @@ impl<'a, L: Law> Simulation<'a, L> {
             periodic: self.scene.periodic.as_ref(),
             image: &self.image,
             momentum: self.momentum,
+            sums: self.sums,
             wall_force: self.wall_force,
             contacts: self.contacts,
             elastic_energy: elastic,

@@ -173,14 +173,20 @@ impl Observer for Recorder {
         self.save_checkpoint(checkpoint);
     }
 
-    /// The rows read the particles at their steps (the last step's view is always whole); the
-    /// biaxial, VTK, particle and cluster writers are asked nothing and read them at every step.
+    /// The rows read the particles at their steps (the last step's view is always whole), but
+    /// for a bulk case's row, which reads only the particle sums; the biaxial, VTK, particle and
+    /// cluster writers are asked nothing and read them at every step.
     fn reads_state(&self, step: u64) -> bool {
         self.biaxial.is_some()
             || self.vtk.is_some()
             || self.particles.is_some()
             || self.clusters.is_some()
-            || step.is_multiple_of(self.every)
+            || (step.is_multiple_of(self.every) && self.kind != CaseKind::Bulk)
+    }
+
+    /// A bulk case's row ([`super::engine_rows::bulk`]).
+    fn reads_sums(&self, step: u64) -> bool {
+        self.kind == CaseKind::Bulk && self.biaxial.is_none() && step.is_multiple_of(self.every)
     }
 
     fn observe(&mut self, view: &StepView<'_>) {

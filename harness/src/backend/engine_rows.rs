@@ -3,27 +3,22 @@
 use engine::observe::StepView;
 
 /// t, the two kinetic energies, the elastic energy, the contacts, the largest overlap, the
-/// walls' force along z and the centre of mass's z ([`super::engine::BULK_COLUMNS`]).
+/// walls' force along z and the centre of mass's z ([`super::engine::BULK_COLUMNS`]). Reads the
+/// particles only through their sums (the recorder says so, `reads_sums`), so that the engine
+/// may drift ahead at a row's step.
 pub fn bulk(view: &StepView<'_>) -> Vec<f64> {
-    let s = view.state;
     let max_overlap = view.contacts().map(|c| c.overlap).fold(0.0f64, f64::max);
-    let mass: f64 = s.mass.iter().sum();
-    let com_z = s
-        .mass
-        .iter()
-        .zip(&s.position)
-        .map(|(m, x)| m * x.z)
-        .sum::<f64>()
-        / mass;
+    let mass: f64 = view.state.mass.iter().sum();
+    let sums = view.particle_sums();
     vec![
         view.time,
-        s.translational_energy(),
-        s.rotational_energy(),
+        sums.translational_energy,
+        sums.rotational_energy,
         (view.elastic_energy)(),
         view.contacts as f64,
         max_overlap,
         view.wall_force.z,
-        com_z,
+        sums.mass_moment.z / mass,
     ]
 }
 
