@@ -173,9 +173,8 @@ impl Observer for Recorder {
         self.save_checkpoint(checkpoint);
     }
 
-    /// The rows read the particles at their steps (the last step's view is always whole), but
-    /// for a bulk case's row, which reads only the particle sums; the biaxial, VTK, particle and
-    /// cluster writers are asked nothing and read them at every step.
+    /// The rows read the particles at their steps, a bulk row only their sums (the last step's
+    /// view is always whole); the biaxial, VTK, particle and cluster writers at every step.
     fn reads_state(&self, step: u64) -> bool {
         self.biaxial.is_some()
             || self.vtk.is_some()
@@ -186,7 +185,7 @@ impl Observer for Recorder {
 
     /// A bulk case's row ([`super::engine_rows::bulk`]).
     fn reads_sums(&self, step: u64) -> bool {
-        self.kind == CaseKind::Bulk && self.biaxial.is_none() && step.is_multiple_of(self.every)
+        self.kind == CaseKind::Bulk && step.is_multiple_of(self.every)
     }
 
     fn observe(&mut self, view: &StepView<'_>) {
