@@ -41,15 +41,22 @@ pub fn permute<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
     v.extend(order.iter().map(|&i| old[i].clone()));
 }
 
-/// Sets `v` to `n` copies of `value`. A vector too small for them is freed first and allocated
-/// at exactly `n` (a `resize` would grow it to twice its old capacity, and hold the old block
+/// Empties `v` and makes room for `n` elements. A vector too small is freed first and
+/// allocated anew (a `reserve` would grow it to twice its old capacity, and hold the old block
 /// while it copies): the neighbour list's arrays are the engine's largest, and its memory
-/// figure is their peak.
-pub fn fit<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
+/// figure is their peak. The new block holds `n` and a sixteenth more, so that a count that
+/// wanders around its level (candidate pairs from one rebuild to the next) stops reallocating
+/// once it has been near its highs: a soak's heap then stays flat.
+pub fn make_room<T>(v: &mut Vec<T>, n: usize) {
     v.clear();
     if v.capacity() < n {
-        *v = Vec::with_capacity(n);
+        *v = Vec::with_capacity(n + n / 16);
     }
+}
+
+/// Sets `v` to `n` copies of `value`, in room made by [`make_room`].
+pub fn fit<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
+    make_room(v, n);
     v.resize(n, value);
 }
 

@@ -8,7 +8,7 @@
 
 use super::CellList;
 use crate::boundary::PeriodicBox;
-use crate::state::fit;
+use crate::state::{fit, make_room};
 use crate::Vec3;
 use rayon::prelude::*;
 
@@ -137,10 +137,7 @@ impl NeighborList {
             })
             .collect();
         let total = blocks.iter().map(Vec::len).sum();
-        self.pairs.clear();
-        if self.pairs.capacity() < total {
-            self.pairs = Vec::with_capacity(total);
-        }
+        make_room(&mut self.pairs, total);
         for block in blocks {
             self.pairs.extend_from_slice(&block);
         }

@@ -400,7 +400,7 @@ impl<L: Law> Simulation<'_, L> {
                 |(c, ((((((((fs, xs), ts), vs), ws), wcs), whs), sums), mesh_chunk))| {
                     sums.walls.clear();
                     mesh_chunk.begin();
-                    walls::begin(wcs, whs);
+                    let room = walls::begin(wcs, whs);
                     // The next of the last evaluation's wall contacts.
                     let mut cursor = 0;
                     // Locals, written into the chunk's sums once at its end.
@@ -533,6 +533,7 @@ impl<L: Law> Simulation<'_, L> {
                     sums.finite = finite_sum.iter().all(|c| c.is_finite());
                     sums.momentum = momentum;
                     sums.particle_sums = particle_sums;
+                    walls::end(wcs, whs, &mut sums.walls, room);
                 },
             );
     }

@@ -11,7 +11,7 @@
 use super::step::Simulation;
 use crate::contact::{Law, PairProperties};
 use crate::observe::PairResult;
-use crate::state::permute;
+use crate::state::{make_room, permute};
 
 /// An interacting pair of the old list, keyed by (smaller id, larger id): whether its first
 /// body had the smaller id, its history, and where its last result is in [`Carry::results`]
@@ -135,7 +135,7 @@ impl<L: Law> Simulation<'_, L> {
 
     /// Builds the list at the current positions and puts the carried pairs' history (and
     /// results) back, seen from the new first body. The per-slot arrays are sized to the new
-    /// list exactly (see [`fit`](crate::state::fit)).
+    /// list, with a little room to spare (see [`make_room`]).
     fn rebuild_with(&mut self, carry: &Carry<L::History>) {
         let s = &self.state;
         self.neighbors
@@ -174,10 +174,7 @@ impl<L: Law> Simulation<'_, L> {
     pub(super) fn reduce_pairs(&mut self) {
         let s = &self.state;
         let pairs = &self.neighbors.pairs;
-        self.pair_reduced.clear();
-        if self.pair_reduced.capacity() < pairs.len() {
-            self.pair_reduced = Vec::with_capacity(pairs.len());
-        }
+        make_room(&mut self.pair_reduced, pairs.len());
         self.pair_reduced.extend(pairs.iter().map(|[a, b]| {
             let p = PairProperties::of_particles(s, *a as usize, *b as usize);
             [p.reduced_mass, p.reduced_radius]

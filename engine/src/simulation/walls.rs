@@ -9,7 +9,8 @@
 //!
 //! Memory: two lists of (4 + 4 + 88 + |H|) bytes per contact, instead of 89 + |H| bytes for
 //! every particle and wall. In a box of five walls where a quarter of the particles touch one,
-//! that is about 60 B per particle instead of about 600.
+//! that is about 60 B per particle instead of about 600. A list that outgrows its room is given
+//! twice its count ([`end`]), so at most twice that once the counts have seen their highs.
 
 use super::forces::PARTICLE_CHUNK;
 use super::step::Simulation;
@@ -32,12 +33,34 @@ impl<H> Default for WallHistories<H> {
     }
 }
 
-/// Starts a chunk's force evaluation: the last one's contacts become the old ones.
-pub(super) fn begin<H>(contacts: &mut WallContacts, histories: &mut WallHistories<H>) {
+/// Starts a chunk's force evaluation: the last one's contacts become the old ones. Returns the
+/// room of the new list, for [`end`].
+pub(super) fn begin<H>(contacts: &mut WallContacts, histories: &mut WallHistories<H>) -> usize {
     std::mem::swap(&mut contacts.old, &mut contacts.new);
     contacts.new.clear();
     std::mem::swap(&mut histories.old, &mut histories.new);
     histories.new.clear();
+    contacts.new.capacity()
+}
+
+/// Ends a chunk's force evaluation. If its contacts outgrew the list's `room`, this gives the
+/// list, its histories and the chunk's wall forces room for twice as many and 16 more. A `push`
+/// alone would only double the old room, so a chunk whose count wanders would allocate again at
+/// nearly each new high, and a soak's heap would step up through the run; with this margin a
+/// new high must double the last one that grew it.
+pub(super) fn end<H, F>(
+    contacts: &mut WallContacts,
+    histories: &mut WallHistories<H>,
+    forces: &mut Vec<F>,
+    room: usize,
+) {
+    let n = contacts.new.len();
+    if n > room {
+        let want = 2 * n + 16;
+        contacts.new.reserve_exact(want - n);
+        histories.new.reserve_exact(want - n);
+        forces.reserve_exact(want.saturating_sub(forces.len()));
+    }
 }
 
 impl<L: Law> Simulation<'_, L> {

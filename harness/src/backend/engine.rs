@@ -9,6 +9,7 @@ use super::{Code, RunStatus};
 use crate::case::build::BuiltCase;
 use crate::case::{Case, CaseKind};
 use crate::measure::biaxial::{self, BiaxialBox};
+use crate::measure::bulk::heap_growth;
 use crate::measure::staged;
 use crate::measure::{clusters, cooling, silo};
 use crate::outcome::{BulkSummary, Failure, Summary};
@@ -506,10 +507,7 @@ pub fn run(case: &Case, built: &BuiltCase, out: &Path) -> Result<RunStatus, Stri
             energy_gain: 0.0,
             energy_drift_per_step: 0.0,
             energy_drift_per_second: 0.0,
-            heap_growth: match (recorder.heap_at_tenth, recorder.heap_at_end) {
-                (Some(a), Some(b)) if a > 0 => Some((b as f64 - a as f64) / a as f64),
-                _ => None,
-            },
+            heap_growth: heap_growth(recorder.heap_at_tenth, recorder.heap_at_end, heap0),
         }
     });
     let timing = Timing {

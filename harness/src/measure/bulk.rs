@@ -46,3 +46,20 @@ pub fn total_energy(series: &Series, scene: &engine::simulation::Scene) -> Optio
             .collect()
     })
 }
+
+/// A soak's heap growth: the heap in use at the end less that at a tenth of the run, over the
+/// run's own heap at the tenth (less `start`, the process's heap before the run began: in a full
+/// verify that holds every loaded case, which would hide a run's growth). `None` without a
+/// heap, or without the allocator's figures.
+///
+/// ```
+/// use harness::measure::bulk::heap_growth;
+/// assert_eq!(heap_growth(Some(1100), Some(1150), 100), Some(0.05));
+/// assert_eq!(heap_growth(Some(100), Some(150), 100), None);
+/// ```
+pub fn heap_growth(tenth: Option<usize>, end: Option<usize>, start: usize) -> Option<f64> {
+    match (tenth, end) {
+        (Some(a), Some(b)) if a > start => Some((b as f64 - a as f64) / (a - start) as f64),
+        _ => None,
+    }
+}
