@@ -54,12 +54,13 @@ pub(super) fn end<H, F>(
     forces: &mut Vec<F>,
     room: usize,
 ) {
+    // The three lists are pushed together, an entry per contact: each holds n.
     let n = contacts.new.len();
     if n > room {
-        let want = 2 * n + 16;
-        contacts.new.reserve_exact(want - n);
-        histories.new.reserve_exact(want - n);
-        forces.reserve_exact(want.saturating_sub(forces.len()));
+        let more = n + 16;
+        contacts.new.reserve_exact(more);
+        histories.new.reserve_exact(more);
+        forces.reserve_exact(more);
     }
 }
 
