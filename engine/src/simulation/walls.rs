@@ -44,7 +44,7 @@ pub(super) fn begin<H>(contacts: &mut WallContacts, histories: &mut WallHistorie
 }
 
 /// Ends a chunk's force evaluation. If its contacts outgrew the list's `room`, this gives the
-/// list, its histories and the chunk's wall forces room for twice as many and 16 more. A `push`
+/// list, its histories and the chunk's wall forces room for twice as many and 4 more. A `push`
 /// alone would only double the old room, so a chunk whose count wanders would allocate again at
 /// nearly each new high, and a soak's heap would step up through the run; with this margin a
 /// new high must double the last one that grew it.
@@ -57,7 +57,7 @@ pub(super) fn end<H, F>(
     // The three lists are pushed together, an entry per contact: each holds n.
     let n = contacts.new.len();
     if n > room {
-        let more = n + 16;
+        let more = n + 4;
         contacts.new.reserve_exact(more);
         histories.new.reserve_exact(more);
         forces.reserve_exact(more);
