@@ -21,7 +21,7 @@
 //! for them.
 
 use super::real::{cast3, Real};
-use crate::wall::Wall;
+use crate::wall::{TriangleMesh, Wall};
 use crate::Vec3;
 use nalgebra::Vector3;
 
@@ -153,6 +153,20 @@ impl PairProperties<f64> {
             partner_a: s.material[i],
             partner_b: wall.partner,
             frictionless: wall.frictionless,
+            wall: true,
+        }
+    }
+
+    /// The properties of particle i against a triangle mesh: m* = m, R* = r (times the mesh's
+    /// factor, as for a wall).
+    #[inline(always)]
+    pub fn of_mesh(s: &crate::state::ParticleState, i: usize, mesh: &TriangleMesh) -> Self {
+        PairProperties {
+            reduced_mass: s.mass[i],
+            reduced_radius: s.radius[i] * mesh.reduced_radius_factor,
+            partner_a: s.material[i],
+            partner_b: mesh.partner,
+            frictionless: mesh.frictionless,
             wall: true,
         }
     }

@@ -6,7 +6,8 @@ use crate::observe::{energy, WallContacts};
 use crate::stability::{Instability, Partner};
 
 impl<L: Law> Simulation<'_, L> {
-    /// The elastic energy of every interacting contact's normal spring [J].
+    /// The elastic energy of every interacting contact's normal spring [J]: the pairs', the
+    /// walls' and the meshes'.
     pub(super) fn elastic_energy(&self) -> f64 {
         let s = &self.state;
         let pairs: f64 = self
@@ -27,7 +28,17 @@ impl<L: Law> Simulation<'_, L> {
                 self.law.elastic_energy(&pair, c.result.overlap)
             })
             .sum();
-        pairs + walls
+        let meshes: f64 = self
+            .mesh_chunks
+            .iter()
+            .flat_map(|c| &c.new)
+            .map(|c| {
+                let mesh = &self.scene.meshes[c.mesh as usize];
+                let pair = PairProperties::of_mesh(s, c.index as usize, mesh);
+                self.law.elastic_energy(&pair, c.overlap)
+            })
+            .sum();
+        pairs + walls + meshes
     }
 
     /// The diagnostic for a non-finite state: the first such particle.

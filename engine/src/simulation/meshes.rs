@@ -27,6 +27,10 @@ pub(super) struct MeshContact<H> {
     pub mesh: u32,
     pub normal: Vec3,
     pub history: H,
+    /// The overlap δ [m], for the contact's elastic energy. A checkpoint written before it was
+    /// kept reads 0 here until the next force evaluation.
+    #[serde(default)]
+    pub overlap: f64,
 }
 
 /// A chunk's mesh contacts and working space.
@@ -158,6 +162,7 @@ pub(super) fn particle_on_meshes<L: Law>(
                 mesh: k as u32,
                 normal: hit.normal,
                 history,
+                overlap: hit.overlap,
             });
         }
     }

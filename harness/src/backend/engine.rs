@@ -208,10 +208,12 @@ impl Observer for Recorder {
             if view.step == 0 {
                 self.total_mass = view.state.mass.iter().sum();
             }
-            let external = self.total_mass * view.gravity + view.wall_force;
-            // The gross impulse, Σ|M·g| + |F_walls|, scales the balance: the net impulse of a
-            // sample resting on a floor is zero.
-            let external_scale = (self.total_mass * view.gravity).norm() + view.wall_force.norm();
+            // The gross impulse, Σ|M·g| + |F_walls| + |F_meshes| (the meshes' on the particles),
+            // scales the balance: the net impulse of a sample resting on a floor is zero.
+            let meshes = -view.mesh_forces.iter().sum::<Vec3>();
+            let external = self.total_mass * view.gravity + view.wall_force + meshes;
+            let external_scale =
+                (self.total_mass * view.gravity).norm() + view.wall_force.norm() + meshes.norm();
             if view.step == 0 {
                 self.momentum0 = view.momentum;
             } else {
