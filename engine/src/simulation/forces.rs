@@ -399,7 +399,7 @@ impl<L: Law> Simulation<'_, L> {
             .for_each(
                 |(c, ((((((((fs, xs), ts), vs), ws), wcs), whs), sums), mesh_chunk))| {
                     sums.walls.clear();
-                    mesh_chunk.begin();
+                    let mesh_room = mesh_chunk.begin();
                     let room = walls::begin(wcs, whs);
                     // The next of the last evaluation's wall contacts.
                     let mut cursor = 0;
@@ -534,6 +534,7 @@ impl<L: Law> Simulation<'_, L> {
                     sums.momentum = momentum;
                     sums.particle_sums = particle_sums;
                     walls::end(wcs, whs, &mut sums.walls, room);
+                    mesh_chunk.end(mesh_room);
                 },
             );
     }

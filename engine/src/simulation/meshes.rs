@@ -61,12 +61,27 @@ impl<H> Default for MeshChunk<H> {
 }
 
 impl<H> MeshChunk<H> {
-    /// Starts a pass: last step's contacts become the old ones.
-    pub fn begin(&mut self) {
+    /// Starts a pass: last step's contacts become the old ones. Returns the room of the new
+    /// list, for [`Self::end`].
+    pub fn begin(&mut self) -> usize {
         std::mem::swap(&mut self.old, &mut self.new);
         self.new.clear();
         self.log.clear();
         self.cursor = 0;
+        self.new.capacity()
+    }
+
+    /// Ends a pass. If the contacts outgrew the list's `room`, the list and the log get room
+    /// for twice as many and 4 more, as the wall contacts do (`walls::end`): a `push` alone
+    /// would only double the old room, and a count that wanders would allocate again at
+    /// nearly each new high.
+    pub fn end(&mut self, room: usize) {
+        // The list and the log are pushed together, an entry per contact: each holds n.
+        let n = self.new.len();
+        if n > room {
+            self.new.reserve_exact(n + 4);
+            self.log.reserve_exact(n + 4);
+        }
     }
 }
 
