@@ -131,6 +131,7 @@ struct Record {
     spin: Vec<Vec<Vec3>>,
     position: Vec<Vec<Vec3>>,
     contacts: Vec<usize>,
+    elastic_energy: Vec<f64>,
     mesh_force: Vec<Vec3>,
     mesh_torque: Vec<Vec3>,
 }
@@ -141,6 +142,7 @@ impl Observer for Record {
         self.spin.push(view.state.angular_velocity.clone());
         self.position.push(view.state.position.clone());
         self.contacts.push(view.contacts);
+        self.elastic_energy.push((view.elastic_energy)());
         self.mesh_force
             .push(view.mesh_forces.first().copied().unwrap_or_default());
         self.mesh_torque
@@ -182,6 +184,20 @@ fn assert_same(plane: &Record, mesh: &Record) {
         assert!(
             d <= 1e-12 * m,
             "{name}: the mesh differs by {d:e} (largest {m:e})"
+        );
+    }
+    // The springs' energy too: a face contact is the plane's, so its energy is the plane's.
+    let largest = plane.elastic_energy.iter().fold(0.0f64, |m, e| m.max(*e));
+    assert!(largest > 0.0, "the spheres touch the plane");
+    for (step, (a, b)) in plane
+        .elastic_energy
+        .iter()
+        .zip(&mesh.elastic_energy)
+        .enumerate()
+    {
+        assert!(
+            (a - b).abs() <= 1e-12 * largest,
+            "step {step}: elastic energy {b:e} on the mesh, {a:e} on the plane"
         );
     }
 }
