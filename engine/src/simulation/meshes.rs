@@ -27,9 +27,7 @@ pub(super) struct MeshContact<H> {
     pub mesh: u32,
     pub normal: Vec3,
     pub history: H,
-    /// The overlap δ [m], for the contact's elastic energy. A checkpoint written before it was
-    /// kept reads 0 here until the next force evaluation.
-    #[serde(default)]
+    /// The overlap δ [m], for the contact's elastic energy.
     pub overlap: f64,
 }
 

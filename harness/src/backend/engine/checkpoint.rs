@@ -27,8 +27,9 @@ use std::path::{Path, PathBuf};
 /// The checkpoint's file name in the engine's folder.
 pub const FILE: &str = "checkpoint.bin";
 
-/// The layout of the file; a checkpoint of another layout is refused.
-const FORMAT: u32 = 1;
+/// The layout of the file, the engine's state included; a checkpoint of another layout is
+/// refused. 2 since the mesh contacts keep their overlap (2026-12-25).
+const FORMAT: u32 = 2;
 
 /// A checkpoint file: the engine's state and the recorder's.
 #[derive(Serialize, Deserialize)]
