@@ -144,29 +144,45 @@ impl PairProperties<f64> {
         }
     }
 
-    /// The properties of particle i against a wall: m* = m, R* = r.
+    /// The properties of particle i against a wall: m* = m, R* = r (times the wall's factor).
     #[inline(always)]
     pub fn of_wall(s: &crate::state::ParticleState, i: usize, wall: &Wall) -> Self {
-        PairProperties {
-            reduced_mass: s.mass[i],
-            reduced_radius: s.radius[i] * wall.reduced_radius_factor,
-            partner_a: s.material[i],
-            partner_b: wall.partner,
-            frictionless: wall.frictionless,
-            wall: true,
-        }
+        Self::of_surface(
+            s,
+            i,
+            wall.reduced_radius_factor,
+            wall.partner,
+            wall.frictionless,
+        )
     }
 
-    /// The properties of particle i against a triangle mesh: m* = m, R* = r (times the mesh's
-    /// factor, as for a wall).
+    /// The properties of particle i against a triangle mesh, as against a wall.
     #[inline(always)]
     pub fn of_mesh(s: &crate::state::ParticleState, i: usize, mesh: &TriangleMesh) -> Self {
+        Self::of_surface(
+            s,
+            i,
+            mesh.reduced_radius_factor,
+            mesh.partner,
+            mesh.frictionless,
+        )
+    }
+
+    /// Particle i against a surface (a wall or a mesh): m* = m, R* = r · `factor`.
+    #[inline(always)]
+    fn of_surface(
+        s: &crate::state::ParticleState,
+        i: usize,
+        factor: f64,
+        partner: usize,
+        frictionless: bool,
+    ) -> Self {
         PairProperties {
             reduced_mass: s.mass[i],
-            reduced_radius: s.radius[i] * mesh.reduced_radius_factor,
+            reduced_radius: s.radius[i] * factor,
             partner_a: s.material[i],
-            partner_b: mesh.partner,
-            frictionless: mesh.frictionless,
+            partner_b: partner,
+            frictionless,
             wall: true,
         }
     }
